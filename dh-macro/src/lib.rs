@@ -1,0 +1,27 @@
+//! `arm!`: a D-H table in, straight-line forward kinematics and Jacobian out.
+//!
+//! This crate only converts token streams at the edges; everything else lives in
+//! [`dh_codegen`], a normal library that the CLI and the tests use too.
+
+/// Generates a zero-sized arm type with `fk`, `jacobian`, `fk_jacobian`, its table and its
+/// operation counts, from a D-H table written inline or in a file:
+///
+/// ```ignore
+/// generated_kin::arm!(file = "arms/jaco2.dh"); // relative to the invoking crate's Cargo.toml
+/// generated_kin::arm! {
+///     arm Planar2 {
+///         convention: standard,
+///         joints: {
+///             j1: revolute { alpha: 0, a: 1.0, d: 0, theta: q },
+///             j2: revolute { alpha: 0, a: 0.5, d: 0, theta: q },
+///         },
+///     }
+/// }
+/// ```
+///
+/// A malformed table is a compile error pointing at the offending token (for a file: its
+/// `line:column` in the message, under the file name).
+#[proc_macro]
+pub fn arm(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
+    dh_codegen::expand(input.into()).into()
+}

@@ -1,0 +1,25 @@
+//! The one trait that generated arms and the generic chain both implement, so inverse
+//! kinematics and singularity avoidance work with either.
+
+use crate::pose::{Jacobian, Pose};
+use crate::table::JointLimits;
+
+/// Forward kinematics and the geometric Jacobian of an N-joint serial arm, in `f64`.
+///
+/// Frames: `fk` is `world_T_tool`; `jacobian` is the geometric Jacobian of the tool frame's
+/// origin in world coordinates, rows `[v; w]`. Every method is total: finite joint values give
+/// finite results.
+pub trait Kinematics<const N: usize> {
+    /// The arm's name.
+    fn name(&self) -> &str;
+    /// The joint limits; `None` for a joint without limits.
+    fn limits(&self) -> [Option<JointLimits>; N];
+    /// The base-to-tool pose at `q`.
+    fn fk(&self, q: &[f64; N]) -> Pose<f64>;
+    /// The 6xN geometric Jacobian at `q`.
+    fn jacobian(&self, q: &[f64; N]) -> Jacobian<f64, N>;
+    /// Both at once; implementations share the work.
+    fn fk_jacobian(&self, q: &[f64; N]) -> (Pose<f64>, Jacobian<f64, N>) {
+        (self.fk(q), self.jacobian(q))
+    }
+}

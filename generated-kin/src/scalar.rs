@@ -1,0 +1,51 @@
+//! The small scalar trait the emitted code is generic over.
+//!
+//! Emitted kinematics use only `+ - * /`, negation, `sin`/`cos` (always as a pair), `sqrt`
+//! and constants, so anything that provides these can run them: `f64`, `f32`, dual numbers
+//! for forward-mode differentiation (in `verify`), SIMD lanes.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A number the generated kinematics can be evaluated in.
+pub trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The constant `x`, rounded to this type.
+    fn from_f64(x: f64) -> Self;
+    /// `(sin(self), cos(self))`.
+    fn sin_cos(self) -> (Self, Self);
+    /// The square root.
+    fn sqrt(self) -> Self;
+    /// `self * a + b`; types with a fused instruction may round once.
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
+}
+
+macro_rules! impl_float {
+    ($t:ty) => {
+        impl Scalar for $t {
+            #[inline(always)]
+            fn from_f64(x: f64) -> Self {
+                x as $t
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                <$t>::sin_cos(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+        }
+    };
+}
+
+impl_float!(f64);
+impl_float!(f32);

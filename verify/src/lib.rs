@@ -1,0 +1,2 @@
+//! Independent numerics for checking the generated kinematics: proptest strategies,
+//! central differences and forward-mode dual numbers.
