@@ -5,22 +5,40 @@
 //! (a scheduled straight-line program with operation counts) → [`emit`] (Rust tokens).
 //! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run time.
 
+pub mod derive;
+pub mod emit;
+pub mod lower;
 pub mod model;
 pub mod parse;
+pub mod sym;
 
 use proc_macro2::TokenStream;
+use quote::quote;
 
+pub use derive::{derive, Derived};
+pub use emit::ArmPrograms;
+pub use lower::{OpCounts, Program};
 pub use model::DhTable;
 
 /// The macro's whole job: tokens of `arm!(...)` in, the arm's items (or `compile_error!`s) out.
 pub fn expand(input: TokenStream) -> TokenStream {
     match parse::parse_macro_input(input) {
-        Ok(table) => emit_arm(&table),
+        Ok(input) => {
+            let items = compile(&input.table);
+            // Make Cargo rebuild the invoking crate when the table file changes.
+            let track = input.file.map(|path| {
+                let path = path.to_string_lossy().into_owned();
+                quote! { const _: &str = ::core::include_str!(#path); }
+            });
+            quote! { #items #track }
+        }
         Err(err) => err.to_compile_error(),
     }
 }
 
-/// The items the macro generates for a table.
-pub fn emit_arm(_table: &DhTable) -> TokenStream {
-    TokenStream::new()
+/// Derives, lowers and emits the items of one arm.
+pub fn compile(table: &DhTable) -> TokenStream {
+    let derived = derive(table);
+    let programs = ArmPrograms::new(&derived);
+    emit::arm_items(table, &programs)
 }

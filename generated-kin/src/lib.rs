@@ -7,13 +7,20 @@
 // Lets the macro's absolute paths (`::generated_kin::...`) work inside this crate too.
 extern crate self as generated_kin;
 
+pub mod chain;
+pub mod error;
+pub mod arms;
 pub mod kinematics;
+pub mod ops;
 pub mod pose;
 pub mod scalar;
 pub mod table;
 
+pub use chain::{Chain, DynChain};
 pub use dh_macro::arm;
+pub use error::ChainError;
 pub use kinematics::Kinematics;
+pub use ops::OpCounts;
 pub use pose::{Jacobian, Pose};
 pub use scalar::Scalar;
 pub use table::{ArmTable, Convention, JointKind, JointLimits, Link};

@@ -1,0 +1,220 @@
+//! Kinematics derived on expressions: the forward kinematics and the geometric Jacobian of a
+//! D-H table, built in the [`sym`](crate::sym) engine.
+//!
+//! The chain is walked once, base to tool, applying each D-H row as its elementary motions
+//! (`Rz(theta) Tz(d) Tx(a) Rx(alpha)`, or `Rx Tx Rz Tz` for modified D-H) to a symbolic frame.
+//! Rotations touch two columns at a time and translations are recorded as increments, so the
+//! structure the engine sees (zero lengths, twists of multiples of pi/2) costs nothing.
+//! The Jacobian of the tool point, `z_i x (p_tool - o_i)`, uses suffix sums of the increments
+//! for `p_tool - o_i`, so no large position is ever subtracted from another, and the component
+//! of an offset along the joint's own axis (which the cross product would cancel) is left out
+//! by taking `o_i` after the row's `Tz(d_i)`.
+
+mod frame;
+
+use crate::model::{Convention, DhTable, Elementary, JointKind, Value};
+use crate::sym::{ExprId, Graph};
+use frame::Frame;
+
+/// The joint axis and the Jacobian column of one joint.
+#[derive(Debug, Clone, Copy)]
+pub struct JointAxis {
+    /// Unit direction of the joint's axis in world coordinates.
+    pub z: [ExprId; 3],
+    /// `p_tool - o`, from a point `o` on the axis to the tool point, world coordinates.
+    pub lever: [ExprId; 3],
+}
+
+/// Everything derived from one table, sharing one expression graph.
+#[derive(Debug, Clone)]
+pub struct Derived {
+    /// The expressions; inputs `0..dof` are the joint variables `q`.
+    pub graph: Graph,
+    /// Number of joints.
+    pub dof: usize,
+    /// `world_R_tool`, row-major.
+    pub rotation: [[ExprId; 3]; 3],
+    /// `world_p_tool`, metres.
+    pub translation: [ExprId; 3],
+    /// Jacobian columns, one a joint: `[v_x, v_y, v_z, w_x, w_y, w_z]`.
+    pub jacobian: Vec<[ExprId; 6]>,
+    /// The axes, one a joint.
+    pub axes: Vec<JointAxis>,
+}
+
+impl Derived {
+    /// The outputs of `fk`: the 9 rotation entries row-major, then the 3 of the translation.
+    pub fn fk_outputs(&self) -> Vec<ExprId> {
+        let mut out: Vec<ExprId> = self.rotation.iter().flatten().copied().collect();
+        out.extend(self.translation);
+        out
+    }
+
+    /// The outputs of `jacobian`: 6 rows of `dof` entries, row-major.
+    pub fn jacobian_outputs(&self) -> Vec<ExprId> {
+        (0..6).flat_map(|row| self.jacobian.iter().map(move |col| col[row])).collect()
+    }
+}
+
+/// Derives the forward kinematics and the Jacobian of `table`.
+pub fn derive(table: &DhTable) -> Derived {
+    let mut g = Graph::new();
+    let (base_r, base_p) = table.base.matrix();
+    let mut frame = Frame::constant(&mut g, base_r);
+    let origin = base_p.map(|v| g.constant(v));
+    let mut marks = Vec::with_capacity(table.dof());
+    let mut zs = Vec::with_capacity(table.dof());
+
+    for (i, joint) in table.joints.iter().enumerate() {
+        let q = g.input(i as u32);
+        let (theta, d) = match joint.kind {
+            JointKind::Revolute => (Angle::Variable { q, offset: joint.theta }, Length::Fixed(joint.d)),
+            JointKind::Prismatic => (Angle::Fixed(joint.theta), Length::Variable { q, offset: joint.d }),
+        };
+        match table.convention {
+            Convention::Standard => {
+                zs.push(frame.z());
+                let (s, c) = theta.sin_cos(&mut g);
+                frame.rot_z(&mut g, s, c);
+                let d = d.expr(&mut g);
+                frame.translate_z(&mut g, d);
+                marks.push(frame.increments());
+                let a = g.constant(joint.a.value);
+                frame.translate_x(&mut g, a);
+                let (s, c) = const_sin_cos(&mut g, joint.alpha);
+                frame.rot_x(&mut g, s, c);
+            }
+            Convention::Modified => {
+                let (s, c) = const_sin_cos(&mut g, joint.alpha);
+                frame.rot_x(&mut g, s, c);
+                let a = g.constant(joint.a.value);
+                frame.translate_x(&mut g, a);
+                let (s, c) = theta.sin_cos(&mut g);
+                frame.rot_z(&mut g, s, c);
+                let d = d.expr(&mut g);
+                frame.translate_z(&mut g, d);
+                zs.push(frame.z());
+                marks.push(frame.increments());
+            }
+        }
+    }
+    for factor in &table.tool.factors {
+        frame.apply(&mut g, factor);
+    }
+
+    let suffix = frame.suffix_sums(&mut g);
+    let translation = add3(&mut g, origin, suffix[0]);
+    let zero = g.constant(0.0);
+    let mut jacobian = Vec::with_capacity(table.dof());
+    let mut axes = Vec::with_capacity(table.dof());
+    for (i, joint) in table.joints.iter().enumerate() {
+        let z = zs[i];
+        let lever = suffix[marks[i]];
+        let col = match joint.kind {
+            JointKind::Revolute => {
+                let v = cross(&mut g, z, lever);
+                [v[0], v[1], v[2], z[0], z[1], z[2]]
+            }
+            JointKind::Prismatic => [z[0], z[1], z[2], zero, zero, zero],
+        };
+        jacobian.push(col);
+        axes.push(JointAxis { z, lever });
+    }
+    Derived { rotation: frame.rotation(), translation, jacobian, axes, dof: table.dof(), graph: g }
+}
+
+/// A D-H angle: the joint variable plus an offset, or a constant.
+enum Angle {
+    Variable { q: ExprId, offset: Value },
+    Fixed(Value),
+}
+
+impl Angle {
+    /// `(sin, cos)`. An offset of `k * pi/2` permutes and negates `sin q` and `cos q` exactly
+    /// instead of adding a constant before the trigonometry.
+    fn sin_cos(&self, g: &mut Graph) -> (ExprId, ExprId) {
+        match *self {
+            Angle::Fixed(v) => const_sin_cos(g, v),
+            Angle::Variable { q, offset } => match offset.quarter_turns() {
+                Some(k) => {
+                    let (s, c) = (g.sin(q), g.cos(q));
+                    match k.rem_euclid(4) {
+                        0 => (s, c),
+                        1 => (c, g.neg(s)),
+                        2 => (g.neg(s), g.neg(c)),
+                        _ => (g.neg(c), s),
+                    }
+                }
+                None => {
+                    let off = g.constant(offset.value);
+                    let th = g.add(q, off);
+                    (g.sin(th), g.cos(th))
+                }
+            },
+        }
+    }
+}
+
+/// A D-H length along z: the joint variable plus an offset, or a constant.
+enum Length {
+    Variable { q: ExprId, offset: Value },
+    Fixed(Value),
+}
+
+impl Length {
+    fn expr(&self, g: &mut Graph) -> ExprId {
+        match *self {
+            Length::Fixed(v) => g.constant(v.value),
+            Length::Variable { q, offset } => {
+                let off = g.constant(offset.value);
+                g.add(q, off)
+            }
+        }
+    }
+}
+
+/// Exact `(sin, cos)` of a table constant.
+fn const_sin_cos(g: &mut Graph, v: Value) -> (ExprId, ExprId) {
+    let (s, c) = v.sin_cos();
+    (g.constant(s), g.constant(c))
+}
+
+fn add3(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
+    [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
+}
+
+fn cross(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
+    let mut component = |i: usize, j: usize| {
+        let p = g.mul(a[i], b[j]);
+        let q = g.mul(a[j], b[i]);
+        g.sub(p, q)
+    };
+    [component(1, 2), component(2, 0), component(0, 1)]
+}
+
+/// Applies a fixed elementary motion of a base or tool transform.
+impl Frame {
+    fn apply(&mut self, g: &mut Graph, e: &Elementary) {
+        match *e {
+            Elementary::RotX(v) => {
+                let (s, c) = const_sin_cos(g, v);
+                self.rot_x(g, s, c);
+            }
+            Elementary::RotY(v) => {
+                let (s, c) = const_sin_cos(g, v);
+                self.rot_y(g, s, c);
+            }
+            Elementary::RotZ(v) => {
+                let (s, c) = const_sin_cos(g, v);
+                self.rot_z(g, s, c);
+            }
+            Elementary::Trans(t) => {
+                let t = t.map(|v| g.constant(v.value));
+                self.translate(g, t);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

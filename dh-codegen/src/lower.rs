@@ -1,0 +1,278 @@
+//! From the expression DAG to a scheduled straight-line program, with operation counts.
+//!
+//! A node gets its own `let` when it is used more than once (common-subexpression
+//! elimination: hash-consing made every repeated subexpression one node), or when it is a
+//! sine or cosine (emitted as one `sin_cos` pair per angle). Every other node is inlined into
+//! its single user, so the program reads like hand-written arithmetic.
+
+use crate::sym::{ExprId, Graph, Node};
+use std::collections::BTreeMap;
+
+/// Operation counts of a straight-line program. Each distinct operation is counted once.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct OpCounts {
+    /// Additions and subtractions.
+    pub add: u32,
+    /// Multiplications.
+    pub mul: u32,
+    /// Divisions.
+    pub div: u32,
+    /// Negations.
+    pub neg: u32,
+    /// `sin_cos` pairs (one per angle, however many of sine and cosine are used).
+    pub sin_cos: u32,
+    /// Square roots.
+    pub sqrt: u32,
+}
+
+impl OpCounts {
+    /// Arithmetic operations: additions, multiplications, divisions and negations.
+    pub fn arithmetic(&self) -> u32 {
+        self.add + self.mul + self.div + self.neg
+    }
+}
+
+/// A value an expression reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Operand {
+    /// A named temporary, by its index in [`Program::names`].
+    Var(usize),
+    /// Joint variable `q[i]`.
+    Input(u32),
+    /// A constant.
+    Const(f64),
+}
+
+/// A binary operator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BinOp {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`
+    Mul,
+    /// `/`
+    Div,
+}
+
+/// An expression tree over operands (shared nodes are already temporaries).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Expr {
+    /// A leaf.
+    Operand(Operand),
+    /// `-x`.
+    Neg(Box<Expr>),
+    /// `x op y`.
+    Bin(BinOp, Box<Expr>, Box<Expr>),
+    /// `sqrt(x)`.
+    Sqrt(Box<Expr>),
+}
+
+/// One statement of the program.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stmt {
+    /// `let names[var] = expr;`
+    Let {
+        /// The temporary defined.
+        var: usize,
+        /// Its value.
+        expr: Expr,
+    },
+    /// `let (names[sin], names[cos]) = arg.sin_cos();` (either may be unused: `None`).
+    SinCos {
+        /// The sine's temporary.
+        sin: Option<usize>,
+        /// The cosine's temporary.
+        cos: Option<usize>,
+        /// The angle.
+        arg: Expr,
+    },
+}
+
+/// A straight-line program computing `outputs` from the inputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    /// Names of the temporaries: `s3`/`c3` for sine and cosine of joint 3's angle, `tK` else.
+    pub names: Vec<String>,
+    /// The statements, in dependency order.
+    pub stmts: Vec<Stmt>,
+    /// The outputs, in the order asked for.
+    pub outputs: Vec<Expr>,
+    /// What it costs.
+    pub counts: OpCounts,
+}
+
+/// Schedules the part of `g` that `outputs` need.
+pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
+    let n = g.len();
+    // Reachability and use counts, walking parents before children (reverse index order).
+    let mut live = vec![false; n];
+    let mut uses = vec![0u32; n];
+    for &o in outputs {
+        live[o.index()] = true;
+        uses[o.index()] += 1;
+    }
+    for i in (0..n).rev() {
+        if live[i] {
+            for c in g.nodes()[i].operands() {
+                live[c.index()] = true;
+                uses[c.index()] += 1;
+            }
+        }
+    }
+
+    let mut counts = OpCounts::default();
+    let mut angles: BTreeMap<ExprId, (Option<ExprId>, Option<ExprId>)> = BTreeMap::new();
+    for (i, node) in g.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        match *node {
+            Node::Add(..) | Node::Sub(..) => counts.add += 1,
+            Node::Mul(..) => counts.mul += 1,
+            Node::Div(..) => counts.div += 1,
+            Node::Neg(_) => counts.neg += 1,
+            Node::Sqrt(_) => counts.sqrt += 1,
+            Node::Sin(a) => angles.entry(a).or_default().0 = Some(ExprId(i as u32)),
+            Node::Cos(a) => angles.entry(a).or_default().1 = Some(ExprId(i as u32)),
+            Node::Const(_) | Node::Input(_) => {}
+        }
+    }
+    counts.sin_cos = angles.len() as u32;
+
+    let mut lowering = Lowering { g, var_of: vec![None; n], names: Vec::new(), stmts: Vec::new() };
+    let mut temps = 0usize;
+    let mut emitted = std::collections::BTreeSet::new();
+    for (i, node) in g.nodes().iter().enumerate() {
+        if !live[i] {
+            continue;
+        }
+        match *node {
+            Node::Sin(a) | Node::Cos(a) => {
+                // One pair per angle, emitted where the first of the two is needed.
+                if !emitted.insert(a) {
+                    continue;
+                }
+                let (sin, cos) = angles.get(&a).copied().unwrap_or_default();
+                let suffix = angle_suffix(g, a).unwrap_or_else(|| {
+                    temps += 1;
+                    format!("a{temps}")
+                });
+                let sin = sin.map(|s| lowering.define(s, format!("s{suffix}")));
+                let cos = cos.map(|c| lowering.define(c, format!("c{suffix}")));
+                let arg = lowering.expr(a);
+                lowering.stmts.push(Stmt::SinCos { sin, cos, arg });
+            }
+            Node::Const(_) | Node::Input(_) => {}
+            _ if uses[i] >= 2 => {
+                let expr = lowering.inline(ExprId(i as u32));
+                temps += 1;
+                let var = lowering.define(ExprId(i as u32), format!("t{temps}"));
+                lowering.stmts.push(Stmt::Let { var, expr });
+            }
+            _ => {}
+        }
+    }
+    let outputs = outputs.iter().map(|&o| lowering.expr(o)).collect();
+    Program { names: lowering.names, stmts: lowering.stmts, outputs, counts }
+}
+
+/// `"3"` for the angle of joint 3 (`q[2]`, or `q[2]` plus a constant offset).
+fn angle_suffix(g: &Graph, a: ExprId) -> Option<String> {
+    let input = |id: ExprId| match g.node(id) {
+        Node::Input(i) => Some(i),
+        _ => None,
+    };
+    match g.node(a) {
+        Node::Input(i) => Some(format!("{}", i + 1)),
+        Node::Add(x, y) => match (input(x), input(y), g.as_const(x), g.as_const(y)) {
+            (Some(i), _, _, Some(_)) | (_, Some(i), Some(_), _) => Some(format!("{}", i + 1)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+struct Lowering<'g> {
+    g: &'g Graph,
+    var_of: Vec<Option<usize>>,
+    names: Vec<String>,
+    stmts: Vec<Stmt>,
+}
+
+impl Lowering<'_> {
+    fn define(&mut self, id: ExprId, name: String) -> usize {
+        self.names.push(name);
+        let var = self.names.len() - 1;
+        self.var_of[id.index()] = Some(var);
+        var
+    }
+
+    /// The expression for `id`: its temporary if it has one, else the node inlined.
+    fn expr(&self, id: ExprId) -> Expr {
+        match self.var_of[id.index()] {
+            Some(v) => Expr::Operand(Operand::Var(v)),
+            None => self.inline(id),
+        }
+    }
+
+    /// The node itself, its operands read through [`Lowering::expr`].
+    fn inline(&self, id: ExprId) -> Expr {
+        let b = |x: ExprId| Box::new(self.expr(x));
+        match self.g.node(id) {
+            Node::Const(bits) => Expr::Operand(Operand::Const(f64::from_bits(bits))),
+            Node::Input(i) => Expr::Operand(Operand::Input(i)),
+            Node::Neg(x) => Expr::Neg(b(x)),
+            Node::Add(x, y) => Expr::Bin(BinOp::Add, b(x), b(y)),
+            Node::Sub(x, y) => Expr::Bin(BinOp::Sub, b(x), b(y)),
+            Node::Mul(x, y) => Expr::Bin(BinOp::Mul, b(x), b(y)),
+            Node::Div(x, y) => Expr::Bin(BinOp::Div, b(x), b(y)),
+            Node::Sqrt(x) => Expr::Sqrt(b(x)),
+            // Sines and cosines always have temporaries; reaching here means an unscheduled
+            // pair, which `lower` never produces. Read it as the angle's temporary anyway.
+            Node::Sin(x) | Node::Cos(x) => self.expr(x),
+        }
+    }
+}
+
+impl Program {
+    /// Evaluates the program (an interpreter for tests): the outputs for `inputs`.
+    pub fn eval(&self, inputs: &[f64]) -> Vec<f64> {
+        let mut vars = vec![f64::NAN; self.names.len()];
+        for stmt in &self.stmts {
+            match stmt {
+                Stmt::Let { var, expr } => vars[*var] = eval_expr(expr, &vars, inputs),
+                Stmt::SinCos { sin, cos, arg } => {
+                    let (s, c) = eval_expr(arg, &vars, inputs).sin_cos();
+                    if let Some(v) = sin {
+                        vars[*v] = s;
+                    }
+                    if let Some(v) = cos {
+                        vars[*v] = c;
+                    }
+                }
+            }
+        }
+        self.outputs.iter().map(|e| eval_expr(e, &vars, inputs)).collect()
+    }
+}
+
+fn eval_expr(e: &Expr, vars: &[f64], inputs: &[f64]) -> f64 {
+    match e {
+        Expr::Operand(Operand::Var(v)) => vars[*v],
+        Expr::Operand(Operand::Input(i)) => inputs.get(*i as usize).copied().unwrap_or(f64::NAN),
+        Expr::Operand(Operand::Const(c)) => *c,
+        Expr::Neg(x) => -eval_expr(x, vars, inputs),
+        Expr::Sqrt(x) => eval_expr(x, vars, inputs).sqrt(),
+        Expr::Bin(op, x, y) => {
+            let (x, y) = (eval_expr(x, vars, inputs), eval_expr(y, vars, inputs));
+            match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                BinOp::Div => x / y,
+            }
+        }
+    }
+}

@@ -1,0 +1,26 @@
+//! Operation counts of emitted functions, as the macro measured them.
+
+/// What one emitted function costs. Each distinct operation is counted once (shared
+/// subexpressions are computed once).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
+pub struct OpCounts {
+    /// Additions and subtractions.
+    pub add: u32,
+    /// Multiplications.
+    pub mul: u32,
+    /// Divisions.
+    pub div: u32,
+    /// Negations.
+    pub neg: u32,
+    /// `sin_cos` pairs, one per angle.
+    pub sin_cos: u32,
+    /// Square roots.
+    pub sqrt: u32,
+}
+
+impl OpCounts {
+    /// Arithmetic operations: additions, multiplications, divisions and negations.
+    pub const fn arithmetic(&self) -> u32 {
+        self.add + self.mul + self.div + self.neg
+    }
+}
