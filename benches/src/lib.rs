@@ -1,1 +1,602 @@
 //! Shared inputs for the criterion benchmarks in `benches/`.
+//!
+//! - [`jaco2_inputs`]: a fixed-seed set of JACO2 configurations, uniform in `[-pi, pi]`.
+//! - [`KChain`]: an arm table rebuilt as a `k` crate chain (the external baseline), with
+//!   [`KChain::fk`], [`KChain::jacobian`] and [`KChain::fk_jacobian`] in this crate's types.
+//! - [`check_jaco2_agreement`]: the generated JACO2, the generic chain and the `k` chain agree
+//!   on a set of inputs (run before any timing, and by the unit tests).
+//! - [`read_estimates`] and [`ratio_table`]: the per-element times criterion wrote in this run,
+//!   and the ratio table printed after it.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+use generated_kin::arms::Jaco2;
+use generated_kin::{ArmTable, Chain, Convention, Jacobian, JointKind, Kinematics, Pose};
+use k::nalgebra as kna;
+
+/// Number of JACO2 joints.
+pub const N: usize = 7;
+
+/// Default number of benchmark inputs.
+pub const N_INPUTS: usize = 1000;
+
+/// The seed of [`jaco2_inputs`].
+pub const SEED: u64 = 0x9E37_79B9_7F4A_7C15;
+
+/// Tolerance of the agreement check on the pose (rotation entries and metres).
+pub const FK_TOL: f64 = 1e-12;
+
+/// Tolerance of the agreement check on the Jacobian entries.
+pub const JAC_TOL: f64 = 1e-10;
+
+/// A tiny xorshift64* generator: fixed seed, same sequence on every machine.
+#[derive(Debug, Clone)]
+pub struct XorShift(u64);
+
+impl XorShift {
+    /// A generator started at `seed` (a zero seed is replaced, xorshift never leaves zero).
+    pub fn new(seed: u64) -> Self {
+        XorShift(if seed == 0 { SEED } else { seed })
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Uniform in `[0, 1)`, 53 bits.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+}
+
+/// `n` configurations of `M` joints, each joint uniform in `[-pi, pi]`, from `seed`.
+pub fn random_configs<const M: usize>(n: usize, seed: u64) -> Vec<[f64; M]> {
+    let mut rng = XorShift::new(seed);
+    (0..n)
+        .map(|_| std::array::from_fn(|_| rng.uniform(-PI, PI)))
+        .collect()
+}
+
+/// The benchmark inputs: `n` JACO2 configurations uniform in `[-pi, pi]`, seed [`SEED`].
+pub fn jaco2_inputs(n: usize) -> Vec<[f64; N]> {
+    random_configs(n, SEED)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The k crate chain
+// ---------------------------------------------------------------------------------------------
+
+fn iso(rotation: kna::UnitQuaternion<f64>, t: [f64; 3]) -> kna::Isometry3<f64> {
+    kna::Isometry3::from_parts(kna::Translation3::new(t[0], t[1], t[2]), rotation)
+}
+
+fn rot(axis: kna::Unit<kna::Vector3<f64>>, angle: f64) -> kna::Isometry3<f64> {
+    iso(kna::UnitQuaternion::from_axis_angle(&axis, angle), [0.0; 3])
+}
+
+fn trans(t: [f64; 3]) -> kna::Isometry3<f64> {
+    iso(kna::UnitQuaternion::identity(), t)
+}
+
+fn pose_to_iso(pose: &Pose<f64>) -> kna::Isometry3<f64> {
+    let r = &pose.rotation;
+    let m = kna::Matrix3::new(
+        r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
+    );
+    let q = kna::UnitQuaternion::from_rotation_matrix(&kna::Rotation3::from_matrix_unchecked(m));
+    iso(q, pose.translation)
+}
+
+fn iso_to_pose(m: &kna::Isometry3<f64>) -> Pose<f64> {
+    let r = m.rotation.to_rotation_matrix();
+    let r = r.matrix();
+    let t = &m.translation.vector;
+    Pose {
+        rotation: std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)])),
+        translation: [t[0], t[1], t[2]],
+    }
+}
+
+/// An arm table rebuilt as a `k` crate chain: one node per joint (revolute about, or prismatic
+/// along, the node's z axis, with a fixed origin), and a fixed `tool` node at the end.
+///
+/// Every D-H link is `H_i Z_i(q_i) Rz(theta_i) Tz(d_i) T_i`, where `Z_i(q)` is the joint's motion
+/// along z (it commutes with `Rz Tz`), `H_i = Rx(alpha) Tx(a)` for modified D-H (else the
+/// identity) and `T_i = Tx(a) Rx(alpha)` for standard D-H (else the identity); the theta or d
+/// column holds the joint's offset. So node `i`'s origin is `Rz(theta_{i-1}) Tz(d_{i-1}) T_{i-1}
+/// H_i` (the base transform for the first node), and the tool node's origin is the tail of the
+/// last link followed by the table's tool transform. For the JACO2 (standard D-H): base `Ry(pi)`,
+/// joint `i` about `z_{i-1}`, then `Tz(d_i) Rx(alpha_i)`, and finally `Rz(pi/2)`.
+#[derive(Debug)]
+pub struct KChain {
+    /// The chain, base to tool node.
+    pub chain: k::SerialChain<f64>,
+    /// The fixed tool node at the end (its world transform is cached by `update_transforms`).
+    pub tool: k::Node<f64>,
+}
+
+impl KChain {
+    /// The `k` chain of `table`.
+    pub fn from_table<const M: usize>(table: &ArmTable<M>) -> KChain {
+        let mut carry = pose_to_iso(&table.base);
+        let mut parent: Option<k::Node<f64>> = None;
+        for (i, link) in table.links.iter().enumerate() {
+            let (head, tail) = match table.convention {
+                Convention::Standard => (
+                    kna::Isometry3::identity(),
+                    trans([link.a, 0.0, 0.0]) * rot(kna::Vector3::x_axis(), link.alpha),
+                ),
+                Convention::Modified => (
+                    rot(kna::Vector3::x_axis(), link.alpha) * trans([link.a, 0.0, 0.0]),
+                    kna::Isometry3::identity(),
+                ),
+            };
+            let joint_type = match link.kind {
+                JointKind::Revolute => k::JointType::Rotational {
+                    axis: kna::Vector3::z_axis(),
+                },
+                JointKind::Prismatic => k::JointType::Linear {
+                    axis: kna::Vector3::z_axis(),
+                },
+            };
+            let node = k::NodeBuilder::new()
+                .name(table.joint_names.get(i).copied().unwrap_or("joint"))
+                .origin(carry * head)
+                .joint_type(joint_type)
+                .into_node();
+            if let Some(p) = &parent {
+                node.set_parent(p);
+            }
+            parent = Some(node);
+            carry = rot(kna::Vector3::z_axis(), link.theta) * trans([0.0, 0.0, link.d]) * tail;
+        }
+        let tool = k::NodeBuilder::new()
+            .name("tool")
+            .origin(carry * pose_to_iso(&table.tool))
+            .joint_type(k::JointType::Fixed)
+            .into_node();
+        if let Some(p) = &parent {
+            tool.set_parent(p);
+        }
+        let chain = k::SerialChain::from_end(&tool);
+        KChain { chain, tool }
+    }
+
+    /// The JACO2 of `generated_kin::arms::Jaco2::TABLE` as a `k` chain.
+    pub fn jaco2() -> KChain {
+        KChain::from_table(&Jaco2::TABLE)
+    }
+
+    /// The world-to-tool pose at `q` (sets the joints, updates the cached transforms).
+    pub fn fk(&self, q: &[f64]) -> Pose<f64> {
+        self.chain.set_joint_positions_unchecked(q);
+        let frames = self.chain.update_transforms();
+        frames
+            .last()
+            .map(iso_to_pose)
+            .unwrap_or_else(Pose::identity)
+    }
+
+    /// `k::jacobian` at `q`: 6 x dof, rows linear then angular, world frame, at the end node's
+    /// origin, as `jac[row][joint]`.
+    pub fn jacobian<const M: usize>(&self, q: &[f64; M]) -> Jacobian<f64, M> {
+        self.chain.set_joint_positions_unchecked(q);
+        let j = k::jacobian(&self.chain);
+        std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)]))
+    }
+
+    /// Both: `k::jacobian` (which updates the cached transforms), then the tool node's cached
+    /// world transform.
+    pub fn fk_jacobian<const M: usize>(&self, q: &[f64; M]) -> (Pose<f64>, Jacobian<f64, M>) {
+        let jac = self.jacobian(q);
+        let pose = self
+            .tool
+            .world_transform()
+            .map(|m| iso_to_pose(&m))
+            .unwrap_or_else(Pose::identity);
+        (pose, jac)
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Agreement
+// ---------------------------------------------------------------------------------------------
+
+/// Largest absolute difference of two equally long lists; infinite if any difference is NaN.
+fn max_abs_diff<'a>(
+    a: impl IntoIterator<Item = &'a f64>,
+    b: impl IntoIterator<Item = &'a f64>,
+) -> f64 {
+    a.into_iter().zip(b).fold(0.0, |acc: f64, (x, y)| {
+        let d = (x - y).abs();
+        if d.is_nan() {
+            f64::INFINITY
+        } else {
+            acc.max(d)
+        }
+    })
+}
+
+/// Largest absolute difference of two poses (rotation entries and translation).
+pub fn pose_diff(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    max_abs_diff(&a.to_row_major(), &b.to_row_major())
+}
+
+/// Largest absolute difference of two Jacobians.
+pub fn jacobian_diff<const M: usize>(a: &Jacobian<f64, M>, b: &Jacobian<f64, M>) -> f64 {
+    max_abs_diff(a.iter().flatten(), b.iter().flatten())
+}
+
+/// The largest disagreements found by [`check_jaco2_agreement`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Agreement {
+    /// Inputs checked.
+    pub inputs: usize,
+    /// Largest pose difference, generic chain vs generated.
+    pub fk_chain: f64,
+    /// Largest pose difference, `k` chain vs generated.
+    pub fk_k: f64,
+    /// Largest Jacobian difference, generic chain vs generated.
+    pub jac_chain: f64,
+    /// Largest Jacobian difference, `k` chain vs generated.
+    pub jac_k: f64,
+}
+
+impl fmt::Display for Agreement {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} inputs: max |fk diff| generic_chain {:.1e}, k_crate {:.1e} (tol {FK_TOL:.0e}); \
+             max |jacobian diff| generic_chain {:.1e}, k_crate {:.1e} (tol {JAC_TOL:.0e})",
+            self.inputs, self.fk_chain, self.fk_k, self.jac_chain, self.jac_k
+        )
+    }
+}
+
+/// Checks that the generated JACO2 (`fk`, `jacobian`, `fk_jacobian`), the generic chain and the
+/// `k` chain agree on every input: poses to [`FK_TOL`], Jacobians to [`JAC_TOL`]. The `k`
+/// Jacobian is the world-frame geometric Jacobian of the end node's origin, rows `[v; w]`, the
+/// same quantity as the others'. `Err` names the first input and pair that disagree.
+pub fn check_jaco2_agreement(
+    inputs: &[[f64; N]],
+    chain: &Chain<N>,
+    kc: &KChain,
+) -> Result<Agreement, String> {
+    let mut a = Agreement {
+        inputs: inputs.len(),
+        ..Agreement::default()
+    };
+    for (i, q) in inputs.iter().enumerate() {
+        let g_pose = Jaco2::fk(q);
+        let g_jac = Jaco2::jacobian(q);
+        let (gb_pose, gb_jac) = Jaco2::fk_jacobian(q);
+        let (c_pose, c_jac) = chain.fk_jacobian(q);
+        let c_fk = chain.fk(q);
+        let c_j = chain.jacobian(q);
+        let k_fk = kc.fk(q);
+        let k_j = kc.jacobian(q);
+        let (kb_pose, kb_jac) = kc.fk_jacobian(q);
+        let fk_pairs = [
+            (
+                "generated fk_jacobian vs generated fk",
+                pose_diff(&gb_pose, &g_pose),
+                None,
+            ),
+            ("generic_chain fk", pose_diff(&c_fk, &g_pose), Some(0)),
+            (
+                "generic_chain fk_jacobian",
+                pose_diff(&c_pose, &g_pose),
+                Some(0),
+            ),
+            ("k_crate fk", pose_diff(&k_fk, &g_pose), Some(1)),
+            ("k_crate fk_jacobian", pose_diff(&kb_pose, &g_pose), Some(1)),
+        ];
+        for (what, d, slot) in fk_pairs {
+            if !(d <= FK_TOL) {
+                return Err(format!(
+                    "JACO2 baseline disagrees: {what} differs from generated fk by {d:.3e} \
+                     (tol {FK_TOL:.0e}) at input {i}, q = {q:?}"
+                ));
+            }
+            match slot {
+                Some(0) => a.fk_chain = a.fk_chain.max(d),
+                Some(_) => a.fk_k = a.fk_k.max(d),
+                None => {}
+            }
+        }
+        let jac_pairs = [
+            (
+                "generated fk_jacobian vs generated jacobian",
+                jacobian_diff(&gb_jac, &g_jac),
+                None,
+            ),
+            (
+                "generic_chain jacobian",
+                jacobian_diff(&c_j, &g_jac),
+                Some(0),
+            ),
+            (
+                "generic_chain fk_jacobian",
+                jacobian_diff(&c_jac, &g_jac),
+                Some(0),
+            ),
+            ("k_crate jacobian", jacobian_diff(&k_j, &g_jac), Some(1)),
+            (
+                "k_crate fk_jacobian",
+                jacobian_diff(&kb_jac, &g_jac),
+                Some(1),
+            ),
+        ];
+        for (what, d, slot) in jac_pairs {
+            if !(d <= JAC_TOL) {
+                return Err(format!(
+                    "JACO2 baseline disagrees: {what} differs from generated jacobian by {d:.3e} \
+                     (tol {JAC_TOL:.0e}) at input {i}, q = {q:?}"
+                ));
+            }
+            match slot {
+                Some(0) => a.jac_chain = a.jac_chain.max(d),
+                Some(_) => a.jac_k = a.jac_k.max(d),
+                None => {}
+            }
+        }
+    }
+    Ok(a)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Criterion's estimates and the ratio table
+// ---------------------------------------------------------------------------------------------
+
+/// Where criterion 0.8 writes its results, found as criterion finds it: `$CRITERION_HOME`, else
+/// `$CARGO_TARGET_DIR/criterion`, else `criterion` under `cargo metadata`'s target directory,
+/// else `target/criterion` (relative to the working directory, as criterion does).
+pub fn criterion_home() -> PathBuf {
+    if let Some(home) = std::env::var_os("CRITERION_HOME") {
+        return PathBuf::from(home);
+    }
+    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
+        return PathBuf::from(dir).join("criterion");
+    }
+    let from_metadata = std::env::var_os("CARGO").and_then(|cargo| {
+        let out = std::process::Command::new(cargo)
+            .args(["metadata", "--format-version", "1", "--no-deps"])
+            .output()
+            .ok()?;
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
+        v.get("target_directory")?.as_str().map(PathBuf::from)
+    });
+    match from_metadata {
+        Some(dir) => dir.join("criterion"),
+        None => PathBuf::from("target/criterion"),
+    }
+}
+
+/// One benchmark's estimates from `<home>/<group>/<function>/new/estimates.json`, in ns per
+/// iteration of the benchmark routine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The median of the sample times per iteration.
+    pub median_ns: f64,
+    /// The slope of the linear regression (criterion's headline figure), if present.
+    pub slope_ns: Option<f64>,
+    /// The mean.
+    pub mean_ns: f64,
+}
+
+/// Reads `<home>/<group>/<function>/new/estimates.json` if it was written at or after
+/// `since` (so a stale file of an earlier run is never used); `None` otherwise.
+pub fn read_estimates(
+    home: &Path,
+    group: &str,
+    function: &str,
+    since: SystemTime,
+) -> Option<Estimate> {
+    let path = home
+        .join(group)
+        .join(function)
+        .join("new")
+        .join("estimates.json");
+    let modified = std::fs::metadata(&path).ok()?.modified().ok()?;
+    if modified < since {
+        return None;
+    }
+    let text = std::fs::read_to_string(&path).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let point = |key: &str| v.get(key)?.get("point_estimate")?.as_f64();
+    Some(Estimate {
+        median_ns: point("median")?,
+        slope_ns: point("slope"),
+        mean_ns: point("mean")?,
+    })
+}
+
+/// The ratio table of `groups` x `functions` (the first function is the reference): per-element
+/// medians in ns and `function/reference` ratios, from the estimates written since `since`. Each
+/// benchmark iteration covers `elements` inputs.
+pub fn ratio_table(
+    home: &Path,
+    groups: &[&str],
+    functions: &[&str],
+    elements: usize,
+    since: SystemTime,
+) -> String {
+    use std::fmt::Write;
+    let per = |e: Option<Estimate>| e.map(|e| e.median_ns / elements.max(1) as f64);
+    let mut s = String::new();
+    let reference = functions.first().copied().unwrap_or("");
+    let _ = writeln!(
+        s,
+        "\nper-element medians (ns) and ratios, this run, {elements} inputs per iteration \
+         (from {}):",
+        home.display()
+    );
+    let _ = write!(s, "{:<12}", "group");
+    for f in functions {
+        let _ = write!(s, " {f:>14}");
+    }
+    for f in functions.iter().skip(1) {
+        let _ = write!(s, " {:>24}", format!("ratio {f}/{reference}"));
+    }
+    let _ = writeln!(s);
+    for g in groups {
+        let times: Vec<Option<f64>> = functions
+            .iter()
+            .map(|f| per(read_estimates(home, g, f, since)))
+            .collect();
+        let _ = write!(s, "{g:<12}");
+        for t in &times {
+            match t {
+                Some(t) => {
+                    let _ = write!(s, " {t:>14.1}");
+                }
+                None => {
+                    let _ = write!(s, " {:>14}", "-");
+                }
+            }
+        }
+        let base = times.first().copied().flatten();
+        for t in times.iter().skip(1) {
+            match (t, base) {
+                (Some(t), Some(b)) if b > 0.0 => {
+                    let _ = write!(s, " {:>23.2}x", t / b);
+                }
+                _ => {
+                    let _ = write!(s, " {:>24}", "-");
+                }
+            }
+        }
+        let _ = writeln!(s);
+    }
+    let _ = write!(
+        s,
+        "('-': not measured in this run, e.g. filtered out, or --test / --list mode)"
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inputs_are_fixed_and_in_range() {
+        let a = jaco2_inputs(N_INPUTS);
+        let b = jaco2_inputs(N_INPUTS);
+        assert_eq!(a, b);
+        assert_eq!(a.len(), N_INPUTS);
+        assert!(a.iter().flatten().all(|x| (-PI..=PI).contains(x)));
+        let mean = a.iter().flatten().sum::<f64>() / (N * N_INPUTS) as f64;
+        assert!(mean.abs() < 0.1, "mean {mean}");
+    }
+
+    /// The baseline is honest: the `k` chain, the generic chain and the generated code agree.
+    #[test]
+    fn k_chain_generic_chain_and_generated_agree() {
+        let chain = Chain::new(&Jaco2::TABLE);
+        let kc = KChain::jaco2();
+        assert_eq!(kc.chain.dof(), N);
+        let inputs = jaco2_inputs(100);
+        match check_jaco2_agreement(&inputs, &chain, &kc) {
+            Ok(a) => println!("{a}"),
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The `k` chain on its own reproduces the paper's home pose (DESIGN.md).
+    #[test]
+    fn k_chain_home_pose() {
+        let q_deg = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
+        let q: [f64; N] = std::array::from_fn(|i| f64::to_radians(q_deg[i]));
+        let pose = KChain::jaco2().fk(&q);
+        let p = pose.translation;
+        let e = pose.euler_xyz();
+        let (p_ref, e_ref) = ([0.2113, -0.2656, 0.5065], [1.6477, 1.1081, 0.1282]);
+        for i in 0..3 {
+            assert!((p[i] - p_ref[i]).abs() < 1e-4, "position {p:?}");
+            assert!((e[i] - e_ref[i]).abs() < 1e-4, "euler {e:?}");
+        }
+    }
+
+    /// The `k` Jacobian is the derivative of the `k` pose (so it is the tool origin's, in world
+    /// coordinates), checked by central differences.
+    #[test]
+    fn k_jacobian_is_world_frame_of_tool_origin() {
+        let kc = KChain::jaco2();
+        let h = 1e-6;
+        for q in jaco2_inputs(10) {
+            let j = kc.jacobian(&q);
+            for c in 0..N {
+                let (mut qp, mut qm) = (q, q);
+                qp[c] += h;
+                qm[c] -= h;
+                let (pp, pm) = (kc.fk(&qp), kc.fk(&qm));
+                for r in 0..3 {
+                    let v = (pp.translation[r] - pm.translation[r]) / (2.0 * h);
+                    assert!(
+                        (v - j[r][c]).abs() < 1e-7,
+                        "v[{r}] joint {c}: {v} vs {}",
+                        j[r][c]
+                    );
+                }
+                // w = vee(dR R^T)
+                let r0 = kc.fk(&q).rotation;
+                let dr: [[f64; 3]; 3] = std::array::from_fn(|a| {
+                    std::array::from_fn(|b| (pp.rotation[a][b] - pm.rotation[a][b]) / (2.0 * h))
+                });
+                let w = |a: usize, b: usize| (0..3).map(|k| dr[a][k] * r0[b][k]).sum::<f64>();
+                let omega = [w(2, 1), w(0, 2), w(1, 0)];
+                for r in 0..3 {
+                    assert!(
+                        (omega[r] - j[3 + r][c]).abs() < 1e-7,
+                        "w[{r}] joint {c}: {} vs {}",
+                        omega[r],
+                        j[3 + r][c]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn stale_estimates_are_ignored() {
+        let dir = std::env::temp_dir().join(format!("dhkin-benches-{}", std::process::id()));
+        let leaf = dir.join("fk").join("generated").join("new");
+        std::fs::create_dir_all(&leaf).unwrap_or_else(|e| panic!("{e}"));
+        let json = r#"{"mean":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0},"point_estimate":2000.0,"standard_error":0.1},
+            "median":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0},"point_estimate":1000.0,"standard_error":0.1},
+            "median_abs_dev":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0},"point_estimate":1.0,"standard_error":0.1},
+            "slope":null,
+            "std_dev":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0},"point_estimate":1.0,"standard_error":0.1}}"#;
+        let before = SystemTime::now() - std::time::Duration::from_secs(5);
+        std::fs::write(leaf.join("estimates.json"), json).unwrap_or_else(|e| panic!("{e}"));
+        let e = read_estimates(&dir, "fk", "generated", before);
+        assert_eq!(
+            e,
+            Some(Estimate {
+                median_ns: 1000.0,
+                slope_ns: None,
+                mean_ns: 2000.0
+            })
+        );
+        let later = SystemTime::now() + std::time::Duration::from_secs(60);
+        assert_eq!(read_estimates(&dir, "fk", "generated", later), None);
+        let table = ratio_table(&dir, &["fk"], &["generated", "k_crate"], 10, before);
+        assert!(table.contains("100.0"), "{table}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -10,6 +10,7 @@ pub mod emit;
 pub mod lower;
 pub mod model;
 pub mod parse;
+pub mod poly;
 pub mod sym;
 
 use proc_macro2::TokenStream;

@@ -41,10 +41,13 @@ pub struct MacroInput {
 /// the path relative to the invoking crate's directory (env var CARGO_MANIFEST_DIR at macro
 /// expansion time).
 pub fn parse_macro_input(input: TokenStream) -> syn::Result<MacroInput> {
-    let toks: Vec<TokenTree> = input.clone().into_iter().collect();
+    let toks = cursor::Cursor::tokens_of(input.clone());
     match toks.as_slice() {
         [TokenTree::Ident(id), rest @ ..] if id == "file" => parse_file_input(id.span(), rest),
-        _ => Ok(MacroInput { table: parse_tokens(input)?, file: None }),
+        _ => Ok(MacroInput {
+            table: parse_tokens(input)?,
+            file: None,
+        }),
     }
 }
 
@@ -52,6 +55,10 @@ pub fn parse_macro_input(input: TokenStream) -> syn::Result<MacroInput> {
 fn parse_file_input(file_span: Span, rest: &[TokenTree]) -> syn::Result<MacroInput> {
     let lit = match rest {
         [TokenTree::Punct(eq), TokenTree::Literal(lit), tail @ ..] if eq.as_char() == '=' => {
+            let tail = match tail {
+                [TokenTree::Punct(p)] if p.as_char() == ',' => &[],
+                _ => tail,
+            };
             if let Some(t) = tail.first() {
                 return Err(syn::Error::new(
                     t.span(),
@@ -60,7 +67,12 @@ fn parse_file_input(file_span: Span, rest: &[TokenTree]) -> syn::Result<MacroInp
             }
             match syn::Lit::new(lit.clone()) {
                 syn::Lit::Str(s) => s,
-                _ => return Err(syn::Error::new(lit.span(), "expected a string: `file = \"path\"`")),
+                _ => {
+                    return Err(syn::Error::new(
+                        lit.span(),
+                        "expected a string: `file = \"path\"`",
+                    ));
+                }
             }
         }
         _ => {
@@ -74,14 +86,16 @@ fn parse_file_input(file_span: Span, rest: &[TokenTree]) -> syn::Result<MacroInp
         Some(dir) => PathBuf::from(dir).join(&rel),
         None => rel,
     };
-    let src = std::fs::read_to_string(&path).map_err(|e| {
-        syn::Error::new(span, format!("cannot read `{}`: {e}", path.display()))
-    })?;
+    let src = std::fs::read_to_string(&path)
+        .map_err(|e| syn::Error::new(span, format!("cannot read `{}`: {e}", path.display())))?;
     let path = std::fs::canonicalize(&path).unwrap_or(path);
     match parse_text(&src) {
         Ok(mut table) => {
             respan(&mut table, span);
-            Ok(MacroInput { table, file: Some(path) })
+            Ok(MacroInput {
+                table,
+                file: Some(path),
+            })
         }
         Err(errs) => {
             let mut all: Option<syn::Error> = None;
@@ -173,7 +187,11 @@ impl Drop for ForceFallback {
 
 fn position(span: Span, message: String) -> TextError {
     let lc = span.start();
-    TextError { line: lc.line.max(1), column: lc.column + 1, message }
+    TextError {
+        line: lc.line.max(1),
+        column: lc.column + 1,
+        message,
+    }
 }
 
 /// Parses a table from text (files, the CLI). Errors carry 1-based line and column.
@@ -192,8 +210,10 @@ pub fn parse_text(src: &str) -> Result<DhTable, TextErrors> {
         }
     };
     parse_tokens(tokens).map_err(|err| {
-        let mut errs: Vec<TextError> =
-            err.into_iter().map(|e| position(e.span(), e.to_string())).collect();
+        let mut errs: Vec<TextError> = err
+            .into_iter()
+            .map(|e| position(e.span(), e.to_string()))
+            .collect();
         errs.sort_by_key(|e| (e.line, e.column));
         TextErrors(errs)
     })

@@ -46,7 +46,7 @@ macro_rules! arm_properties {
 
                 #[test]
                 fn jacobian_equals_central_differences(q in any_config::<$n>()) {
-                    let numeric = central_jacobian(|q| $arm::fk(q), &q, 1e-6);
+                    let numeric = central_jacobian($arm::fk, &q, 1e-6);
                     let err = max_abs_diff($arm::jacobian(&q).iter().flatten(), numeric.iter().flatten());
                     prop_assert!(err < 1e-6, "jacobian vs central differences: {err:e}");
                 }
@@ -119,8 +119,9 @@ fn jaco2_home_pose_is_the_papers() {
 #[test]
 fn jaco2_costs_no_more_than_casadi() {
     // CasADi's generated FK+Jacobian for the same arm: 305 arithmetic operations, 7 sin/cos.
-    assert!(Jaco2::FK_JACOBIAN_OPS.arithmetic() <= 305, "{:?}", Jaco2::FK_JACOBIAN_OPS);
-    assert!(Jaco2::FK_JACOBIAN_OPS.sin_cos <= 7);
+    let ops = std::hint::black_box(Jaco2::FK_JACOBIAN_OPS);
+    assert!(ops.arithmetic() <= 305, "{ops:?}");
+    assert!(ops.sin_cos <= 7);
 }
 
 #[test]

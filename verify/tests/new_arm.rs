@@ -49,7 +49,7 @@ proptest! {
         for (a, b) in p.to_row_major().iter().zip(pr.to_row_major().iter()) {
             prop_assert!((a - b).abs() < 1e-12);
         }
-        let numeric = central_jacobian(|q| Scara::fk(q), &q, 1e-6);
+        let numeric = central_jacobian(Scara::fk, &q, 1e-6);
         for r in 0..6 {
             for c in 0..4 {
                 prop_assert!((j[r][c] - jr[r][c]).abs() < 1e-12);

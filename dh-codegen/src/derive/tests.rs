@@ -170,10 +170,7 @@ fn check_jacobian(table: &DhTable) {
             let (fp, fm) = (fk_values(&d, &qp), fk_values(&d, &qm));
             let dfk: Vec<f64> = fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
             // Linear velocity: dp/dq. Angular: the axial vector of dR R^T.
-            let rot = |k: usize, r: usize, c: usize| k * 0 + 3 * r + c;
-            let w = |a: usize, b: usize| {
-                (0..3).map(|k| dfk[rot(0, a, k)] * r0[rot(0, b, k)]).sum::<f64>()
-            };
+            let w = |a: usize, b: usize| (0..3).map(|k| dfk[3 * a + k] * r0[3 * b + k]).sum::<f64>();
             let numeric = [dfk[9], dfk[10], dfk[11], w(2, 1), w(0, 2), w(1, 0)];
             for row in 0..6 {
                 let got = v[col[row].index()];

@@ -41,7 +41,7 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
     let n_lit = Literal::usize_unsuffixed(n);
     let doc = arm_doc(table, programs);
 
-    let fk_body = expr::body(&programs.fk, |outs| pose(outs));
+    let fk_body = expr::body(&programs.fk, pose);
     let jac_body = expr::body(&programs.jacobian, |outs| jacobian(outs, n));
     let both_body = expr::body(&programs.fk_jacobian, |outs| {
         let (p, j) = outs.split_at(12);

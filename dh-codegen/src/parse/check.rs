@@ -109,7 +109,10 @@ pub(crate) fn constant_num(e: &Expr, place: &str, errors: &mut Errors) -> Option
     let (num, q) = e.val?;
     match q {
         Some(q) => {
-            errors.push(syn::Error::new(q.span, format!("`q` is not allowed in {place}")));
+            errors.push(syn::Error::new(
+                q.span,
+                format!("`q` is not allowed in {place}"),
+            ));
             None
         }
         None => Some(num),
@@ -126,7 +129,10 @@ pub(crate) fn duplicate_names(names: &[(String, Span)], errors: &mut Errors) {
     let mut seen: HashMap<&str, Span> = HashMap::new();
     for (name, span) in names {
         if seen.contains_key(name.as_str()) {
-            errors.push(syn::Error::new(*span, format!("duplicate joint name `{name}`")));
+            errors.push(syn::Error::new(
+                *span,
+                format!("duplicate joint name `{name}`"),
+            ));
         } else {
             seen.insert(name, *span);
         }

@@ -32,7 +32,10 @@ impl Errors {
 }
 
 fn unreachable_error<T>() -> syn::Result<T> {
-    Err(syn::Error::new(Span::call_site(), "internal error: no error recorded"))
+    Err(syn::Error::new(
+        Span::call_site(),
+        "internal error: no error recorded",
+    ))
 }
 
 /// An error covering the tokens from `start` to `end` (compilers underline the whole range).
@@ -41,7 +44,9 @@ pub(crate) fn error_range(start: Span, end: Span, message: impl std::fmt::Displa
     a.set_span(start);
     let mut b = Punct::new('.', Spacing::Alone);
     b.set_span(end);
-    let tokens: TokenStream = [TokenTree::Punct(a), TokenTree::Punct(b)].into_iter().collect();
+    let tokens: TokenStream = [TokenTree::Punct(a), TokenTree::Punct(b)]
+        .into_iter()
+        .collect();
     syn::Error::new_spanned(tokens, message)
 }
 
@@ -221,8 +226,13 @@ impl<'a> Cursor<'a> {
             if self.eat_punct(',').is_none() {
                 errors.push(self.expected(&format!("`,` {between}")));
                 clean = false;
-                self.skip_to_comma();
-                self.eat_punct(',');
+                // `name:` starts the next entry (only the comma is missing); else skip ahead.
+                let next_entry = self.peek_ident().is_some()
+                    && matches!(self.toks.get(self.pos + 1), Some(TokenTree::Punct(p)) if p.as_char() == ':');
+                if !next_entry {
+                    self.skip_to_comma();
+                    self.eat_punct(',');
+                }
             }
         }
         (count, clean)

@@ -64,7 +64,9 @@ pub(crate) fn parse_table(input: TokenStream) -> syn::Result<DhTable> {
     let mut items = Items::default();
     let toks = Cursor::tokens_of(body.stream());
     let mut b = Cursor::new(&toks, body.span_close());
-    b.comma_list(&mut errors, "between items", |c, errors| items.item(c, errors));
+    b.comma_list(&mut errors, "between items", |c, errors| {
+        items.item(c, errors)
+    });
 
     if items.convention.is_none() && !items.convention_seen {
         errors.push(syn::Error::new(
@@ -76,7 +78,10 @@ pub(crate) fn parse_table(input: TokenStream) -> syn::Result<DhTable> {
         ));
     }
     if items.joints_key.is_none() {
-        errors.push(syn::Error::new(name_span, format!("arm `{shown}` is missing `joints`")));
+        errors.push(syn::Error::new(
+            name_span,
+            format!("arm `{shown}` is missing `joints`"),
+        ));
     }
     check::duplicate_names(&items.names, &mut errors);
     errors.finish(())?;
@@ -115,6 +120,12 @@ impl Items {
         c.next();
         let k = key.to_string();
         if c.eat_punct(':').is_none() {
+            // Counts as given: no "missing" error on top of this one.
+            match k.as_str() {
+                "convention" => self.convention_seen = true,
+                "joints" => self.joints_key = self.joints_key.or(Some(key.span())),
+                _ => {}
+            }
             return Err(c.expected(&format!("`:` after `{k}`")));
         }
         let dup = |seen: bool, errors: &mut Errors| {
@@ -136,12 +147,20 @@ impl Items {
                 }
             }
             "base" | "tool" => {
-                let seen = if k == "base" { &mut self.base_seen } else { &mut self.tool_seen };
+                let seen = if k == "base" {
+                    &mut self.base_seen
+                } else {
+                    &mut self.tool_seen
+                };
                 let was = dup(*seen, errors);
                 *seen = true;
                 let t = parse_transform(c, errors)?;
                 if !was {
-                    *(if k == "base" { &mut self.base } else { &mut self.tool }) = Some(t);
+                    *(if k == "base" {
+                        &mut self.base
+                    } else {
+                        &mut self.tool
+                    }) = Some(t);
                 }
             }
             "joints" => {
@@ -161,7 +180,10 @@ impl Items {
                     parse_joint(c, errors, &mut joints, &mut names)
                 });
                 if n == 0 {
-                    errors.push(syn::Error::new(key.span(), "an arm needs at least one joint"));
+                    errors.push(syn::Error::new(
+                        key.span(),
+                        "an arm needs at least one joint",
+                    ));
                 }
                 if !was {
                     self.joints = joints;
@@ -203,8 +225,7 @@ fn parse_convention(c: &mut Cursor<'_>) -> syn::Result<Convention> {
     }
 }
 
-const TRANSFORMS: &str =
-    "`rot_x`, `rot_y`, `rot_z`, `trans`, `trans_x`, `trans_y` or `trans_z`";
+const TRANSFORMS: &str = "`rot_x`, `rot_y`, `rot_z`, `trans`, `trans_x`, `trans_y` or `trans_z`";
 
 /// `factor (* factor)*` with `factor := name(args)`.
 fn parse_transform(c: &mut Cursor<'_>, errors: &mut Errors) -> syn::Result<Transform> {
@@ -251,8 +272,10 @@ fn parse_transform(c: &mut Cursor<'_>, errors: &mut Errors) -> syn::Result<Trans
                 ));
             }
             Some(_) => {
-                let vals: Option<Vec<Value>> =
-                    args.iter().map(|e| check::constant(e, "a transform", errors)).collect();
+                let vals: Option<Vec<Value>> = args
+                    .iter()
+                    .map(|e| check::constant(e, "a transform", errors))
+                    .collect();
                 if let Some(v) = vals {
                     let z = Value::ZERO;
                     let factor = match (f.as_str(), v.as_slice()) {
@@ -340,26 +363,34 @@ fn parse_joint(
     let mut fields = Fields::default();
     let toks = Cursor::tokens_of(g.stream());
     let mut f = Cursor::new(&toks, g.span_close());
-    f.comma_list(errors, "between fields", |c, errors| fields.field(c, errors, kind, &shown));
+    f.comma_list(errors, "between fields", |c, errors| {
+        fields.field(c, errors, kind, &shown)
+    });
 
     let mut values = [None; 4];
     for (i, col) in Column::ALL.into_iter().enumerate() {
-        match &fields.columns[i] {
-            Some(e) => {
-                if let Some(slot) = values.get_mut(i) {
-                    *slot = check::column(e, col, kind, &shown, errors);
-                }
-            }
-            None => errors.push(syn::Error::new(
+        if let (Some(Some(e)), Some(slot)) = (fields.columns.get(i), values.get_mut(i)) {
+            *slot = check::column(e, col, kind, &shown, errors);
+        } else if !fields.seen.get(i).copied().unwrap_or(false) {
+            errors.push(syn::Error::new(
                 name_span,
                 format!("joint `{shown}` is missing `{}`", col.name()),
-            )),
+            ));
         }
     }
     if let (Some(name), Some(kind), [Some(alpha), Some(a), Some(d), Some(theta)], Some(limits)) =
         (name, kind, values, fields.limits_ok())
     {
-        joints.push(Joint { name, kind, alpha, a, d, theta, limits, span: name_span });
+        joints.push(Joint {
+            name,
+            kind,
+            alpha,
+            a,
+            d,
+            theta,
+            limits,
+            span: name_span,
+        });
     }
     Ok(())
 }
@@ -368,6 +399,8 @@ fn parse_joint(
 struct Fields {
     /// alpha, a, d, theta.
     columns: [Option<Expr>; 4],
+    /// Which columns were written (validly or not).
+    seen: [bool; 4],
     limits: Option<Limits>,
     limits_seen: bool,
     /// The limits had an error (already reported).
@@ -376,7 +409,11 @@ struct Fields {
 
 impl Fields {
     fn limits_ok(&self) -> Option<Option<Limits>> {
-        if self.limits_bad { None } else { Some(self.limits) }
+        if self.limits_bad {
+            None
+        } else {
+            Some(self.limits)
+        }
     }
 
     fn field(
@@ -391,17 +428,28 @@ impl Fields {
         };
         c.next();
         let k = key.to_string();
+        let column = Column::ALL.iter().position(|col| col.name() == k);
+        let duplicate = || {
+            syn::Error::new(
+                key.span(),
+                format!("duplicate field `{k}` in joint `{joint}`"),
+            )
+        };
+        let mut first = true;
+        if let Some(slot) = column.and_then(|i| self.seen.get_mut(i)) {
+            first = !*slot;
+            *slot = true; // given, even if its value turns out invalid: not "missing"
+        }
         if c.eat_punct(':').is_none() {
             return Err(c.expected(&format!("`:` after `{k}`")));
         }
-        let duplicate = || {
-            syn::Error::new(key.span(), format!("duplicate field `{k}` in joint `{joint}`"))
-        };
-        if let Some(i) = Column::ALL.iter().position(|col| col.name() == k) {
+        if let Some(i) = column {
+            if !first {
+                errors.push(duplicate());
+            }
             let e = parse_expr(c, errors)?;
-            match self.columns.get_mut(i) {
-                Some(slot @ None) => *slot = Some(e),
-                _ => errors.push(duplicate()),
+            if let (true, Some(slot)) = (first, self.columns.get_mut(i)) {
+                *slot = Some(e);
             }
         } else if k == "limits" {
             let first = !self.limits_seen;
@@ -465,7 +513,10 @@ fn parse_limits(
     if args.len() != 2 {
         errors.push(syn::Error::new(
             g.span(),
-            format!("limits take two values, `[lower, upper]`, found {}", args.len()),
+            format!(
+                "limits take two values, `[lower, upper]`, found {}",
+                args.len()
+            ),
         ));
         ok = false;
     }
@@ -522,7 +573,10 @@ fn parse_limits(
             }
         }
     };
-    let nums: Vec<Option<Num>> = args.iter().map(|e| check::constant_num(e, "limits", errors)).collect();
+    let nums: Vec<Option<Num>> = args
+        .iter()
+        .map(|e| check::constant_num(e, "limits", errors))
+        .collect();
     let (Some(unit), [Some(lo), Some(hi)], true) = (unit, nums.as_slice(), ok) else {
         return Ok(None);
     };

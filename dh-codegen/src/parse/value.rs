@@ -55,12 +55,18 @@ impl Ratio {
     fn add(self, o: Ratio) -> Option<Ratio> {
         let g = i128::try_from(gcd(self.d.unsigned_abs(), o.d.unsigned_abs()).max(1)).ok()?;
         let d = (self.d / g).checked_mul(o.d)?;
-        let n = self.n.checked_mul(o.d / g)?.checked_add(o.n.checked_mul(self.d / g)?)?;
+        let n = self
+            .n
+            .checked_mul(o.d / g)?
+            .checked_add(o.n.checked_mul(self.d / g)?)?;
         Ratio::new(n, d)
     }
 
     fn neg(self) -> Option<Ratio> {
-        Some(Ratio { n: self.n.checked_neg()?, d: self.d })
+        Some(Ratio {
+            n: self.n.checked_neg()?,
+            d: self.d,
+        })
     }
 
     fn mul(self, o: Ratio) -> Option<Ratio> {
@@ -95,11 +101,20 @@ pub(crate) struct Num {
 }
 
 impl Num {
-    pub(crate) const ZERO: Num = Num { f: 0.0, exact: Some((Ratio::ZERO, Ratio::ZERO)) };
-    const PI: Num = Num { f: PI, exact: Some((Ratio::ZERO, Ratio::ONE)) };
+    pub(crate) const ZERO: Num = Num {
+        f: 0.0,
+        exact: Some((Ratio::ZERO, Ratio::ZERO)),
+    };
+    const PI: Num = Num {
+        f: PI,
+        exact: Some((Ratio::ZERO, Ratio::ONE)),
+    };
 
     fn rational(r: Ratio, f: f64) -> Num {
-        Num { f, exact: Some((r, Ratio::ZERO)) }
+        Num {
+            f,
+            exact: Some((r, Ratio::ZERO)),
+        }
     }
 
     fn add(self, o: Num) -> Num {
@@ -107,7 +122,10 @@ impl Num {
             (Some((a0, a1)), Some((b0, b1))) => a0.add(b0).zip(a1.add(b1)),
             _ => None,
         };
-        Num { f: self.f + o.f, exact }
+        Num {
+            f: self.f + o.f,
+            exact,
+        }
     }
 
     fn neg(self) -> Num {
@@ -121,7 +139,10 @@ impl Num {
             (Some((a0, a1)), Some((b0, b1))) if b1.is_zero() => a0.mul(b0).zip(a1.mul(b0)),
             _ => None, // pi * pi, or inexact
         };
-        Num { f: self.f * o.f, exact }
+        Num {
+            f: self.f * o.f,
+            exact,
+        }
     }
 
     fn div(self, o: Num) -> Num {
@@ -131,7 +152,10 @@ impl Num {
             }
             _ => None, // division by an expression with pi, or inexact
         };
-        Num { f: self.f / o.f, exact }
+        Num {
+            f: self.f / o.f,
+            exact,
+        }
     }
 
     /// Whether the value is exactly (or, without an exact form, numerically) zero.
@@ -144,7 +168,10 @@ impl Num {
 
     /// `self * pi/180` (degrees to radians), exact where possible.
     pub(crate) fn deg_to_rad(self) -> Num {
-        let k = Num { f: PI / 180.0, exact: Ratio::new(1, 180).map(|r| (Ratio::ZERO, r)) };
+        let k = Num {
+            f: PI / 180.0,
+            exact: Ratio::new(1, 180).map(|r| (Ratio::ZERO, r)),
+        };
         let mut out = self.mul(k);
         out.f = self.f * PI / 180.0;
         if let Some(v) = out.exact_value() {
@@ -155,7 +182,13 @@ impl Num {
 
     /// `self / 1000` (millimetres to metres), exact where possible.
     pub(crate) fn mm_to_m(self) -> Num {
-        let k = Ratio::new(1000, 1).map_or(Num { f: 1000.0, exact: None }, |r| Num::rational(r, 1000.0));
+        let k = Ratio::new(1000, 1).map_or(
+            Num {
+                f: 1000.0,
+                exact: None,
+            },
+            |r| Num::rational(r, 1000.0),
+        );
         let mut out = self.div(k);
         if let Some(v) = out.exact_value() {
             out.f = v;
@@ -169,7 +202,10 @@ impl Num {
         if r1.is_zero() {
             r0.to_f64()
         } else if r0.is_zero() {
-            let (p, q) = (i64::try_from(r1.numer()).ok()?, i64::try_from(r1.denom()).ok()?);
+            let (p, q) = (
+                i64::try_from(r1.numer()).ok()?,
+                i64::try_from(r1.denom()).ok()?,
+            );
             Some(Value::pi_fraction(p, q).value)
         } else {
             Some(r0.to_f64()? + r1.to_f64()? * PI)
@@ -178,12 +214,11 @@ impl Num {
 
     /// The model's value: an exact pi multiple exactly when the rational part is zero.
     pub(crate) fn to_value(self) -> Value {
-        if let Some((r0, r1)) = self.exact {
-            if r0.is_zero() {
-                if let (Ok(p), Ok(q)) = (i64::try_from(r1.numer()), i64::try_from(r1.denom())) {
-                    return Value::pi_fraction(p, q);
-                }
-            }
+        if let Some((r0, r1)) = self.exact
+            && r0.is_zero()
+            && let (Ok(p), Ok(q)) = (i64::try_from(r1.numer()), i64::try_from(r1.denom()))
+        {
+            return Value::pi_fraction(p, q);
         }
         Value::number(self.exact_value().unwrap_or(self.f))
     }
@@ -213,7 +248,11 @@ fn parse_decimal(digits: &str) -> Option<Ratio> {
     let exp = exp.checked_sub(i32::try_from(frac.len()).ok()?)?;
     let pow = 10i128.checked_pow(exp.unsigned_abs())?;
     let n = if neg { n.checked_neg()? } else { n };
-    if exp >= 0 { Ratio::new(n.checked_mul(pow)?, 1) } else { Ratio::new(n, pow) }
+    if exp >= 0 {
+        Ratio::new(n.checked_mul(pow)?, 1)
+    } else {
+        Ratio::new(n, pow)
+    }
 }
 
 /// The sign and position of the joint variable in an expression.
@@ -251,7 +290,10 @@ fn parse_sum(c: &mut Cursor<'_>, errors: &mut Errors, depth: usize) -> syn::Resu
         let (start, end) = (lhs.start, rhs.end);
         let val = match (lhs.val, rhs.val) {
             (Some((a, qa)), Some((b, qb))) => {
-                let qb = qb.map(|q| QTerm { positive: q.positive == (op == '+'), span: q.span });
+                let qb = qb.map(|q| QTerm {
+                    positive: q.positive == (op == '+'),
+                    span: q.span,
+                });
                 let b = if op == '+' { b } else { b.neg() };
                 match (qa, qb) {
                     (Some(_), Some(second)) => {
@@ -311,12 +353,22 @@ fn parse_unary(c: &mut Cursor<'_>, errors: &mut Errors, depth: usize) -> syn::Re
         let inner = parse_unary(c, errors, depth + 1)?;
         let val = inner.val.map(|(n, q)| {
             if op == '-' {
-                (n.neg(), q.map(|q| QTerm { positive: !q.positive, span: q.span }))
+                (
+                    n.neg(),
+                    q.map(|q| QTerm {
+                        positive: !q.positive,
+                        span: q.span,
+                    }),
+                )
             } else {
                 (n, q)
             }
         });
-        return Ok(Expr { val, start, end: inner.end });
+        return Ok(Expr {
+            val,
+            start,
+            end: inner.end,
+        });
     }
     parse_atom(c, errors, depth)
 }
@@ -326,7 +378,13 @@ fn parse_atom(c: &mut Cursor<'_>, errors: &mut Errors, depth: usize) -> syn::Res
         return Err(c.error("expected a value: a number, `pi` or `q`"));
     };
     let span = tt.span();
-    let at = |val| Ok(Expr { val, start: span, end: span });
+    let at = |val| {
+        Ok(Expr {
+            val,
+            start: span,
+            end: span,
+        })
+    };
     match tt {
         TokenTree::Literal(lit) => {
             let val = number(lit, errors);
@@ -339,13 +397,21 @@ fn parse_atom(c: &mut Cursor<'_>, errors: &mut Errors, depth: usize) -> syn::Res
         }
         TokenTree::Ident(id) if id == "q" => {
             c.next();
-            at(Some((Num::ZERO, Some(QTerm { positive: true, span }))))
+            at(Some((
+                Num::ZERO,
+                Some(QTerm {
+                    positive: true,
+                    span,
+                }),
+            )))
         }
         TokenTree::Ident(id) => Err(syn::Error::new(
             span,
             format!("unknown name `{id}` in a value: expected a number, `pi` or `q`"),
         )),
-        TokenTree::Group(g) if matches!(g.delimiter(), Delimiter::Parenthesis | Delimiter::None) => {
+        TokenTree::Group(g)
+            if matches!(g.delimiter(), Delimiter::Parenthesis | Delimiter::None) =>
+        {
             let toks = Cursor::tokens_of(g.stream());
             let mut inner = Cursor::new(&toks, g.span_close());
             if inner.is_empty() {
@@ -363,7 +429,10 @@ fn parse_atom(c: &mut Cursor<'_>, errors: &mut Errors, depth: usize) -> syn::Res
         }
         other => Err(syn::Error::new(
             span,
-            format!("expected a value (a number, `pi` or `q`), found {}", describe(other)),
+            format!(
+                "expected a value (a number, `pi` or `q`), found {}",
+                describe(other)
+            ),
         )),
     }
 }
@@ -375,7 +444,10 @@ fn number(lit: &proc_macro2::Literal, errors: &mut Errors) -> Option<Num> {
         syn::Lit::Int(i) => (i.base10_digits().to_owned(), i.suffix().to_owned()),
         syn::Lit::Float(f) => (f.base10_digits().to_owned(), f.suffix().to_owned()),
         _ => {
-            errors.push(syn::Error::new(span, format!("expected a number, found `{lit}`")));
+            errors.push(syn::Error::new(
+                span,
+                format!("expected a number, found `{lit}`"),
+            ));
             return None;
         }
     };
@@ -389,7 +461,10 @@ fn number(lit: &proc_macro2::Literal, errors: &mut Errors) -> Option<Num> {
     let f = match digits.parse::<f64>() {
         Ok(f) if f.is_finite() => f,
         _ => {
-            errors.push(syn::Error::new(span, format!("number `{lit}` is not finite")));
+            errors.push(syn::Error::new(
+                span,
+                format!("number `{lit}` is not finite"),
+            ));
             return None;
         }
     };
@@ -424,8 +499,14 @@ mod tests {
 
     #[test]
     fn pi_arithmetic() {
-        let ninety = Num::rational(Ratio::ONE, 1.0).mul(Num { f: 90.0, exact: Ratio::new(90, 1).map(|r| (r, Ratio::ZERO)) });
-        let v = ninety.mul(Num::PI).div(Num::rational(Ratio::new(180, 1).unwrap_or(Ratio::ONE), 180.0));
+        let ninety = Num::rational(Ratio::ONE, 1.0).mul(Num {
+            f: 90.0,
+            exact: Ratio::new(90, 1).map(|r| (r, Ratio::ZERO)),
+        });
+        let v = ninety.mul(Num::PI).div(Num::rational(
+            Ratio::new(180, 1).unwrap_or(Ratio::ONE),
+            180.0,
+        ));
         assert_eq!(v.to_value().pi_multiple, Some((1, 2)));
         assert_eq!(Num::PI.mul(Num::PI).to_value().pi_multiple, None);
         assert_eq!(Num::ZERO.to_value().pi_multiple, Some((0, 1)));

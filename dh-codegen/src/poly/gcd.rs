@@ -42,7 +42,9 @@ fn gcd_no_monomial(a: &Poly, b: &Poly) -> PolyResult<Poly> {
     if let Some(&x) = vb.difference(&va).next() {
         return gcd(a, &content_in(b, x)?);
     }
-    let Some(x) = main_var(a, b, &va) else { return Ok(Poly::one()) };
+    let Some(x) = main_var(a, b, &va) else {
+        return Ok(Poly::one());
+    };
     let (ca, cb) = (content_in(a, x)?, content_in(b, x)?);
     let gc = gcd(&ca, &cb)?;
     let pa = a.div_exact(&ca)?.unwrap_or_default();
@@ -161,11 +163,16 @@ mod tests {
         let g1 = ad(&m(&x, &x), &m(&Poly::int(3), &y));
         let g2 = ad(&m(&y, &z), &Poly::int(-2));
         let a = m(&m(&f, &g1), &x);
-        let b = m(&m(&f, &g2), &m(&x, &y)).checked_scale(Rational::new(-5, 7).unwrap()).unwrap();
+        let b = m(&m(&f, &g2), &m(&x, &y))
+            .checked_scale(Rational::new(-5, 7).unwrap())
+            .unwrap();
         let g = gcd(&a, &b).unwrap();
         assert_eq!(g, m(&f, &x));
         assert_eq!(gcd(&g1, &g2).unwrap(), Poly::one());
-        assert_eq!(gcd(&Poly::zero(), &b).unwrap(), b.primitive_part().unwrap().1);
+        assert_eq!(
+            gcd(&Poly::zero(), &b).unwrap(),
+            b.primitive_part().unwrap().1
+        );
         // Repeated factors.
         let a = m(&f.checked_pow(3).unwrap(), &g1);
         let b = m(&f.checked_pow(2).unwrap(), &g1.checked_pow(2).unwrap());

@@ -67,7 +67,11 @@ pub fn determinant(m: &[Vec<Poly>], vars: &VarSet) -> PolyResult<Poly> {
             let sub = &minors[mask & !(1 << j)];
             if !x.is_zero() && !sub.is_zero() {
                 let t = x.checked_mul(sub)?;
-                acc = if pos % 2 == 0 { acc.checked_add(&t)? } else { acc.checked_sub(&t)? };
+                acc = if pos % 2 == 0 {
+                    acc.checked_add(&t)?
+                } else {
+                    acc.checked_sub(&t)?
+                };
             }
             pos += 1;
         }
@@ -93,10 +97,22 @@ mod tests {
             .collect();
         let d = determinant(&e, &vs).unwrap();
         let t = |a: (usize, usize), b: (usize, usize), c: (usize, usize)| {
-            e[a.0][a.1].checked_mul(&e[b.0][b.1]).unwrap().checked_mul(&e[c.0][c.1]).unwrap()
+            e[a.0][a.1]
+                .checked_mul(&e[b.0][b.1])
+                .unwrap()
+                .checked_mul(&e[c.0][c.1])
+                .unwrap()
         };
-        let plus = [t((0, 0), (1, 1), (2, 2)), t((0, 1), (1, 2), (2, 0)), t((0, 2), (1, 0), (2, 1))];
-        let minus = [t((0, 2), (1, 1), (2, 0)), t((0, 0), (1, 2), (2, 1)), t((0, 1), (1, 0), (2, 2))];
+        let plus = [
+            t((0, 0), (1, 1), (2, 2)),
+            t((0, 1), (1, 2), (2, 0)),
+            t((0, 2), (1, 0), (2, 1)),
+        ];
+        let minus = [
+            t((0, 2), (1, 1), (2, 0)),
+            t((0, 0), (1, 2), (2, 1)),
+            t((0, 1), (1, 0), (2, 2)),
+        ];
         let mut expect = Poly::zero();
         for x in &plus {
             expect = expect.checked_add(x).unwrap();
@@ -112,7 +128,9 @@ mod tests {
     fn det_of_numbers_and_products() {
         let vs = VarSet::new();
         let num = |rows: &[&[i64]]| -> Vec<Vec<Poly>> {
-            rows.iter().map(|r| r.iter().map(|&x| Poly::int(x)).collect()).collect()
+            rows.iter()
+                .map(|r| r.iter().map(|&x| Poly::int(x)).collect())
+                .collect()
         };
         let a = num(&[&[2, -1, 0, 3], &[1, 4, 2, 0], &[0, 5, -3, 1], &[7, 0, 1, 2]]);
         let b = num(&[&[1, 2, 0, 0], &[0, 1, 3, 0], &[4, 0, 1, 1], &[0, 0, 2, 1]]);

@@ -23,6 +23,8 @@ mod monomial;
 #[allow(clippy::module_inception)]
 mod poly;
 mod rational;
+#[cfg(test)]
+mod testutil;
 mod var;
 
 pub use display::{FactorizationDisplay, MonomialDisplay, PolyDisplay};
@@ -61,7 +63,10 @@ impl fmt::Display for PolyError {
             PolyError::DivisionByZero => f.write_str("division by zero"),
             PolyError::Dimension => f.write_str("matrix dimensions do not match"),
             PolyError::MatrixTooLarge(n) => {
-                write!(f, "matrix of size {n} is too large for an exact determinant")
+                write!(
+                    f,
+                    "matrix of size {n} is too large for an exact determinant"
+                )
             }
             PolyError::VarConflict(name) => {
                 write!(f, "variable `{name}` already exists with a different kind")

@@ -23,12 +23,22 @@ impl Monomial {
 
     /// A single variable.
     pub fn var(v: VarId) -> Monomial {
-        Monomial { degree: 1, exps: vec![(v, 1)] }
+        Monomial {
+            degree: 1,
+            exps: vec![(v, 1)],
+        }
     }
 
     /// `v^e` (the unit monomial for `e = 0`).
     pub fn var_pow(v: VarId, e: u32) -> Monomial {
-        if e == 0 { Monomial::one() } else { Monomial { degree: e, exps: vec![(v, e)] } }
+        if e == 0 {
+            Monomial::one()
+        } else {
+            Monomial {
+                degree: e,
+                exps: vec![(v, e)],
+            }
+        }
     }
 
     /// From `(variable, exponent)` pairs in any order; repeated variables add up, zero
@@ -109,7 +119,10 @@ impl Monomial {
         }
         out.extend_from_slice(&a[i..]);
         out.extend_from_slice(&b[j..]);
-        let degree = self.degree.checked_add(rhs.degree).ok_or(PolyError::Overflow)?;
+        let degree = self
+            .degree
+            .checked_add(rhs.degree)
+            .ok_or(PolyError::Overflow)?;
         Ok(Monomial { degree, exps: out })
     }
 
@@ -159,7 +172,10 @@ impl Monomial {
                 out.push((v, e - sub));
             }
         }
-        Some(Monomial { degree: self.degree - d.degree, exps: out })
+        Some(Monomial {
+            degree: self.degree - d.degree,
+            exps: out,
+        })
     }
 
     /// The largest monomial dividing both (minimum exponents).
@@ -226,7 +242,11 @@ impl Ord for Monomial {
             if va != vb {
                 // The monomial with the earlier variable has a positive exponent where the other
                 // has zero: it is greater.
-                return if va < vb { Ordering::Greater } else { Ordering::Less };
+                return if va < vb {
+                    Ordering::Greater
+                } else {
+                    Ordering::Less
+                };
             }
             if ea != eb {
                 return ea.cmp(&eb);
@@ -262,11 +282,17 @@ mod tests {
         assert!(m(&[(x, 1)]) > m(&[(y, 1)]));
         assert!(m(&[(y, 1)]) > Monomial::one());
         let xy2 = m(&[(x, 1), (y, 2)]);
-        assert_eq!(xy2.checked_div(&m(&[(y, 1)])).unwrap(), m(&[(x, 1), (y, 1)]));
+        assert_eq!(
+            xy2.checked_div(&m(&[(y, 1)])).unwrap(),
+            m(&[(x, 1), (y, 1)])
+        );
         assert!(xy2.checked_div(&m(&[(x, 2)])).is_none());
         assert_eq!(xy2.gcd(&m(&[(x, 3), (y, 1)])), m(&[(x, 1), (y, 1)]));
         assert_eq!(m(&[(x, 1), (x, 2)]), m(&[(x, 3)]));
         assert_eq!(xy2.with_exponent(y, 0), m(&[(x, 1)]));
-        assert_eq!(m(&[(x, u32::MAX)]).checked_mul(&m(&[(x, 1)])), Err(PolyError::Overflow));
+        assert_eq!(
+            m(&[(x, u32::MAX)]).checked_mul(&m(&[(x, 1)])),
+            Err(PolyError::Overflow)
+        );
     }
 }

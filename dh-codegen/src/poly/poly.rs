@@ -136,7 +136,10 @@ impl Poly {
 
     /// The variables that occur, in id order.
     pub fn variables(&self) -> BTreeSet<VarId> {
-        self.terms.keys().flat_map(|m| m.exponents().map(|p| p.0)).collect()
+        self.terms
+            .keys()
+            .flat_map(|m| m.exponents().map(|p| p.0))
+            .collect()
     }
 
     /// The highest power of `v` (0 if absent or zero polynomial).
@@ -147,12 +150,19 @@ impl Poly {
     /// The highest total degree of a term (0 for constants and zero).
     pub fn total_degree(&self) -> u32 {
         // The last key has the highest total degree in graded order.
-        self.terms.keys().next_back().map_or(0, Monomial::total_degree)
+        self.terms
+            .keys()
+            .next_back()
+            .map_or(0, Monomial::total_degree)
     }
 
     /// `self + rhs`.
     pub fn checked_add(&self, rhs: &Poly) -> PolyResult<Poly> {
-        let (big, small) = if self.len() >= rhs.len() { (self, rhs) } else { (rhs, self) };
+        let (big, small) = if self.len() >= rhs.len() {
+            (self, rhs)
+        } else {
+            (rhs, self)
+        };
         let mut terms = big.terms.clone();
         for (m, c) in &small.terms {
             add_term(&mut terms, m.clone(), *c)?;
@@ -231,7 +241,10 @@ impl Poly {
 
     /// The value at `value(v)` for each variable `v`.
     pub fn eval_with(&self, mut value: impl FnMut(VarId) -> f64) -> f64 {
-        self.terms.iter().map(|(m, c)| c.to_f64() * m.eval_with(&mut value)).sum()
+        self.terms
+            .iter()
+            .map(|(m, c)| c.to_f64() * m.eval_with(&mut value))
+            .sum()
     }
 
     /// The value with `values[v.index()]` for each variable; `None` if the slice is too short.
@@ -250,7 +263,10 @@ impl Poly {
     /// floating-point evaluation of `self` should be judged (cancellation makes the value
     /// itself a poor reference).
     pub fn eval_abs_with(&self, mut value: impl FnMut(VarId) -> f64) -> f64 {
-        self.terms.iter().map(|(m, c)| (c.to_f64() * m.eval_with(&mut value)).abs()).sum()
+        self.terms
+            .iter()
+            .map(|(m, c)| (c.to_f64() * m.eval_with(&mut value)).abs())
+            .sum()
     }
 
     /// The canonical normal form modulo `s_j^2 + c_j^2 = 1` for every joint of `vars`: each
@@ -279,7 +295,8 @@ impl Poly {
             let mut t = Poly::term(base, *c);
             for key in extra {
                 if !cache.contains_key(&key) {
-                    let one_minus_s2 = Poly::one().checked_sub(&Poly::var(key.0).checked_pow(2)?)?;
+                    let one_minus_s2 =
+                        Poly::one().checked_sub(&Poly::var(key.0).checked_pow(2)?)?;
                     cache.insert(key, one_minus_s2.checked_pow(key.1)?);
                 }
                 if let Some(f) = cache.get(&key) {
@@ -301,7 +318,9 @@ impl Poly {
     /// The largest monomial dividing every term (one for the zero polynomial).
     pub fn monomial_content(&self) -> Monomial {
         let mut it = self.terms.keys();
-        let Some(first) = it.next() else { return Monomial::one() };
+        let Some(first) = it.next() else {
+            return Monomial::one();
+        };
         let mut g = first.clone();
         for m in it {
             if g.is_one() {
@@ -364,7 +383,9 @@ impl Poly {
         }
         if d.len() == 1 {
             if let Some((m, c)) = d.leading_term() {
-                let Some(q) = self.div_monomial(m) else { return Ok(None) };
+                let Some(q) = self.div_monomial(m) else {
+                    return Ok(None);
+                };
                 return Ok(Some(q.checked_scale(c.checked_recip()?)?));
             }
         }
@@ -372,7 +393,9 @@ impl Poly {
     }
 
     fn divide(&self, d: &Poly, exact: bool) -> PolyResult<Option<(Poly, Poly)>> {
-        let Some((lm, lc)) = d.leading_term() else { return Err(PolyError::DivisionByZero) };
+        let Some((lm, lc)) = d.leading_term() else {
+            return Err(PolyError::DivisionByZero);
+        };
         let (lm, inv) = (lm.clone(), lc.checked_recip()?);
         let mut p = self.terms.clone();
         let mut q = BTreeMap::new();
@@ -447,7 +470,9 @@ impl Poly {
 impl core::ops::Neg for &Poly {
     type Output = Poly;
     fn neg(self) -> Poly {
-        Poly { terms: self.terms.iter().map(|(m, c)| (m.clone(), -*c)).collect() }
+        Poly {
+            terms: self.terms.iter().map(|(m, c)| (m.clone(), -*c)).collect(),
+        }
     }
 }
 
@@ -543,7 +568,13 @@ mod tests {
         assert_eq!(a.checked_scale(Rational::int(2)).unwrap(), add(&a, &a));
         // (x + y)^2 = x^2 + 2xy + y^2
         let s = add(&x, &y).checked_pow(2).unwrap();
-        assert_eq!(s, add(&add(&mul(&x, &x), &mul(&Poly::int(2), &mul(&x, &y))), &mul(&y, &y)));
+        assert_eq!(
+            s,
+            add(
+                &add(&mul(&x, &x), &mul(&Poly::int(2), &mul(&x, &y))),
+                &mul(&y, &y)
+            )
+        );
         assert_eq!(s.len(), 3);
         assert_eq!(s.degree_in(x.variables().into_iter().next().unwrap()), 2);
         assert_eq!(s.total_degree(), 2);
@@ -558,7 +589,10 @@ mod tests {
         assert_eq!(p.eval(&[3.0, 0.5]), Some(9.0 * 0.5 + 0.5 - 2.0));
         assert_eq!(p.eval(&[3.0]), None);
         let q = p.substitute(xv, &add(&y, &Poly::one())).unwrap();
-        let expect = add(&mul(&add(&y, &Poly::one()).checked_pow(2).unwrap(), &y), &sub(&y, &Poly::int(2)));
+        let expect = add(
+            &mul(&add(&y, &Poly::one()).checked_pow(2).unwrap(), &y),
+            &sub(&y, &Poly::int(2)),
+        );
         assert_eq!(q, expect);
         let d = p.derivative(xv).unwrap();
         assert_eq!(d, mul(&Poly::int(2), &mul(&x, &y)));
@@ -572,19 +606,30 @@ mod tests {
         let mut cx = Ctx::new();
         let (s1, c1, s2, c2) = (cx.v("s1"), cx.v("c1"), cx.v("s2"), cx.v("c2"));
         let vs = cx.vs.clone();
-        let one = add(&mul(&s1, &s1), &mul(&c1, &c1)).trig_reduce(&vs).unwrap();
+        let one = add(&mul(&s1, &s1), &mul(&c1, &c1))
+            .trig_reduce(&vs)
+            .unwrap();
         assert_eq!(one, Poly::one());
         // sin^2(t1 + t2) + cos^2(t1 + t2) = 1
         let sin12 = add(&mul(&c1, &s2), &mul(&s1, &c2));
         let cos12 = sub(&mul(&c1, &c2), &mul(&s1, &s2));
-        let e = add(&sin12.checked_pow(2).unwrap(), &cos12.checked_pow(2).unwrap());
+        let e = add(
+            &sin12.checked_pow(2).unwrap(),
+            &cos12.checked_pow(2).unwrap(),
+        );
         assert_eq!(e.trig_reduce(&vs).unwrap(), Poly::one());
         // c^4 = (1 - s^2)^2, and c^3 = c (1 - s^2)
         let c4 = c1.checked_pow(4).unwrap().trig_reduce(&vs).unwrap();
-        assert_eq!(c4, sub(&Poly::one(), &mul(&s1, &s1)).checked_pow(2).unwrap());
+        assert_eq!(
+            c4,
+            sub(&Poly::one(), &mul(&s1, &s1)).checked_pow(2).unwrap()
+        );
         let c3 = c1.checked_pow(3).unwrap().trig_reduce(&vs).unwrap();
         assert_eq!(c3, mul(&c1, &sub(&Poly::one(), &mul(&s1, &s1))));
-        assert!(c3.trig_eq(&sub(&c1, &mul(&c1, &mul(&s1, &s1))), &vs).unwrap());
+        assert!(
+            c3.trig_eq(&sub(&c1, &mul(&c1, &mul(&s1, &s1))), &vs)
+                .unwrap()
+        );
         // Double angle: cos(2t) two ways.
         let a = sub(&mul(&c1, &c1), &mul(&s1, &s1));
         let b = sub(&mul(&Poly::int(2), &mul(&c1, &c1)), &Poly::one());
@@ -609,7 +654,10 @@ mod tests {
         let mut cx = Ctx::new();
         let (x, y, z) = (cx.v("x"), cx.v("y"), cx.v("z"));
         let a = add(&mul(&x, &y), &sub(&z, &Poly::int(3)));
-        let b = add(&mul(&x, &x), &mul(&Poly::constant(Rational::new(-2, 3).unwrap()), &mul(&y, &z)));
+        let b = add(
+            &mul(&x, &x),
+            &mul(&Poly::constant(Rational::new(-2, 3).unwrap()), &mul(&y, &z)),
+        );
         let p = mul(&a, &b);
         assert_eq!(p.div_exact(&a).unwrap(), Some(b.clone()));
         assert_eq!(p.div_exact(&b).unwrap(), Some(a.clone()));
@@ -629,7 +677,10 @@ mod tests {
     fn contents() {
         let mut cx = Ctx::new();
         let (x, y) = (cx.v("x"), cx.v("y"));
-        let p = mul(&mul(&x, &mul(&x, &y)), &add(&mul(&Poly::int(-6), &x), &Poly::int(4)));
+        let p = mul(
+            &mul(&x, &mul(&x, &y)),
+            &add(&mul(&Poly::int(-6), &x), &Poly::int(4)),
+        );
         let mc = p.monomial_content();
         assert_eq!(Poly::term(mc, Rational::ONE), mul(&x, &mul(&x, &y)));
         assert_eq!(p.numeric_content().unwrap(), Rational::int(2));
@@ -637,7 +688,10 @@ mod tests {
         assert_eq!(k, Rational::int(-2));
         assert!(pp.leading_coeff() > Rational::ZERO);
         let half = p.checked_scale(Rational::new(1, 6).unwrap()).unwrap();
-        assert_eq!(half.numeric_content().unwrap(), Rational::new(1, 3).unwrap());
+        assert_eq!(
+            half.numeric_content().unwrap(),
+            Rational::new(1, 3).unwrap()
+        );
     }
 
     #[test]
@@ -648,7 +702,10 @@ mod tests {
         let p = add(&x, &huge);
         assert_eq!(p.checked_mul(&p), Err(PolyError::Overflow));
         assert_eq!(huge.checked_pow(2), Err(PolyError::Overflow));
-        assert_eq!(x.checked_pow(u32::MAX).and_then(|q| q.checked_mul(&x)), Err(PolyError::Overflow));
+        assert_eq!(
+            x.checked_pow(u32::MAX).and_then(|q| q.checked_mul(&x)),
+            Err(PolyError::Overflow)
+        );
         let max = Poly::constant(Rational::from_i128(i128::MAX).unwrap());
         assert_eq!(max.checked_add(&Poly::one()), Err(PolyError::Overflow));
         assert_eq!(max.checked_sub(&-&Poly::one()), Err(PolyError::Overflow));

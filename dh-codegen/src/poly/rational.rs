@@ -61,7 +61,10 @@ impl Rational {
 
     /// An integer; infallible because every `i64` fits.
     pub const fn int(n: i64) -> Rational {
-        Rational { num: n as i128, den: 1 }
+        Rational {
+            num: n as i128,
+            den: 1,
+        }
     }
 
     /// An `i128` integer (errors only for `i128::MIN`).
@@ -106,7 +109,10 @@ impl Rational {
 
     /// The absolute value (cannot overflow by the invariant).
     pub fn abs(self) -> Rational {
-        Rational { num: self.num.abs(), den: self.den }
+        Rational {
+            num: self.num.abs(),
+            den: self.den,
+        }
     }
 
     /// `self + rhs`, or an overflow error.
@@ -194,7 +200,10 @@ impl core::ops::Neg for Rational {
     type Output = Rational;
     fn neg(self) -> Rational {
         // Cannot overflow: num != i128::MIN by the invariant.
-        Rational { num: -self.num, den: self.den }
+        Rational {
+            num: -self.num,
+            den: self.den,
+        }
     }
 }
 
@@ -223,8 +232,20 @@ fn cmp_frac(mut a: i128, mut b: i128, mut c: i128, mut d: i128) -> Ordering {
         // a/b = q + ra/b, c/d = q + rc/d with 0 <= ra < b, 0 <= rc < d.
         match (ra == 0, rc == 0) {
             (true, true) => return Ordering::Equal,
-            (true, false) => return if flip { Ordering::Greater } else { Ordering::Less },
-            (false, true) => return if flip { Ordering::Less } else { Ordering::Greater },
+            (true, false) => {
+                return if flip {
+                    Ordering::Greater
+                } else {
+                    Ordering::Less
+                };
+            }
+            (false, true) => {
+                return if flip {
+                    Ordering::Less
+                } else {
+                    Ordering::Greater
+                };
+            }
             (false, false) => {
                 // Compare ra/b with rc/d  <=>  compare d/rc with b/ra reversed.
                 (a, b, c, d) = (b, ra, d, rc);
@@ -251,7 +272,11 @@ impl PartialOrd for Rational {
 
 impl fmt::Display for Rational {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.den == 1 { write!(f, "{}", self.num) } else { write!(f, "{}/{}", self.num, self.den) }
+        if self.den == 1 {
+            write!(f, "{}", self.num)
+        } else {
+            write!(f, "{}/{}", self.num, self.den)
+        }
     }
 }
 
@@ -281,7 +306,10 @@ mod tests {
         assert_eq!(r(-2, 3).checked_pow(3).unwrap(), r(-8, 27));
         assert_eq!(r(5, 7).checked_pow(0).unwrap(), Rational::ONE);
         assert_eq!(r(4, 9).gcd(r(6, 15)).unwrap(), r(2, 45));
-        assert_eq!(Rational::ZERO.checked_recip(), Err(PolyError::DivisionByZero));
+        assert_eq!(
+            Rational::ZERO.checked_recip(),
+            Err(PolyError::DivisionByZero)
+        );
     }
 
     #[test]
@@ -291,10 +319,16 @@ mod tests {
         assert_eq!(big.checked_mul(Rational::int(2)), Err(PolyError::Overflow));
         assert_eq!(Rational::int(10).checked_pow(60), Err(PolyError::Overflow));
         assert_eq!(Rational::from_i128(i128::MIN), Err(PolyError::Overflow));
-        assert_eq!(Rational::new(i128::MIN, 2).unwrap(), Rational::from_i128(i128::MIN / 2).unwrap());
+        assert_eq!(
+            Rational::new(i128::MIN, 2).unwrap(),
+            Rational::from_i128(i128::MIN / 2).unwrap()
+        );
         assert_eq!(-big, Rational::from_i128(-i128::MAX).unwrap());
         let tiny = Rational::new(1, i128::MAX).unwrap();
-        assert_eq!(tiny.checked_add(Rational::new(1, i128::MAX - 1).unwrap()), Err(PolyError::Overflow));
+        assert_eq!(
+            tiny.checked_add(Rational::new(1, i128::MAX - 1).unwrap()),
+            Err(PolyError::Overflow)
+        );
     }
 
     #[test]
@@ -307,6 +341,9 @@ mod tests {
         assert_eq!(r(3, 6).cmp(&r(1, 2)), Ordering::Equal);
         let mut v = vec![r(1, 2), r(-3, 4), r(5, 3), Rational::ZERO, r(-1, 7)];
         v.sort();
-        assert_eq!(v, vec![r(-3, 4), r(-1, 7), Rational::ZERO, r(1, 2), r(5, 3)]);
+        assert_eq!(
+            v,
+            vec![r(-3, 4), r(-1, 7), Rational::ZERO, r(1, 2), r(5, 3)]
+        );
     }
 }

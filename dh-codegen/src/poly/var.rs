@@ -63,7 +63,11 @@ impl VarSet {
             };
         }
         let id = VarId(u32::try_from(self.vars.len()).map_err(|_| PolyError::Overflow)?);
-        self.vars.push(VarInfo { name: name.to_string(), kind, partner: None });
+        self.vars.push(VarInfo {
+            name: name.to_string(),
+            kind,
+            partner: None,
+        });
         self.by_name.insert(name.to_string(), id);
         Ok(id)
     }
@@ -145,7 +149,10 @@ impl VarSet {
 
     /// All variables in id order.
     pub fn iter(&self) -> impl Iterator<Item = (VarId, &str, &VarKind)> + '_ {
-        self.vars.iter().enumerate().map(|(i, v)| (VarId(i as u32), v.name.as_str(), &v.kind))
+        self.vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (VarId(i as u32), v.name.as_str(), &v.kind))
     }
 }
 

@@ -1,0 +1,716 @@
+//! Factoring of (trigonometric) polynomials into `constant * product of factors`.
+//!
+//! Strategy, on the trigonometric normal form (degree <= 1 in every cosine), in `Q[variables]`:
+//! 1. numeric content (into the constant) and monomial content (each variable a factor);
+//! 2. then, per remaining piece: the content with respect to each variable in turn (a
+//!    non-constant content is a factor free of that variable); a piece of degree 1 in some
+//!    variable with trivial content in it is *irreducible* (certified), which covers almost
+//!    every kinematic factor, since cosines occur linearly;
+//! 3. square-free splitting: `gcd(p, dp/dx)`;
+//! 4. a search for factors linear in some variable `x`: `a*x + b` with `a` dividing the leading
+//!    and `b` the trailing coefficient in `x` (both factored recursively), bounded by a budget;
+//! 5. post-processing with the identity: `(s_j - 1)(s_j + 1)` becomes `-c_j^2`.
+//!
+//! Limits: factors of degree >= 2 in every one of their variables are not searched for (such a
+//! piece stays whole and [`Factorization::proven_irreducible`] is false); the ring modulo
+//! `s^2 + c^2 = 1` is not a unique factorisation domain (`s^2 = (1 - c)(1 + c)`), so "the"
+//! factorisation is the one of the normal form, which is canonical.
+
+use super::display::name_key;
+use super::gcd::{as_monomial, content_in, gcd};
+use super::{Monomial, Poly, PolyError, PolyResult, Rational, VarId, VarSet};
+use std::collections::BTreeSet;
+
+/// `constant * product(factor^multiplicity)`, equal to the factored polynomial modulo
+/// `s_j^2 + c_j^2 = 1` (exactly equal for [`factor_plain`]).
+///
+/// Each factor is non-constant, normalised (coprime integer coefficients, positive leading
+/// coefficient under the monomial order) and distinct; order: single variables first (by name
+/// for [`factor`], by id for [`factor_plain`]), then by degree, size and terms. Zero has constant
+/// 0 and no factors.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Factorization {
+    /// The numeric factor, carrying the sign.
+    pub constant: Rational,
+    /// The factors with their multiplicities (>= 1).
+    pub factors: Vec<(Poly, u32)>,
+    /// Whether every factor is proven irreducible in `Q[variables]` (a single variable, or of
+    /// degree 1 in a variable with trivial content); false when a piece resisted the search.
+    pub proven_irreducible: bool,
+}
+
+impl Factorization {
+    /// The product, multiplied out (not reduced): compare with [`Poly::trig_eq`].
+    pub fn expand(&self) -> PolyResult<Poly> {
+        let mut acc = Poly::constant(self.constant);
+        for (f, e) in &self.factors {
+            acc = acc.checked_mul(&f.checked_pow(*e)?)?;
+        }
+        Ok(acc)
+    }
+
+    /// The value of the product at a point.
+    pub fn eval_with(&self, mut value: impl FnMut(VarId) -> f64) -> f64 {
+        let mut acc = self.constant.to_f64();
+        for (f, e) in &self.factors {
+            acc *= super::monomial::powu(f.eval_with(&mut value), *e);
+        }
+        acc
+    }
+
+    /// Whether the factored polynomial is zero.
+    pub fn is_zero(&self) -> bool {
+        self.constant.is_zero()
+    }
+}
+
+/// Factors `p` modulo `s_j^2 + c_j^2 = 1`: trig-reduces it, factors the normal form, and writes
+/// `(s_j - 1)(s_j + 1)` as `-c_j^2`. See the module documentation for the strategy and limits.
+/// Errors only if the normal form itself overflows; overflow inside the optional searches just
+/// leaves a piece unsplit.
+pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
+    let n = p.trig_reduce(vars)?;
+    let mut s = Search { budget: BUDGET };
+    let mut f = factor_core(&n, &mut s)?;
+    // Factors hidden by the reduction (`c2 * (c1*c2 - s1*s2)` reduces to an irreducible
+    // `c1 - c1*s2^2 - c2*s1*s2`): trial division modulo the identity.
+    let mut out = Vec::new();
+    let mut work = core::mem::take(&mut f.factors);
+    while let Some((q, e)) = work.pop() {
+        match trig_split(&q, vars)? {
+            Some((a, b)) => {
+                let fb = factor_core(&b, &mut s)?;
+                f.constant = f.constant.checked_mul(fb.constant.checked_pow(e)?)?;
+                f.proven_irreducible &= fb.proven_irreducible;
+                out.push((a, e));
+                work.extend(fb.factors.into_iter().map(|(g, k)| (g, k.saturating_mul(e))));
+            }
+            None => out.push((q, e)),
+        }
+    }
+    f.factors = merge(out);
+    combine_cos_squares(&mut f, vars)?;
+    sort_factors(&mut f.factors, Some(vars));
+    Ok(f)
+}
+
+/// `Some((f, q))` with `f * q == p` modulo the identity, `f` one of `c_j`, `s_j +- c_j`,
+/// `c_j +- 1` for a cosine `c_j` of `p`, and `q` reduced. Each split lowers the total degree.
+fn trig_split(p: &Poly, vars: &VarSet) -> PolyResult<Option<(Poly, Poly)>> {
+    if p.total_degree() < 2 {
+        return Ok(None);
+    }
+    for c in p.variables() {
+        let Some(sv) = vars.sin_of_cos(c) else { continue };
+        let (cp, sp, one) = (Poly::var(c), Poly::var(sv), Poly::one());
+        let cands = [
+            Ok(cp.clone()),
+            sp.checked_add(&cp),
+            sp.checked_sub(&cp),
+            cp.checked_add(&one),
+            cp.checked_sub(&one),
+        ];
+        for cand in cands {
+            let (_, f) = cand?.primitive_part()?;
+            if let Some(Some(q)) = soft(div_mod_identity(p, &f, c, vars))? {
+                if !q.is_constant() {
+                    return Ok(Some((f, q)));
+                }
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// `p / f` modulo the identity, for `f` whose only cosine is `c`: with `f'` the conjugate
+/// (`c -> -c`), `n = f f'` is free of cosines, and `f | p` exactly when `n` divides the normal
+/// form of `p f'` (the reduced ring is a free module over the cosine-free polynomials).
+fn div_mod_identity(p: &Poly, f: &Poly, c: VarId, vars: &VarSet) -> PolyResult<Option<Poly>> {
+    let conj = f.substitute(c, &-Poly::var(c))?;
+    let n = f.checked_mul(&conj)?.trig_reduce(vars)?;
+    if n.is_zero() {
+        return Ok(None);
+    }
+    let g = p.checked_mul(&conj)?.trig_reduce(vars)?;
+    g.div_exact(&n)
+}
+
+/// Factors `p` in `Q[variables]`, ignoring the trigonometric identity (the product equals `p`
+/// exactly).
+pub fn factor_plain(p: &Poly) -> PolyResult<Factorization> {
+    let mut f = factor_with_budget(p)?;
+    sort_factors(&mut f.factors, None);
+    Ok(f)
+}
+
+/// Trial divisions allowed per call of the linear-factor search (keeps the worst case bounded
+/// and the result deterministic).
+const BUDGET: usize = 4000;
+/// Most polynomial divisors of a leading or trailing coefficient tried.
+const MAX_DIVISORS: usize = 48;
+/// Most integer divisors of a coefficient's content tried.
+const MAX_INT_DIVISORS: usize = 12;
+
+struct Search {
+    budget: usize,
+}
+
+fn factor_with_budget(p: &Poly) -> PolyResult<Factorization> {
+    let mut s = Search { budget: BUDGET };
+    factor_core(p, &mut s)
+}
+
+/// Overflow in an optional step means "no information", other errors are real.
+fn soft<T>(r: PolyResult<T>) -> PolyResult<Option<T>> {
+    match r {
+        Ok(x) => Ok(Some(x)),
+        Err(PolyError::Overflow) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+fn factor_core(p: &Poly, s: &mut Search) -> PolyResult<Factorization> {
+    if p.is_zero() {
+        return Ok(Factorization {
+            constant: Rational::ZERO,
+            factors: vec![],
+            proven_irreducible: true,
+        });
+    }
+    let (mut k, pp) = p.primitive_part()?;
+    let m = pp.monomial_content();
+    let rest = pp.div_monomial(&m).unwrap_or_default();
+    let mut factors: Vec<(Poly, u32)> = m.exponents().map(|(v, e)| (Poly::var(v), e)).collect();
+    let mut proven = true;
+    let mut work = vec![rest];
+    while let Some(q) = work.pop() {
+        let (kq, q) = q.primitive_part()?;
+        k = k.checked_mul(kq)?;
+        if q.is_constant() {
+            continue;
+        }
+        match split(&q, s)? {
+            Split::Parts(a, b) => {
+                work.push(b);
+                work.push(a);
+            }
+            Split::Irreducible => factors.push((q, 1)),
+            Split::Unknown => {
+                proven = false;
+                factors.push((q, 1));
+            }
+        }
+    }
+    Ok(Factorization {
+        constant: k,
+        factors: merge(factors),
+        proven_irreducible: proven,
+    })
+}
+
+enum Split {
+    /// Two non-constant polynomials whose product is the piece.
+    Parts(Poly, Poly),
+    Irreducible,
+    Unknown,
+}
+
+/// `a * b == q` with both non-constant, if `a` is a proper divisor.
+fn parts(q: &Poly, a: Poly) -> PolyResult<Option<Split>> {
+    if a.is_constant() || a.total_degree() >= q.total_degree() {
+        return Ok(None);
+    }
+    Ok(soft(q.div_exact(&a))?.flatten().map(|b| Split::Parts(a, b)))
+}
+
+/// One step on a primitive piece that no variable divides.
+fn split(q: &Poly, s: &mut Search) -> PolyResult<Split> {
+    let mut vars: Vec<VarId> = q.variables().into_iter().collect();
+    vars.sort_by_key(|&v| (q.degree_in(v), v));
+    if q.total_degree() == 1 {
+        return Ok(Split::Irreducible);
+    }
+    for &x in &vars {
+        let Some(c) = soft(content_in(q, x))? else {
+            continue;
+        };
+        if let Some(sp) = parts(q, c.clone())? {
+            return Ok(sp);
+        }
+        if q.degree_in(x) == 1 && c.is_constant() {
+            return Ok(Split::Irreducible);
+        }
+    }
+    // Repeated factors show in the GCD with a derivative.
+    let Some(&x) = vars.first() else {
+        return Ok(Split::Irreducible);
+    };
+    if let Some(g) = soft(q.derivative(x).and_then(|d| gcd(q, &d)))? {
+        if let Some(sp) = parts(q, g)? {
+            return Ok(sp);
+        }
+    }
+    for &x in &vars {
+        if let Some(f) = linear_search(q, x, s)? {
+            if let Some(sp) = parts(q, f)? {
+                return Ok(sp);
+            }
+        }
+    }
+    Ok(Split::Unknown)
+}
+
+/// Looks for a factor `alpha*a*x + beta*b` of `q` (degree >= 2 in `x`, content 1 in `x`), with
+/// `a` dividing the leading and `b` the trailing coefficient of `q` in `x`; by Gauss's lemma
+/// every factor of degree 1 in `x` has this form once both coefficients are fully factored.
+fn linear_search(q: &Poly, x: VarId, s: &mut Search) -> PolyResult<Option<Poly>> {
+    if s.budget == 0 {
+        return Ok(None);
+    }
+    let cs = q.coefficients_in(x);
+    let (Some(an), Some(a0)) = (cs.last(), cs.first()) else {
+        return Ok(None);
+    };
+    if a0.is_zero() {
+        return Ok(Some(Poly::var(x)));
+    }
+    let (Some(fa), Some(fb)) = (soft(factor_core(an, s))?, soft(factor_core(a0, s))?) else {
+        return Ok(None);
+    };
+    let da = poly_divisors(&fa.factors)?;
+    let db = poly_divisors(&fb.factors)?;
+    let ia = int_divisors(fa.constant);
+    let ib = int_divisors(fb.constant);
+    let xp = Poly::var(x);
+    for (a, sa) in &da {
+        for &alpha in &ia {
+            let ax = a
+                .checked_mul(&xp)?
+                .checked_scale(Rational::from_i128(alpha)?)?;
+            for (b, sb) in &db {
+                if !sa.is_disjoint(sb) {
+                    // A common factor of a and b would be a content of q in x, which is 1.
+                    continue;
+                }
+                for &beta in &ib {
+                    if crate::poly::rational::gcd_u128(alpha as u128, beta as u128) != 1 {
+                        continue;
+                    }
+                    for sign in [1i128, -1] {
+                        if s.budget == 0 {
+                            return Ok(None);
+                        }
+                        s.budget -= 1;
+                        let bt = b.checked_scale(Rational::from_i128(sign * beta)?)?;
+                        let Some(f) = soft(ax.checked_add(&bt))? else {
+                            continue;
+                        };
+                        if let Some(Some(_)) = soft(q.div_exact(&f))? {
+                            return Ok(Some(f));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// Products of sub-multisets of the factors (1 included), smallest first, at most
+/// [`MAX_DIVISORS`], each with the set of distinct factors it uses.
+fn poly_divisors(factors: &[(Poly, u32)]) -> PolyResult<Vec<(Poly, BTreeSet<Poly>)>> {
+    let mut out: Vec<(Poly, BTreeSet<Poly>)> = vec![(Poly::one(), BTreeSet::new())];
+    for (f, m) in factors {
+        let mut next = Vec::new();
+        for (d, used) in &out {
+            let mut p = d.clone();
+            next.push((p.clone(), used.clone()));
+            for _ in 0..*m {
+                p = p.checked_mul(f)?;
+                let mut u = used.clone();
+                u.insert(f.clone());
+                next.push((p.clone(), u));
+                if next.len() >= MAX_DIVISORS {
+                    break;
+                }
+            }
+            if next.len() >= MAX_DIVISORS {
+                break;
+            }
+        }
+        out = next;
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(out)
+}
+
+/// Positive divisors of an integer constant, smallest first (just 1 for large or fractional
+/// values).
+fn int_divisors(c: Rational) -> Vec<i128> {
+    let n = c.numer().unsigned_abs();
+    if !c.is_integer() || n == 0 || n > 1_000_000_000_000 {
+        return vec![1];
+    }
+    let n = n as i128;
+    let (mut small, mut large) = (Vec::new(), Vec::new());
+    let mut d: i128 = 1;
+    while d * d <= n {
+        if n % d == 0 {
+            small.push(d);
+            if d * d != n {
+                large.push(n / d);
+            }
+        }
+        d += 1;
+    }
+    small.extend(large.into_iter().rev());
+    small.truncate(MAX_INT_DIVISORS);
+    small
+}
+
+/// Adds multiplicities of equal factors.
+fn merge(mut factors: Vec<(Poly, u32)>) -> Vec<(Poly, u32)> {
+    factors.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut out: Vec<(Poly, u32)> = Vec::with_capacity(factors.len());
+    for (f, e) in factors {
+        match out.last_mut() {
+            Some(last) if last.0 == f => last.1 = last.1.saturating_add(e),
+            _ => out.push((f, e)),
+        }
+    }
+    out
+}
+
+/// `(s_j - 1)^k (s_j + 1)^k = (-1)^k c_j^(2k)` modulo the identity.
+fn combine_cos_squares(f: &mut Factorization, vars: &VarSet) -> PolyResult<()> {
+    let mut changed = false;
+    for i in 0..f.factors.len() {
+        let Some(sv) = single_var_plus(&f.factors[i].0, -1) else {
+            continue;
+        };
+        let Some(cv) = vars.cos_of_sin(sv) else {
+            continue;
+        };
+        let plus = Poly::var(sv).checked_add(&Poly::one())?;
+        let Some(j) = f.factors.iter().position(|(p, _)| *p == plus) else {
+            continue;
+        };
+        let k = f.factors[i].1.min(f.factors[j].1);
+        if k == 0 {
+            continue;
+        }
+        f.factors[i].1 -= k;
+        f.factors[j].1 -= k;
+        if k % 2 == 1 {
+            f.constant = -f.constant;
+        }
+        f.factors.push((Poly::var(cv), k.saturating_mul(2)));
+        changed = true;
+    }
+    if changed {
+        f.factors.retain(|(_, e)| *e > 0);
+        f.factors = merge(core::mem::take(&mut f.factors));
+    }
+    Ok(())
+}
+
+/// `Some(v)` when `p == v + c` for a variable `v`.
+fn single_var_plus(p: &Poly, c: i64) -> Option<VarId> {
+    if p.len() != 2 || p.coeff(&Monomial::one()) != Rational::int(c) {
+        return None;
+    }
+    let (m, lc) = p.leading_term()?;
+    match (lc.is_one(), m.exponents().collect::<Vec<_>>().as_slice()) {
+        (true, [(v, 1)]) => Some(*v),
+        _ => None,
+    }
+}
+
+fn sort_factors(factors: &mut [(Poly, u32)], vars: Option<&VarSet>) {
+    factors.sort_by(|(a, _), (b, _)| {
+        let single = |p: &Poly| {
+            as_monomial(p).and_then(|m| match m.exponents().collect::<Vec<_>>().as_slice() {
+                [(v, 1)] => Some(*v),
+                _ => None,
+            })
+        };
+        match (single(a), single(b)) {
+            (Some(x), Some(y)) => match vars {
+                Some(vs) => name_key(vs, x).cmp(&name_key(vs, y)).then(x.cmp(&y)),
+                None => x.cmp(&y),
+            },
+            (Some(_), None) => core::cmp::Ordering::Less,
+            (None, Some(_)) => core::cmp::Ordering::Greater,
+            (None, None) => a.cmp(b),
+        }
+    });
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::super::testutil::{Rng, parse, random_point};
+    use super::super::{determinant, mat_mul};
+    use super::*;
+
+    /// Checks the factorisation symbolically and numerically, and returns its display.
+    fn check(src: &str) -> (Factorization, String, VarSet) {
+        let mut vs = VarSet::new();
+        let p = parse(src, &mut vs);
+        let f = factor(&p, &vs).unwrap();
+        check_against(&p, &f, &vs);
+        let shown = f.display(&vs).to_string();
+        (f, shown, vs)
+    }
+
+    fn check_against(p: &Poly, f: &Factorization, vs: &VarSet) {
+        assert!(
+            f.expand().unwrap().trig_eq(p, vs).unwrap(),
+            "product differs from input"
+        );
+        for (q, e) in &f.factors {
+            assert!(*e >= 1);
+            assert!(!q.is_constant());
+            let (k, pp) = q.primitive_part().unwrap();
+            assert!(k.is_one(), "factor not normalised: {}", q.display(vs));
+            assert_eq!(&pp, q);
+        }
+        let mut rng = Rng(0x5eed ^ p.len() as u64);
+        for _ in 0..50 {
+            let pt = random_point(vs, &mut rng);
+            let x = p.eval_with(|v| pt[v.index()]);
+            let y = f.eval_with(|v| pt[v.index()]);
+            let scale = p.eval_abs_with(|v| pt[v.index()]).max(1e-300);
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "numeric mismatch {x} vs {y} (scale {scale})"
+            );
+        }
+    }
+
+    #[test]
+    fn simple_products() {
+        let (f, s, _) = check("x^2*y + x*y^2");
+        assert_eq!(s, "x*y*(x + y)");
+        assert!(f.proven_irreducible);
+        assert_eq!(f.factors.len(), 3);
+        let (_, s, _) = check("d3*d5*s4*(d4*s3 + c3*d5*s4)");
+        assert_eq!(s, "d3*d5*s4*(c3*d5*s4 + d4*s3)");
+        let (_, s, _) = check("s6*(c2*s3 - s2)");
+        assert_eq!(s, "s6*(c2*s3 - s2)");
+        let (_, s, _) = check("-6*s6");
+        assert_eq!(s, "-6*s6");
+        let (f, s, _) = check("0");
+        assert_eq!(s, "0");
+        assert!(f.is_zero());
+        let (_, s, _) = check("7/2");
+        assert_eq!(s, "7/2");
+    }
+
+    #[test]
+    fn expanded_inputs_are_factored() {
+        // The same products, multiplied out first (parse expands them anyway); spelled out to be
+        // explicit about what factor() sees.
+        let (_, s, _) = check("d3*d4*d5*s3*s4 + c3*d3*d5^2*s4^2");
+        assert_eq!(s, "d3*d5*s4*(c3*d5*s4 + d4*s3)");
+        let (_, s, _) = check("c2*s3*s6 - s2*s6");
+        assert_eq!(s, "s6*(c2*s3 - s2)");
+    }
+
+    #[test]
+    fn contents_repeats_and_linear_search() {
+        // Content in a variable: (a2 + d4*c3) * (s1 + c1), no variable of degree 1 overall.
+        let (f, _, _) = check("(a2 + d4*c3)*(s1 + c1)");
+        assert_eq!(f.factors.len(), 2);
+        assert!(f.proven_irreducible);
+        // Repeated factors.
+        let (f, s, _) = check("-3*(x + 1)^2*(y - 2)^3*x");
+        assert_eq!(s, "-3*x*(y - 2)^3*(x + 1)^2");
+        assert_eq!(f.constant, Rational::int(-3));
+        // Two factors each of degree 1 in x and y: no content, square-free; needs the search.
+        let (f, s, _) = check("(x + y + 1)*(x - y + 2)");
+        assert_eq!(f.factors.len(), 2, "{s}");
+        assert!(f.proven_irreducible);
+        // With rational and integer contents in the coefficients.
+        let (f, s, _) = check("(2*x*y + 3)*(3*x*y - z)/5");
+        assert_eq!(f.factors.len(), 2, "{s}");
+        assert_eq!(f.constant, Rational::new(1, 5).unwrap());
+        let (f, _, _) = check("(2*x^2 + 3*y)*(3*x^2*y - 5*z + 1)*(x - y)");
+        assert_eq!(f.factors.len(), 3);
+        // A genuinely irreducible quadratic stays whole and is honest about it.
+        let (f, _, _) = check("x^2 + y^2 + 1");
+        assert_eq!(f.factors.len(), 1);
+        assert!(!f.proven_irreducible);
+    }
+
+    #[test]
+    fn trig_identity_cancellations() {
+        // (1 - c1)(1 + c1) d2 = s1^2 d2
+        let (_, s, _) = check("(1 - c1)*(1 + c1)*d2");
+        assert_eq!(s, "d2*s1^2");
+        // sin^2 + cos^2 of a sum of angles, times s3.
+        let (_, s, _) = check("((c1*s2 + s1*c2)^2 + (c1*c2 - s1*s2)^2)*s3");
+        assert_eq!(s, "s3");
+        // c1^2 s2 (normal form (1 - s1^2) s2) comes back as c1^2.
+        let (_, s, _) = check("c1^2*s2");
+        assert_eq!(s, "c1^2*s2");
+        let (_, s, _) = check("-c1^4*(s2 + c2)");
+        assert_eq!(s, "-c1^4*(s2 + c2)");
+        // cos(t1 + t2) * sin(t1 + t2) - its own expansion with c^2 rewritten: zero.
+        // cos(t1 + t2) * c2, where c2^2 is rewritten and c2 no longer shows in the normal form.
+        let (_, s, _) = check("(c1*c2 - s1*s2)*(1 - s1^2 - c1^2 + c2)");
+        assert_eq!(s, "c2*(c1*c2 - s1*s2)");
+        let (_, s, _) = check("d5*c4*(d4*s3 + c3*d5*c4)");
+        assert_eq!(s, "c4*d5*(c3*c4*d5 + d4*s3)");
+        let (_, s, _) = check("c4^3*(d4*s3 + c3*d5*c4)");
+        assert_eq!(s, "c4^3*(c3*c4*d5 + d4*s3)");
+        let (_, s, _) = check("(1 + c1)*(s1 + c1*x)*(s2 - c2)");
+        // s(a)c(a) forms: 2 s1 c1 (c1^2 - s1^2) = sin(4 t1)/2
+        let (_, s, _) = check("2*s1*c1*(c1^2 - s1^2)");
+        assert_eq!(s, "-2*c1*s1*(2*s1^2 - 1)");
+    }
+
+    /// `Rz(theta) Rx(pi/2)` as a polynomial matrix.
+    fn link(vs: &mut VarSet, j: usize) -> Vec<Vec<Poly>> {
+        let (s, c) = vs.sin_cos(j).unwrap();
+        let (s, c) = (Poly::var(s), Poly::var(c));
+        let z = Poly::zero();
+        vec![
+            vec![c.clone(), z.clone(), s.clone()],
+            vec![s, z.clone(), -c],
+            vec![z.clone(), Poly::one(), z],
+        ]
+    }
+
+    #[test]
+    fn spherical_wrist_determinant() {
+        let mut vs = VarSet::new();
+        let r4 = link(&mut vs, 4);
+        let r5 = link(&mut vs, 5);
+        let r6 = link(&mut vs, 6);
+        let r45 = mat_mul(&r4, &r5).unwrap();
+        let r456 = mat_mul(&r45, &r6).unwrap();
+        // Standard D-H: the axis of joint i+1 is z_i, so z4, z5, z6 are the axes of joints 5, 6
+        // and 7 (seen from frame 3), and the block is singular when the middle one, joint 6,
+        // aligns the outer two: the determinant is +-s6.
+        let col = |m: &Vec<Vec<Poly>>| [m[0][2].clone(), m[1][2].clone(), m[2][2].clone()];
+        let (z4, z5, z6) = (col(&r4), col(&r45), col(&r456));
+        let mat: Vec<Vec<Poly>> = (0..3)
+            .map(|i| vec![z4[i].clone(), z5[i].clone(), z6[i].clone()])
+            .collect();
+        let d = determinant(&mat, &vs).unwrap();
+        let f = factor(&d, &vs).unwrap();
+        check_against(&d, &f, &vs);
+        let shown = f.display(&vs).to_string();
+        assert!(shown == "s6" || shown == "-s6", "{shown}");
+        // And numerically against the rotation matrices at an angle.
+        let (t4, t5, t6) = (0.3f64, 1.1f64, -0.7f64);
+        let rz_rx = |t: f64| {
+            [
+                [t.cos(), 0.0, t.sin()],
+                [t.sin(), 0.0, -t.cos()],
+                [0.0, 1.0, 0.0],
+            ]
+        };
+        let mm = |a: [[f64; 3]; 3], b: [[f64; 3]; 3]| {
+            let mut o = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    o[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+                }
+            }
+            o
+        };
+        let a4 = rz_rx(t4);
+        let a45 = mm(a4, rz_rx(t5));
+        let a456 = mm(a45, rz_rx(t6));
+        let z = |m: [[f64; 3]; 3]| [m[0][2], m[1][2], m[2][2]];
+        let (u, v, w) = (z(a4), z(a45), z(a456));
+        let det = u[0] * (v[1] * w[2] - v[2] * w[1]) - v[0] * (u[1] * w[2] - u[2] * w[1])
+            + w[0] * (u[1] * v[2] - u[2] * v[1]);
+        let sign = if shown.starts_with('-') { -1.0 } else { 1.0 };
+        assert!((det - sign * t6.sin()).abs() < 1e-12, "{det} vs {shown}");
+        assert!(t6.sin().abs() > 0.5);
+    }
+
+    #[test]
+    fn random_products_round_trip() {
+        let mut rng = Rng(42);
+        let names = ["s1", "c1", "s2", "c2", "s3", "c3", "d1", "d3", "a2"];
+        for round in 0..40 {
+            let mut vs = VarSet::new();
+            for n in names {
+                super::super::testutil::var(&mut vs, n);
+            }
+            let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
+            let nf = rng.int(1, 3);
+            let mut p = Poly::constant(Rational::int(rng.int(-4, 4).max(1)));
+            for _ in 0..nf {
+                // A random linear or bilinear factor with small integer coefficients.
+                let mut f = Poly::int(rng.int(-2, 2));
+                for _ in 0..rng.int(1, 3) {
+                    let a = Poly::var(ids[rng.int(0, 8) as usize]);
+                    let b = if rng.int(0, 1) == 1 {
+                        Poly::var(ids[rng.int(0, 8) as usize])
+                    } else {
+                        Poly::one()
+                    };
+                    let c = Rational::int(rng.int(-3, 3));
+                    f = f
+                        .checked_add(&a.checked_mul(&b).unwrap().checked_scale(c).unwrap())
+                        .unwrap();
+                }
+                p = p.checked_mul(&f).unwrap();
+            }
+            let f = factor(&p, &vs).unwrap();
+            check_against(&p, &f, &vs);
+            let again = factor(&p, &vs).unwrap();
+            assert_eq!(f, again, "round {round}: not deterministic");
+            let plain = factor_plain(&p).unwrap();
+            assert_eq!(plain.expand().unwrap(), p, "round {round}");
+        }
+    }
+
+    #[test]
+    fn huge_coefficients_do_not_panic() {
+        let mut vs = VarSet::new();
+        let x = parse("x", &mut vs);
+        let y = parse("y", &mut vs);
+        let big = Poly::constant(Rational::from_i128(1i128 << 100).unwrap());
+        // (2^100 x + y)(x + 2^100 y) overflows while being formed: an error value.
+        let a = x.checked_mul(&big).unwrap().checked_add(&y).unwrap();
+        let b = y.checked_mul(&big).unwrap().checked_add(&x).unwrap();
+        assert_eq!(a.checked_mul(&b), Err(PolyError::Overflow));
+        // Large but representable inputs factor (or stay whole) without panicking.
+        let c = Poly::constant(Rational::from_i128((1i128 << 62) + 1).unwrap());
+        let p = x
+            .checked_mul(&c)
+            .unwrap()
+            .checked_add(&y.checked_pow(3).unwrap())
+            .unwrap();
+        let q = y
+            .checked_mul(&c)
+            .unwrap()
+            .checked_sub(&x.checked_pow(2).unwrap())
+            .unwrap();
+        let pq = p.checked_mul(&q).unwrap();
+        match factor(&pq, &vs) {
+            Ok(f) => assert_eq!(f.expand().unwrap(), pq),
+            Err(e) => assert_eq!(e, PolyError::Overflow),
+        }
+        let near_max = Poly::constant(Rational::from_i128(i128::MAX).unwrap());
+        let r = x
+            .checked_mul(&near_max)
+            .unwrap()
+            .checked_add(&y.checked_mul(&y).unwrap())
+            .unwrap();
+        match factor(
+            &r.checked_mul(&x.checked_add(&Poly::one()).unwrap())
+                .unwrap_or(r.clone()),
+            &vs,
+        ) {
+            Ok(f) => assert!(!f.factors.is_empty()),
+            Err(e) => assert_eq!(e, PolyError::Overflow),
+        }
+    }
+}

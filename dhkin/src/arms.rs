@@ -1,0 +1,172 @@
+//! Which arm a command runs: a bundled arm by name (its generated code), or any table file
+//! (the generic chain), behind one object-safe [`Model`] interface.
+
+use std::path::Path;
+
+use clap::ValueEnum;
+use generated_kin::{DynChain, Kinematics, Pose};
+
+use crate::error::Error;
+use crate::table;
+
+/// What `fk` and `jacobian` need of an arm, for joint vectors of any length (checked).
+pub trait Model {
+    /// The arm's name, as its table writes it.
+    fn name(&self) -> &str;
+    /// The number of joints.
+    fn dof(&self) -> usize;
+    /// The base-to-tool pose at `q` (radians / metres). Errors: wrong length of `q`.
+    fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error>;
+    /// Appends the 6xN Jacobian at `q`, row-major, to `out`. Errors: wrong length of `q`.
+    fn jacobian_into(&self, q: &[f64], out: &mut Vec<f64>) -> Result<(), Error>;
+}
+
+/// A generated arm (any `K: Kinematics<N>`) as a [`Model`]: the per-arm code, written once.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Generated<K, const N: usize>(pub K);
+
+/// `q` as an array of `N` joint values.
+fn joints<const N: usize>(q: &[f64]) -> Result<[f64; N], Error> {
+    q.try_into()
+        .map_err(|_| Error::input(format!("expected {N} joint values, got {}", q.len())))
+}
+
+impl<K: Kinematics<N>, const N: usize> Model for Generated<K, N> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+
+    fn dof(&self) -> usize {
+        N
+    }
+
+    fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error> {
+        Ok(self.0.fk(&joints::<N>(q)?))
+    }
+
+    fn jacobian_into(&self, q: &[f64], out: &mut Vec<f64>) -> Result<(), Error> {
+        let jac = self.0.jacobian(&joints::<N>(q)?);
+        out.extend(jac.iter().flatten());
+        Ok(())
+    }
+}
+
+impl Model for DynChain {
+    fn name(&self) -> &str {
+        DynChain::name(self)
+    }
+
+    fn dof(&self) -> usize {
+        DynChain::dof(self)
+    }
+
+    fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error> {
+        DynChain::fk(self, q).map_err(|e| Error::input(e.to_string()))
+    }
+
+    fn jacobian_into(&self, q: &[f64], out: &mut Vec<f64>) -> Result<(), Error> {
+        let jac = DynChain::jacobian(self, q).map_err(|e| Error::input(e.to_string()))?;
+        for row in jac.row_iter() {
+            out.extend(row.iter());
+        }
+        Ok(())
+    }
+}
+
+/// Declares the bundled arms, once each: the `--arm` name, the generated type in
+/// `generated_kin::arms` and the table file in the workspace's `arms/` folder.
+macro_rules! bundled_arms {
+    ($($arm:ident => $name:literal, $file:literal;)*) => {
+        /// A bundled arm, as named on the command line.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum)]
+        pub enum ArmName {
+            $(
+                #[doc = concat!("`arms/", $file, "`")]
+                #[value(name = $name)]
+                $arm,
+            )*
+        }
+
+        impl ArmName {
+            /// The generated code of the arm.
+            pub fn model(self) -> Box<dyn Model> {
+                match self {
+                    $(ArmName::$arm => Box::new(Generated::<
+                        generated_kin::arms::$arm,
+                        { generated_kin::arms::$arm::DOF },
+                    >(generated_kin::arms::$arm)),)*
+                }
+            }
+
+            /// The text of the arm's table (carried in the binary, so `--arm` works from any
+            /// directory).
+            pub fn table_text(self) -> &'static str {
+                match self {
+                    $(ArmName::$arm => include_str!(concat!("../../arms/", $file)),)*
+                }
+            }
+
+            /// The table's path in the workspace, for messages and headers.
+            pub fn table_path(self) -> &'static str {
+                match self {
+                    $(ArmName::$arm => concat!("arms/", $file),)*
+                }
+            }
+        }
+    };
+}
+
+bundled_arms! {
+    Jaco2 => "jaco2", "jaco2.dh";
+    Puma560 => "puma560", "puma560.dh";
+    Panda => "panda", "panda.dh";
+}
+
+/// The arm of `--arm NAME` (generated code) or `--table FILE` (the generic chain).
+pub fn load(arm: Option<ArmName>, table_file: Option<&Path>) -> Result<Box<dyn Model>, Error> {
+    match (arm, table_file) {
+        (Some(arm), _) => Ok(arm.model()),
+        (None, Some(path)) => Ok(Box::new(table::load_chain(path)?)),
+        (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bundled_tables_parse_and_match_the_generated_arms() {
+        for arm in ArmName::value_variants() {
+            let table = table::parse(arm.table_path(), arm.table_text());
+            let chain = table.and_then(|t| table::to_chain(&t));
+            let chain = match chain {
+                Ok(chain) => chain,
+                Err(e) => panic!("{arm:?}: {e}"),
+            };
+            let model = arm.model();
+            assert_eq!(Model::name(&chain), model.name());
+            assert_eq!(Model::dof(&chain), model.dof());
+            let q: Vec<f64> = (0..model.dof()).map(|i| 0.3 + 0.7 * i as f64).collect();
+            let (a, b) = (model.fk(&q), Model::fk(&chain, &q));
+            let (a, b) = (a.map(|p| p.to_row_major()), b.map(|p| p.to_row_major()));
+            match (a, b) {
+                (Ok(a), Ok(b)) => {
+                    for (x, y) in a.iter().zip(&b) {
+                        assert!((x - y).abs() < 1e-12, "{arm:?}: {a:?} vs {b:?}");
+                    }
+                }
+                other => panic!("{arm:?}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn wrong_joint_count_is_an_input_error() {
+        let model = ArmName::Jaco2.model();
+        let message = model.fk(&[0.0; 6]).err().map(|e| e.to_string());
+        assert_eq!(message.as_deref(), Some("expected 7 joint values, got 6"));
+        let mut out = Vec::new();
+        assert!(model.jacobian_into(&[0.0; 8], &mut out).is_err());
+    }
+}

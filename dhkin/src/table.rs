@@ -1,0 +1,116 @@
+//! Table files: read and parse a `.dh` file, and turn the compiler's validated model
+//! ([`dh_codegen::DhTable`]) into the runtime's generic chain ([`DynChain`]).
+
+use std::path::Path;
+
+use dh_codegen::DhTable;
+use dh_codegen::model::{self, Transform};
+use generated_kin::{ChainError, Convention, DynChain, JointKind, JointLimits, Link, Pose};
+
+use crate::error::Error;
+
+/// Parses the text of a table; errors are `origin:line:col: message`, one a line.
+pub fn parse(origin: &str, text: &str) -> Result<DhTable, Error> {
+    dh_codegen::parse::parse_text(text).map_err(|errors| {
+        let lines: Vec<String> = errors.0.iter().map(|e| format!("{origin}:{e}")).collect();
+        if lines.is_empty() {
+            Error::input(format!("{origin}: cannot parse the table"))
+        } else {
+            Error::input(lines.join("\n"))
+        }
+    })
+}
+
+/// Reads the table file at `path`; returns its text.
+pub fn read(path: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Error::io(format!("cannot read `{}`", path.display()), e))
+}
+
+/// Reads and parses the table file at `path`.
+pub fn load(path: &Path) -> Result<DhTable, Error> {
+    parse(&path.display().to_string(), &read(path)?)
+}
+
+/// Reads and parses the table file at `path` and builds its generic chain.
+pub fn load_chain(path: &Path) -> Result<DynChain, Error> {
+    to_chain(&load(path)?).map_err(|e| Error::input(format!("{}: {e}", path.display())))
+}
+
+/// The generic chain of a parsed table: the same rows, limits, base and tool transforms.
+pub fn to_chain(table: &DhTable) -> Result<DynChain, ChainError> {
+    let convention = match table.convention {
+        model::Convention::Standard => Convention::Standard,
+        model::Convention::Modified => Convention::Modified,
+    };
+    let links = table.joints.iter().map(link).collect();
+    let limits = table
+        .joints
+        .iter()
+        .map(|j| {
+            j.limits.map(|l| JointLimits {
+                lower: l.lower,
+                upper: l.upper,
+            })
+        })
+        .collect();
+    DynChain::new(
+        table.name.clone(),
+        convention,
+        links,
+        limits,
+        pose(&table.base),
+        pose(&table.tool),
+    )
+}
+
+/// One D-H row; the column of the joint variable holds its offset.
+fn link(joint: &model::Joint) -> Link {
+    Link {
+        kind: match joint.kind {
+            model::JointKind::Revolute => JointKind::Revolute,
+            model::JointKind::Prismatic => JointKind::Prismatic,
+        },
+        alpha: joint.alpha.value,
+        a: joint.a.value,
+        d: joint.d.value,
+        theta: joint.theta.value,
+    }
+}
+
+/// A fixed transform as a pose (exact where its angles are multiples of pi/2).
+fn pose(transform: &Transform) -> Pose<f64> {
+    let (rotation, translation) = transform.matrix();
+    Pose {
+        rotation,
+        translation,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use generated_kin::arms::Jaco2;
+
+    #[test]
+    fn jaco2_table_converts_to_the_bundled_table() {
+        let text = include_str!("../../arms/jaco2.dh");
+        let chain = parse("jaco2.dh", text).and_then(|t| {
+            to_chain(&t).map_err(|e| Error::input(e.to_string()))
+        });
+        let expected = DynChain::from_table(&Jaco2::TABLE);
+        match (chain, expected) {
+            (Ok(chain), Ok(expected)) => assert_eq!(chain, expected),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn parse_errors_carry_the_origin_and_position() {
+        let message = parse("bad.dh", "arm X {\n    convention: sideways,\n}\n")
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(message.starts_with("bad.dh:2:"), "{message}");
+    }
+}

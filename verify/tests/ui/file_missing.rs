@@ -1,0 +1,3 @@
+generated_kin::arm!(file = "no/such/table.dh");
+
+fn main() {}

@@ -1,0 +1,10 @@
+generated_kin::arm! {
+    arm Bad {
+        convention: distal,
+        joints: {
+            j1: revolute { alpha: 0, a: 0.5, d: 0, theta: q },
+        },
+    }
+}
+
+fn main() {}

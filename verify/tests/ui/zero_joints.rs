@@ -1,0 +1,8 @@
+generated_kin::arm! {
+    arm Bad {
+        convention: modified,
+        joints: {},
+    }
+}
+
+fn main() {}
