@@ -127,13 +127,16 @@ pub struct KChain {
     pub chain: k::SerialChain<f64>,
     /// The fixed tool node at the end (its world transform is cached by `update_transforms`).
     pub tool: k::Node<f64>,
+    /// Every node, base to tool (k's parent links are weak references).
+    pub nodes: Vec<k::Node<f64>>,
 }
 
 impl KChain {
     /// The `k` chain of `table`.
     pub fn from_table<const M: usize>(table: &ArmTable<M>) -> KChain {
         let mut carry = pose_to_iso(&table.base);
-        let mut parent: Option<k::Node<f64>> = None;
+        // k links a child to its parent by a weak reference: keep every node alive.
+        let mut nodes: Vec<k::Node<f64>> = Vec::with_capacity(M + 1);
         for (i, link) in table.links.iter().enumerate() {
             let (head, tail) = match table.convention {
                 Convention::Standard => (
@@ -158,10 +161,10 @@ impl KChain {
                 .origin(carry * head)
                 .joint_type(joint_type)
                 .into_node();
-            if let Some(p) = &parent {
+            if let Some(p) = nodes.last() {
                 node.set_parent(p);
             }
-            parent = Some(node);
+            nodes.push(node);
             carry = rot(kna::Vector3::z_axis(), link.theta) * trans([0.0, 0.0, link.d]) * tail;
         }
         let tool = k::NodeBuilder::new()
@@ -169,11 +172,12 @@ impl KChain {
             .origin(carry * pose_to_iso(&table.tool))
             .joint_type(k::JointType::Fixed)
             .into_node();
-        if let Some(p) = &parent {
+        if let Some(p) = nodes.last() {
             tool.set_parent(p);
         }
         let chain = k::SerialChain::from_end(&tool);
-        KChain { chain, tool }
+        nodes.push(tool.clone());
+        KChain { chain, tool, nodes }
     }
 
     /// The JACO2 of `generated_kin::arms::Jaco2::TABLE` as a `k` chain.

@@ -139,7 +139,8 @@ mod tests {
     fn bundled_tables_parse_and_match_the_generated_arms() {
         for arm in ArmName::value_variants() {
             let table = table::parse(arm.table_path(), arm.table_text());
-            let chain = table.and_then(|t| table::to_chain(&t));
+            let chain =
+                table.and_then(|t| table::to_chain(&t).map_err(|e| Error::input(e.to_string())));
             let chain = match chain {
                 Ok(chain) => chain,
                 Err(e) => panic!("{arm:?}: {e}"),

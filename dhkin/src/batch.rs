@@ -106,9 +106,9 @@ pub fn parse_fields(text: &str, values: &mut Vec<f64>) -> Result<(), Error> {
                 "field {n} is empty (expected a number)"
             )));
         }
-        let value: f64 = field.parse().map_err(|_| {
-            Error::input(format!("field {n}: `{}` is not a number", shown(field)))
-        })?;
+        let value: f64 = field
+            .parse()
+            .map_err(|_| Error::input(format!("field {n}: `{}` is not a number", shown(field))))?;
         if !value.is_finite() {
             return Err(Error::input(format!(
                 "field {n}: `{}` is not finite (NaN and infinite values are not allowed)",
@@ -169,7 +169,10 @@ mod tests {
         let (seen, result) = collect("1,2\n3,x\n5,6\n");
         assert_eq!(seen, vec![vec![1.0, 2.0]]);
         let message = result.err().map(|e| e.to_string());
-        assert_eq!(message.as_deref(), Some("line 2: field 2: `x` is not a number"));
+        assert_eq!(
+            message.as_deref(),
+            Some("line 2: field 2: `x` is not a number")
+        );
     }
 
     #[test]

@@ -1,1 +1,49 @@
-fn main() {}
+//! `dhkin`: the command line of the dhkin kinematics compiler.
+//!
+//! `dhkin fk|jacobian --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--json]` and
+//! `dhkin emit --arm NAME|--table FILE [--counts]`; see `dhkin help`.
+
+mod arms;
+mod batch;
+mod cli;
+mod emit;
+mod error;
+mod eval;
+mod output;
+mod table;
+
+use std::io::{self, BufWriter, Write};
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+use crate::error::Error;
+use crate::eval::Quantity;
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let mut out = BufWriter::with_capacity(1 << 16, io::stdout().lock());
+    let result = run(&cli.command, &mut out);
+    // Flush what was computed before reporting an error, so it is not lost.
+    let flushed = out.flush().map_err(Error::stdout);
+    match result.and(flushed) {
+        Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`dhkin ... | head`): nothing to report.
+        Err(e) if e.is_broken_pipe() => ExitCode::SUCCESS,
+        Err(e) => {
+            for line in e.to_string().lines() {
+                eprintln!("error: {line}");
+            }
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn run(command: &Command, out: &mut impl Write) -> Result<(), Error> {
+    match command {
+        Command::Fk(args) => eval::run(Quantity::Fk, args, out),
+        Command::Jacobian(args) => eval::run(Quantity::Jacobian, args, out),
+        Command::Emit(args) => emit::run(args, out),
+    }
+}

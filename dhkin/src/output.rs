@@ -23,12 +23,23 @@ pub enum Format {
 /// The names of the Jacobian's rows.
 const JACOBIAN_ROWS: [&str; 6] = ["v_x", "v_y", "v_z", "w_x", "w_y", "w_z"];
 
+/// Writes the heading of a text result: the arm and the joint values.
+pub fn heading(out: &mut impl Write, arm: &str, q: &[f64]) -> io::Result<()> {
+    writeln!(out, "{:<16}{arm} ({} joints)", "arm", q.len())?;
+    writeln!(out, "{:<16}{}", "q (rad)", fixed_row(q))
+}
+
 /// Writes a pose. CSV: `R` row-major, then `p` (12 numbers). JSON: `position`, `rotation`
 /// (rows), `euler_xyz` (`R = Rx(a) Ry(b) Rz(c)`).
 pub fn fk(out: &mut impl Write, format: Format, pose: &Pose<f64>) -> io::Result<()> {
     match format {
         Format::Text => {
-            writeln!(out, "{:<16}{}", "position (m)", fixed_row(&pose.translation))?;
+            writeln!(
+                out,
+                "{:<16}{}",
+                "position (m)",
+                fixed_row(&pose.translation)
+            )?;
             for (i, row) in pose.rotation.iter().enumerate() {
                 let label = if i == 0 { "rotation" } else { "" };
                 writeln!(out, "{label:<16}{}", fixed_row(row))?;

@@ -95,9 +95,8 @@ mod tests {
     #[test]
     fn jaco2_table_converts_to_the_bundled_table() {
         let text = include_str!("../../arms/jaco2.dh");
-        let chain = parse("jaco2.dh", text).and_then(|t| {
-            to_chain(&t).map_err(|e| Error::input(e.to_string()))
-        });
+        let chain = parse("jaco2.dh", text)
+            .and_then(|t| to_chain(&t).map_err(|e| Error::input(e.to_string())));
         let expected = DynChain::from_table(&Jaco2::TABLE);
         match (chain, expected) {
             (Ok(chain), Ok(expected)) => assert_eq!(chain, expected),
@@ -111,6 +110,11 @@ mod tests {
             .err()
             .map(|e| e.to_string())
             .unwrap_or_default();
-        assert!(message.starts_with("bad.dh:2:"), "{message}");
+        assert!(
+            message
+                .lines()
+                .any(|l| l.starts_with("bad.dh:2:17: unknown convention")),
+            "{message}"
+        );
     }
 }

@@ -11,6 +11,7 @@
 //! by taking `o_i` after the row's `Tz(d_i)`.
 
 mod frame;
+pub mod singular;
 
 use crate::model::{Convention, DhTable, Elementary, JointKind, Value};
 use crate::sym::{ExprId, Graph};

@@ -83,7 +83,11 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
                 f.constant = f.constant.checked_mul(fb.constant.checked_pow(e)?)?;
                 f.proven_irreducible &= fb.proven_irreducible;
                 out.push((a, e));
-                work.extend(fb.factors.into_iter().map(|(g, k)| (g, k.saturating_mul(e))));
+                work.extend(
+                    fb.factors
+                        .into_iter()
+                        .map(|(g, k)| (g, k.saturating_mul(e))),
+                );
             }
             None => out.push((q, e)),
         }
@@ -101,7 +105,9 @@ fn trig_split(p: &Poly, vars: &VarSet) -> PolyResult<Option<(Poly, Poly)>> {
         return Ok(None);
     }
     for c in p.variables() {
-        let Some(sv) = vars.sin_of_cos(c) else { continue };
+        let Some(sv) = vars.sin_of_cos(c) else {
+            continue;
+        };
         let (cp, sp, one) = (Poly::var(c), Poly::var(sv), Poly::one());
         let cands = [
             Ok(cp.clone()),
@@ -112,10 +118,10 @@ fn trig_split(p: &Poly, vars: &VarSet) -> PolyResult<Option<(Poly, Poly)>> {
         ];
         for cand in cands {
             let (_, f) = cand?.primitive_part()?;
-            if let Some(Some(q)) = soft(div_mod_identity(p, &f, c, vars))? {
-                if !q.is_constant() {
-                    return Ok(Some((f, q)));
-                }
+            if let Some(Some(q)) = soft(div_mod_identity(p, &f, c, vars))?
+                && !q.is_constant()
+            {
+                return Ok(Some((f, q)));
             }
         }
     }
@@ -245,16 +251,16 @@ fn split(q: &Poly, s: &mut Search) -> PolyResult<Split> {
     let Some(&x) = vars.first() else {
         return Ok(Split::Irreducible);
     };
-    if let Some(g) = soft(q.derivative(x).and_then(|d| gcd(q, &d)))? {
-        if let Some(sp) = parts(q, g)? {
-            return Ok(sp);
-        }
+    if let Some(g) = soft(q.derivative(x).and_then(|d| gcd(q, &d)))?
+        && let Some(sp) = parts(q, g)?
+    {
+        return Ok(sp);
     }
     for &x in &vars {
-        if let Some(f) = linear_search(q, x, s)? {
-            if let Some(sp) = parts(q, f)? {
-                return Ok(sp);
-            }
+        if let Some(f) = linear_search(q, x, s)?
+            && let Some(sp) = parts(q, f)?
+        {
+            return Ok(sp);
         }
     }
     Ok(Split::Unknown)
@@ -559,12 +565,13 @@ mod tests {
         // cos(t1 + t2) * sin(t1 + t2) - its own expansion with c^2 rewritten: zero.
         // cos(t1 + t2) * c2, where c2^2 is rewritten and c2 no longer shows in the normal form.
         let (_, s, _) = check("(c1*c2 - s1*s2)*(1 - s1^2 - c1^2 + c2)");
-        assert_eq!(s, "c2*(c1*c2 - s1*s2)");
+        assert_eq!(s, "-c2*(s1*s2 - c1*c2)");
         let (_, s, _) = check("d5*c4*(d4*s3 + c3*d5*c4)");
         assert_eq!(s, "c4*d5*(c3*c4*d5 + d4*s3)");
         let (_, s, _) = check("c4^3*(d4*s3 + c3*d5*c4)");
         assert_eq!(s, "c4^3*(c3*c4*d5 + d4*s3)");
         let (_, s, _) = check("(1 + c1)*(s1 + c1*x)*(s2 - c2)");
+        assert_eq!(s, "(s2 - c2)*(c1 + 1)*(c1*x + s1)", "half-angle factor");
         // s(a)c(a) forms: 2 s1 c1 (c1^2 - s1^2) = sin(4 t1)/2
         let (_, s, _) = check("2*s1*c1*(c1^2 - s1^2)");
         assert_eq!(s, "-2*c1*s1*(2*s1^2 - 1)");
@@ -711,6 +718,131 @@ mod tests {
         ) {
             Ok(f) => assert!(!f.factors.is_empty()),
             Err(e) => assert_eq!(e, PolyError::Overflow),
+        }
+    }
+
+    /// Cross product of polynomial 3-vectors.
+    fn cross(a: &[Poly; 3], b: &[Poly; 3]) -> [Poly; 3] {
+        let m = |x: &Poly, y: &Poly| x.checked_mul(y).unwrap();
+        let d = |i: usize, j: usize| m(&a[i], &b[j]).checked_sub(&m(&a[j], &b[i])).unwrap();
+        [d(1, 2), d(2, 0), d(0, 1)]
+    }
+
+    /// The position Jacobian of the JACO2 wrist centre (standard D-H, all alpha = pi/2, a = 0,
+    /// lengths d1, d3, d4, d5 symbolic) for joints 1-4, and the factored 3x3 minors.
+    #[test]
+    fn jaco2_wrist_centre_minors() {
+        let mut vs = VarSet::new();
+        let ds: Vec<Option<VarId>> = [Some("d1"), None, Some("d3"), Some("d4"), Some("d5")]
+            .iter()
+            .map(|n| n.map(|n| vs.length(n).unwrap()))
+            .collect();
+        let mut rot: Vec<Vec<Poly>> = (0..3)
+            .map(|i| (0..3).map(|j| Poly::int((i == j) as i64)).collect())
+            .collect();
+        let mut origin = [Poly::zero(), Poly::zero(), Poly::zero()];
+        let mut axes = Vec::new();
+        let mut origins = Vec::new();
+        for (j, d) in ds.iter().enumerate() {
+            axes.push([rot[0][2].clone(), rot[1][2].clone(), rot[2][2].clone()]);
+            origins.push(origin.clone());
+            // o_{j+1} = o_j + R_j * [0, 0, d]  (Tz(d) before Rx), R_{j+1} = R_j Rz Rx(pi/2).
+            if let Some(d) = d {
+                for i in 0..3 {
+                    origin[i] = origin[i]
+                        .checked_add(&rot[i][2].checked_mul(&Poly::var(*d)).unwrap())
+                        .unwrap();
+                }
+            }
+            rot = mat_mul(&rot, &link(&mut vs, j + 1)).unwrap();
+        }
+        let wc = origin; // o5, the wrist centre
+        let cols: Vec<[Poly; 3]> = (0..4)
+            .map(|i| {
+                let r = [0, 1, 2].map(|k| wc[k].checked_sub(&origins[i][k]).unwrap());
+                let c = cross(&axes[i], &r);
+                c.map(|x| x.trig_reduce(&vs).unwrap())
+            })
+            .collect();
+        let mut shown = Vec::new();
+        let mut sum_sq = Poly::zero();
+        for skip in 0..4 {
+            let keep: Vec<usize> = (0..4).filter(|&k| k != skip).collect();
+            let m: Vec<Vec<Poly>> = (0..3)
+                .map(|r| keep.iter().map(|&k| cols[k][r].clone()).collect())
+                .collect();
+            let d = determinant(&m, &vs).unwrap();
+            let f = factor(&d, &vs).unwrap();
+            check_against(&d, &f, &vs);
+            assert!(f.proven_irreducible);
+            sum_sq = sum_sq.checked_add(&d.checked_pow(2).unwrap()).unwrap();
+            shown.push(f.display(&vs).to_string());
+        }
+        // Dropping joint 4 leaves the spherical shoulder, which only turns the wrist centre
+        // about a point: that minor vanishes identically. Pin the texts so a change of normal
+        // form or order is noticed.
+        assert_eq!(
+            shown,
+            [
+                "d3*d5*s4*(c3*d5*s4 + d4*s3)",
+                "-d3*d5*s2*s4*(d5*s3*s4 - c3*d4)",
+                "d3*d5*s4*(c2*c3*d5*s4 + c2*d4*s3 - c4*d5*s2 + d3*s2)",
+                "0",
+            ]
+        );
+        // det(J J^T) by Cauchy-Binet: the sum of the squared minors.
+        let g = factor(&sum_sq, &vs).unwrap();
+        check_against(&sum_sq, &g, &vs);
+        assert!(g.display(&vs).to_string().starts_with("d3^2*d5^2*s4^2*("));
+        assert_eq!(g.factors.len(), 4);
+        // TEMP timing
+        let t = std::time::Instant::now();
+        let mut big = Poly::one();
+        for skip in 0..3 {
+            let keep: Vec<usize> = (0..4).filter(|&k| k != skip).collect();
+            let m: Vec<Vec<Poly>> = (0..3).map(|r| keep.iter().map(|&k| cols[k][r].clone()).collect()).collect();
+            big = big.checked_mul(&determinant(&m, &vs).unwrap()).unwrap();
+        }
+        let big = big.checked_mul(&sum_sq).unwrap().trig_reduce(&vs).unwrap();
+        let fb = factor(&big, &vs).unwrap();
+        eprintln!("TEMP {} terms -> {} in {:?}", big.len(), fb.display(&vs), t.elapsed());
+        let t = std::time::Instant::now();
+        let irr = sum_sq.checked_mul(&sum_sq).unwrap().checked_add(&Poly::var(vs.lookup("d1").unwrap())).unwrap().trig_reduce(&vs).unwrap();
+        let fi = factor(&irr, &vs).unwrap();
+        eprintln!("TEMP {} terms -> {} factors proven {} in {:?}", irr.len(), fi.factors.len(), fi.proven_irreducible, t.elapsed());
+    }
+
+    #[test]
+    fn plain_products_of_linear_forms_factor_completely() {
+        let mut rng = Rng(7);
+        for round in 0..30 {
+            let mut vs = VarSet::new();
+            let ids: Vec<VarId> = ["x", "y", "z", "w"]
+                .iter()
+                .map(|n| vs.other(n).unwrap())
+                .collect();
+            let mut p = Poly::int(rng.int(1, 6));
+            let mut count = 0;
+            for _ in 0..rng.int(2, 4) {
+                let mut f = Poly::int(rng.int(-3, 3));
+                for &v in &ids {
+                    let c = Rational::int(rng.int(-2, 2));
+                    f = f
+                        .checked_add(&Poly::var(v).checked_scale(c).unwrap())
+                        .unwrap();
+                }
+                if !f.is_constant() {
+                    count += 1;
+                }
+                p = p.checked_mul(&f).unwrap();
+            }
+            let f = factor_plain(&p).unwrap();
+            assert_eq!(f.expand().unwrap(), p);
+            if !p.is_zero() {
+                let n: u32 = f.factors.iter().map(|x| x.1).sum();
+                assert_eq!(n, count, "round {round}: {}", f.display(&vs));
+                assert!(f.proven_irreducible);
+            }
         }
     }
 }

@@ -18,9 +18,10 @@ pub fn mat_mul(a: &[Vec<Poly>], b: &[Vec<Poly>]) -> PolyResult<Vec<Vec<Poly>>> {
         let mut orow = Vec::with_capacity(cols);
         for j in 0..cols {
             let mut acc = Poly::zero();
-            for (k, x) in row.iter().enumerate() {
-                if !x.is_zero() && !b[k][j].is_zero() {
-                    acc = acc.checked_add(&x.checked_mul(&b[k][j])?)?;
+            for (x, brow) in row.iter().zip(b) {
+                let y = &brow[j];
+                if !x.is_zero() && !y.is_zero() {
+                    acc = acc.checked_add(&x.checked_mul(y)?)?;
                 }
             }
             orow.push(acc);
@@ -67,7 +68,7 @@ pub fn determinant(m: &[Vec<Poly>], vars: &VarSet) -> PolyResult<Poly> {
             let sub = &minors[mask & !(1 << j)];
             if !x.is_zero() && !sub.is_zero() {
                 let t = x.checked_mul(sub)?;
-                acc = if pos % 2 == 0 {
+                acc = if pos.is_multiple_of(2) {
                     acc.checked_add(&t)?
                 } else {
                     acc.checked_sub(&t)?

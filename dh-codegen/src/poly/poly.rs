@@ -1,6 +1,5 @@
 //! Sparse multivariate polynomials with rational coefficients.
 
-use super::monomial::powu;
 use super::{Monomial, PolyError, PolyResult, Rational, VarId, VarSet};
 use core::cmp::Ordering;
 use std::collections::{BTreeMap, BTreeSet};
@@ -281,11 +280,11 @@ impl Poly {
             let mut base = m.clone();
             let mut extra: Vec<(VarId, u32)> = Vec::new();
             for (v, e) in m.exponents() {
-                if e >= 2 {
-                    if let Some(s) = vars.sin_of_cos(v) {
-                        base = base.with_exponent(v, e % 2);
-                        extra.push((s, e / 2));
-                    }
+                if e >= 2
+                    && let Some(s) = vars.sin_of_cos(v)
+                {
+                    base = base.with_exponent(v, e % 2);
+                    extra.push((s, e / 2));
                 }
             }
             if extra.is_empty() {
@@ -294,14 +293,15 @@ impl Poly {
             }
             let mut t = Poly::term(base, *c);
             for key in extra {
-                if !cache.contains_key(&key) {
-                    let one_minus_s2 =
-                        Poly::one().checked_sub(&Poly::var(key.0).checked_pow(2)?)?;
-                    cache.insert(key, one_minus_s2.checked_pow(key.1)?);
-                }
-                if let Some(f) = cache.get(&key) {
-                    t = t.checked_mul(f)?;
-                }
+                let f = match cache.entry(key) {
+                    std::collections::btree_map::Entry::Occupied(e) => e.into_mut(),
+                    std::collections::btree_map::Entry::Vacant(e) => {
+                        let one_minus_s2 =
+                            Poly::one().checked_sub(&Poly::var(key.0).checked_pow(2)?)?;
+                        e.insert(one_minus_s2.checked_pow(key.1)?)
+                    }
+                };
+                t = t.checked_mul(f)?;
             }
             for (mm, cc) in t.terms {
                 add_term(&mut out, mm, cc)?;
@@ -381,13 +381,13 @@ impl Poly {
                 return Ok(None);
             }
         }
-        if d.len() == 1 {
-            if let Some((m, c)) = d.leading_term() {
-                let Some(q) = self.div_monomial(m) else {
-                    return Ok(None);
-                };
-                return Ok(Some(q.checked_scale(c.checked_recip()?)?));
-            }
+        if d.len() == 1
+            && let Some((m, c)) = d.leading_term()
+        {
+            let Some(q) = self.div_monomial(m) else {
+                return Ok(None);
+            };
+            return Ok(Some(q.checked_scale(c.checked_recip()?)?));
         }
         Ok(self.divide(d, true)?.map(|(q, _)| q))
     }

@@ -1,0 +1,130 @@
+//! From factored minors to singular conditions: which factor zeros which minor, the minimal
+//! combinations of factors that zero every minor of a block, and their classes.
+
+use super::chain::Symbols;
+use super::{Analysis, Factor, Factored, Minor, Wrist};
+use std::collections::BTreeSet;
+
+/// The kind of a singular configuration, as the paper sorts them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Class {
+    /// External (workspace boundary): the wrist centre at the edge of its reach, a factor of
+    /// one joint alone (the JACO2's elbow stretched, `s4 = 0`).
+    Boundary,
+    /// Internal: shoulder-elbow combinations inside the workspace.
+    Internal,
+    /// Wrist: conditions that involve the wrist factor `det(J22)`.
+    Wrist,
+}
+
+impl Class {
+    /// The lowercase name used in reports and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Class::Boundary => "boundary",
+            Class::Internal => "internal",
+            Class::Wrist => "wrist",
+        }
+    }
+}
+
+/// A combination of factors whose simultaneous vanishing makes the end Jacobian lose rank.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Condition {
+    /// Indices into [`Analysis::factors`]: all of them zero.
+    pub factors: Vec<usize>,
+    /// Its class.
+    pub class: Class,
+}
+
+/// The non-constant factors of a minor: the ways it can vanish. `None` for a minor that is
+/// identically zero (it vanishes everywhere and constrains nothing).
+fn zero_set(m: &Minor, factors: &[Factor]) -> Option<BTreeSet<usize>> {
+    if m.value.constant.is_zero() {
+        return None;
+    }
+    Some(m.value.factors.iter().map(|&(i, _)| i).filter(|&i| !factors[i].is_constant()).collect())
+}
+
+/// Whether the factors can vanish together: not both the sine and the cosine of one angle.
+fn feasible(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
+    let single: Vec<_> = set
+        .iter()
+        .filter_map(|&i| {
+            let vars = factors[i].poly.variables();
+            (vars.len() == 1 && factors[i].poly.len() == 1).then(|| vars.into_iter().next())
+        })
+        .flatten()
+        .collect();
+    !single.iter().any(|&a| single.iter().any(|&b| symbols.vars.sin_of_cos(b) == Some(a)))
+}
+
+/// The minimal combinations (up to `max` factors) that hit every zero set: each set contains
+/// one of the combination's factors. Smallest first, deterministic.
+fn minimal_hitting_sets(
+    sets: &[BTreeSet<usize>],
+    factors: &[Factor],
+    symbols: &Symbols,
+    max: usize,
+) -> Vec<Vec<usize>> {
+    let candidates: Vec<usize> = sets.iter().flatten().copied().collect::<BTreeSet<_>>().into_iter().collect();
+    let mut found: Vec<Vec<usize>> = Vec::new();
+    for size in 1..=max.min(candidates.len()) {
+        for combo in super::wrist::subsets(candidates.len(), size) {
+            let combo: Vec<usize> = combo.iter().map(|&i| candidates[i]).collect();
+            if found.iter().any(|f| f.iter().all(|x| combo.contains(x))) {
+                continue;
+            }
+            if sets.iter().all(|s| s.iter().any(|x| combo.contains(x))) && feasible(&combo, factors, symbols) {
+                found.push(combo);
+            }
+        }
+    }
+    found
+}
+
+/// The conditions of a wrist arm: the position conditions (`J11` rank loss) and every
+/// condition for the end Jacobian, classified.
+pub(super) fn derive(symbols: &Symbols, factors: &[Factor], w: &Wrist) -> (Vec<Condition>, Vec<Vec<usize>>) {
+    let position_sets: Vec<_> = w.minors.iter().filter_map(|m| zero_set(m, factors)).collect();
+    let position = minimal_hitting_sets(&position_sets, factors, symbols, 3);
+    let full_sets: Vec<_> = w.full_minors.iter().filter_map(|m| zero_set(m, factors)).collect();
+    let wrist_factors: BTreeSet<usize> = w.det_j22.factors.iter().map(|&(i, _)| i).collect();
+    let conditions = minimal_hitting_sets(&full_sets, factors, symbols, 3)
+        .into_iter()
+        .map(|set| {
+            let class = if set.iter().any(|i| wrist_factors.contains(i)) {
+                Class::Wrist
+            } else if set.len() == 1 && factors[set[0]].joints.len() == 1 {
+                Class::Boundary
+            } else {
+                Class::Internal
+            };
+            Condition { factors: set, class }
+        })
+        .collect();
+    (conditions, position)
+}
+
+/// `constant * f1 * f2^2 ...` as text, factors in parentheses where they are sums.
+pub(super) fn factored_text(a: &Analysis, f: &Factored) -> String {
+    if f.constant.is_zero() {
+        return "0".into();
+    }
+    let mut parts = Vec::new();
+    let c = f.constant;
+    let sign = if c.is_negative() { "-" } else { "" };
+    let abs = c.abs();
+    if !abs.is_one() {
+        parts.push(format!("{abs}"));
+    }
+    for &(i, e) in &f.factors {
+        let t = &a.factors[i].text;
+        let t = if a.factors[i].poly.len() > 1 { format!("({t})") } else { t.clone() };
+        parts.push(if e > 1 { format!("{t}^{e}") } else { t });
+    }
+    if parts.is_empty() {
+        parts.push("1".into());
+    }
+    format!("{sign}{}", parts.join("*"))
+}

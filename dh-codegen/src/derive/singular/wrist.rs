@@ -1,0 +1,146 @@
+//! Spherical-wrist detection and the blocks of the wrist-centre Jacobian.
+
+use super::chain::{frames_in, PFrame, Symbols};
+use super::{file_factors, Factor, Minor, Wrist};
+use crate::model::{Convention, DhTable};
+use crate::poly::{determinant, Poly, PolyResult, VarSet};
+
+/// The axis of joint `j` (0-based) in the given frames: `(direction, a point on it)`.
+/// Standard D-H: joint `j+1` turns about `z_j` through `o_j`; modified: about `z_{j+1}`.
+fn axis(frames: &[PFrame], convention: Convention, j: usize) -> ([Poly; 3], [Poly; 3]) {
+    let f = match convention {
+        Convention::Standard => &frames[j],
+        Convention::Modified => &frames[j + 1],
+    };
+    (f.axis(2), f.p.clone())
+}
+
+fn sub3(a: &[Poly; 3], b: &[Poly; 3]) -> PolyResult<[Poly; 3]> {
+    Ok([a[0].checked_sub(&b[0])?, a[1].checked_sub(&b[1])?, a[2].checked_sub(&b[2])?])
+}
+
+fn cross(a: &[Poly; 3], b: &[Poly; 3], vars: &VarSet) -> PolyResult<[Poly; 3]> {
+    let c = |i: usize, j: usize| -> PolyResult<Poly> {
+        a[i].checked_mul(&b[j])?.checked_sub(&a[j].checked_mul(&b[i])?)?.trig_reduce(vars)
+    };
+    Ok([c(1, 2)?, c(2, 0)?, c(0, 1)?])
+}
+
+/// Whether `w` lies on the axis `(z, o)` for every configuration: `(w - o) x z == 0`
+/// identically, decided on the exact normal forms.
+fn on_axis(w: &[Poly; 3], z: &[Poly; 3], o: &[Poly; 3], vars: &VarSet) -> PolyResult<bool> {
+    Ok(cross(&sub3(w, o)?, z, vars)?.iter().all(Poly::is_zero))
+}
+
+/// The spherical wrist of `table`, if its last three axes meet in one point for every `q`
+/// and are not parallel (`det(J22)` not identically zero), with the blocks, minors and
+/// determinants. Factors found are filed into `factors`.
+pub(super) fn analyse(
+    table: &DhTable,
+    symbols: &Symbols,
+    links: &[PFrame],
+    factors: &mut Vec<Factor>,
+) -> PolyResult<Option<Wrist>> {
+    let n = links.len();
+    if n < 6 {
+        // J11 needs three arm columns for its 3x3 minors.
+        return Ok(None);
+    }
+    let vars = &symbols.vars;
+    let base_frames = frames_in(links, 0, vars)?;
+    let wrist_axes: Vec<_> = (n - 3..n).map(|j| axis(&base_frames, table.convention, j)).collect();
+    // The candidate centres: the frame origins around the wrist.
+    let mut centre = None;
+    for c in n.saturating_sub(4)..=n {
+        let w = &base_frames[c].p;
+        let mut all = true;
+        for (z, o) in &wrist_axes {
+            all &= on_axis(w, z, o, vars)?;
+        }
+        if all {
+            centre = Some(c);
+            break;
+        }
+    }
+    let Some(centre) = centre else { return Ok(None) };
+
+    // Express the blocks in the frame that makes J11 simplest; minors do not depend on it.
+    let mut best: Option<(usize, usize, Vec<PFrame>)> = None;
+    for k in 0..=n {
+        let frames = frames_in(links, k, vars)?;
+        let w = frames[centre].p.clone();
+        let mut size = 0;
+        for j in 0..n - 3 {
+            let (z, o) = axis(&frames, table.convention, j);
+            size += cross(&z, &sub3(&w, &o)?, vars)?.iter().map(Poly::len).sum::<usize>();
+        }
+        if best.as_ref().is_none_or(|b| size < b.1) {
+            best = Some((k, size, frames));
+        }
+    }
+    let Some((frame, _, frames)) = best else { return Ok(None) };
+    let w = frames[centre].p.clone();
+    let mut j11 = Vec::with_capacity(n - 3);
+    let mut j21 = Vec::with_capacity(n - 3);
+    for j in 0..n - 3 {
+        let (z, o) = axis(&frames, table.convention, j);
+        j11.push(cross(&z, &sub3(&w, &o)?, vars)?);
+        j21.push(z);
+    }
+    let j22 = [0, 1, 2].map(|i| axis(&frames, table.convention, n - 3 + i).0);
+
+    let det_j22 = determinant(&columns_to_rows(&j22.to_vec()), vars)?;
+    if det_j22.is_zero() {
+        // Parallel wrist axes: not a spherical wrist in the useful sense.
+        return Ok(None);
+    }
+    let det_j22 = file_factors(&det_j22, symbols, factors)?;
+
+    let mut minors = Vec::new();
+    for cols in subsets(n - 3, 3) {
+        let m: Vec<[Poly; 3]> = cols.iter().map(|&c| j11[c].clone()).collect();
+        let d = determinant(&columns_to_rows(&m), vars)?;
+        minors.push(Minor { columns: cols, value: file_factors(&d, symbols, factors)? });
+    }
+
+    // Maximal minors of Jw = [[J11, 0], [J21, J22]] (6 x N).
+    let column = |j: usize| -> Vec<Poly> {
+        if j < n - 3 {
+            j11[j].iter().chain(&j21[j]).cloned().collect()
+        } else {
+            let z = &j22[j - (n - 3)];
+            [Poly::zero(), Poly::zero(), Poly::zero()].iter().chain(z).cloned().collect()
+        }
+    };
+    let mut full_minors = Vec::new();
+    for cols in subsets(n, 6) {
+        let rows: Vec<Vec<Poly>> =
+            (0..6).map(|r| cols.iter().map(|&c| column(c)[r].clone()).collect()).collect();
+        let d = determinant(&rows, vars)?;
+        full_minors.push(Minor { columns: cols, value: file_factors(&d, symbols, factors)? });
+    }
+    Ok(Some(Wrist { centre_frame: centre, frame, j11, j21, j22, minors, det_j22, full_minors }))
+}
+
+fn columns_to_rows(cols: &[[Poly; 3]]) -> Vec<Vec<Poly>> {
+    (0..3).map(|r| cols.iter().map(|c| c[r].clone()).collect()).collect()
+}
+
+/// The `k`-subsets of `0..n` in lexicographic order.
+pub(super) fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut cur = Vec::with_capacity(k);
+    fn rec(start: usize, n: usize, k: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if cur.len() == k {
+            out.push(cur.clone());
+            return;
+        }
+        for i in start..n {
+            cur.push(i);
+            rec(i + 1, n, k, cur, out);
+            cur.pop();
+        }
+    }
+    rec(0, n, k, &mut cur, &mut out);
+    out
+}

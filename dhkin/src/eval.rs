@@ -1,0 +1,99 @@
+//! `dhkin fk` and `dhkin jacobian`: one configuration (`--deg`, `--rad`) or a stream of them
+//! (`--input`), on a bundled arm or a table file.
+
+use std::io::{self, Write};
+
+use generated_kin::Pose;
+
+use crate::arms::{self, Model};
+use crate::batch;
+use crate::cli::EvalArgs;
+use crate::error::Error;
+use crate::output::{self, Format};
+
+/// What to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// The base-to-tool pose.
+    Fk,
+    /// The geometric Jacobian.
+    Jacobian,
+}
+
+/// Runs `fk` or `jacobian` with `args`, writing to `out`.
+pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<(), Error> {
+    let model = arms::load(args.arm.arm, args.arm.table.as_deref())?;
+    let joints = &args.joints;
+    let single = match (&joints.deg, &joints.rad) {
+        (Some(deg), _) => Some(("--deg", deg, true)),
+        (None, Some(rad)) => Some(("--rad", rad, false)),
+        (None, None) => None,
+    };
+    let mut eval = Evaluator {
+        model: model.as_ref(),
+        quantity,
+        scratch: Vec::new(),
+    };
+    if let Some((flag, list, degrees)) = single {
+        let mut q = batch::parse_list(flag, list)?;
+        if degrees {
+            q.iter_mut().for_each(|v| *v = v.to_radians());
+        }
+        let format = if args.json {
+            Format::Json
+        } else {
+            Format::Text
+        };
+        return eval.write(out, format, &q).map_err(|e| e.context(flag));
+    }
+    let Some(path) = &joints.input else {
+        return Err(Error::input(
+            "give joint values: --deg, --rad or --input FILE",
+        ));
+    };
+    let input = batch::open(path)?;
+    let format = if args.json { Format::Json } else { Format::Csv };
+    batch::for_each_line(input, |q| eval.write(out, format, q))?;
+    Ok(())
+}
+
+/// Computes and writes one result at a time, reusing its buffer.
+struct Evaluator<'a> {
+    model: &'a dyn Model,
+    quantity: Quantity,
+    /// The Jacobian's entries, row-major.
+    scratch: Vec<f64>,
+}
+
+impl Evaluator<'_> {
+    /// Computes the result at `q`, then writes it (nothing is written for a bad `q`).
+    fn write(&mut self, out: &mut impl Write, format: Format, q: &[f64]) -> Result<(), Error> {
+        let pose = match self.quantity {
+            Quantity::Fk => Some(self.model.fk(q)?),
+            Quantity::Jacobian => {
+                self.scratch.clear();
+                self.model.jacobian_into(q, &mut self.scratch)?;
+                None
+            }
+        };
+        self.print(out, format, q, pose.as_ref())
+            .map_err(Error::stdout)
+    }
+
+    /// Writes the pose, if given, else the Jacobian in `scratch`.
+    fn print(
+        &self,
+        out: &mut impl Write,
+        format: Format,
+        q: &[f64],
+        pose: Option<&Pose<f64>>,
+    ) -> io::Result<()> {
+        if format == Format::Text {
+            output::heading(out, self.model.name(), q)?;
+        }
+        match pose {
+            Some(pose) => output::fk(out, format, pose),
+            None => output::jacobian(out, format, &self.scratch, self.model.dof()),
+        }
+    }
+}

@@ -1,0 +1,340 @@
+//! The `dhkin` binary, run as scripts run it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+use std::io::Write;
+
+const HOME_DEG: &str = "283.24,162.71,0,43.58,265.23,257.52,288.14";
+const JACO2_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../arms/jaco2.dh");
+
+fn dhkin(args: &[&str]) -> Output {
+    match Command::new(env!("CARGO_BIN_EXE_dhkin"))
+        .args(args)
+        .output()
+    {
+        Ok(output) => output,
+        Err(e) => panic!("cannot run dhkin: {e}"),
+    }
+}
+
+/// Runs dhkin with `stdin` as its standard input.
+fn dhkin_stdin(args: &[&str], stdin: &str) -> Output {
+    let mut child = match Command::new(env!("CARGO_BIN_EXE_dhkin"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+    {
+        Ok(child) => child,
+        Err(e) => panic!("cannot run dhkin: {e}"),
+    };
+    if let Some(mut input) = child.stdin.take() {
+        assert!(input.write_all(stdin.as_bytes()).is_ok());
+    }
+    match child.wait_with_output() {
+        Ok(output) => output,
+        Err(e) => panic!("dhkin failed: {e}"),
+    }
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// Writes `contents` to a fresh file in the test's temporary directory.
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("dhkin-cli-{}-{name}", std::process::id()));
+    assert!(std::fs::write(&path, contents).is_ok());
+    path
+}
+
+fn path_str(path: &std::path::Path) -> &str {
+    path.to_str().unwrap_or_default()
+}
+
+fn numbers(text: &str) -> Vec<f64> {
+    text.split([',', ' '])
+        .filter(|f| !f.is_empty())
+        .map(|f| match f.parse() {
+            Ok(v) => v,
+            Err(_) => panic!("not a number: {f:?} in {text:?}"),
+        })
+        .collect()
+}
+
+/// The numbers after `label` on the line that starts with it.
+fn labelled(text: &str, label: &str) -> Vec<f64> {
+    match text.lines().find_map(|l| l.strip_prefix(label)) {
+        Some(rest) => numbers(rest.trim()),
+        None => panic!("no line {label:?} in\n{text}"),
+    }
+}
+
+fn assert_close(a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() <= tol, "{a:?} vs {b:?}");
+    }
+}
+
+/// Some JACO2 configurations, one a line, radians.
+const CONFIGS: &str = "\
+4.943471,2.839825,0,0.760614,4.629137,4.494572,5.028992
+0,0,0,0,0,0,0
+0.1,-0.2,0.3,-0.4,0.5,-0.6,0.7
+-3,2.5,1e-3,3.1,-1.2,2,6.2
+";
+
+#[test]
+fn jaco2_home_pose() {
+    let output = dhkin(&["fk", "--arm", "jaco2", "--deg", HOME_DEG]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_close(
+        &labelled(&text, "position (m)"),
+        &[0.2113, -0.2656, 0.5065],
+        5e-5,
+    );
+    assert_close(
+        &labelled(&text, "euler_xyz (rad)"),
+        &[1.6477, 1.1081, 0.1282],
+        5e-5,
+    );
+    assert!(text.contains("rotation"), "{text}");
+}
+
+#[test]
+fn batch_stops_at_the_first_bad_line() {
+    let input =
+        "0,0,0,0,0,0,0\n0.1,0.2,0.3,0.4,0.5,0.6,0.7\n1,2,3,4,5,6,7\n1,2,3,4,5,6\n0,0,0,0,0,0,0\n";
+    let file = temp_file("bad-line.csv", input);
+    let output = dhkin(&["fk", "--arm", "jaco2", "--input", path_str(&file)]);
+    assert_eq!(output.status.code(), Some(2));
+    let out = stdout(&output);
+    assert_eq!(out.lines().count(), 3, "{out}");
+    for line in out.lines() {
+        assert_eq!(numbers(line).len(), 12, "{line}");
+    }
+    let err = stderr(&output);
+    assert!(
+        err.contains("error: line 4: expected 7 joint values, got 6"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_fields_are_named() {
+    for (line, expect) in [
+        ("0,0,0,x,0,0,0", "line 2: field 4: `x` is not a number"),
+        ("0,0,0,0,NaN,0,0", "line 2: field 5: `NaN` is not finite"),
+        ("0,0,0,0,0,inf,0", "line 2: field 6: `inf` is not finite"),
+        ("0,0,0,0,0,0,", "line 2: field 7 is empty"),
+    ] {
+        let output = dhkin_stdin(
+            &["jacobian", "--arm", "jaco2", "--input", "-"],
+            &format!("0,0,0,0,0,0,0\n{line}\n"),
+        );
+        assert_eq!(output.status.code(), Some(2), "{line}");
+        assert_eq!(stdout(&output).lines().count(), 1, "{line}");
+        assert!(stderr(&output).contains(expect), "{}", stderr(&output));
+    }
+}
+
+#[test]
+fn crlf_comments_blank_lines_and_no_final_newline() {
+    let lf = dhkin_stdin(&["fk", "--arm", "jaco2", "--input", "-"], CONFIGS);
+    assert!(lf.status.success(), "{}", stderr(&lf));
+    let crlf_input = format!(
+        "# JACO2 configurations\r\n\r\n{}",
+        CONFIGS.trim_end().replace('\n', "\r\n   \r\n")
+    );
+    let file = temp_file("crlf.csv", &crlf_input);
+    let crlf = dhkin(&["fk", "--arm", "jaco2", "--input", path_str(&file)]);
+    assert!(crlf.status.success(), "{}", stderr(&crlf));
+    assert_eq!(stdout(&lf).lines().count(), 4);
+    assert_eq!(stdout(&lf), stdout(&crlf));
+}
+
+#[test]
+fn batch_is_full_precision() {
+    let csv = dhkin_stdin(&["fk", "--arm", "jaco2", "--input", "-"], CONFIGS);
+    let json = dhkin_stdin(&["fk", "--arm", "jaco2", "--input", "-", "--json"], CONFIGS);
+    assert!(csv.status.success() && json.status.success());
+    for (line, object) in stdout(&csv).lines().zip(stdout(&json).lines()) {
+        let object: serde_json::Value = match serde_json::from_str(object) {
+            Ok(v) => v,
+            Err(e) => panic!("{e}: {object}"),
+        };
+        let values = numbers(line);
+        let p: Vec<f64> = (0..3)
+            .map(|i| object["position"][i].as_f64().unwrap_or(f64::NAN))
+            .collect();
+        // Both are shortest round-trip representations: equal bit for bit.
+        assert_eq!(&values[9..12], p.as_slice());
+    }
+}
+
+#[test]
+fn json_output() {
+    let output = dhkin(&["fk", "--arm", "jaco2", "--deg", HOME_DEG, "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_eq!(text.lines().count(), 1);
+    let value: serde_json::Value = match serde_json::from_str(&text) {
+        Ok(v) => v,
+        Err(e) => panic!("{e}: {text}"),
+    };
+    let array = |key: &str| value[key].as_array().map(Vec::len);
+    assert_eq!(array("position"), Some(3));
+    assert_eq!(array("euler_xyz"), Some(3));
+    assert_eq!(array("rotation"), Some(3));
+    assert_eq!(value["rotation"][2].as_array().map(Vec::len), Some(3));
+    let x = value["position"][0].as_f64().unwrap_or(f64::NAN);
+    assert!((x - 0.2113).abs() < 5e-5, "{x}");
+
+    let output = dhkin_stdin(
+        &["jacobian", "--arm", "jaco2", "--input", "-", "--json"],
+        CONFIGS,
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_eq!(text.lines().count(), 4);
+    for line in text.lines() {
+        let value: serde_json::Value = match serde_json::from_str(line) {
+            Ok(v) => v,
+            Err(e) => panic!("{e}: {line}"),
+        };
+        let rows = value["rows"]
+            .as_array()
+            .map(Vec::as_slice)
+            .unwrap_or_default();
+        assert_eq!(rows.len(), 6);
+        assert!(rows.iter().all(|r| r.as_array().map(Vec::len) == Some(7)));
+    }
+}
+
+#[test]
+fn jacobian_batch_has_6n_numbers() {
+    let output = dhkin_stdin(&["jacobian", "--arm", "jaco2", "--input", "-"], CONFIGS);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_eq!(text.lines().count(), 4);
+    assert!(text.lines().all(|l| numbers(l).len() == 42), "{text}");
+}
+
+#[test]
+fn table_file_matches_the_generated_arm() {
+    for command in ["fk", "jacobian"] {
+        let arm = dhkin_stdin(&[command, "--arm", "jaco2", "--input", "-"], CONFIGS);
+        let table = dhkin_stdin(&[command, "--table", JACO2_TABLE, "--input", "-"], CONFIGS);
+        assert!(arm.status.success(), "{}", stderr(&arm));
+        assert!(table.status.success(), "{}", stderr(&table));
+        let (arm, table) = (stdout(&arm), stdout(&table));
+        assert_eq!(arm.lines().count(), 4);
+        assert_eq!(arm.lines().count(), table.lines().count());
+        for (a, t) in arm.lines().zip(table.lines()) {
+            assert_close(&numbers(a), &numbers(t), 1e-12);
+        }
+    }
+    // The relative path from the crate directory (the tests' working directory) works too.
+    let output = dhkin(&["fk", "--table", "../arms/jaco2.dh", "--deg", HOME_DEG]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let position = labelled(&stdout(&output), "position (m)");
+    assert_close(&position, &[0.2113, -0.2656, 0.5065], 5e-5);
+}
+
+#[test]
+fn malformed_table_reports_line_and_column() {
+    let file = temp_file(
+        "bad.dh",
+        "arm Bad {\n    convention: sideways,\n    joints: {},\n}\n",
+    );
+    let output = dhkin(&["fk", "--table", path_str(&file), "--rad", "0"]);
+    assert!(!output.status.success());
+    assert!(stdout(&output).is_empty());
+    let err = stderr(&output);
+    let prefix = format!("error: {}:2:", file.display());
+    assert!(err.lines().any(|l| l.starts_with(&prefix)), "{err}");
+
+    let missing = dhkin(&["fk", "--table", "no/such/table.dh", "--rad", "0"]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(stderr(&missing).contains("no/such/table.dh"));
+}
+
+#[test]
+fn wrong_joint_count_and_unknown_arm() {
+    let output = dhkin(&["fk", "--arm", "jaco2", "--deg", "1,2,3,4,5,6"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(stdout(&output).is_empty());
+    assert!(
+        stderr(&output).contains("--deg: expected 7 joint values, got 6"),
+        "{}",
+        stderr(&output)
+    );
+
+    let output = dhkin(&["fk", "--arm", "ur5", "--rad", "0"]);
+    assert!(!output.status.success());
+    let err = stderr(&output);
+    for name in ["jaco2", "puma560", "panda"] {
+        assert!(err.contains(name), "{err}");
+    }
+}
+
+#[test]
+fn negative_values_on_the_command_line() {
+    let output = dhkin(&["fk", "--arm", "puma560", "--rad", "-0.5,0.1,-1,0,0,0"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+}
+
+#[test]
+fn emit_prints_rust_with_counts() {
+    let output = dhkin(&["emit", "--arm", "jaco2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let code = stdout(&output);
+    assert!(code.starts_with("// Generated by `dhkin emit`"), "{code}");
+    assert!(code.contains("pub fn fk_jacobian"));
+    if let Err(e) = syn::parse_file(&code) {
+        panic!("emitted code does not parse: {e}");
+    }
+
+    let output = dhkin(&["emit", "--arm", "jaco2", "--counts"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let counts = stdout(&output);
+    assert!(!counts.contains("pub fn"), "{counts}");
+    let ops = generated_kin::arms::Jaco2::FK_OPS;
+    let fk = numbers(
+        counts
+            .lines()
+            .find_map(|l| l.strip_prefix("fk "))
+            .unwrap_or_default(),
+    );
+    let expect = [
+        ops.add,
+        ops.mul,
+        ops.div,
+        ops.neg,
+        ops.arithmetic(),
+        ops.sin_cos,
+        ops.sqrt,
+    ];
+    let expect: Vec<f64> = expect.iter().map(|&v| f64::from(v)).collect();
+    assert_eq!(fk, expect, "{counts}");
+
+    // A table file gives the same code.
+    let from_file = dhkin(&["emit", "--table", JACO2_TABLE]);
+    assert!(from_file.status.success(), "{}", stderr(&from_file));
+    let body = |s: &str| {
+        s.lines()
+            .filter(|l| !l.starts_with("// "))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&stdout(&from_file)), body(&code));
+}
