@@ -235,12 +235,12 @@ fn max_abs_diff<'a>(
     })
 }
 
-/// Largest absolute difference of two poses (rotation entries and translation).
+/// Largest absolute difference of two poses (rotation entries and translation); never NaN.
 pub fn pose_diff(a: &Pose<f64>, b: &Pose<f64>) -> f64 {
     max_abs_diff(&a.to_row_major(), &b.to_row_major())
 }
 
-/// Largest absolute difference of two Jacobians.
+/// Largest absolute difference of two Jacobians; never NaN.
 pub fn jacobian_diff<const M: usize>(a: &Jacobian<f64, M>, b: &Jacobian<f64, M>) -> f64 {
     max_abs_diff(a.iter().flatten(), b.iter().flatten())
 }
@@ -310,7 +310,7 @@ pub fn check_jaco2_agreement(
             ("k_crate fk_jacobian", pose_diff(&kb_pose, &g_pose), Some(1)),
         ];
         for (what, d, slot) in fk_pairs {
-            if !(d <= FK_TOL) {
+            if d > FK_TOL {
                 return Err(format!(
                     "JACO2 baseline disagrees: {what} differs from generated fk by {d:.3e} \
                      (tol {FK_TOL:.0e}) at input {i}, q = {q:?}"
@@ -346,7 +346,7 @@ pub fn check_jaco2_agreement(
             ),
         ];
         for (what, d, slot) in jac_pairs {
-            if !(d <= JAC_TOL) {
+            if d > JAC_TOL {
                 return Err(format!(
                     "JACO2 baseline disagrees: {what} differs from generated jacobian by {d:.3e} \
                      (tol {JAC_TOL:.0e}) at input {i}, q = {q:?}"
@@ -390,48 +390,87 @@ pub fn criterion_home() -> PathBuf {
     }
 }
 
-/// One benchmark's estimates from `<home>/<group>/<function>/new/estimates.json`, in ns per
-/// iteration of the benchmark routine.
+/// One benchmark's results from `<home>/<group>/<function>/new/`, in ns per iteration of the
+/// benchmark routine (one loop over all inputs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
-    /// The median of the sample times per iteration.
+    /// The median of the sample times per iteration (`estimates.json`).
     pub median_ns: f64,
     /// The slope of the linear regression (criterion's headline figure), if present.
     pub slope_ns: Option<f64>,
     /// The mean.
     pub mean_ns: f64,
+    /// The fastest sample's time per iteration (`sample.json`: min of `times / iters`), if the
+    /// file is there: on a shared machine the least disturbed figure.
+    pub min_ns: Option<f64>,
 }
 
-/// Reads `<home>/<group>/<function>/new/estimates.json` if it was written at or after
-/// `since` (so a stale file of an earlier run is never used); `None` otherwise.
+/// The statistic of [`Estimate`] a ratio table is computed from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Statistic {
+    /// [`Estimate::median_ns`].
+    Median,
+    /// [`Estimate::min_ns`].
+    Min,
+}
+
+impl Statistic {
+    fn of(self, e: &Estimate) -> Option<f64> {
+        match self {
+            Statistic::Median => Some(e.median_ns),
+            Statistic::Min => e.min_ns,
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Statistic::Median => "median sample",
+            Statistic::Min => "fastest sample",
+        }
+    }
+}
+
+fn read_fresh_json(path: &Path, since: SystemTime) -> Option<serde_json::Value> {
+    let modified = std::fs::metadata(path).ok()?.modified().ok()?;
+    if modified < since {
+        return None;
+    }
+    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+/// Reads `<home>/<group>/<function>/new/estimates.json` (and `sample.json` beside it) if it was
+/// written at or after `since`, so that a stale file of an earlier run is never used; `None`
+/// otherwise.
 pub fn read_estimates(
     home: &Path,
     group: &str,
     function: &str,
     since: SystemTime,
 ) -> Option<Estimate> {
-    let path = home
-        .join(group)
-        .join(function)
-        .join("new")
-        .join("estimates.json");
-    let modified = std::fs::metadata(&path).ok()?.modified().ok()?;
-    if modified < since {
-        return None;
-    }
-    let text = std::fs::read_to_string(&path).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let dir = home.join(group).join(function).join("new");
+    let v = read_fresh_json(&dir.join("estimates.json"), since)?;
     let point = |key: &str| v.get(key)?.get("point_estimate")?.as_f64();
+    let min_ns = read_fresh_json(&dir.join("sample.json"), since).and_then(|s| {
+        let iters = s.get("iters")?.as_array()?;
+        let times = s.get("times")?.as_array()?;
+        iters
+            .iter()
+            .zip(times)
+            .filter_map(|(n, t)| Some(t.as_f64()? / n.as_f64()?))
+            .filter(|x| x.is_finite() && *x > 0.0)
+            .reduce(f64::min)
+    });
     Some(Estimate {
         median_ns: point("median")?,
         slope_ns: point("slope"),
         mean_ns: point("mean")?,
+        min_ns,
     })
 }
 
 /// The ratio table of `groups` x `functions` (the first function is the reference): per-element
-/// medians in ns and `function/reference` ratios, from the estimates written since `since`. Each
-/// benchmark iteration covers `elements` inputs.
+/// times in ns and `function/reference` ratios, for the median and for the fastest sample, from
+/// the results written since `since`. Each benchmark iteration covers `elements` inputs.
 pub fn ratio_table(
     home: &Path,
     groups: &[&str],
@@ -440,51 +479,54 @@ pub fn ratio_table(
     since: SystemTime,
 ) -> String {
     use std::fmt::Write;
-    let per = |e: Option<Estimate>| e.map(|e| e.median_ns / elements.max(1) as f64);
-    let mut s = String::new();
+    let estimates: Vec<Vec<Option<Estimate>>> = groups
+        .iter()
+        .map(|g| {
+            functions
+                .iter()
+                .map(|f| read_estimates(home, g, f, since))
+                .collect()
+        })
+        .collect();
     let reference = functions.first().copied().unwrap_or("");
+    let mut s = String::new();
     let _ = writeln!(
         s,
-        "\nper-element medians (ns) and ratios, this run, {elements} inputs per iteration \
+        "\nns per configuration and ratios, this run, {elements} inputs per iteration \
          (from {}):",
         home.display()
     );
-    let _ = write!(s, "{:<12}", "group");
-    for f in functions {
-        let _ = write!(s, " {f:>14}");
-    }
-    for f in functions.iter().skip(1) {
-        let _ = write!(s, " {:>24}", format!("ratio {f}/{reference}"));
-    }
-    let _ = writeln!(s);
-    for g in groups {
-        let times: Vec<Option<f64>> = functions
-            .iter()
-            .map(|f| per(read_estimates(home, g, f, since)))
-            .collect();
-        let _ = write!(s, "{g:<12}");
-        for t in &times {
-            match t {
-                Some(t) => {
-                    let _ = write!(s, " {t:>14.1}");
-                }
-                None => {
-                    let _ = write!(s, " {:>14}", "-");
-                }
-            }
+    for stat in [Statistic::Median, Statistic::Min] {
+        let _ = write!(s, "{:<16}", stat.label());
+        for f in functions {
+            let _ = write!(s, " {f:>14}");
         }
-        let base = times.first().copied().flatten();
-        for t in times.iter().skip(1) {
-            match (t, base) {
-                (Some(t), Some(b)) if b > 0.0 => {
-                    let _ = write!(s, " {:>23.2}x", t / b);
-                }
-                _ => {
-                    let _ = write!(s, " {:>24}", "-");
-                }
-            }
+        for f in functions.iter().skip(1) {
+            let _ = write!(s, " {:>26}", format!("ratio {f}/{reference}"));
         }
         let _ = writeln!(s);
+        for (g, row) in groups.iter().zip(&estimates) {
+            let times: Vec<Option<f64>> = row
+                .iter()
+                .map(|e| e.as_ref().and_then(|e| stat.of(e)))
+                .map(|t| t.map(|t| t / elements.max(1) as f64))
+                .collect();
+            let _ = write!(s, "  {g:<14}");
+            for t in &times {
+                let _ = match t {
+                    Some(t) => write!(s, " {t:>14.1}"),
+                    None => write!(s, " {:>14}", "-"),
+                };
+            }
+            let base = times.first().copied().flatten();
+            for t in times.iter().skip(1) {
+                let _ = match (t, base) {
+                    (Some(t), Some(b)) if b > 0.0 => write!(s, " {:>25.2}x", t / b),
+                    _ => write!(s, " {:>26}", "-"),
+                };
+            }
+            let _ = writeln!(s);
+        }
     }
     let _ = write!(
         s,
@@ -539,6 +581,7 @@ mod tests {
     /// The `k` Jacobian is the derivative of the `k` pose (so it is the tool origin's, in world
     /// coordinates), checked by central differences.
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn k_jacobian_is_world_frame_of_tool_origin() {
         let kc = KChain::jaco2();
         let h = 1e-6;
@@ -588,19 +631,24 @@ mod tests {
             "std_dev":{"confidence_interval":{"confidence_level":0.95,"lower_bound":1.0,"upper_bound":3.0},"point_estimate":1.0,"standard_error":0.1}}"#;
         let before = SystemTime::now() - std::time::Duration::from_secs(5);
         std::fs::write(leaf.join("estimates.json"), json).unwrap_or_else(|e| panic!("{e}"));
+        let sample =
+            r#"{"sampling_mode":"Linear","iters":[1.0,2.0,3.0],"times":[900.0,800.0,1500.0]}"#;
+        std::fs::write(leaf.join("sample.json"), sample).unwrap_or_else(|e| panic!("{e}"));
         let e = read_estimates(&dir, "fk", "generated", before);
         assert_eq!(
             e,
             Some(Estimate {
                 median_ns: 1000.0,
                 slope_ns: None,
-                mean_ns: 2000.0
+                mean_ns: 2000.0,
+                min_ns: Some(400.0),
             })
         );
         let later = SystemTime::now() + std::time::Duration::from_secs(60);
         assert_eq!(read_estimates(&dir, "fk", "generated", later), None);
         let table = ratio_table(&dir, &["fk"], &["generated", "k_crate"], 10, before);
         assert!(table.contains("100.0"), "{table}");
+        assert!(table.contains("40.0"), "{table}");
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

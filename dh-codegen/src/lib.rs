@@ -39,7 +39,17 @@ pub fn expand(input: TokenStream) -> TokenStream {
 
 /// Derives, lowers and emits the items of one arm.
 pub fn compile(table: &DhTable) -> TokenStream {
-    let derived = derive(table);
-    let programs = ArmPrograms::new(&derived);
-    emit::arm_items(table, &programs)
+    let (_, analysis, programs) = derive_all(table);
+    emit::arm_items(table, &programs, analysis.as_ref())
+}
+
+/// The derivations of `table` and their lowered programs: what `compile` emits, for tools
+/// that report on it (the CLI's `derive` and `emit`). The singularity analysis is `None`
+/// when its exact arithmetic overflowed; `det(J J^T)` is then derived numerically.
+pub fn derive_all(table: &DhTable) -> (Derived, Option<derive::singular::Analysis>, ArmPrograms) {
+    let mut derived = derive(table);
+    let analysis = derive::singular::analyse(table).ok();
+    let predicates = derive::predicates::build(&mut derived, analysis.as_ref());
+    let programs = ArmPrograms::new(&derived, &predicates);
+    (derived, analysis, programs)
 }

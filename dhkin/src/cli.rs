@@ -7,9 +7,13 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::arms::ArmName;
 
-/// dhkin: a kinematics compiler for serial robot arms.
+/// dhkin: a kinematics compiler for serial robot arms. Forward kinematics and Jacobians of
+/// the bundled arms (generated code) or of any D-H table file, and the code generated for a
+/// table.
+///
+/// `dhkin <COMMAND> --help` describes each command's input and output formats.
 #[derive(Debug, Parser)]
-#[command(name = "dhkin", version, about, long_about = None)]
+#[command(name = "dhkin", version)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -53,10 +57,10 @@ lines before it; stderr names the line), 1 for I/O errors.";
 #[derive(Debug, Args)]
 #[group(required = true, multiple = false)]
 pub struct ArmSource {
-    /// A bundled arm (generated code).
+    /// A bundled arm (fk/jacobian: its generated code).
     #[arg(long, value_name = "NAME", value_enum)]
     pub arm: Option<ArmName>,
-    /// A D-H table file, run on the generic numeric chain.
+    /// A D-H table file (fk/jacobian: run on the generic numeric chain).
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
 }
@@ -71,10 +75,12 @@ pub struct JointSource {
     /// One configuration in radians, comma-separated (prismatic joints: metres).
     #[arg(long, value_name = "a,b,c..", allow_hyphen_values = true)]
     pub rad: Option<String>,
-    /// Batch input, `-` for standard input: one configuration a line, comma-separated radians;
-    /// whitespace around fields is allowed, Windows line endings too; blank lines and lines
-    /// starting with `#` are skipped. Streamed: one output line per configuration, written as
-    /// it is computed.
+    /// Batch input (`-`: standard input): one configuration a line, comma-separated radians;
+    /// blank lines and lines starting with `#` are skipped.
+    ///
+    /// Whitespace around fields is allowed, Windows (CRLF) line endings too, and the last line
+    /// needs no newline. Every field must be a finite number. Streamed: each output line is
+    /// written as it is computed; a bad line stops the run with an error naming its number.
     #[arg(long, value_name = "FILE")]
     pub input: Option<PathBuf>,
 }

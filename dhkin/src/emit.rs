@@ -18,14 +18,13 @@ pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
         (None, None) => return Err(Error::input("give an arm: --arm NAME or --table FILE")),
     };
     let table = table::parse(&origin, &text)?;
-    let derived = dh_codegen::derive(&table);
-    let programs = ArmPrograms::new(&derived);
+    let (_, analysis, programs) = dh_codegen::derive_all(&table);
     let counts = counts_table(&table, &programs);
     if args.counts {
         return out.write_all(counts.as_bytes()).map_err(Error::stdout);
     }
     // What `dh_codegen::compile` does, reusing the programs lowered for the counts.
-    let tokens = dh_codegen::emit::arm_items(&table, &programs);
+    let tokens = dh_codegen::emit::arm_items(&table, &programs, analysis.as_ref());
     let file = syn::parse2::<syn::File>(tokens).map_err(|e| {
         Error::Failure(format!(
             "internal error: the generated code does not parse: {e}"

@@ -167,17 +167,17 @@ fn batch_is_full_precision() {
     let csv = dhkin_stdin(&["fk", "--arm", "jaco2", "--input", "-"], CONFIGS);
     let json = dhkin_stdin(&["fk", "--arm", "jaco2", "--input", "-", "--json"], CONFIGS);
     assert!(csv.status.success() && json.status.success());
-    for (line, object) in stdout(&csv).lines().zip(stdout(&json).lines()) {
-        let object: serde_json::Value = match serde_json::from_str(object) {
-            Ok(v) => v,
-            Err(e) => panic!("{e}: {object}"),
-        };
-        let values = numbers(line);
-        let p: Vec<f64> = (0..3)
-            .map(|i| object["position"][i].as_f64().unwrap_or(f64::NAN))
-            .collect();
+    let (csv, json) = (stdout(&csv), stdout(&json));
+    assert_eq!(csv.lines().count(), 4);
+    for (line, object) in csv.lines().zip(json.lines()) {
+        // Read the JSON numbers with Rust's (correctly rounded) parser.
+        let position = object
+            .split_once("\"position\":[")
+            .and_then(|(_, rest)| rest.split_once(']'))
+            .map(|(inside, _)| numbers(inside))
+            .unwrap_or_default();
         // Both are shortest round-trip representations: equal bit for bit.
-        assert_eq!(&values[9..12], p.as_slice());
+        assert_eq!(&numbers(line)[9..12], position.as_slice(), "{object}");
     }
 }
 

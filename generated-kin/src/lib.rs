@@ -9,18 +9,25 @@ extern crate self as generated_kin;
 
 pub mod chain;
 pub mod error;
+pub mod ik;
 pub mod arms;
+pub mod avoid;
 pub mod kinematics;
 pub mod ops;
 pub mod pose;
+pub mod pose_error;
 pub mod scalar;
+pub mod singularity;
 pub mod table;
+pub mod trig;
 
 pub use chain::{Chain, DynChain};
 pub use dh_macro::arm;
 pub use error::ChainError;
+pub use ik::{IkError, IkSolution};
 pub use kinematics::Kinematics;
 pub use ops::OpCounts;
 pub use pose::{Jacobian, Pose};
 pub use scalar::Scalar;
+pub use singularity::{SingularClass, Singularities, SingularityInfo, SingularityReport, SingularityValues};
 pub use table::{ArmTable, Convention, JointKind, JointLimits, Link};

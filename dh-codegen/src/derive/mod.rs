@@ -11,6 +11,7 @@
 //! by taking `o_i` after the row's `Tz(d_i)`.
 
 mod frame;
+pub mod predicates;
 pub mod singular;
 
 use crate::model::{Convention, DhTable, Elementary, JointKind, Value};
@@ -41,6 +42,18 @@ pub struct Derived {
     pub jacobian: Vec<[ExprId; 6]>,
     /// The axes, one a joint.
     pub axes: Vec<JointAxis>,
+    /// Per joint, what its motion enters the chain through: `(sin, cos)` of the D-H angle of
+    /// a revolute joint, or the D-H length `d` of a prismatic one.
+    pub joint_terms: Vec<JointTerm>,
+}
+
+/// How a joint variable enters the expressions.
+#[derive(Debug, Clone, Copy)]
+pub enum JointTerm {
+    /// `(sin theta_i, cos theta_i)` of a revolute joint (`theta_i = q_i + offset`).
+    Angle(ExprId, ExprId),
+    /// `d_i = q_i + offset` of a prismatic joint.
+    Length(ExprId),
 }
 
 impl Derived {
@@ -65,6 +78,7 @@ pub fn derive(table: &DhTable) -> Derived {
     let origin = base_p.map(|v| g.constant(v));
     let mut marks = Vec::with_capacity(table.dof());
     let mut zs = Vec::with_capacity(table.dof());
+    let mut joint_terms = Vec::with_capacity(table.dof());
 
     for (i, joint) in table.joints.iter().enumerate() {
         let q = g.input(i as u32);
@@ -80,6 +94,7 @@ pub fn derive(table: &DhTable) -> Derived {
                 let d = d.expr(&mut g);
                 frame.translate_z(&mut g, d);
                 marks.push(frame.increments());
+                joint_terms.push(joint_term(joint.kind, s, c, d));
                 let a = g.constant(joint.a.value);
                 frame.translate_x(&mut g, a);
                 let (s, c) = const_sin_cos(&mut g, joint.alpha);
@@ -96,6 +111,7 @@ pub fn derive(table: &DhTable) -> Derived {
                 frame.translate_z(&mut g, d);
                 zs.push(frame.z());
                 marks.push(frame.increments());
+                joint_terms.push(joint_term(joint.kind, s, c, d));
             }
         }
     }
@@ -121,7 +137,14 @@ pub fn derive(table: &DhTable) -> Derived {
         jacobian.push(col);
         axes.push(JointAxis { z, lever });
     }
-    Derived { rotation: frame.rotation(), translation, jacobian, axes, dof: table.dof(), graph: g }
+    Derived { rotation: frame.rotation(), translation, jacobian, axes, joint_terms, dof: table.dof(), graph: g }
+}
+
+fn joint_term(kind: JointKind, s: ExprId, c: ExprId, d: ExprId) -> JointTerm {
+    match kind {
+        JointKind::Revolute => JointTerm::Angle(s, c),
+        JointKind::Prismatic => JointTerm::Length(d),
+    }
 }
 
 /// A D-H angle: the joint variable plus an offset, or a constant.

@@ -3,6 +3,8 @@
 
 mod expr;
 
+use crate::derive::predicates::Predicates;
+use crate::derive::singular::Analysis;
 use crate::derive::Derived;
 use crate::lower::{lower, OpCounts, Program};
 use crate::model::{Convention, DhTable, JointKind, Transform};
@@ -18,24 +20,33 @@ pub struct ArmPrograms {
     pub jacobian: Program,
     /// `fk_jacobian`: the outputs of `fk` followed by those of `jacobian`, sharing work.
     pub fk_jacobian: Program,
+    /// `singularity`: the factors, the minors of `J11`, `det(J22)` and `det(J J^T)`.
+    pub singularity: Program,
+    /// How many factors and minors `singularity` returns.
+    pub factor_count: usize,
+    /// How many minors of `J11` `singularity` returns.
+    pub minor_count: usize,
 }
 
 impl ArmPrograms {
-    /// Lowers the three functions of `derived`.
-    pub fn new(derived: &Derived) -> ArmPrograms {
+    /// Lowers the functions of `derived` and the `predicates` built in its graph.
+    pub fn new(derived: &Derived, predicates: &Predicates) -> ArmPrograms {
         let (fk_out, jac_out) = (derived.fk_outputs(), derived.jacobian_outputs());
         let both: Vec<_> = fk_out.iter().chain(&jac_out).copied().collect();
         ArmPrograms {
             fk: lower(&derived.graph, &fk_out),
             jacobian: lower(&derived.graph, &jac_out),
             fk_jacobian: lower(&derived.graph, &both),
+            singularity: lower(&derived.graph, &predicates.outputs()),
+            factor_count: predicates.factors.len(),
+            minor_count: predicates.minors.len(),
         }
     }
 }
 
 /// The items `arm!` generates for `table`: the arm type, its inherent functions and
 /// constants, and its `Kinematics` implementation.
-pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
+pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Analysis>) -> TokenStream {
     let name = Ident::new(&table.name, table.name_span);
     let n = table.dof();
     let n_lit = Literal::usize_unsuffixed(n);
@@ -48,6 +59,18 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
         let (p, j) = (pose(p), jacobian(j, n));
         quote! { (#p, #j) }
     });
+    let (nf, nm) = (programs.factor_count, programs.minor_count);
+    let sing_body = expr::body(&programs.singularity, |outs| {
+        let (f, rest) = outs.split_at(nf);
+        let (m, rest) = rest.split_at(nm);
+        let (j22, jjt) = (&rest[0], &rest[1]);
+        quote! {
+            ::generated_kin::SingularityValues { factors: [#(#f),*], minors: [#(#m),*], det_j22: #j22, det_jjt: #jjt }
+        }
+    });
+    let (nf_lit, nm_lit) = (Literal::usize_unsuffixed(nf), Literal::usize_unsuffixed(nm));
+    let sing_info = singularity_info(analysis.filter(|_| nf > 0));
+    let sing_ops = ops_tokens(&programs.singularity.counts);
     let table_const = table_tokens(table);
     let (fk_ops, jac_ops, both_ops) = (
         ops_tokens(&programs.fk.counts),
@@ -78,6 +101,20 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
             /// Operation counts of [`Self::fk_jacobian`].
             pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = #both_ops;
 
+            /// Operation counts of [`Self::singularity`].
+            pub const SINGULARITY_OPS: ::generated_kin::OpCounts = #sing_ops;
+            /// The derived singularity analysis: factors, minors, conditions and classes.
+            pub const SINGULARITY: ::generated_kin::SingularityInfo = #sing_info;
+
+            /// The singularity predicates at `q`: the value of every factor of
+            /// [`Self::SINGULARITY`], the minors of `J11`, `det(J22)` and `det(J J^T)`.
+            #[inline]
+            pub fn singularity<T: ::generated_kin::Scalar>(
+                q: &[T; #n_lit],
+            ) -> ::generated_kin::SingularityValues<T, #nf_lit, #nm_lit> {
+                #sing_body
+            }
+
             /// `world_T_tool` at joint values `q` (radians or metres), base and tool transforms
             /// included. Total: finite `q` gives a finite pose.
             #[inline]
@@ -98,6 +135,23 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
                 q: &[T; #n_lit],
             ) -> (::generated_kin::Pose<T>, ::generated_kin::Jacobian<T, #n_lit>) {
                 #both_body
+            }
+        }
+
+        impl ::generated_kin::Singularities<#n_lit> for #name {
+            fn singularity_info(&self) -> &'static ::generated_kin::SingularityInfo {
+                &Self::SINGULARITY
+            }
+            fn singularity_report(
+                &self,
+                q: &[::core::primitive::f64; #n_lit],
+                factors: &mut [::core::primitive::f64],
+            ) -> ::generated_kin::SingularityReport {
+                let v = #name::singularity(q);
+                for (slot, value) in factors.iter_mut().zip(v.factors) {
+                    *slot = value;
+                }
+                ::generated_kin::SingularityReport::new(&Self::SINGULARITY, &v.factors, v.det_jjt)
             }
         }
 
@@ -123,6 +177,56 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms) -> TokenStream {
             ) -> (::generated_kin::Pose<::core::primitive::f64>, ::generated_kin::Jacobian<::core::primitive::f64, #n_lit>) {
                 #name::fk_jacobian(q)
             }
+        }
+    }
+}
+
+fn singularity_info(analysis: Option<&Analysis>) -> TokenStream {
+    let Some((a, w)) = analysis.and_then(|a| a.wrist.as_ref().map(|w| (a, w))) else {
+        return quote! {
+            ::generated_kin::SingularityInfo {
+                spherical_wrist: false,
+                wrist_centre_frame: ::core::option::Option::None,
+                factors: &[],
+                minors: &[],
+                det_j22: "1",
+                conditions: &[],
+            }
+        };
+    };
+    let factors = a.factors.iter().map(|f| {
+        let (text, bound, constant) = (&f.text, f64_lit(f.bound), f.is_constant());
+        quote! { ::generated_kin::singularity::FactorInfo { text: #text, bound: #bound, constant: #constant } }
+    });
+    let minors = w.minors.iter().map(|m| {
+        let cols = m.columns.iter().map(|&c| Literal::usize_unsuffixed(c));
+        let text = a.factored_text(&m.value);
+        quote! { ::generated_kin::singularity::MinorInfo { columns: &[#(#cols),*], text: #text } }
+    });
+    let conditions = a.conditions.iter().map(|c| {
+        let f = c.factors.iter().map(|&i| Literal::usize_unsuffixed(i));
+        let class = match c.class {
+            crate::derive::singular::Class::Boundary => quote! { Boundary },
+            crate::derive::singular::Class::Internal => quote! { Internal },
+            crate::derive::singular::Class::Wrist => quote! { Wrist },
+        };
+        quote! {
+            ::generated_kin::singularity::ConditionInfo {
+                factors: &[#(#f),*],
+                class: ::generated_kin::SingularClass::#class,
+            }
+        }
+    });
+    let centre = Literal::usize_unsuffixed(w.centre_frame);
+    let det_j22 = a.factored_text(&w.det_j22);
+    quote! {
+        ::generated_kin::SingularityInfo {
+            spherical_wrist: true,
+            wrist_centre_frame: ::core::option::Option::Some(#centre),
+            factors: &[#(#factors),*],
+            minors: &[#(#minors),*],
+            det_j22: #det_j22,
+            conditions: &[#(#conditions),*],
         }
     }
 }

@@ -18,6 +18,7 @@
 
 use super::display::name_key;
 use super::gcd::{as_monomial, content_in, gcd};
+use super::halfangle::half_angle_split;
 use super::{Monomial, Poly, PolyError, PolyResult, Rational, VarId, VarSet};
 use std::collections::BTreeSet;
 
@@ -77,17 +78,42 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
     let mut out = Vec::new();
     let mut work = core::mem::take(&mut f.factors);
     while let Some((q, e)) = work.pop() {
-        match trig_split(&q, vars)? {
-            Some((a, b)) => {
-                let fb = factor_core(&b, &mut s)?;
-                f.constant = f.constant.checked_mul(fb.constant.checked_pow(e)?)?;
-                f.proven_irreducible &= fb.proven_irreducible;
-                out.push((a, e));
-                work.extend(
-                    fb.factors
-                        .into_iter()
-                        .map(|(g, k)| (g, k.saturating_mul(e))),
-                );
+        if let Some((a, b)) = trig_split(&q, vars)? {
+            let fb = factor_core(&b, &mut s)?;
+            f.constant = f.constant.checked_mul(fb.constant.checked_pow(e)?)?;
+            f.proven_irreducible &= fb.proven_irreducible;
+            out.push((a, e));
+            work.extend(
+                fb.factors
+                    .into_iter()
+                    .map(|(g, k)| (g, k.saturating_mul(e))),
+            );
+            continue;
+        }
+        let mut split = None;
+        if q.total_degree() >= 2 {
+            for c in q.variables() {
+                if vars.sin_of_cos(c).is_some() {
+                    split = half_angle_split(&q, c, vars, &mut s)?;
+                    if split.is_some() {
+                        break;
+                    }
+                }
+            }
+        }
+        match split {
+            Some((k, parts)) => {
+                f.constant = f.constant.checked_mul(k.checked_pow(e)?)?;
+                for part in parts {
+                    let fp = factor_core(&part, &mut s)?;
+                    f.constant = f.constant.checked_mul(fp.constant.checked_pow(e)?)?;
+                    f.proven_irreducible &= fp.proven_irreducible;
+                    work.extend(
+                        fp.factors
+                            .into_iter()
+                            .map(|(g, k)| (g, k.saturating_mul(e))),
+                    );
+                }
             }
             None => out.push((q, e)),
         }
@@ -157,7 +183,7 @@ const MAX_DIVISORS: usize = 48;
 /// Most integer divisors of a coefficient's content tried.
 const MAX_INT_DIVISORS: usize = 12;
 
-struct Search {
+pub(super) struct Search {
     budget: usize,
 }
 
@@ -167,7 +193,7 @@ fn factor_with_budget(p: &Poly) -> PolyResult<Factorization> {
 }
 
 /// Overflow in an optional step means "no information", other errors are real.
-fn soft<T>(r: PolyResult<T>) -> PolyResult<Option<T>> {
+pub(super) fn soft<T>(r: PolyResult<T>) -> PolyResult<Option<T>> {
     match r {
         Ok(x) => Ok(Some(x)),
         Err(PolyError::Overflow) => Ok(None),
@@ -175,7 +201,7 @@ fn soft<T>(r: PolyResult<T>) -> PolyResult<Option<T>> {
     }
 }
 
-fn factor_core(p: &Poly, s: &mut Search) -> PolyResult<Factorization> {
+pub(super) fn factor_core(p: &Poly, s: &mut Search) -> PolyResult<Factorization> {
     if p.is_zero() {
         return Ok(Factorization {
             constant: Rational::ZERO,
@@ -728,12 +754,10 @@ mod tests {
         [d(1, 2), d(2, 0), d(0, 1)]
     }
 
-    /// The position Jacobian of the JACO2 wrist centre (standard D-H, all alpha = pi/2, a = 0,
-    /// lengths d1, d3, d4, d5 symbolic) for joints 1-4, and the factored 3x3 minors.
-    #[test]
-    fn jaco2_wrist_centre_minors() {
-        let mut vs = VarSet::new();
-        let ds: Vec<Option<VarId>> = [Some("d1"), None, Some("d3"), Some("d4"), Some("d5")]
+    /// The JACO2 chain (standard D-H, alpha_i = pi/2 for the six links used, a = 0, lengths
+    /// d1, d3, d4, d5 symbolic, d2 = d6 = 0): the joint axes z_0..z_6 and origins o_0..o_6.
+    fn jaco2_chain(vs: &mut VarSet) -> (Vec<[Poly; 3]>, Vec<[Poly; 3]>) {
+        let ds: Vec<Option<VarId>> = [Some("d1"), None, Some("d3"), Some("d4"), Some("d5"), None]
             .iter()
             .map(|n| n.map(|n| vs.length(n).unwrap()))
             .collect();
@@ -741,29 +765,52 @@ mod tests {
             .map(|i| (0..3).map(|j| Poly::int((i == j) as i64)).collect())
             .collect();
         let mut origin = [Poly::zero(), Poly::zero(), Poly::zero()];
-        let mut axes = Vec::new();
-        let mut origins = Vec::new();
+        let (mut axes, mut origins) = (Vec::new(), Vec::new());
         for (j, d) in ds.iter().enumerate() {
             axes.push([rot[0][2].clone(), rot[1][2].clone(), rot[2][2].clone()]);
             origins.push(origin.clone());
-            // o_{j+1} = o_j + R_j * [0, 0, d]  (Tz(d) before Rx), R_{j+1} = R_j Rz Rx(pi/2).
+            // o_{j+1} = o_j + R_j [0, 0, d_{j+1}], R_{j+1} = R_j Rz(theta) Rx(pi/2).
             if let Some(d) = d {
                 for i in 0..3 {
-                    origin[i] = origin[i]
-                        .checked_add(&rot[i][2].checked_mul(&Poly::var(*d)).unwrap())
-                        .unwrap();
+                    let step = rot[i][2].checked_mul(&Poly::var(*d)).unwrap();
+                    origin[i] = origin[i].checked_add(&step).unwrap();
                 }
             }
-            rot = mat_mul(&rot, &link(&mut vs, j + 1)).unwrap();
+            rot = mat_mul(&rot, &link(vs, j + 1)).unwrap();
+            rot = rot
+                .iter()
+                .map(|r| r.iter().map(|x| x.trig_reduce(vs).unwrap()).collect())
+                .collect();
         }
-        let wc = origin; // o5, the wrist centre
-        let cols: Vec<[Poly; 3]> = (0..4)
-            .map(|i| {
-                let r = [0, 1, 2].map(|k| wc[k].checked_sub(&origins[i][k]).unwrap());
-                let c = cross(&axes[i], &r);
-                c.map(|x| x.trig_reduce(&vs).unwrap())
+        axes.push([rot[0][2].clone(), rot[1][2].clone(), rot[2][2].clone()]);
+        origins.push(origin);
+        (axes, origins)
+    }
+
+    /// Columns `z_{i-1} x (p - o_{i-1})` (reduced) for the given 1-based joints.
+    fn linear_columns(
+        vs: &VarSet,
+        axes: &[[Poly; 3]],
+        origins: &[[Poly; 3]],
+        p: &[Poly; 3],
+        joints: &[usize],
+    ) -> Vec<[Poly; 3]> {
+        joints
+            .iter()
+            .map(|&i| {
+                let r = [0, 1, 2].map(|k| p[k].checked_sub(&origins[i - 1][k]).unwrap());
+                cross(&axes[i - 1], &r).map(|x| x.trig_reduce(vs).unwrap())
             })
-            .collect();
+            .collect()
+    }
+
+    /// The position Jacobian of the JACO2 wrist centre (o5) for joints 1-4, and the factored
+    /// 3x3 minors.
+    #[test]
+    fn jaco2_wrist_centre_minors() {
+        let mut vs = VarSet::new();
+        let (axes, origins) = jaco2_chain(&mut vs);
+        let cols = linear_columns(&vs, &axes, &origins, &origins[5], &[1, 2, 3, 4]);
         let mut shown = Vec::new();
         let mut sum_sq = Poly::zero();
         for skip in 0..4 {
@@ -778,7 +825,7 @@ mod tests {
             sum_sq = sum_sq.checked_add(&d.checked_pow(2).unwrap()).unwrap();
             shown.push(f.display(&vs).to_string());
         }
-        // Dropping joint 4 leaves the spherical shoulder, which only turns the wrist centre
+        // Minors without joint 1, 2, 3, 4 in turn. Dropping joint 4 leaves the spherical shoulder, which only turns the wrist centre
         // about a point: that minor vanishes identically. Pin the texts so a change of normal
         // form or order is noticed.
         assert_eq!(
@@ -795,21 +842,55 @@ mod tests {
         check_against(&sum_sq, &g, &vs);
         assert!(g.display(&vs).to_string().starts_with("d3^2*d5^2*s4^2*("));
         assert_eq!(g.factors.len(), 4);
-        // TEMP timing
-        let t = std::time::Instant::now();
-        let mut big = Poly::one();
-        for skip in 0..3 {
-            let keep: Vec<usize> = (0..4).filter(|&k| k != skip).collect();
-            let m: Vec<Vec<Poly>> = (0..3).map(|r| keep.iter().map(|&k| cols[k][r].clone()).collect()).collect();
-            big = big.checked_mul(&determinant(&m, &vs).unwrap()).unwrap();
-        }
-        let big = big.checked_mul(&sum_sq).unwrap().trig_reduce(&vs).unwrap();
-        let fb = factor(&big, &vs).unwrap();
-        eprintln!("TEMP {} terms -> {} in {:?}", big.len(), fb.display(&vs), t.elapsed());
-        let t = std::time::Instant::now();
-        let irr = sum_sq.checked_mul(&sum_sq).unwrap().checked_add(&Poly::var(vs.lookup("d1").unwrap())).unwrap().trig_reduce(&vs).unwrap();
-        let fi = factor(&irr, &vs).unwrap();
-        eprintln!("TEMP {} terms -> {} factors proven {} in {:?}", irr.len(), fi.factors.len(), fi.proven_irreducible, t.elapsed());
+        // A product of two minors whose factors share c3: hidden in the normal form, recovered
+        // by the half-angle step.
+        let m0 = parse("c3*d5*s4 + d4*s3", &mut vs);
+        let m1 = parse("d5*s3*s4 - c3*d4", &mut vs);
+        let prod = m0
+            .checked_mul(&m1)
+            .unwrap()
+            .checked_mul(&parse("s2*d3", &mut vs))
+            .unwrap();
+        let f = factor(&prod, &vs).unwrap();
+        check_against(&prod, &f, &vs);
+        assert_eq!(
+            f.display(&vs).to_string(),
+            "d3*s2*(c3*d5*s4 + d4*s3)*(d5*s3*s4 - c3*d4)"
+        );
+    }
+
+    /// The 6x6 geometric Jacobian at the wrist centre with joint 3 locked: block triangular,
+    /// so its determinant is (position minor of joints 1, 2, 4) * (wrist determinant, +-s6).
+    #[test]
+    fn jaco2_locked_elbow_jacobian_determinant() {
+        let mut vs = VarSet::new();
+        let (axes, origins) = jaco2_chain(&mut vs);
+        let joints = [1, 2, 4, 5, 6, 7];
+        let lin = linear_columns(&vs, &axes, &origins, &origins[5], &joints);
+        let j6: Vec<Vec<Poly>> = (0..6)
+            .map(|r| {
+                joints
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &i)| {
+                        if r < 3 {
+                            lin[k][r].clone()
+                        } else {
+                            axes[i - 1][r - 3].clone()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let d = determinant(&j6, &vs).unwrap();
+        let f = factor(&d, &vs).unwrap();
+        check_against(&d, &f, &vs);
+        let shown = f.display(&vs).to_string();
+        // The minor of joints 1, 2, 4 (see `jaco2_wrist_centre_minors`) times s6.
+        assert_eq!(
+            shown,
+            "d3*d5*s4*s6*(c2*c3*d5*s4 + c2*d4*s3 - c4*d5*s2 + d3*s2)"
+        );
     }
 
     #[test]

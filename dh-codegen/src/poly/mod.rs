@@ -18,6 +18,7 @@
 mod display;
 mod factor;
 mod gcd;
+mod halfangle;
 mod matrix;
 mod monomial;
 #[allow(clippy::module_inception)]

@@ -133,6 +133,11 @@ pub struct NumericOptions {
     pub tolerance: Tolerance,
     /// Null-space objective. Default [`NullSpace::None`].
     pub null_space: NullSpace,
+    /// The null-space term is scaled by `min(1, |e| / null_space_fade)` (`|e|` the norm of
+    /// the 6-vector pose error): it acts fully while far from the target and vanishes with the
+    /// error, since its second-order effect on the pose would otherwise hold the error above a
+    /// tight tolerance. Default `1e-3`.
+    pub null_space_fade: f64,
     /// `J J^T` counts as singular when its smallest Cholesky pivot is below this (or the
     /// factorisation fails). Default `1e-12`.
     pub singular_pivot: f64,
@@ -149,6 +154,7 @@ impl Default for NumericOptions {
             max_iterations: 100,
             tolerance: Tolerance::default(),
             null_space: NullSpace::None,
+            null_space_fade: 1e-3,
             singular_pivot: 1e-12,
             singular_damping: 1e-6,
         }
@@ -156,28 +162,28 @@ impl Default for NumericOptions {
 }
 
 /// Parameters of the damped Levenberg-Marquardt solver
-/// `dq = J^T (J J^T + lambda I)^-1 e` with adaptive `lambda` and random restarts
-/// ([`solve_lm`](super::solve_lm)).
+/// `dq = J^T (J J^T + lambda I)^-1 e` with adaptive `lambda` (Nielsen's gain-ratio update) and
+/// random restarts ([`solve_lm`](super::solve_lm)).
+///
+/// Budget: at most `(max_restarts + 1) * max_iterations` evaluations of `fk_jacobian`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LmOptions {
-    /// Iterations (accepted or rejected steps) per attempt. Default 100.
+    /// Iterations (each one trial step: accepted or rejected) per attempt. Default 100.
     pub max_iterations: usize,
     /// Random restarts after the attempt from the seed. Default 20.
     pub max_restarts: usize,
     /// Convergence tolerance. Default [`Tolerance::default`].
     pub tolerance: Tolerance,
-    /// `lambda` at the start of an attempt. Default `1e-2`.
+    /// `lambda` at the start of an attempt, relative to the largest diagonal entry of
+    /// `J J^T` there. Default `1e-3`.
     pub initial_damping: f64,
     /// Floor of `lambda` (near the solution the step is Gauss-Newton's). Default `1e-12`.
     pub min_damping: f64,
     /// Ceiling of `lambda`: reaching it means no descent is possible (a local minimum or a
-    /// joint limit) and the attempt is abandoned. Default `1e8`.
+    /// joint limit) and the attempt is abandoned. Default `1e6`.
     pub max_damping: f64,
-    /// `lambda` is multiplied by this after a rejected step, divided by it after an accepted
-    /// one. Default 4 (accepted steps divide by `2 * factor`... see `docs/ik.md`).
-    pub damping_factor: f64,
-    /// An attempt is abandoned when 10 accepted steps in a row reduce the squared error by
-    /// less than this fraction each. Default `1e-3`.
+    /// An attempt is abandoned when 10 accepted steps in a row each reduce the squared error
+    /// by less than this fraction (a local minimum). Default `1e-3`.
     pub stall_ratio: f64,
     /// Seed of the deterministic random restarts (xorshift64*). Default `0x9E37_79B9_7F4A_7C15`.
     pub rng_seed: u64,
@@ -189,10 +195,9 @@ impl Default for LmOptions {
             max_iterations: 100,
             max_restarts: 20,
             tolerance: Tolerance::default(),
-            initial_damping: 1e-2,
+            initial_damping: 1e-3,
             min_damping: 1e-12,
-            max_damping: 1e8,
-            damping_factor: 4.0,
+            max_damping: 1e6,
             stall_ratio: 1e-3,
             rng_seed: 0x9E37_79B9_7F4A_7C15,
         }

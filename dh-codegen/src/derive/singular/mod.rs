@@ -10,6 +10,8 @@ mod chain;
 mod conditions;
 mod wrist;
 
+pub(crate) use wrist::subsets;
+
 pub(crate) use chain::Symbols;
 pub use conditions::{Class, Condition};
 

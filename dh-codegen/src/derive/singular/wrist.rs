@@ -127,7 +127,7 @@ fn columns_to_rows(cols: &[[Poly; 3]]) -> Vec<Vec<Poly>> {
 }
 
 /// The `k`-subsets of `0..n` in lexicographic order.
-pub(super) fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
+pub(crate) fn subsets(n: usize, k: usize) -> Vec<Vec<usize>> {
     let mut out = Vec::new();
     let mut cur = Vec::with_capacity(k);
     fn rec(start: usize, n: usize, k: usize, cur: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {

@@ -1,0 +1,442 @@
+//! The LQ factorisation of a 6xN Jacobian, and what the strategies need from it without an
+//! SVD: the smallest (and largest) singular value, `det(J J^T)`, the pseudo-inverse, the
+//! null-space projector and the adjugate of `J J^T`.
+//!
+//! `J = L Q` by six Householder reflections from the right (`L` 6x6 lower triangular, `Q` 6xN
+//! with orthonormal rows), so `J J^T = L L^T`, the singular values of `L` are those of `J`,
+//! `J^+ = J^T (J J^T)^-1 = Q^T L^-1` and `I - J^+ J = I - Q^T Q`. Working on `L` rather than on
+//! `J J^T` keeps the accuracy of the small singular values (forming `J J^T` would square the
+//! condition number).
+//!
+//! - `sigma_min`: inverse iteration on `L L^T` (two triangular solves a step, started from a
+//!   LINPACK-style growth vector or from the previous step's vector), the value taken as
+//!   `|L^T u|` for the converged unit vector `u`: the error is second order in the error of
+//!   `u`, and the result agrees with an SVD to ~1e-12 relative on ordinary configurations.
+//! - `adj(J J^T) x = adj(L)^T adj(L) x`, with `adj(L) = det(L) L^-1` applied by a
+//!   division-free substitution (products of the diagonal instead of divisions by it): an
+//!   exact polynomial in the entries of `L`, finite (and exactly zero where it should be) at
+//!   exact singularities.
+//!
+//! Everything is fixed-size (arrays on the stack); nothing allocates. `N >= 6` is required
+//! (checked at compile time).
+
+use crate::pose::Jacobian;
+
+/// `|l_kk| <= PINV_RCOND * max |l_ii|` makes [`Lq::pinv`] refuse: `J J^T` is numerically
+/// singular (the pseudo-inverse would amplify rounding by more than `1 / PINV_RCOND`).
+pub const PINV_RCOND: f64 = 1e-13;
+
+/// The pseudo-inverse does not exist: `J J^T` is (numerically) singular.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SingularJjt {
+    /// `min |l_kk| / max |l_kk|`: an estimate of `sigma_min / sigma_max` (0 when exact).
+    pub rcond: f64,
+}
+
+/// The smallest singular value of `J` and its left singular vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SigmaMin {
+    /// `sigma_min(J) >= 0`.
+    pub sigma: f64,
+    /// The unit left singular vector `u` (`J J^T u = sigma^2 u`), up to sign.
+    pub u: [f64; 6],
+    /// Inverse-iteration steps taken.
+    pub iterations: usize,
+}
+
+/// `J = L Q`: the LQ factorisation of a 6xN Jacobian (`N >= 6`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lq<const N: usize> {
+    /// `L`, lower triangular, row-major.
+    l: [[f64; 6]; 6],
+    /// Householder vectors `v_k` (zero before entry `k`): `H_k = I - beta_k v_k v_k^T`.
+    v: [[f64; N]; 6],
+    /// `beta_k = 2 / |v_k|^2` (0 for an identity reflection).
+    beta: [f64; 6],
+}
+
+impl<const N: usize> Lq<N> {
+    const AT_LEAST_SIX: () = assert!(N >= 6, "the LQ factorisation needs N >= 6 joints");
+
+    /// Factors `j` (rows `[v; w]`, columns joints). Total: finite input gives finite output.
+    pub fn new(j: &Jacobian<f64, N>) -> Lq<N> {
+        #[allow(clippy::let_unit_value, reason = "forces the compile-time check")]
+        let () = Self::AT_LEAST_SIX;
+        let mut a = *j;
+        let mut v = [[0.0; N]; 6];
+        let mut beta = [0.0; 6];
+        for k in 0..6 {
+            // Reflect row k's tail a[k][k..] onto -sign(a_kk) |tail| e_k.
+            let norm = a[k][k..].iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm == 0.0 {
+                continue;
+            }
+            let alpha = if a[k][k] >= 0.0 { -norm } else { norm };
+            let vk = &mut v[k];
+            vk[k..].copy_from_slice(&a[k][k..]);
+            vk[k] -= alpha;
+            let vv: f64 = vk[k..].iter().map(|x| x * x).sum();
+            if vv == 0.0 {
+                continue;
+            }
+            let b = 2.0 / vv;
+            beta[k] = b;
+            for row in a.iter_mut().skip(k) {
+                let dot: f64 = row[k..].iter().zip(&vk[k..]).map(|(x, y)| x * y).sum();
+                let f = b * dot;
+                for (x, y) in row[k..].iter_mut().zip(&vk[k..]) {
+                    *x -= f * y;
+                }
+            }
+            a[k][k] = alpha;
+            for x in a[k][k + 1..].iter_mut() {
+                *x = 0.0;
+            }
+        }
+        let mut l = [[0.0; 6]; 6];
+        for (r, row) in l.iter_mut().enumerate() {
+            row[..=r].copy_from_slice(&a[r][..=r]);
+        }
+        Lq { l, v, beta }
+    }
+
+    /// The lower-triangular factor `L` (`J J^T = L L^T`), row-major.
+    pub fn l(&self) -> &[[f64; 6]; 6] {
+        &self.l
+    }
+
+    /// `det(L)` (its sign depends on the reflections; `det(J J^T) = det(L)^2`).
+    pub fn det_l(&self) -> f64 {
+        (0..6).map(|k| self.l[k][k]).product()
+    }
+
+    /// `det(J J^T) >= 0`: the manipulability squared.
+    pub fn det_jjt(&self) -> f64 {
+        let d = self.det_l();
+        d * d
+    }
+
+    /// `min |l_kk| / max |l_kk|` (0 for a zero `J`).
+    pub fn rcond(&self) -> f64 {
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for k in 0..6 {
+            let d = self.l[k][k].abs();
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+        if hi > 0.0 { lo / hi } else { 0.0 }
+    }
+
+    /// `H_k x` in place.
+    #[inline]
+    fn reflect(&self, k: usize, x: &mut [f64; N]) {
+        let (vk, b) = (&self.v[k], self.beta[k]);
+        if b == 0.0 {
+            return;
+        }
+        let dot: f64 = x[k..].iter().zip(&vk[k..]).map(|(a, c)| a * c).sum();
+        let f = b * dot;
+        for (a, c) in x[k..].iter_mut().zip(&vk[k..]) {
+            *a -= f * c;
+        }
+    }
+
+    /// `Q^T y` (an N-vector in the row space of `J`).
+    pub fn q_transpose(&self, y: &[f64; 6]) -> [f64; N] {
+        let mut x = [0.0; N];
+        x[..6].copy_from_slice(y);
+        for k in (0..6).rev() {
+            self.reflect(k, &mut x);
+        }
+        x
+    }
+
+    /// `Q x` (the coordinates of `x`'s row-space part).
+    pub fn q(&self, x: &[f64; N]) -> [f64; 6] {
+        let mut z = *x;
+        for k in 0..6 {
+            self.reflect(k, &mut z);
+        }
+        core::array::from_fn(|i| z[i])
+    }
+
+    /// `(I - J^+ J) x = (I - Q^T Q) x`: the projection onto the null space of `J` (exact for any
+    /// `J`, singular or not: it projects out the span of `Q`'s rows).
+    pub fn null_project(&self, x: &[f64; N]) -> [f64; N] {
+        let mut z = *x;
+        for k in 0..6 {
+            self.reflect(k, &mut z);
+        }
+        for zi in z.iter_mut().take(6) {
+            *zi = 0.0;
+        }
+        for k in (0..6).rev() {
+            self.reflect(k, &mut z);
+        }
+        z
+    }
+
+    /// `L^-1 x` (forward substitution), or `None` if a pivot is below `PINV_RCOND` relative.
+    fn solve_l(&self, x: &[f64; 6]) -> Result<[f64; 6], SingularJjt> {
+        let rcond = self.rcond();
+        if !(rcond > PINV_RCOND) {
+            return Err(SingularJjt { rcond });
+        }
+        let mut z = [0.0; 6];
+        for i in 0..6 {
+            let acc: f64 = (0..i).map(|j| self.l[i][j] * z[j]).sum();
+            z[i] = (x[i] - acc) / self.l[i][i];
+        }
+        Ok(z)
+    }
+
+    /// `J^+ x = J^T (J J^T)^-1 x = Q^T L^-1 x` (the minimum-norm solution of `J dq = x`).
+    ///
+    /// Errors: `J J^T` numerically singular (`rcond <= PINV_RCOND`).
+    pub fn pinv(&self, x: &[f64; 6]) -> Result<[f64; N], SingularJjt> {
+        Ok(self.q_transpose(&self.solve_l(x)?))
+    }
+
+    /// The explicit pseudo-inverse `J^+` (N x 6, row-major).
+    ///
+    /// Errors: `J J^T` numerically singular.
+    pub fn pinv_matrix(&self) -> Result<[[f64; 6]; N], SingularJjt> {
+        let mut p = [[0.0; 6]; N];
+        for c in 0..6 {
+            let mut e = [0.0; 6];
+            e[c] = 1.0;
+            let col = self.pinv(&e)?;
+            for (row, x) in p.iter_mut().zip(col) {
+                row[c] = x;
+            }
+        }
+        Ok(p)
+    }
+
+    /// `(J J^T + lambda2 I)^-1 x` by a Cholesky factorisation of `L L^T + lambda2 I`; `None` if
+    /// that is not numerically positive definite (only possible for `lambda2 <= 0`).
+    pub fn solve_damped(&self, lambda2: f64, x: &[f64; 6]) -> Option<[f64; 6]> {
+        let l = &self.l;
+        // m = L L^T + lambda2 I (lower triangle is enough).
+        let mut m = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..=i {
+                let s: f64 = (0..=j).map(|k| l[i][k] * l[j][k]).sum();
+                m[i][j] = s + if i == j { lambda2 } else { 0.0 };
+            }
+        }
+        let scale = (0..6).map(|i| m[i][i].abs()).fold(0.0, f64::max);
+        // Cholesky m = c c^T.
+        let mut c = [[0.0; 6]; 6];
+        for i in 0..6 {
+            for j in 0..=i {
+                let s = m[i][j] - (0..j).map(|k| c[i][k] * c[j][k]).sum::<f64>();
+                if i == j {
+                    if !(s > scale * 1e-15) {
+                        return None;
+                    }
+                    c[i][i] = s.sqrt();
+                } else {
+                    c[i][j] = s / c[j][j];
+                }
+            }
+        }
+        let mut z = [0.0; 6];
+        for i in 0..6 {
+            let acc: f64 = (0..i).map(|j| c[i][j] * z[j]).sum();
+            z[i] = (x[i] - acc) / c[i][i];
+        }
+        let mut y = [0.0; 6];
+        for i in (0..6).rev() {
+            let acc: f64 = (i + 1..6).map(|j| c[j][i] * y[j]).sum();
+            y[i] = (z[i] - acc) / c[i][i];
+        }
+        Some(y)
+    }
+
+    /// `adj(L) x = det(L) L^-1 x`, division-free (finite and exact polynomial at `det = 0`).
+    pub fn adj_l(&self, x: &[f64; 6]) -> [f64; 6] {
+        let l = &self.l;
+        let d = |from: usize, to: usize| -> f64 { (from..to).map(|k| l[k][k]).product() };
+        // zh_i = (prod_{k<=i} l_kk) z_i with z = L^-1 x:
+        // zh_i = (prod_{k<i} l_kk) x_i - sum_{j<i} l_ij zh_j prod_{j<k<i} l_kk.
+        let mut zh = [0.0; 6];
+        for i in 0..6 {
+            let mut acc = d(0, i) * x[i];
+            for j in 0..i {
+                acc -= l[i][j] * zh[j] * d(j + 1, i);
+            }
+            zh[i] = acc;
+        }
+        core::array::from_fn(|i| zh[i] * d(i + 1, 6))
+    }
+
+    /// `adj(L)^T x = adj(L^T) x = det(L) L^-T x`, division-free.
+    pub fn adj_l_transpose(&self, x: &[f64; 6]) -> [f64; 6] {
+        let l = &self.l;
+        let d = |from: usize, to: usize| -> f64 { (from..to).map(|k| l[k][k]).product() };
+        // yh_i = (prod_{k>=i} l_kk) y_i with y = L^-T x (back substitution):
+        // yh_i = (prod_{k>i} l_kk) x_i - sum_{j>i} l_ji yh_j prod_{i<k<j} l_kk.
+        let mut yh = [0.0; 6];
+        for i in (0..6).rev() {
+            let mut acc = d(i + 1, 6) * x[i];
+            for j in i + 1..6 {
+                acc -= l[j][i] * yh[j] * d(i + 1, j);
+            }
+            yh[i] = acc;
+        }
+        core::array::from_fn(|i| yh[i] * d(0, i))
+    }
+
+    /// `adj(J J^T) x = adj(L L^T) x = adj(L)^T adj(L) x` (equal to `det(J J^T) (J J^T)^-1 x`
+    /// where that exists; finite everywhere).
+    pub fn adj_jjt(&self, x: &[f64; 6]) -> [f64; 6] {
+        self.adj_l_transpose(&self.adj_l(x))
+    }
+
+    /// `L^T x`.
+    #[inline]
+    fn lt(&self, x: &[f64; 6]) -> [f64; 6] {
+        core::array::from_fn(|i| (i..6).map(|r| self.l[r][i] * x[r]).sum())
+    }
+
+    /// `L x`.
+    #[inline]
+    fn lmul(&self, x: &[f64; 6]) -> [f64; 6] {
+        core::array::from_fn(|i| (0..=i).map(|c| self.l[i][c] * x[c]).sum())
+    }
+
+    /// The smallest singular value of `J` (and its left singular vector), by inverse iteration
+    /// on `L L^T`. `start` (e.g. the previous control step's `u`) speeds it up; `None` starts
+    /// from a LINPACK-style growth vector.
+    pub fn sigma_min(&self, start: Option<&[f64; 6]>) -> SigmaMin {
+        let l = &self.l;
+        let scale = (0..6).map(|k| l[k][k].abs()).fold(0.0, f64::max);
+        if !(scale > 0.0) || !scale.is_finite() {
+            return SigmaMin {
+                sigma: 0.0,
+                u: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                iterations: 0,
+            };
+        }
+        // Pivots guarded against exact zeros (a perturbation of relative size 2^-60, far
+        // below rounding of the result; the value below is taken with the true L).
+        let tiny = scale * f64::EPSILON * f64::EPSILON.sqrt();
+        let piv: [f64; 6] = core::array::from_fn(|k| {
+            let d = l[k][k];
+            if d.abs() < tiny {
+                if d < 0.0 { -tiny } else { tiny }
+            } else {
+                d
+            }
+        });
+        // (L L^T)^-1 x: L z = x (forward), L^T y = z (back).
+        let solve = |x: &[f64; 6]| -> [f64; 6] {
+            let mut z = [0.0; 6];
+            for i in 0..6 {
+                let acc: f64 = (0..i).map(|j| l[i][j] * z[j]).sum();
+                z[i] = (x[i] - acc) / piv[i];
+            }
+            normalize(&mut z);
+            let mut y = [0.0; 6];
+            for i in (0..6).rev() {
+                let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
+                y[i] = (z[i] - acc) / piv[i];
+            }
+            y
+        };
+        let mut x = match start {
+            Some(s) if s.iter().all(|v| v.is_finite()) && s.iter().any(|v| *v != 0.0) => *s,
+            _ => {
+                // L^T y = b with b_i = +-1 picked to make |y_i| grow (LINPACK's estimator):
+                // y is rich in the direction of the smallest singular vector.
+                let mut y = [0.0; 6];
+                for i in (0..6).rev() {
+                    let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
+                    let b = if acc > 0.0 { -1.0 } else { 1.0 };
+                    y[i] = (b - acc) / piv[i];
+                }
+                y
+            }
+        };
+        normalize(&mut x);
+        let mut lambda = norm2(&self.lt(&x));
+        let mut iterations = 0;
+        for _ in 0..64 {
+            let mut y = solve(&x);
+            if !normalize(&mut y) {
+                break;
+            }
+            x = y;
+            iterations += 1;
+            let next = norm2(&self.lt(&x));
+            let done = (lambda - next).abs() <= 1e-15 * next.max(tiny * tiny);
+            lambda = next;
+            if done {
+                break;
+            }
+        }
+        SigmaMin {
+            sigma: lambda.max(0.0).sqrt(),
+            u: x,
+            iterations,
+        }
+    }
+
+    /// The largest singular value of `J`, by power iteration on `L L^T` (relative accuracy
+    /// ~1e-12; used only by the inverse-condition-number cost).
+    pub fn sigma_max(&self) -> (f64, [f64; 6]) {
+        // Start from the row of L with the largest norm: never orthogonal to the top vector
+        // unless L is zero.
+        let mut best = 0;
+        let mut best_norm = -1.0;
+        for r in 0..6 {
+            let n: f64 = self.l[r].iter().map(|x| x * x).sum();
+            if n > best_norm {
+                best_norm = n;
+                best = r;
+            }
+        }
+        let mut x = [0.0; 6];
+        x[best] = 1.0;
+        let mut lambda = 0.0;
+        for _ in 0..200 {
+            let mut y = self.lmul(&self.lt(&x));
+            if !normalize(&mut y) {
+                return (0.0, x);
+            }
+            x = y;
+            let next = norm2(&self.lt(&x));
+            let done = (next - lambda).abs() <= 1e-14 * next;
+            lambda = next;
+            if done {
+                break;
+            }
+        }
+        (lambda.max(0.0).sqrt(), x)
+    }
+}
+
+/// `|x|^2`.
+#[inline]
+fn norm2(x: &[f64; 6]) -> f64 {
+    x.iter().map(|v| v * v).sum()
+}
+
+/// Scales `x` to unit length; `false` (and `x` untouched) if its norm is zero or not finite.
+#[inline]
+fn normalize(x: &mut [f64; 6]) -> bool {
+    let n = norm2(x).sqrt();
+    if !(n > 0.0) || !n.is_finite() {
+        return false;
+    }
+    for v in x.iter_mut() {
+        *v /= n;
+    }
+    true
+}
+
+/// `sigma_min(J)` without an SVD (LQ factorisation, then inverse iteration): see [`Lq`].
+pub fn sigma_min<const N: usize>(j: &Jacobian<f64, N>) -> f64 {
+    Lq::new(j).sigma_min(None).sigma
+}

@@ -1,0 +1,825 @@
+//! Inverse kinematics of the JACO2: the closed form against the generated forward kinematics,
+//! Algorithm 1 (search over theta3), Algorithm 2 and Levenberg-Marquardt, bad targets, and a
+//! path. Run with `--nocapture` to see success rates and (in `--release`) timings.
+
+#![allow(clippy::needless_range_loop, clippy::expect_used, clippy::unwrap_used)]
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::time::Instant;
+
+use generated_kin::arms::{Jaco2, Panda};
+use generated_kin::ik::{
+    AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NullSpace,
+    NumericOptions, SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm,
+    solve_numeric, validate_target, wrap_angle,
+};
+use generated_kin::pose_error::{pose_residuals, rotation_log};
+use generated_kin::{Chain, JointLimits, Kinematics, Pose};
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------------------------
+
+/// A tiny deterministic xorshift64* generator (no dependencies).
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+
+    /// A configuration within the JACO2's limits (free joints in [-pi, pi)).
+    fn config(&mut self) -> [f64; 7] {
+        let limits = Jaco2::TABLE.limits;
+        std::array::from_fn(|i| match limits[i] {
+            Some(l) => self.uniform(l.lower, l.upper),
+            None => self.uniform(-PI, PI),
+        })
+    }
+}
+
+const HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
+
+fn home() -> [f64; 7] {
+    HOME_DEG.map(f64::to_radians)
+}
+
+/// Largest joint difference modulo 2 pi.
+fn angle_distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn in_limits(q: &[f64; 7]) -> bool {
+    Jaco2::TABLE
+        .limits
+        .iter()
+        .zip(q)
+        .all(|(l, &x)| l.is_none_or(|l| l.contains(x)))
+}
+
+fn residuals(q: &[f64; 7], target: &Pose<f64>) -> (f64, f64) {
+    pose_residuals(target, &Jaco2::fk(q))
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pose error
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn pose_error_is_zero_at_the_target_and_the_rotation_angle_elsewhere() {
+    let mut rng = Rng(7);
+    for _ in 0..100 {
+        let q = rng.config();
+        let p = Jaco2::fk(&q);
+        let (ep, eo) = pose_residuals(&p, &p);
+        assert!(ep == 0.0 && eo < 1e-15);
+        // A rotation by a known angle about a random axis, applied in world coordinates.
+        let angle = rng.uniform(0.0, PI);
+        let a = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        let (x, y, z) = (a[0] / n, a[1] / n, a[2] / n);
+        let (s, c) = angle.sin_cos();
+        let t = 1.0 - c;
+        let r = [
+            [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
+            [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
+            [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+        ];
+        let rotated = Pose {
+            rotation: std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..3).map(|k| r[i][k] * p.rotation[k][j]).sum())
+            }),
+            translation: p.translation,
+        };
+        let (_, eo) = pose_residuals(&rotated, &p);
+        assert!((eo - angle).abs() < 1e-9, "{eo} vs {angle}");
+        let w = rotation_log(&r);
+        for (k, axis) in [x, y, z].iter().enumerate() {
+            assert!((w[k] - axis * angle).abs() < 1e-8);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Analytic IK
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn jaco2_table_has_the_analytic_structure() {
+    let checked = AnalyticIk::new(Jaco2, &Jaco2::TABLE).expect("JACO2 is supported");
+    assert_eq!(checked, AnalyticIk::jaco2());
+    let chain = AnalyticIk::new(Chain::new(&Jaco2::TABLE), &Jaco2::TABLE);
+    assert!(chain.is_ok());
+    match AnalyticIk::new(Panda, &Panda::TABLE) {
+        Err(e @ IkError::UnsupportedArm { .. }) => assert!(!e.to_string().is_empty()),
+        other => panic!("Panda accepted: {other:?}"),
+    }
+}
+
+#[test]
+fn analytic_ik_recovers_random_configurations_and_every_branch_reaches_the_target() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(0x1234_5678);
+    let mut branches_total = 0;
+    let n = 500;
+    for _ in 0..n {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let sols = ik
+            .solve_all(&target, q[2], None)
+            .unwrap_or_else(|e| panic!("q = {q:?}: {e}"));
+        assert!(!sols.is_empty() && sols.len() <= 8);
+        branches_total += sols.len();
+        let mut found = false;
+        for s in &sols {
+            assert!(in_limits(&s.q), "{s}");
+            // Residuals as reported and recomputed by the generated fk and the generic chain.
+            assert!(s.position_error_m <= 1e-10 && s.orientation_error_rad <= 1e-10, "{s}");
+            let (p, o) = residuals(&s.q, &target);
+            assert!(p <= 1e-10 && o <= 1e-10, "{p} {o}");
+            let (p, o) = pose_residuals(&target, &Chain::new(&Jaco2::TABLE).fk(&s.q));
+            assert!(p <= 1e-10 && o <= 1e-10, "chain: {p} {o}");
+            assert!((wrap_angle(s.q[2] - q[2])).abs() < 1e-15);
+            let branch = s.branch.expect("analytic solutions carry their branch");
+            assert_eq!(ik.branch_of(&s.q), branch, "{s}");
+            if angle_distance(&s.q, &q) < 1e-9 {
+                found = true;
+                assert_eq!(ik.branch_of(&q), branch);
+            }
+        }
+        assert!(found, "q = {q:?} not among {:?}", sols.as_slice());
+        // The branch of q is returned, under its own label.
+        assert!(sols.get(ik.branch_of(&q)).is_some());
+    }
+    println!(
+        "analytic: {n} random configurations recovered, {:.2} in-limit branches on average",
+        branches_total as f64 / n as f64
+    );
+}
+
+#[test]
+fn analytic_ik_with_other_theta3_values_reaches_the_target() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(99);
+    let (mut ok, mut unreachable, mut limits) = (0, 0, 0);
+    for _ in 0..300 {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let theta3 = rng.uniform(-PI, PI);
+        match ik.solve_all(&target, theta3, Some(&q)) {
+            Ok(sols) => {
+                ok += 1;
+                for s in &sols {
+                    let (p, o) = residuals(&s.q, &target);
+                    assert!(p <= 1e-10 && o <= 1e-10 && in_limits(&s.q));
+                    assert!(wrap_angle(s.q[2] - theta3).abs() < 1e-12);
+                    // Free joints are reported near the reference.
+                    for i in [0, 2, 4, 6] {
+                        assert!((s.q[i] - q[i]).abs() <= PI + 1e-12);
+                    }
+                }
+            }
+            Err(IkError::Unreachable { closest }) => {
+                unreachable += 1;
+                let c = closest.expect("closest candidate");
+                assert!(c.position_error_m > 0.0 || c.orientation_error_rad > 0.0);
+            }
+            Err(IkError::NoSolutionInLimits { closest }) => {
+                limits += 1;
+                let c = closest.expect("closest candidate");
+                assert!(!in_limits(&c.q));
+                let (p, o) = residuals(&c.q, &target);
+                assert!(p < 1e-9 && o < 1e-9, "out-of-limit candidate still reaches");
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    println!("analytic at random theta3: {ok} ok, {unreachable} unreachable, {limits} only outside limits");
+    assert!(ok > 100);
+}
+
+#[test]
+fn analytic_ik_of_the_home_pose() {
+    let ik = AnalyticIk::jaco2();
+    let q = home();
+    let target = Jaco2::fk(&q);
+    let sols = ik.solve_all(&target, q[2], None).unwrap();
+    let s = sols
+        .iter()
+        .find(|s| angle_distance(&s.q, &q) < 1e-9)
+        .expect("home among the branches");
+    println!("home: branch {}, {} branches in limits", s.branch.unwrap(), sols.len());
+    let nearest = ik.solve_nearest(&target, q[2], Some(&q)).unwrap();
+    assert!(angle_distance(&nearest.q, &q) < 1e-9);
+    // With the home configuration as reference, the free joints keep home's representatives.
+    for i in 0..7 {
+        assert!((nearest.q[i] - q[i]).abs() < 1e-9, "joint {i}");
+    }
+}
+
+#[test]
+fn analytic_ik_at_a_singular_wrist_still_reaches() {
+    // q6 = pi (allowed: limits [65, 295] deg): only q5 + q7 is defined.
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(5);
+    for _ in 0..50 {
+        let mut q = rng.config();
+        q[5] = PI;
+        let target = Jaco2::fk(&q);
+        let sols = ik.solve_all(&target, q[2], Some(&q)).unwrap();
+        for s in &sols {
+            let (p, o) = residuals(&s.q, &target);
+            assert!(p <= 1e-10 && o <= 1e-10, "{s}");
+        }
+        // With q as reference, q itself (same q5) is found.
+        assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-7));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Algorithm 1
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn search_finds_solutions_within_tolerance_for_every_cost() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(0xfeed);
+    let options = SearchOptions::default();
+    let costs = [
+        Cost::default(),
+        Cost::InverseManipulability,
+        Cost::InverseSigmaMinSquared,
+        Cost::InverseConditionNumber,
+    ];
+    for k in 0..200 {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let cost = costs[k % costs.len()];
+        let previous = (k % 2 == 0).then_some(q);
+        let s = ik
+            .search(&target, previous.as_ref(), &cost, &options)
+            .unwrap_or_else(|e| panic!("{cost:?} q = {q:?}: {e}"));
+        assert!(s.within(&options.tolerance), "{s}");
+        let (p, o) = residuals(&s.q, &target);
+        assert!(p <= options.tolerance.position_m && o <= options.tolerance.orientation_rad);
+        assert!(in_limits(&s.q));
+        assert!(s.iterations >= 10 && s.branch.is_some());
+    }
+}
+
+#[test]
+fn search_with_motion_cost_from_the_true_configuration_returns_it() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(42);
+    let options = SearchOptions::default();
+    let mut samples = Vec::new();
+    for _ in 0..200 {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let s = ik.search(&target, Some(&q), &Cost::default(), &options).unwrap();
+        samples.push(s.iterations as f64);
+        assert!(angle_distance(&s.q, &q) < 1e-4, "{s} vs {q:?}");
+        assert_eq!(s.branch, Some(ik.branch_of(&q)));
+    }
+    println!("search: median {} theta3 samples", median(&mut samples));
+}
+
+#[test]
+fn search_minimises_the_singularity_costs_against_a_fine_scan() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(3);
+    let options = SearchOptions {
+        branch: BranchPolicy::All,
+        ..SearchOptions::default()
+    };
+    for cost in [
+        Cost::InverseManipulability,
+        Cost::InverseSigmaMinSquared,
+        Cost::InverseConditionNumber,
+    ] {
+        let mut worse = 0;
+        for _ in 0..20 {
+            let q = rng.config();
+            let target = Jaco2::fk(&q);
+            let s = ik.search(&target, None, &cost, &options).unwrap();
+            let ctx = CostContext {
+                kinematics: &Jaco2,
+                previous: None,
+                limits: &Jaco2::TABLE.limits,
+            };
+            let found = cost.cost(&ctx, &s.q);
+            // Scan 720 theta3 values, every branch.
+            let mut scan = f64::INFINITY;
+            for k in 0..720 {
+                let t = -PI + TAU * k as f64 / 720.0;
+                if let Ok(sols) = ik.solve_all(&target, t, None) {
+                    for x in &sols {
+                        scan = scan.min(cost.cost(&ctx, &x.q));
+                    }
+                }
+            }
+            if found > scan * (1.0 + 1e-6) {
+                worse += 1;
+            }
+        }
+        // Greedy: it may miss a narrow basin now and then, not often.
+        println!("{cost:?}: greedy worse than a 720-point scan on {worse}/20 poses");
+        assert!(worse <= 3, "{cost:?}: {worse}");
+    }
+}
+
+#[test]
+fn search_policies_and_narrow_intervals() {
+    let ik = AnalyticIk::jaco2();
+    let q = home();
+    let target = Jaco2::fk(&q);
+    let b = ik.branch_of(&q);
+    for branch in [BranchPolicy::All, BranchPolicy::Previous, BranchPolicy::Fixed(b)] {
+        let options = SearchOptions {
+            branch,
+            ..SearchOptions::default()
+        };
+        let s = ik.search(&target, Some(&q), &Cost::default(), &options).unwrap();
+        assert_eq!(s.branch, Some(b));
+        assert!(angle_distance(&s.q, &q) < 1e-4);
+    }
+    // An interval so narrow that the grid is coarser than it: still feasible.
+    let options = SearchOptions {
+        theta3_interval: Some((q[2] - 1e-7, q[2] + 1e-7)),
+        ..SearchOptions::default()
+    };
+    let s = ik.search(&target, None, &Cost::default(), &options).unwrap();
+    assert!(angle_distance(&s.q, &q) < 1e-6 || s.branch != Some(b));
+    // A fixed branch that is infeasible everywhere gives an error with a candidate.
+    let far = Branch {
+        elbow: match b.elbow {
+            generated_kin::ik::Sign::Plus => generated_kin::ik::Sign::Minus,
+            generated_kin::ik::Sign::Minus => generated_kin::ik::Sign::Plus,
+        },
+        ..b
+    };
+    let options = SearchOptions {
+        branch: BranchPolicy::Fixed(far),
+        ..SearchOptions::default()
+    };
+    match ik.search(&target, Some(&q), &Cost::default(), &options) {
+        Ok(s) => assert!(s.within(&options.tolerance)),
+        Err(e) => assert!(e.closest().is_some(), "{e}"),
+    }
+    // Invalid parameters are errors, not panics.
+    for options in [
+        SearchOptions {
+            samples: 3,
+            ..SearchOptions::default()
+        },
+        SearchOptions {
+            epsilon: 0.0,
+            ..SearchOptions::default()
+        },
+        SearchOptions {
+            theta3_interval: Some((1.0, 0.0)),
+            ..SearchOptions::default()
+        },
+        SearchOptions {
+            theta3_interval: Some((f64::NAN, 0.0)),
+            ..SearchOptions::default()
+        },
+    ] {
+        let r = ik.search(&target, None, &Cost::default(), &options);
+        assert!(matches!(r, Err(IkError::InvalidParameter { .. })), "{r:?}");
+    }
+}
+
+/// A user-defined cost through the trait: distance of joint 4 from 180 degrees.
+#[derive(Debug)]
+struct ElbowBent;
+
+impl SearchCost for ElbowBent {
+    fn cost<K: Kinematics<7>>(&self, _: &CostContext<'_, K>, q: &[f64; 7]) -> f64 {
+        -(q[3] - PI).abs()
+    }
+}
+
+#[test]
+fn search_accepts_user_costs() {
+    let ik = AnalyticIk::jaco2();
+    let target = Jaco2::fk(&home());
+    let s = ik
+        .search(&target, None, &ElbowBent, &SearchOptions::default())
+        .unwrap();
+    assert!(s.within(&Tolerance::default()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Algorithm 2 and Levenberg-Marquardt
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
+    let chain = Chain::new(&Jaco2::TABLE);
+    let mut rng = Rng(11);
+    let options = NumericOptions::default();
+    let mut iters = Vec::new();
+    let n = 300;
+    let mut ok = 0;
+    for _ in 0..n {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
+        let a = solve_numeric(&Jaco2, &target, &seed, &options);
+        let b = solve_numeric(&chain, &target, &seed, &options);
+        if let (Ok(a), Ok(b)) = (&a, &b) {
+            ok += 1;
+            for s in [a, b] {
+                assert!(s.within(&options.tolerance));
+                let (p, o) = residuals(&s.q, &target);
+                assert!(p <= 1e-9 && o <= 1e-9);
+                assert!(in_limits(&s.q));
+                // Free joints near the seed.
+                for i in [0, 2, 4, 6] {
+                    assert!((s.q[i] - seed[i]).abs() <= PI);
+                }
+            }
+            iters.push(a.iterations as f64);
+        } else {
+            // Seeds may start beyond a limit and get clamped: allowed, but must be reported.
+            for r in [a, b] {
+                if let Err(e) = r {
+                    assert!(matches!(e, IkError::NotConverged { .. }), "{e}");
+                    assert!(e.closest().is_some());
+                }
+            }
+        }
+    }
+    println!(
+        "algorithm 2 from seeds within 0.1 rad: {ok}/{n} converged, median {} iterations",
+        median(&mut iters)
+    );
+    assert!(ok as f64 >= 0.97 * n as f64);
+}
+
+fn limit_cost(q: &[f64; 7]) -> f64 {
+    Jaco2::TABLE
+        .limits
+        .iter()
+        .zip(q)
+        .filter_map(|(l, &x)| l.map(|l| ((x - 0.5 * (l.lower + l.upper)) / (l.upper - l.lower)).powi(2)))
+        .sum()
+}
+
+fn manipulability(q: &[f64; 7]) -> f64 {
+    let j = Jaco2::jacobian(q);
+    let m = nalgebra::SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+    (m * m.transpose()).determinant().max(0.0).sqrt()
+}
+
+#[test]
+fn algorithm2_null_space_objectives_keep_the_task() {
+    let mut rng = Rng(12);
+    for null_space in [
+        NullSpace::JointLimits { gain: 0.1 },
+        NullSpace::Manipulability {
+            gain: 0.1,
+            step: 1e-6,
+        },
+    ] {
+        let options = NumericOptions {
+            null_space,
+            max_iterations: 200,
+            ..NumericOptions::default()
+        };
+        let (mut ok, mut improved) = (0, 0);
+        for _ in 0..50 {
+            let q = rng.config();
+            let target = Jaco2::fk(&q);
+            let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.05, 0.05));
+            let plain = solve_numeric(&Jaco2, &target, &seed, &NumericOptions::default());
+            if let Ok(s) = solve_numeric(&Jaco2, &target, &seed, &options) {
+                let (p, o) = residuals(&s.q, &target);
+                assert!(p <= 1e-9 && o <= 1e-9);
+                ok += 1;
+                if let Ok(plain) = plain {
+                    let better = match null_space {
+                        NullSpace::JointLimits { .. } => limit_cost(&s.q) <= limit_cost(&plain.q),
+                        _ => manipulability(&s.q) >= manipulability(&plain.q),
+                    };
+                    improved += usize::from(better);
+                }
+            }
+        }
+        println!("algorithm 2 with {null_space:?}: {ok}/50 converged, objective improved on {improved}");
+        assert!(ok >= 45, "{null_space:?}: {ok}");
+    }
+}
+
+#[test]
+fn levenberg_marquardt_from_random_seeds_succeeds_on_reachable_poses() {
+    let mut rng = Rng(0xabcdef);
+    let options = LmOptions::default();
+    let n = 500;
+    let (mut ok, mut restarts, mut iterations) = (0, 0, Vec::new());
+    for _ in 0..n {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        let seed = rng.config();
+        match solve_lm(&Jaco2, &target, &seed, &options) {
+            Ok(s) => {
+                let (p, o) = residuals(&s.q, &target);
+                assert!(p <= 1e-9 && o <= 1e-9);
+                assert!(in_limits(&s.q));
+                ok += 1;
+                restarts += s.restarts;
+                iterations.push(s.iterations as f64);
+            }
+            Err(e) => {
+                assert!(matches!(e, IkError::NotConverged { .. }), "{e}");
+                println!("LM failed: {e}");
+            }
+        }
+    }
+    let rate = ok as f64 / n as f64;
+    println!(
+        "LM from random seeds: {ok}/{n} = {:.1}% ({restarts} restarts in all, median {} iterations)",
+        100.0 * rate,
+        median(&mut iterations)
+    );
+    assert!(rate >= 0.99, "{rate}");
+}
+
+#[test]
+fn levenberg_marquardt_works_on_the_generic_chain_and_other_arms() {
+    let chain = Chain::new(&Jaco2::TABLE);
+    let mut rng = Rng(77);
+    let mut ok = 0;
+    for _ in 0..50 {
+        let q = rng.config();
+        let target = chain.fk(&q);
+        if solve_lm(&chain, &target, &rng.config(), &LmOptions::default()).is_ok() {
+            ok += 1;
+        }
+    }
+    assert!(ok >= 49, "{ok}");
+    // The Panda through the same trait.
+    let limits = Panda::TABLE.limits;
+    let mut ok = 0;
+    for _ in 0..50 {
+        let q: [f64; 7] = std::array::from_fn(|i| {
+            let l = limits[i].unwrap_or(JointLimits {
+                lower: -PI,
+                upper: PI,
+            });
+            rng.uniform(l.lower, l.upper)
+        });
+        let target = Panda::fk(&q);
+        if let Ok(s) = solve_lm(&Panda, &target, &[0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0], &LmOptions::default()) {
+            let (p, o) = pose_residuals(&target, &Panda::fk(&s.q));
+            assert!(p <= 1e-9 && o <= 1e-9);
+            ok += 1;
+        }
+    }
+    println!("LM on the Panda: {ok}/50");
+    assert!(ok >= 48);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad targets
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn bad_targets_are_error_values() {
+    let ik = AnalyticIk::jaco2();
+    let q = home();
+    let good = Jaco2::fk(&q);
+
+    let mut nan = good;
+    nan.translation[1] = f64::NAN;
+    let mut inf = good;
+    inf.rotation[2][0] = f64::INFINITY;
+    let mut skew = good;
+    skew.rotation[0][0] += 1e-3;
+    let mut mirror = good;
+    for c in 0..3 {
+        mirror.rotation[0][c] = -mirror.rotation[0][c];
+    }
+    let mut far = good;
+    far.translation = [3.0, -2.0, 1.0];
+
+    let check = |e: IkError<7>, what: &str| {
+        // Display and Error work and say something.
+        let msg = e.to_string();
+        assert!(!msg.is_empty());
+        let _: &dyn std::error::Error = &e;
+        match what {
+            "nan" => assert!(matches!(e, IkError::NonFiniteTarget { entry: 10, .. }), "{e:?}"),
+            "inf" => assert!(matches!(e, IkError::NonFiniteTarget { entry: 6, .. }), "{e:?}"),
+            "skew" | "mirror" => {
+                assert!(matches!(e, IkError::NotARotation { error, .. } if error > 1e-6), "{e:?}")
+            }
+            "far" => assert!(
+                matches!(
+                    e,
+                    IkError::Unreachable { closest: Some(_) }
+                        | IkError::NotConverged { closest: Some(_), .. }
+                ),
+                "{e:?}"
+            ),
+            _ => unreachable!(),
+        }
+    };
+    for (what, target) in [
+        ("nan", nan),
+        ("inf", inf),
+        ("skew", skew),
+        ("mirror", mirror),
+        ("far", far),
+    ] {
+        check(ik.solve_all(&target, 0.0, None).unwrap_err(), what);
+        check(
+            ik.search(&target, Some(&q), &Cost::default(), &SearchOptions::default())
+                .unwrap_err(),
+            what,
+        );
+        check(
+            solve_numeric(&Jaco2, &target, &q, &NumericOptions::default()).unwrap_err(),
+            what,
+        );
+        let lm = LmOptions {
+            max_restarts: 3,
+            ..LmOptions::default()
+        };
+        check(solve_lm(&Jaco2, &target, &q, &lm).unwrap_err(), what);
+    }
+
+    // A far target's closest candidate says how far.
+    if let Err(IkError::Unreachable { closest: Some(c) }) = ik.solve_all(&far, 0.0, None) {
+        assert!(c.position_error_m > 1.0, "{c}");
+    }
+    // A rotation within the 1e-6 tolerance is accepted (projected).
+    let mut nearly = good;
+    nearly.rotation[0][1] += 5e-8;
+    assert!(validate_target::<7>(&nearly).is_ok());
+    assert!(ik.solve_all(&nearly, q[2], None).is_ok());
+    // Bad seeds and parameters.
+    let r = solve_numeric(&Jaco2, &good, &[f64::NAN; 7], &NumericOptions::default());
+    assert!(matches!(r, Err(IkError::NonFiniteSeed { index: 0, .. })));
+    let r = ik.solve_all(&good, f64::NAN, None);
+    assert!(matches!(r, Err(IkError::InvalidParameter { .. })));
+    let r = solve_numeric(
+        &Jaco2,
+        &good,
+        &q,
+        &NumericOptions {
+            step: -1.0,
+            ..NumericOptions::default()
+        },
+    );
+    assert!(matches!(r, Err(IkError::InvalidParameter { name: "step", .. })));
+}
+
+#[test]
+fn limits_make_some_poses_unsolvable_at_a_given_theta3() {
+    // A pose reached only with joint 4 outside its limits: q4 = 10 deg (limits [32, 328]).
+    let ik = AnalyticIk::jaco2();
+    let mut q = home();
+    q[3] = 10f64.to_radians();
+    let target = Jaco2::fk(&q);
+    match ik.solve_all(&target, q[2], None) {
+        Err(IkError::NoSolutionInLimits { closest: Some(c) }) => {
+            assert!(!in_limits(&c.q));
+            let (p, o) = residuals(&c.q, &target);
+            assert!(p < 1e-9 && o < 1e-9);
+        }
+        other => panic!("{other:?}"),
+    }
+    // The search over theta3 cannot help: |w| fixes q4 (or its mirror 350 deg, also outside).
+    let r = ik.search(&target, None, &Cost::default(), &SearchOptions::default());
+    assert!(matches!(r, Err(IkError::NoSolutionInLimits { closest: Some(_) })), "{r:?}");
+}
+
+#[test]
+fn representatives_are_taken_modulo_two_pi() {
+    let l2 = Jaco2::TABLE.limits[1];
+    let x = angle_in_limits((-60f64).to_radians(), l2, None).unwrap();
+    assert!((x - 300f64.to_radians()).abs() < 1e-12);
+    assert!(angle_in_limits(0.0, l2, None).is_none());
+    // The analytic solver maps joint 2 into [49, 311] deg.
+    let ik = AnalyticIk::jaco2();
+    let q = home();
+    for s in &ik.solve_all(&Jaco2::fk(&q), q[2], None).unwrap() {
+        let l = l2.unwrap();
+        assert!(s.q[1] >= l.lower && s.q[1] <= l.upper);
+    }
+    let _ = FRAC_PI_2;
+}
+
+// ---------------------------------------------------------------------------------------------
+// A path: the paper's experiment 4.1 (0.1 m/s along y for 3 s, period 0.1 s)
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn path_along_y_is_continuous_for_both_methods() {
+    let ik = AnalyticIk::jaco2();
+    let start = Jaco2::fk(&home());
+    let options = SearchOptions::default();
+    let (mut prev_a, mut prev_n) = (home(), home());
+    let (mut worst_a, mut worst_n) = (0.0f64, 0.0f64);
+    let mut label = Some(ik.branch_of(&home()));
+    let mut label_changes = 0;
+    for k in 1..=30 {
+        let mut target = start;
+        target.translation[1] += 0.01 * k as f64;
+        let a = ik
+            .search(&target, Some(&prev_a), &Cost::default(), &options)
+            .unwrap_or_else(|e| panic!("point {k}: {e}"));
+        let n = solve_numeric(&Jaco2, &target, &prev_n, &NumericOptions::default())
+            .unwrap_or_else(|e| panic!("point {k}: {e}"));
+        for (s, prev, worst) in [(&a, &mut prev_a, &mut worst_a), (&n, &mut prev_n, &mut worst_n)] {
+            let (p, o) = residuals(&s.q, &target);
+            assert!(p <= 1e-9 && o <= 1e-9);
+            // Plain differences: the reported representatives themselves are continuous.
+            let jump = s
+                .q
+                .iter()
+                .zip(prev.iter())
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(jump < 0.2, "point {k}: jump {jump} rad");
+            *worst = worst.max(jump);
+            *prev = s.q;
+        }
+        // The label may change where the two shoulder roots of the theta3-fixed closed form
+        // merge (a = 0): the motion stays continuous, as checked above.
+        if a.branch != label {
+            label_changes += 1;
+            label = a.branch;
+        }
+    }
+    println!(
+        "path: largest joint step {worst_a:.4} rad (Algorithm 1), {worst_n:.4} rad (Algorithm 2); \
+         {label_changes} branch-label changes"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Timings (meaningful with --release)
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn timings() {
+    let ik = AnalyticIk::jaco2();
+    let mut rng = Rng(2024);
+    let n = 300;
+    let (mut t_search, mut t_num, mut t_lm, mut t_analytic) = (vec![], vec![], vec![], vec![]);
+    for _ in 0..n {
+        let q = rng.config();
+        let target = Jaco2::fk(&q);
+        // "From the previous point of a path": a configuration 1 cm / a few mrad away.
+        let prev: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.01, 0.01));
+        let prev = std::array::from_fn(|i| {
+            angle_in_limits(prev[i], Jaco2::TABLE.limits[i], None).unwrap_or(q[i])
+        });
+        let t = Instant::now();
+        let a = ik.search(&target, Some(&prev), &Cost::default(), &SearchOptions::default());
+        t_search.push(t.elapsed().as_secs_f64() * 1e6);
+        assert!(a.is_ok());
+        let t = Instant::now();
+        let r = ik.solve_all(&target, q[2], None);
+        t_analytic.push(t.elapsed().as_secs_f64() * 1e6);
+        assert!(r.is_ok());
+        let t = Instant::now();
+        let r = solve_numeric(&Jaco2, &target, &prev, &NumericOptions::default());
+        t_num.push(t.elapsed().as_secs_f64() * 1e6);
+        let _ = r;
+        let seed = rng.config();
+        let t = Instant::now();
+        let r = solve_lm(&Jaco2, &target, &seed, &LmOptions::default());
+        t_lm.push(t.elapsed().as_secs_f64() * 1e6);
+        let _ = r;
+    }
+    println!(
+        "median us: solve_all {:.2}, search (Algorithm 1) {:.2}, Algorithm 2 from previous {:.2}, LM from random seed {:.2}",
+        median(&mut t_analytic),
+        median(&mut t_search),
+        median(&mut t_num),
+        median(&mut t_lm)
+    );
+}

@@ -1,0 +1,176 @@
+//! The derived singularity predicates against independent numerics: minors and determinants
+//! of blocks built from the generic chain's frames, SVD rank at configurations constructed to
+//! satisfy each derived condition, and the class threshold against the smallest singular value.
+
+use generated_kin::arms::{Jaco2, Panda, Puma560};
+use generated_kin::singularity::DEFAULT_CLASS_THRESHOLD;
+use generated_kin::{Chain, Kinematics, SingularClass, Singularities, SingularityReport};
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use proptest::prelude::*;
+use verify::strategies::{any_config, cases};
+use verify::Dual;
+
+fn sigma_min(j: &[[f64; 7]; 6]) -> f64 {
+    let m = DMatrix::from_fn(6, 7, |r, c| j[r][c]);
+    m.svd(false, false).singular_values.min()
+}
+
+/// `J11` of the JACO2 numerically: the wrist centre's linear velocity for joints 1..4,
+/// from the generic chain's frames.
+fn jaco2_j11(q: &[f64; 7]) -> [Vector3<f64>; 4] {
+    let chain = Chain::new(&Jaco2::TABLE);
+    let frames = chain.frames(q);
+    let centre = Jaco2::SINGULARITY.wrist_centre_frame.expect("JACO2 has a spherical wrist");
+    let w = frames.frame(centre).expect("frame").fixed_view::<3, 1>(0, 3).into_owned();
+    core::array::from_fn(|j| {
+        let (o, z) = frames.joint_axis(j).expect("axis");
+        z.cross(&(w - o))
+    })
+}
+
+fn jaco2_j22(q: &[f64; 7]) -> Matrix3<f64> {
+    let frames = Chain::new(&Jaco2::TABLE).frames(q);
+    let z = |j: usize| frames.joint_axis(j).expect("axis").1;
+    Matrix3::from_columns(&[z(4), z(5), z(6)])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
+
+    #[test]
+    fn minors_and_determinants_match_the_numeric_blocks(q in any_config::<7>()) {
+        let v = Jaco2::singularity(&q);
+        let j11 = jaco2_j11(&q);
+        // Each factored minor equals the numeric 3x3 minor of its columns.
+        for (info, &value) in Jaco2::SINGULARITY.minors.iter().zip(&v.minors) {
+            let c = info.columns;
+            let numeric = Matrix3::from_columns(&[j11[c[0]], j11[c[1]], j11[c[2]]]).determinant();
+            prop_assert!((value - numeric).abs() < 1e-12, "minor {c:?}: {value} vs {numeric}");
+        }
+        // Cauchy-Binet: det(J11 J11^T) = sum of the squared minors.
+        let m = nalgebra::Matrix3x4::from_columns(&j11);
+        let g = m * m.transpose();
+        let gram = g.determinant();
+        let sum: f64 = v.minors.iter().map(|x| x * x).sum();
+        // Relative 1e-10, with an absolute floor for the rounding of the numeric 3x3 Gram
+        // determinant, which scales with the cube of its entries.
+        let floor = 1e-15 * g.trace().powi(3);
+        prop_assert!((gram - sum).abs() <= 1e-10 * gram.abs().max(sum) + floor, "{gram} vs {sum}");
+        // The wrist factor.
+        let j22 = jaco2_j22(&q).determinant();
+        prop_assert!((v.det_j22 - j22).abs() < 1e-12, "det J22 {} vs {j22}", v.det_j22);
+        // det(J J^T) of the end Jacobian.
+        let j = Jaco2::jacobian(&q);
+        let jm = DMatrix::from_fn(6, 7, |r, c| j[r][c]);
+        let det = (&jm * jm.transpose()).determinant();
+        // The numeric reference itself loses accuracy near singularities: an absolute floor.
+        prop_assert!((v.det_jjt - det).abs() <= 1e-9 * det.abs() + 1e-13, "det JJ^T {} vs {det}", v.det_jjt);
+    }
+
+    #[test]
+    fn det_jjt_matches_for_every_arm(q in any_config::<7>()) {
+        for (det, jac) in [
+            (Panda::singularity(&q).det_jjt, Panda::jacobian(&q)),
+        ] {
+            let jm = DMatrix::from_fn(6, 7, |r, c| jac[r][c]);
+            let want = (&jm * jm.transpose()).determinant();
+            prop_assert!((det - want).abs() <= 1e-9 * want.abs() + 1e-13, "{det} vs {want}");
+        }
+        let q6 = [q[0], q[1], q[2], q[3], q[4], q[5]];
+        let v = Puma560::singularity(&q6);
+        let j = Puma560::jacobian(&q6);
+        let jm = DMatrix::from_fn(6, 6, |r, c| j[r][c]);
+        let want = jm.determinant().powi(2);
+        prop_assert!((v.det_jjt - want).abs() <= 1e-9 * want.abs() + 1e-13, "{} vs {want}", v.det_jjt);
+    }
+
+    #[test]
+    fn each_condition_makes_the_jacobian_singular(q0 in any_config::<7>(), which in 0usize..64) {
+        let conditions = Jaco2::SINGULARITY.conditions;
+        let condition = &conditions[which % conditions.len()];
+        let q = solve_condition(q0, condition.factors);
+        prop_assume!(q.is_some(), "Newton did not converge from this start");
+        let q = q.expect("checked");
+        let v = Jaco2::singularity(&q);
+        for &f in condition.factors {
+            prop_assert!(v.factors[f].abs() < 1e-12, "factor {} = {}", Jaco2::SINGULARITY.factors[f].text, v.factors[f]);
+        }
+        let s = sigma_min(&Jaco2::jacobian(&q));
+        prop_assert!(s < 1e-9, "{:?} condition {:?}: sigma_min {s:e} at {q:?}", condition.class, condition.factors);
+        // The report names the class at distance 0.
+        let report = SingularityReport::new(&Jaco2::SINGULARITY, &v.factors, v.det_jjt);
+        prop_assert!(report.distance[condition.class as usize] < 1e-12);
+    }
+
+    #[test]
+    fn away_from_every_condition_the_rank_is_full(q in any_config::<7>()) {
+        let v = Jaco2::singularity(&q);
+        let report = SingularityReport::new(&Jaco2::SINGULARITY, &v.factors, v.det_jjt);
+        let s = sigma_min(&Jaco2::jacobian(&q));
+        if report.near(1e-3).next().is_none() {
+            prop_assert!(s > 1e-6, "no condition within 1e-3 but sigma_min {s:e}");
+        }
+        // Outside the paper's singular region, no class is reported at the default threshold.
+        if s >= 0.1 {
+            let near: Vec<_> = report.near(DEFAULT_CLASS_THRESHOLD).collect();
+            prop_assert!(near.is_empty(), "sigma_min {s} but near {near:?} ({:?})", report.distance);
+        }
+    }
+}
+
+/// Drives the condition's factors to zero by Gauss-Newton from `q0` (minimum-norm steps,
+/// derivatives by dual numbers through the generated predicates).
+fn solve_condition(mut q: [f64; 7], factors: &[usize]) -> Option<[f64; 7]> {
+    for _ in 0..100 {
+        let v = Jaco2::singularity(&Dual::<7>::seed(&q));
+        let f: Vec<f64> = factors.iter().map(|&i| v.factors[i].re).collect();
+        if f.iter().all(|x| x.abs() < 1e-14) {
+            return Some(q);
+        }
+        let jac = DMatrix::from_fn(factors.len(), 7, |r, c| v.factors[factors[r]].eps[c]);
+        let rhs = nalgebra::DVector::from_vec(f);
+        let step = jac.svd(true, true).solve(&rhs, 1e-12).ok()?;
+        for k in 0..7 {
+            q[k] -= step[k];
+        }
+    }
+    None
+}
+
+#[test]
+fn wrist_detection() {
+    assert!(Jaco2::SINGULARITY.spherical_wrist);
+    assert_eq!(Jaco2::SINGULARITY.minors.len(), 4);
+    assert!(Puma560::SINGULARITY.spherical_wrist);
+    assert_eq!(Puma560::SINGULARITY.minors.len(), 1, "PUMA's J11 is 3x3: a single minor");
+    assert!(!Panda::SINGULARITY.spherical_wrist, "the Panda's last axes do not meet");
+    assert!(Panda::SINGULARITY.conditions.is_empty() && Panda::SINGULARITY.factors.is_empty());
+}
+
+#[test]
+fn jaco2_classes_are_the_papers() {
+    let info = &Jaco2::SINGULARITY;
+    let text = |c: &generated_kin::singularity::ConditionInfo| -> Vec<&str> {
+        c.factors.iter().map(|&i| info.factors[i].text).collect()
+    };
+    // The elbow stretched, s4 = 0, alone: the boundary (external) singularity.
+    let boundary: Vec<_> = info.conditions.iter().filter(|c| c.class == SingularClass::Boundary).collect();
+    assert_eq!(boundary.len(), 1);
+    assert_eq!(text(boundary[0]), ["s4"]);
+    // The wrist factor is s6; every wrist condition involves it, and s6 alone is not singular
+    // for the redundant arm.
+    assert_eq!(info.det_j22, "s6");
+    for c in info.conditions.iter().filter(|c| c.class == SingularClass::Wrist) {
+        assert!(text(c).contains(&"s6") && c.factors.len() > 1, "{:?}", text(c));
+    }
+    assert!(info.conditions.iter().any(|c| c.class == SingularClass::Internal));
+    let s6 = info.factors.iter().position(|f| f.text == "s6").expect("s6 is a factor");
+    let q = [0.3, 1.2, -0.7, 2.0, 0.4, 0.0, 0.9]; // s6 = 0 only
+    let v = Jaco2::singularity(&q);
+    assert_eq!(v.factors[s6], 0.0);
+    assert!(sigma_min(&Jaco2::jacobian(&q)) > 1e-3, "s6 = 0 alone keeps full rank");
+    let mut factors = vec![0.0; info.factors.len()];
+    let report = Jaco2.singularity_report(&q, &mut factors);
+    assert!(report.near(DEFAULT_CLASS_THRESHOLD).all(|c| c != SingularClass::Wrist));
+    let _ = Jaco2.name();
+}
