@@ -11,6 +11,7 @@ pub mod lower;
 pub mod model;
 pub mod parse;
 pub mod poly;
+pub mod report;
 pub mod sym;
 
 use proc_macro2::TokenStream;

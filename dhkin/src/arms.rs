@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use clap::ValueEnum;
-use generated_kin::{DynChain, Kinematics, Pose};
+use generated_kin::{DynChain, Kinematics, Pose, Singularities, SingularityInfo};
 
 use crate::error::Error;
 use crate::table;
@@ -19,6 +19,31 @@ pub trait Model {
     fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error>;
     /// Appends the 6xN Jacobian at `q`, row-major, to `out`. Errors: wrong length of `q`.
     fn jacobian_into(&self, q: &[f64], out: &mut Vec<f64>) -> Result<(), Error>;
+    /// The derived singularity analysis (generated arms); `None` for the generic chain.
+    fn singularity_info(&self) -> Option<&'static SingularityInfo>;
+    /// The emitted singularity predicates at `q`, into `out`; `Ok(false)` (and `out` left
+    /// alone) for the generic chain, which has none. Errors: wrong length of `q`.
+    fn predicates(&self, q: &[f64], out: &mut Predicates) -> Result<bool, Error>;
+}
+
+/// The values of a generated arm's `singularity(q)`, as vectors (their lengths differ per arm).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Predicates {
+    /// Each factor's value, in the order of `SingularityInfo::factors`.
+    pub factors: Vec<f64>,
+    /// Each minor of `J11`, in the order of `SingularityInfo::minors`.
+    pub minors: Vec<f64>,
+    /// `det(J22)` (1 without a spherical wrist).
+    pub det_j22: f64,
+    /// `det(J J^T)` (`det(J^T J)` for fewer than six joints).
+    pub det_jjt: f64,
+}
+
+/// A generated arm's inherent `singularity(q)`, behind a trait so the adapter stays generic:
+/// implemented for each bundled arm by [`bundled_arms!`].
+pub trait EmittedPredicates<const N: usize> {
+    /// Writes the values at `q` into `out` (its vectors cleared first).
+    fn predicates(q: &[f64; N], out: &mut Predicates);
 }
 
 /// A generated arm (any `K: Kinematics<N>`) as a [`Model`]: the per-arm code, written once.
@@ -31,7 +56,10 @@ fn joints<const N: usize>(q: &[f64]) -> Result<[f64; N], Error> {
         .map_err(|_| Error::input(format!("expected {N} joint values, got {}", q.len())))
 }
 
-impl<K: Kinematics<N>, const N: usize> Model for Generated<K, N> {
+impl<K, const N: usize> Model for Generated<K, N>
+where
+    K: Kinematics<N> + Singularities<N> + EmittedPredicates<N>,
+{
     fn name(&self) -> &str {
         self.0.name()
     }
@@ -48,6 +76,15 @@ impl<K: Kinematics<N>, const N: usize> Model for Generated<K, N> {
         let jac = self.0.jacobian(&joints::<N>(q)?);
         out.extend(jac.iter().flatten());
         Ok(())
+    }
+
+    fn singularity_info(&self) -> Option<&'static SingularityInfo> {
+        Some(self.0.singularity_info())
+    }
+
+    fn predicates(&self, q: &[f64], out: &mut Predicates) -> Result<bool, Error> {
+        K::predicates(&joints::<N>(q)?, out);
+        Ok(true)
     }
 }
 
@@ -71,12 +108,42 @@ impl Model for DynChain {
         }
         Ok(())
     }
+
+    fn singularity_info(&self) -> Option<&'static SingularityInfo> {
+        None
+    }
+
+    fn predicates(&self, q: &[f64], _out: &mut Predicates) -> Result<bool, Error> {
+        if q.len() == DynChain::dof(self) {
+            Ok(false)
+        } else {
+            Err(Error::input(format!(
+                "expected {} joint values, got {}",
+                DynChain::dof(self),
+                q.len()
+            )))
+        }
+    }
 }
 
 /// Declares the bundled arms, once each: the `--arm` name, the generated type in
 /// `generated_kin::arms` and the table file in the workspace's `arms/` folder.
 macro_rules! bundled_arms {
     ($($arm:ident => $name:literal, $file:literal;)*) => {
+        $(
+            impl EmittedPredicates<{ generated_kin::arms::$arm::DOF }> for generated_kin::arms::$arm {
+                fn predicates(q: &[f64; generated_kin::arms::$arm::DOF], out: &mut Predicates) {
+                    let v = generated_kin::arms::$arm::singularity(q);
+                    out.factors.clear();
+                    out.factors.extend(v.factors);
+                    out.minors.clear();
+                    out.minors.extend(v.minors);
+                    out.det_j22 = v.det_j22;
+                    out.det_jjt = v.det_jjt;
+                }
+            }
+        )*
+
         /// A bundled arm, as named on the command line.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum)]
         pub enum ArmName {

@@ -32,6 +32,14 @@ pub enum Command {
     Jacobian(EvalArgs),
     /// Print the Rust code that the `arm!` macro generates for a table, with operation counts.
     Emit(EmitArgs),
+    /// Print the singularity analysis derived for an arm: spherical wrist, the factored minors
+    /// of the wrist-centre Jacobian, det(J22), the factors and the singular conditions.
+    #[command(after_long_help = DERIVE_FORMATS)]
+    Derive(DeriveArgs),
+    /// The singularity report at configurations: every factor's value, the minors, det(J22),
+    /// det(J J^T), the smallest singular value of J (SVD) and the distance to each class.
+    #[command(after_long_help = SINGULARITY_FORMATS)]
+    Singularity(SingularityArgs),
 }
 
 const FK_FORMATS: &str = "\
@@ -49,6 +57,53 @@ Output:
   --deg/--rad: the 6 rows, as text.
   --input: one line per configuration, 6N comma-separated numbers in full precision, row-major.
   --json:  one object per configuration and line: rows [6][N].
+
+Exit status: 0 on success, 2 for bad input (a bad line stops the run after the output of the
+lines before it; stderr names the line), 1 for I/O errors.";
+
+const DERIVE_FORMATS: &str = "\
+The derivation runs at run time, as the `arm!` macro runs it at compile time, for a bundled
+arm's table or any table file. Joints and columns are numbered from 1; frames from 0 (the base).
+
+Output:
+  text:   whether the arm has a spherical wrist (the wrist-centre frame and the frame the blocks
+          are expressed in), the lengths' values, the factored minors M1.. of J11 (those that
+          vanish identically, and why), det(J11 J11^T) as the sum of their squares, det(J22),
+          the maximal minors W1.. of Jw (det(J J^T) = det(Jw Jw^T) = their sum of squares), the
+          factors F1.., the factor/minor table, the position conditions (J11 loses rank) and the
+          singular conditions with their classes (boundary, internal, wrist). Without a
+          spherical wrist: only det(J J^T), emitted as straight-line code, with its cost.
+  --json: one object: arm, dof, spherical_wrist, wrist_centre_frame, frame (null without a
+          wrist), factors [{name, text, joints, constant, bound}], minors and full_minors
+          [{name, columns, text, identically_zero, reason}], det_j22, det_jjt (its form and
+          operation counts), conditions [{factors (texts), class}], position_conditions
+          [{factors}], lengths {name: value}.
+
+Exit status: 0 on success, 2 for a bad table, 1 for I/O errors.";
+
+const SINGULARITY_FORMATS: &str = "\
+With --table FILE (the generic chain, no derived predicates) only det_jjt and sigma_min are
+computed: factors and minors are empty and no class is reported.
+
+Output:
+  --deg/--rad: the report, as text: det(J J^T), sigma_min, det(J22), the minors of J11, every
+           factor's value (and |f|/bound, as the distances use it), the distance to each class
+           and the classes within the threshold.
+  --input: one line per configuration, comma-separated, full precision:
+           det_jjt, sigma_min, det_j22, the minors M1.. of J11, the factors F1.. (in the order
+           of `dhkin derive`), distance_boundary, distance_internal, distance_wrist (`inf` for a
+           class the arm has no condition of), then the classes within the threshold, nearest
+           first, separated by `;` (an empty last field when none).
+           Without derived predicates (--table, or an arm without a spherical wrist):
+           det_jjt, sigma_min only.
+  --json:  one object per configuration and line: det_jjt, sigma_min, det_j22 (null without a
+           spherical wrist), minors [..], factors {text: value}, distance {class: value or
+           null}, classes [names within the threshold, nearest first], threshold.
+
+det_jjt is det(J J^T) (det(J^T J) for fewer than six joints): the manipulability squared.
+sigma_min is the smallest singular value of the 6xN Jacobian (nalgebra's SVD).
+A class's distance is, over its conditions, the smallest of the largest normalised factor
+|f| / bound of the condition: 0 is exactly singular.
 
 Exit status: 0 on success, 2 for bad input (a bad line stops the run after the output of the
 lines before it; stderr names the line), 1 for I/O errors.";
@@ -105,4 +160,33 @@ pub struct EmitArgs {
     /// Print only the table of operation counts.
     #[arg(long)]
     pub counts: bool,
+}
+
+/// Arguments of `derive`.
+#[derive(Debug, Args)]
+pub struct DeriveArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    /// JSON output: one object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `singularity`.
+#[derive(Debug, Args)]
+pub struct SingularityArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    #[command(flatten)]
+    pub joints: JointSource,
+    /// Report a class when its distance is below X.
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = generated_kin::singularity::DEFAULT_CLASS_THRESHOLD
+    )]
+    pub threshold: f64,
+    /// JSON output: one object per configuration, one a line.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -1,7 +1,6 @@
 //! `dhkin emit`: the Rust that `arm!` generates for a table, pretty-printed, with a header of
 //! operation counts (or only the counts).
 
-use std::borrow::Cow;
 use std::io::Write;
 
 use dh_codegen::{ArmPrograms, DhTable, OpCounts};
@@ -12,12 +11,7 @@ use crate::table;
 
 /// Runs `emit` with `args`, writing to `out`.
 pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (origin, text): (String, Cow<'static, str>) = match (args.arm.arm, &args.arm.table) {
-        (Some(arm), _) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
-        (None, Some(path)) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
-        (None, None) => return Err(Error::input("give an arm: --arm NAME or --table FILE")),
-    };
-    let table = table::parse(&origin, &text)?;
+    let (origin, table) = table::load_source(&args.arm)?;
     let (_, analysis, programs) = dh_codegen::derive_all(&table);
     let counts = counts_table(&table, &programs);
     if args.counts {

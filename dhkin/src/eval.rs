@@ -7,7 +7,7 @@ use generated_kin::Pose;
 
 use crate::arms::{self, Model};
 use crate::batch;
-use crate::cli::EvalArgs;
+use crate::cli::{EvalArgs, JointSource};
 use crate::error::Error;
 use crate::output::{self, Format};
 
@@ -23,22 +23,12 @@ pub enum Quantity {
 /// Runs `fk` or `jacobian` with `args`, writing to `out`.
 pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<(), Error> {
     let model = arms::load(args.arm.arm, args.arm.table.as_deref())?;
-    let joints = &args.joints;
-    let single = match (&joints.deg, &joints.rad) {
-        (Some(deg), _) => Some(("--deg", deg, true)),
-        (None, Some(rad)) => Some(("--rad", rad, false)),
-        (None, None) => None,
-    };
     let mut eval = Evaluator {
         model: model.as_ref(),
         quantity,
         scratch: Vec::new(),
     };
-    if let Some((flag, list, degrees)) = single {
-        let mut q = batch::parse_list(flag, list)?;
-        if degrees {
-            q.iter_mut().for_each(|v| *v = v.to_radians());
-        }
+    if let Some((flag, q)) = single(&args.joints)? {
         let format = if args.json {
             Format::Json
         } else {
@@ -46,15 +36,35 @@ pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<
         };
         return eval.write(out, format, &q).map_err(|e| e.context(flag));
     }
-    let Some(path) = &joints.input else {
-        return Err(Error::input(
-            "give joint values: --deg, --rad or --input FILE",
-        ));
-    };
-    let input = batch::open(path)?;
+    let input = batch_input(&args.joints)?;
     let format = if args.json { Format::Json } else { Format::Csv };
     batch::for_each_line(input, |q| eval.write(out, format, q))?;
     Ok(())
+}
+
+/// The configuration given by `--deg` or `--rad`, in radians, with its flag; `None` for
+/// `--input`.
+pub fn single(joints: &JointSource) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
+    let (flag, list, degrees) = match (&joints.deg, &joints.rad) {
+        (Some(deg), _) => ("--deg", deg, true),
+        (None, Some(rad)) => ("--rad", rad, false),
+        (None, None) => return Ok(None),
+    };
+    let mut q = batch::parse_list(flag, list)?;
+    if degrees {
+        q.iter_mut().for_each(|v| *v = v.to_radians());
+    }
+    Ok(Some((flag, q)))
+}
+
+/// The opened `--input` of `joints`.
+pub fn batch_input(joints: &JointSource) -> Result<batch::Input, Error> {
+    match &joints.input {
+        Some(path) => batch::open(path),
+        None => Err(Error::input(
+            "give joint values: --deg, --rad or --input FILE",
+        )),
+    }
 }
 
 /// Computes and writes one result at a time, reusing its buffer.

@@ -1,15 +1,20 @@
 //! `dhkin`: the command line of the dhkin kinematics compiler.
 //!
 //! `dhkin fk|jacobian --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--json]` and
-//! `dhkin emit --arm NAME|--table FILE [--counts]`; see `dhkin help`.
+//! `dhkin emit --arm NAME|--table FILE [--counts]`,
+//! `dhkin derive --arm NAME|--table FILE [--json]` and
+//! `dhkin singularity --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--threshold X]
+//! [--json]`; see `dhkin help`.
 
 mod arms;
 mod batch;
 mod cli;
+mod derive;
 mod emit;
 mod error;
 mod eval;
 mod output;
+mod singularity;
 mod table;
 
 use std::io::{self, BufWriter, Write};
@@ -45,5 +50,7 @@ fn run(command: &Command, out: &mut impl Write) -> Result<(), Error> {
         Command::Fk(args) => eval::run(Quantity::Fk, args, out),
         Command::Jacobian(args) => eval::run(Quantity::Jacobian, args, out),
         Command::Emit(args) => emit::run(args, out),
+        Command::Derive(args) => derive::run(args, out),
+        Command::Singularity(args) => singularity::run(args, out),
     }
 }

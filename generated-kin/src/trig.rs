@@ -192,12 +192,16 @@ fn fill(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     }
     let rest = len - i;
     if rest > 4 {
-        let v = f64x8::new(core::array::from_fn(|k| if k < rest { x[i + k] } else { 0.0 }));
+        let v = f64x8::new(core::array::from_fn(
+            |k| if k < rest { x[i + k] } else { 0.0 },
+        ));
         let (s, c) = sin_cos_f64x8(v);
         sin[i..].copy_from_slice(&s.to_array()[..rest]);
         cos[i..].copy_from_slice(&c.to_array()[..rest]);
     } else if rest > 0 {
-        let v = f64x4::new(core::array::from_fn(|k| if k < rest { x[i + k] } else { 0.0 }));
+        let v = f64x4::new(core::array::from_fn(
+            |k| if k < rest { x[i + k] } else { 0.0 },
+        ));
         let (s, c) = sin_cos_f64x4(v);
         sin[i..].copy_from_slice(&s.to_array()[..rest]);
         cos[i..].copy_from_slice(&c.to_array()[..rest]);

@@ -1,28 +1,713 @@
+//! Singularity avoidance: the LQ-based sigma_min, pseudo-inverse, null-space projector and
+//! adjugate against nalgebra's SVD and cofactors; the dual-number derivatives of the Jacobian
+//! against the chain's closed form and central differences; the cost gradients; paths; and
+//! the property tests over random straight paths through or from singular configurations.
+
+// Tests index matrices by row and column as the formulas do, and fail loudly on None/Err.
 #![allow(clippy::needless_range_loop, clippy::expect_used, clippy::unwrap_used)]
-use generated_kin::arms::Jaco2;
+
+use std::f64::consts::PI;
+
+use generated_kin::arms::{Jaco2, Panda};
+use generated_kin::avoid::strategy::cost_and_gradient;
 use generated_kin::avoid::*;
+use generated_kin::{Chain, Jacobian, Kinematics, Pose, SingularClass};
+use nalgebra::{DMatrix, Matrix6, SMatrix, Vector6};
+
+// ---------------------------------------------------------------------------------------------
+// Helpers
+// ---------------------------------------------------------------------------------------------
+
+/// A tiny deterministic xorshift64* generator.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        let mut x = self.0;
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        self.0 = x;
+        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+
+    fn unit3(&mut self) -> [f64; 3] {
+        loop {
+            let v = [self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0)];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if n > 0.1 && n <= 1.0 {
+                return v.map(|x| x / n);
+            }
+        }
+    }
+
+    /// A JACO2 configuration inside its joint limits with a margin of 10 degrees.
+    fn jaco2_q(&mut self) -> [f64; 7] {
+        let m = 10f64.to_radians();
+        let lim = Jaco2::TABLE.limits;
+        std::array::from_fn(|i| match lim[i] {
+            Some(l) => self.uniform(l.lower + m, l.upper - m),
+            None => self.uniform(-PI, PI),
+        })
+    }
+}
+
+fn svd_sigmas(j: &Jacobian<f64, 7>) -> (f64, f64) {
+    let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+    let s = m.svd(false, false).singular_values;
+    (s.min(), s.max())
+}
+
+fn jjt(j: &Jacobian<f64, 7>) -> Matrix6<f64> {
+    let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+    m * m.transpose()
+}
+
+/// The adjugate by cofactors: `adj(A)_{ij} = (-1)^{i+j} det(A without row j, column i)`.
+fn adjugate(a: &Matrix6<f64>) -> Matrix6<f64> {
+    let d = DMatrix::from_fn(6, 6, |r, c| a[(r, c)]);
+    Matrix6::from_fn(|i, j| {
+        let minor = d.clone().remove_row(j).remove_column(i);
+        let sign = if (i + j) % 2 == 0 { 1.0 } else { -1.0 };
+        sign * minor.determinant()
+    })
+}
+
+fn max_abs_diff<const R: usize, const C: usize>(a: &[[f64; C]; R], b: &[[f64; C]; R]) -> f64 {
+    let mut m = 0.0f64;
+    for r in 0..R {
+        for c in 0..C {
+            m = m.max((a[r][c] - b[r][c]).abs());
+        }
+    }
+    m
+}
+
+// ---------------------------------------------------------------------------------------------
+// sigma_min and the LQ factorisation
+// ---------------------------------------------------------------------------------------------
 
 #[test]
-#[ignore]
-fn explore() {
-    let mut x: u64 = 88172645463325252;
-    let mut rnd = || { x ^= x << 13; x ^= x >> 7; x ^= x << 17; (x >> 11) as f64 / (1u64<<53) as f64 };
-    for case in 0..4 {
-        for _ in 0..3 {
-            let mut q: [f64;7] = std::array::from_fn(|_| rnd()*6.283);
-            match case { 0 => q[3] = std::f64::consts::PI, 1 => q[5] = std::f64::consts::PI, 2 => q[1] = std::f64::consts::PI, _ => {q[1] = std::f64::consts::PI; q[5]=std::f64::consts::PI;} }
-            let j = Jaco2::jacobian(&q);
-            let lq = Lq::new(&j);
-            println!("case {case} sigma {:e} det {:e}", lq.sigma_min(None).sigma, lq.det_jjt());
+fn sigma_min_matches_svd_on_random_configurations() {
+    let mut rng = Rng(0x5EED_0001);
+    let mut worst = 0.0f64;
+    let mut iterations = 0;
+    for _ in 0..2000 {
+        let q = rng.jaco2_q();
+        let j = Jaco2::jacobian(&q);
+        let (smin, smax) = svd_sigmas(&j);
+        let lq = Lq::new(&j);
+        let est = lq.sigma_min(None);
+        let rel = (est.sigma - smin).abs() / smin;
+        worst = worst.max(rel);
+        iterations = iterations.max(est.iterations);
+        assert!(rel < 1e-9, "q {q:?}: lq {} svd {smin} (rel {rel:e})", est.sigma);
+        assert_eq!(sigma_min(&j), est.sigma);
+        // The largest, and det(J J^T) = prod sigma_i^2.
+        let (top, _) = lq.sigma_max();
+        assert!((top - smax).abs() < 1e-10 * smax, "{top} vs {smax}");
+        let det = jjt(&j).determinant();
+        assert!((lq.det_jjt() - det).abs() <= 1e-9 * det.abs().max(1e-12), "{} vs {det}", lq.det_jjt());
+        // Warm start from the answer converges at once to the same value.
+        let warm = lq.sigma_min(Some(&est.u));
+        assert!((warm.sigma - est.sigma).abs() <= 1e-12 * est.sigma);
+    }
+    println!("sigma_min: worst relative error {worst:e}, at most {iterations} iterations");
+}
+
+#[test]
+fn sigma_min_is_accurate_near_and_at_singular_configurations() {
+    let mut rng = Rng(0x5EED_0002);
+    for k in 0..600 {
+        let mut q = rng.jaco2_q();
+        // Close to the elbow-stretched boundary (q4 = pi), down to exactly on it.
+        let offset = [0.0, 1e-12, 1e-9, 1e-6, 1e-3, 1e-2][k % 6];
+        q[3] = PI + offset;
+        if k % 12 >= 6 {
+            // Also the wrist pair: s2 = s6 = 0.
+            q[1] = PI;
+            q[5] = PI;
+        }
+        let j = Jaco2::jacobian(&q);
+        let (smin, smax) = svd_sigmas(&j);
+        let est = Lq::new(&j).sigma_min(None);
+        assert!(est.sigma.is_finite());
+        // As accurate as the SVD itself: absolute error at the rounding level of sigma_max.
+        assert!(
+            (est.sigma - smin).abs() <= 1e-9 * smin + 1e-14 * smax,
+            "offset {offset}: lq {} svd {smin}",
+            est.sigma
+        );
+    }
+}
+
+#[test]
+fn lq_pseudo_inverse_null_space_and_adjugate() {
+    let mut rng = Rng(0x5EED_0003);
+    for _ in 0..300 {
+        let q = rng.jaco2_q();
+        let j = Jaco2::jacobian(&q);
+        let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+        let lq = Lq::new(&j);
+        // J J^T = L L^T.
+        let l = lq.l();
+        let ll = Matrix6::from_fn(|r, c| (0..6).map(|k| l[r][k] * l[c][k]).sum::<f64>());
+        assert!((ll - m * m.transpose()).abs().max() < 1e-12);
+        // The pseudo-inverse against nalgebra's (SVD-based) one.
+        let x = [0.3, -0.2, 0.5, 0.1, -0.4, 0.25];
+        let reference = m.pseudo_inverse(1e-14).unwrap() * Vector6::from(x);
+        let dq = lq.pinv(&x).unwrap();
+        let scale = reference.norm();
+        for i in 0..7 {
+            assert!((dq[i] - reference[i]).abs() < 1e-9 * scale.max(1.0));
+        }
+        // J (J^+ x) = x.
+        let back = m * nalgebra::SVector::<f64, 7>::from(dq);
+        assert!((back - Vector6::from(x)).norm() < 1e-10);
+        // The null-space projector: J P phi = 0, P P = P, phi - P phi in the row space.
+        let phi = [0.7, -1.1, 0.4, 0.9, -0.3, 0.2, 1.3];
+        let p = lq.null_project(&phi);
+        let jp = m * nalgebra::SVector::<f64, 7>::from(p);
+        assert!(jp.norm() < 1e-12, "{jp}");
+        let pp = lq.null_project(&p);
+        for i in 0..7 {
+            assert!((pp[i] - p[i]).abs() < 1e-12);
+        }
+        // adj(J J^T) x = det (J J^T)^-1 x where regular, and equals the cofactor adjugate.
+        let a = m * m.transpose();
+        let adj_x = Vector6::from(lq.adj_jjt(&x));
+        let via_inverse = a.determinant() * a.try_inverse().unwrap() * Vector6::from(x);
+        let via_cofactors = adjugate(&a) * Vector6::from(x);
+        let s = via_cofactors.norm().max(1e-300);
+        assert!((adj_x - via_inverse).norm() < 1e-8 * s, "{adj_x} vs {via_inverse}");
+        assert!((adj_x - via_cofactors).norm() < 1e-8 * s);
+    }
+}
+
+#[test]
+fn adjugate_is_finite_and_right_at_exact_singularities() {
+    let mut rng = Rng(0x5EED_0004);
+    for k in 0..200 {
+        let mut q = rng.jaco2_q();
+        q[3] = PI;
+        if k % 2 == 1 {
+            q[1] = PI;
+            q[5] = PI;
+        }
+        let j = Jaco2::jacobian(&q);
+        let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+        let lq = Lq::new(&j);
+        let x = [0.1, 0.2, -0.3, 0.05, -0.1, 0.2];
+        let adj_x = Vector6::from(lq.adj_jjt(&x));
+        assert!(adj_x.iter().all(|v| v.is_finite()));
+        let a = m * m.transpose();
+        let via_cofactors = adjugate(&a) * Vector6::from(x);
+        // Rank 5: adj(A) is rank one, prod(lambda_1..5) u6 u6^T; compare at the scale of A^5.
+        let scale = a.norm().powi(5) * 0.5;
+        assert!((adj_x - via_cofactors).norm() <= 1e-10 * scale, "{adj_x} vs {via_cofactors}");
+        // The pseudo-inverse refuses, as a value.
+        assert!(matches!(lq.pinv(&x), Err(SingularJjt { .. })));
+        // f = J^T adj(J J^T) x vanishes at the boundary (J^T u6 = 0): finite, tiny.
+        let f = m.transpose() * adj_x;
+        assert!(f.norm() <= 1e-9 * scale);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Derivatives of the Jacobian and the cost gradients
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn dual_jacobian_derivatives_match_closed_form_and_differences() {
+    let mut rng = Rng(0x5EED_0005);
+    let chain = Chain::new(&Jaco2::TABLE);
+    let panda = Chain::new(&Panda::TABLE);
+    for _ in 0..100 {
+        let q = rng.jaco2_q();
+        let (j, dj) = Jaco2.jacobian_derivatives(&q);
+        let (jc, djc) = chain.jacobian_derivatives(&q);
+        assert!(max_abs_diff(&j, &jc) < 1e-12);
+        assert!(max_abs_diff(&j, &Jaco2::jacobian(&q)) == 0.0);
+        for k in 0..7 {
+            assert!(max_abs_diff(&dj[k], &djc[k]) < 1e-12, "joint {k}");
+            // Central differences of the generated Jacobian.
+            let h = 1e-6;
+            let (mut qp, mut qm) = (q, q);
+            qp[k] += h;
+            qm[k] -= h;
+            let (jp, jm) = (Jaco2::jacobian(&qp), Jaco2::jacobian(&qm));
+            let fd: Jacobian<f64, 7> = std::array::from_fn(|r| std::array::from_fn(|c| (jp[r][c] - jm[r][c]) / (2.0 * h)));
+            assert!(max_abs_diff(&dj[k], &fd) < 1e-8);
+        }
+        // A modified-D-H arm: generated duals against the chain's closed form.
+        let qp: [f64; 7] = std::array::from_fn(|i| q[i] * 0.3);
+        let (_, dpa) = Panda.jacobian_derivatives(&qp);
+        let (_, dpc) = panda.jacobian_derivatives(&qp);
+        for k in 0..7 {
+            assert!(max_abs_diff(&dpa[k], &dpc[k]) < 1e-12);
         }
     }
+}
+
+#[test]
+fn cost_gradients_match_central_differences() {
+    let mut rng = Rng(0x5EED_0006);
+    let cost_at = |cost: Cost, q: &[f64; 7]| {
+        let (j, dj) = Jaco2.jacobian_derivatives(q);
+        let lq = Lq::new(&j);
+        let s = lq.sigma_min(None);
+        cost_and_gradient(cost, &j, &dj, &lq, &s).unwrap()
+    };
+    for cost in [Cost::InverseDet, Cost::InverseSigmaMinSq, Cost::InverseConditionNumber] {
+        let mut checked = 0;
+        while checked < 50 {
+            let q = rng.jaco2_q();
+            let j = Jaco2::jacobian(&q);
+            // Keep away from near-repeated singular values (the smallest must be simple).
+            let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+            let mut s: Vec<f64> = m.svd(false, false).singular_values.iter().copied().collect();
+            s.sort_by(f64::total_cmp);
+            if s[1] < 1.2 * s[0] || s[5] < 1.2 * s[4] || s[0] < 0.02 {
+                continue;
+            }
+            checked += 1;
+            let (value, grad) = cost_at(cost, &q);
+            for k in 0..7 {
+                let h = 1e-6;
+                let (mut qp, mut qm) = (q, q);
+                qp[k] += h;
+                qm[k] -= h;
+                let fd = (cost_at(cost, &qp).0 - cost_at(cost, &qm).0) / (2.0 * h);
+                let tol = 1e-6 * (value.abs() + grad[k].abs()).max(1e-3);
+                assert!((grad[k] - fd).abs() < tol, "{cost:?} joint {k}: {} vs {fd}", grad[k]);
+            }
+        }
+    }
+}
+
+#[test]
+fn dls_damping_schedule() {
+    let d = Dls::default();
+    assert_eq!((d.eps, d.lambda_max_sq), (0.1, 0.1));
+    assert_eq!(d.damping(0.2), 0.0);
+    assert_eq!(d.damping(0.1), 0.0);
+    assert!((d.damping(0.05) - 0.075).abs() < 1e-15);
+    assert_eq!(d.damping(0.0), 0.1);
+    assert_eq!(Strategy::from_name("dls"), Some(Strategy::Dls(d)));
+    let names: Vec<_> = Strategy::all_default().iter().map(|s| s.name()).collect();
+    assert_eq!(names, ["none", "dls", "redundancy", "consistent"]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Paths
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn line_paths_sample_and_cut() {
+    let start = Jaco2::fk(&jaco2_home());
+    let p0 = start.translation;
+    let path = LinePath::through_points(
+        &start,
+        &[[p0[0], p0[1], p0[2] + 0.3], [p0[0] + 0.1, p0[1], p0[2] + 0.3]],
+        0.1,
+    )
+    .unwrap();
+    assert!((path.duration() - 4.0).abs() < 1e-12);
+    let a = path.sample(1.5);
+    assert!((a.position[2] - (p0[2] + 0.15)).abs() < 1e-12);
+    assert_eq!(a.velocity, [0.0, 0.0, 0.1]);
+    assert_eq!(a.rotation, start.rotation);
+    let b = path.sample(3.5);
+    assert_eq!(b.segment, 1);
+    assert!((b.position[0] - (p0[0] + 0.05)).abs() < 1e-12);
+    assert_eq!(path.sample(10.0).velocity, [0.0; 3]);
+    // The experiment's path, cut at 2 s: the way down is re-aimed to end at home.
+    let mut exp = experiment_path(&start, 0.1, 7.5).unwrap();
+    assert!((exp.duration() - 15.0).abs() < 1e-12);
+    exp.cut(0, 2.0);
+    assert!((exp.duration() - 4.0).abs() < 1e-12);
+    let end = exp.sample(exp.duration());
+    for i in 0..3 {
+        assert!((end.position[i] - p0[i]).abs() < 1e-12);
+    }
+    // Turning paths: the rotation moves at the given angular velocity.
+    let turning = LinePath::new(
+        &start,
+        vec![Segment {
+            velocity: [0.0; 3],
+            angular_velocity: [0.0, 0.0, 0.2],
+            duration: 1.0,
+        }],
+    )
+    .unwrap();
+    let r = turning.sample(1.0).rotation;
+    let expect = Pose::from_euler_xyz([0.0, 0.0, 0.0], [0.0; 3]);
+    let _ = expect;
+    let (c, s) = (0.2f64.cos(), 0.2f64.sin());
+    let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    for i in 0..3 {
+        for k in 0..3 {
+            let v: f64 = (0..3).map(|m| rz[i][m] * start.rotation[m][k]).sum();
+            assert!((r[i][k] - v).abs() < 1e-12);
+        }
+    }
+    assert!(matches!(LinePath::new(&start, vec![]), Err(PathError::Empty)));
+    assert!(LinePath::line(&start, [0.0, 0.0, 0.1], -1.0).is_err());
+    assert!(LinePath::through_points(&start, &[p0], f64::NAN).is_err());
+}
+
+#[test]
+fn follower_rejects_bad_settings_as_values() {
+    let start = Jaco2::fk(&jaco2_home());
+    let path = LinePath::line(&start, [0.0, 0.0, 0.1], 1.0).unwrap();
+    let q0 = jaco2_home();
+    let bad = |config: FollowerConfig<7>, strategy: Strategy| {
+        Follower::new(&Jaco2, path.clone(), q0, strategy, config).is_err()
+    };
+    let ok = FollowerConfig::<7>::default();
+    assert!(bad(FollowerConfig { dt: 0.0, ..ok }, Strategy::PseudoInverse));
+    assert!(bad(
+        FollowerConfig {
+            speed_limits: Some([1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0]),
+            ..ok
+        },
+        Strategy::PseudoInverse
+    ));
+    assert!(bad(
+        FollowerConfig {
+            feedback: Feedback::ClosedLoop { gain: f64::NAN },
+            ..ok
+        },
+        Strategy::PseudoInverse
+    ));
+    assert!(bad(
+        ok,
+        Strategy::Consistent(Consistent {
+            dq_max: 0.0,
+            ..Consistent::default()
+        })
+    ));
+    assert!(bad(ok, Strategy::Dls(Dls { eps: -1.0, lambda_max_sq: 0.1 })));
+    let mut q_nan = q0;
+    q_nan[2] = f64::NAN;
+    assert!(Follower::new(&Jaco2, path.clone(), q_nan, Strategy::PseudoInverse, ok).is_err());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Property tests: random straight paths through or from singular configurations
+// ---------------------------------------------------------------------------------------------
+
+#[derive(Debug, Clone, Copy)]
+enum Kind {
+    Elbow,
+    Wrist,
+    Both,
+}
+
+/// A random configuration with `s4 = 0`, `s6 = 0` or both (and `q2` snapped to pi in a third
+/// of the wrist cases, which makes `s6 = 0` singular on the JACO2).
+fn singular_q(rng: &mut Rng, kind: Kind) -> [f64; 7] {
+    let mut q = rng.jaco2_q();
+    match kind {
+        Kind::Elbow => q[3] = PI,
+        Kind::Wrist => {
+            q[5] = PI;
+            if rng.uniform(0.0, 1.0) < 0.34 {
+                q[1] = PI;
+            }
+        }
+        Kind::Both => {
+            q[3] = PI;
+            q[5] = PI;
+        }
+    }
+    q
+}
+
+fn segment(v: [f64; 3], w: [f64; 3], duration: f64) -> Segment {
+    Segment {
+        velocity: v,
+        angular_velocity: w,
+        duration,
+    }
+}
+
+/// Velocity and angular velocity of a random straight path (half of them turning).
+fn random_twist(rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
+    let v = rng.unit3().map(|x| x * rng.uniform(0.03, 0.1));
+    let w = if rng.uniform(0.0, 1.0) < 0.5 {
+        [0.0; 3]
+    } else {
+        rng.unit3().map(|x| x * rng.uniform(0.0, 0.2))
+    };
+    (v, w)
+}
+
+/// Start configuration and path: either starting exactly at `q_s` or, for `through`, starting
+/// where a backward `dls` run from `q_s` ends, so that the forward path passes (near) `q_s`
+/// and its end pose.
+fn singular_case(rng: &mut Rng, kind: Kind, through: bool, duration: f64) -> ([f64; 7], LinePath) {
+    let q_s = singular_q(rng, kind);
+    let (v, w) = random_twist(rng);
+    if !through {
+        let path = LinePath::new(&Jaco2::fk(&q_s), vec![segment(v, w, duration)]).unwrap();
+        return (q_s, path);
+    }
+    let back = LinePath::new(
+        &Jaco2::fk(&q_s),
+        vec![segment(v.map(|x| -x), w.map(|x| -x), 0.5 * duration)],
+    )
+    .unwrap();
+    let config = FollowerConfig {
+        joint_limits: false,
+        ..FollowerConfig::default()
+    };
+    let run = Follower::new(&Jaco2, back, q_s, Strategy::Dls(Dls::default()), config)
+        .unwrap()
+        .run();
+    let q0 = run.samples.last().unwrap().q;
+    let path = LinePath::new(&Jaco2::fk(&q0), vec![segment(v, w, duration)]).unwrap();
+    (q0, path)
+}
+
+fn assert_finite_and_within_limits(run: &Run<7>, limits: Option<&[f64; 7]>, norm_max: Option<f64>, what: &str) {
+    assert!(
+        !matches!(run.outcome, Outcome::NonFinite { .. } | Outcome::Failed { .. }),
+        "{what}: {:?}",
+        run.outcome
+    );
+    for s in &run.samples {
+        let values = s.q.iter().chain(&s.dq).chain(&s.position_error).chain(&s.orientation_error);
+        assert!(values.clone().all(|v| v.is_finite()), "{what}: NaN at t = {}", s.t);
+        assert!(s.sigma_min.is_finite() && s.det_jjt.is_finite() && s.s.is_finite());
+        if let Some(lim) = limits {
+            for i in 0..7 {
+                assert!(s.dq[i].abs() <= lim[i] * (1.0 + 1e-9), "{what}: joint {i} at {} rad/s (t = {})", s.dq[i], s.t);
+            }
+        }
+        if let Some(m) = norm_max {
+            let n = s.dq.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!(n <= m * (1.0 + 1e-9), "{what}: |dq| = {n} at t = {}", s.t);
+        }
+    }
+}
+
+fn max_errors(run: &Run<7>) -> (f64, f64) {
+    run.samples.iter().fold((0.0f64, 0.0f64), |(p, o), s| {
+        (p.max(s.position_error_norm()), o.max(s.orientation_error_norm()))
+    })
+}
+
+#[test]
+fn dls_and_consistent_stay_finite_bounded_and_consistent_stays_on_the_path() {
+    let mut rng = Rng(0x5EED_0007);
+    let mut worst_consistent = (0.0f64, 0.0f64);
+    let mut cases = 0;
+    for kind in [Kind::Elbow, Kind::Wrist, Kind::Both] {
+        for n in 0..12 {
+            let through = n % 2 == 1;
+            let (q0, path) = singular_case(&mut rng, kind, through, 2.0);
+            let limits = if n % 4 < 2 { Some(KINOVA_SPEED_LIMITS) } else { None };
+            let feedback = if n % 3 == 2 {
+                Feedback::ClosedLoop { gain: 10.0 }
+            } else {
+                Feedback::OpenLoop
+            };
+            let config = FollowerConfig {
+                speed_limits: limits,
+                feedback,
+                joint_limits: false,
+                ..FollowerConfig::default()
+            };
+            let what = format!("{kind:?} through={through} limits={} {feedback:?}", limits.is_some());
+            // dls
+            let dls = Follower::new(&Jaco2, path.clone(), q0, Strategy::Dls(Dls::default()), config)
+                .unwrap()
+                .run();
+            assert_finite_and_within_limits(&dls, limits.as_ref(), None, &format!("dls {what}"));
+            assert!(dls.outcome.completed());
+            // consistent
+            let params = Consistent::default();
+            let sc = Follower::new(&Jaco2, path.clone(), q0, Strategy::Consistent(params), config)
+                .unwrap()
+                .run();
+            assert_finite_and_within_limits(&sc, limits.as_ref(), Some(params.dq_max), &format!("consistent {what}"));
+            let (ep, eo) = max_errors(&sc);
+            assert!(ep <= 2e-3, "consistent {what}: {ep} m off the path");
+            worst_consistent = (worst_consistent.0.max(ep), worst_consistent.1.max(eo));
+            // none: may blow up, must report it (an outcome or flagged cycles), never panic.
+            let none = Follower::new(&Jaco2, path.clone(), q0, Strategy::PseudoInverse, config)
+                .unwrap()
+                .run();
+            let exact = Lq::new(&Jaco2::jacobian(&q0)).rcond() <= generated_kin::avoid::sigma::PINV_RCOND;
+            if exact {
+                assert!(
+                    matches!(none.outcome, Outcome::Failed { t, error: RateError::Singular(_) } if t == 0.0),
+                    "none {what}: {:?}",
+                    none.outcome
+                );
+            }
+            if !none.outcome.completed() {
+                assert!(matches!(none.outcome, Outcome::Failed { .. } | Outcome::NonFinite { .. }));
+            }
+            cases += 1;
+        }
+    }
+    println!(
+        "{cases} paths; consistent: worst position error {:.3e} m, orientation {:.3e} rad",
+        worst_consistent.0, worst_consistent.1
+    );
+}
+
+#[test]
+fn consistent_from_the_exact_boundary_stays_put_or_leaves_along_the_path() {
+    // Elbow stretched: moving outward is impossible, so the path parameter must not run
+    // ahead of the arm; moving inward the method leaves the singularity along the path.
+    let mut rng = Rng(0x5EED_0008);
+    for _ in 0..10 {
+        let q = singular_q(&mut rng, Kind::Elbow);
+        let start = Jaco2::fk(&q);
+        // The radial direction from the shoulder (at the base's z = 0.2755) to the end.
+        let p = start.translation;
+        let r = [p[0], p[1], p[2] - 0.2755];
+        let n = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+        for sign in [1.0, -1.0] {
+            let v = r.map(|x| sign * 0.05 * x / n);
+            let path = LinePath::line(&start, v, 1.0).unwrap();
+            let config = FollowerConfig {
+                joint_limits: false,
+                ..FollowerConfig::default()
+            };
+            let run = Follower::new(&Jaco2, path, q, Strategy::Consistent(Consistent::default()), config)
+                .unwrap()
+                .run();
+            assert_finite_and_within_limits(&run, None, Some(1.0), "boundary");
+            let (ep, _) = max_errors(&run);
+            assert!(ep < 2e-3, "sign {sign}: {ep}");
+        }
+    }
+}
+
+#[test]
+fn time_driven_speed_limits_scale_the_rates_uniformly() {
+    let start = Jaco2::fk(&jaco2_home());
+    let path = LinePath::line(&start, [0.0, 0.0, 0.3], 1.0).unwrap();
+    let config = FollowerConfig {
+        speed_limits: Some([0.2; 7]),
+        ..FollowerConfig::default()
+    };
+    let run = Follower::new(&Jaco2, path, jaco2_home(), Strategy::PseudoInverse, config)
+        .unwrap()
+        .run();
+    assert!(run.samples.iter().any(|s| s.events.speed_scaled));
+    for s in &run.samples {
+        assert!(s.dq.iter().all(|v| v.abs() <= 0.2 * (1.0 + 1e-12)));
+    }
+}
+
+#[test]
+fn closed_loop_feedback_removes_the_open_loop_drift() {
+    let start = Jaco2::fk(&jaco2_home());
+    let path = LinePath::line(&start, [0.05, -0.05, 0.05], 3.0).unwrap();
+    let run = |feedback| {
+        let config = FollowerConfig {
+            feedback,
+            ..FollowerConfig::default()
+        };
+        let r = Follower::new(&Jaco2, path.clone(), jaco2_home(), Strategy::PseudoInverse, config)
+            .unwrap()
+            .run();
+        r.samples.last().unwrap().position_error_norm()
+    };
+    let open = run(Feedback::OpenLoop);
+    let closed = run(Feedback::ClosedLoop { gain: 10.0 });
+    assert!(open > 1e-5, "{open}");
+    assert!(closed < 0.1 * open, "{closed} vs {open}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paper's experiment 4.2
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn singular_class_rule() {
+    let mut rng = Rng(0x5EED_0009);
+    for _ in 0..20 {
+        let mut q = rng.jaco2_q();
+        q[3] = PI - 0.05;
+        q[5] = 2.0;
+        assert_eq!(singular_class(&q), Some(SingularClass::Boundary));
+        let mut w = rng.jaco2_q();
+        w[3] = 2.0;
+        w[1] = PI - 0.01;
+        w[5] = PI + 0.02;
+        assert_eq!(singular_class(&w), Some(SingularClass::Wrist));
+    }
+}
+
+#[test]
+fn experiment_4_2_runs_and_its_summary_is_sane() {
     let t0 = std::time::Instant::now();
     let exp = run_experiment_4_2(&Experiment42Config::default()).unwrap();
-    println!("time {:?}", t0.elapsed());
+    let elapsed = t0.elapsed();
+    assert_eq!(exp.runs.len(), 4);
+    let names: Vec<_> = exp.runs.iter().map(|r| r.summary.strategy).collect();
+    assert_eq!(names, ["none", "dls", "redundancy", "consistent"]);
     for r in &exp.runs {
-        println!("{:?}", r.summary);
-        for s in r.run.samples.iter().filter(|s| (r.summary.strategy == "none" && s.t > 4.4 && s.t < 4.9) || ((s.t*100.0).round() as i64) % 100 == 0) {
-            println!("  t {:.2} s {:.3} q4 {:.3} sig {:.4} det {:.3e} |dq| {:.3} ep {:.2e} eo {:.2e} rate {:.3} b {:?} ev {:?} z {:.4}", s.t, s.s, s.q[3].to_degrees(), s.sigma_min, s.det_jjt, s.peak_joint_speed().0, s.position_error_norm(), s.orientation_error_norm(), s.path_rate, s.b, s.events, s.position[2]);
+        let s = &r.summary;
+        println!(
+            "{:<11} entry {:>6} class {:<9} peak {:>10.3} rad/s (joint {}, t {:.2}) max err {:.4} m {:.4} rad completed {} duration {:.2} s min sigma {:.2e} at {:.2} s",
+            s.strategy,
+            s.singular_entry_s.map_or("-".into(), |t| format!("{t:.2}")),
+            s.singular_class.map_or("-", |c| c.name()),
+            s.peak_joint_speed_rad_s,
+            s.peak_joint + 1,
+            s.peak_joint_speed_t_s,
+            s.max_position_error_m,
+            s.max_orientation_error_rad,
+            s.completed,
+            s.duration_s,
+            s.min_sigma_min,
+            s.min_sigma_t_s,
+        );
+        assert!(s.peak_joint_speed_rad_s.is_finite() && s.peak_joint_speed_rad_s >= 0.0);
+        assert!(s.max_position_error_m.is_finite() && s.max_orientation_error_rad.is_finite());
+        assert!(s.duration_s > 0.0 && s.duration_s <= exp.config.time_budget + 1e-9);
+        assert_eq!(s.speed_limits_rad_s, None);
+        // The log: one sample per 0.01 s cycle, plus the end state.
+        let n = r.run.samples.len();
+        assert!((r.run.samples[n - 1].t - s.duration_s).abs() < 1e-9);
+        assert!(r.run.every(0.1).count() >= (s.duration_s / 0.1) as usize);
+        for w in r.run.samples.windows(2) {
+            assert!((w[1].t - w[0].t - 0.01).abs() < 1e-9);
         }
+        // Everyone reaches the singular region, at the boundary (elbow stretched), the same
+        // time: the path is the same up to there.
+        let entry = s.singular_entry_s.unwrap();
+        assert!((4.0..4.3).contains(&entry), "{entry}");
+        assert_eq!(s.singular_class, Some(SingularClass::Boundary));
     }
+    let get = |name: &str| &exp.runs.iter().find(|r| r.summary.strategy == name).unwrap().summary;
+    // none: joint speeds explode at the boundary, joint 4 through pi, and it is reported.
+    let none = get("none");
+    assert!(none.peak_joint_speed_rad_s > 10.0 && none.blow_up_cycles > 0);
+    // dls: every joint below 1.5 rad/s, bounded tracking error, path completed.
+    let dls = get("dls");
+    assert!(dls.peak_joint_speed_rad_s < 1.5 && dls.completed);
+    assert!(dls.max_position_error_m < 0.5);
+    // consistent: smooth bounded speeds, on the path, completed by slowing down.
+    let sc = get("consistent");
+    assert!(sc.peak_joint_speed_rad_s <= 1.0 + 1e-9);
+    assert!(sc.max_position_error_m < 2e-3, "{}", sc.max_position_error_m);
+    assert!(sc.completed);
+    let sc_run = &exp.runs[3].run;
+    assert!(sc_run.samples.iter().all(|s| s.b.is_some_and(f64::is_finite) || s.t == sc.duration_s));
+    let slowest = sc_run.samples.iter().map(|s| s.path_rate).fold(f64::INFINITY, f64::min);
+    assert!(slowest < 0.1);
+    println!("experiment 4.2 in {elapsed:?} (this build's profile)");
 }

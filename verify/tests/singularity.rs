@@ -174,3 +174,25 @@ fn jaco2_classes_are_the_papers() {
     assert!(report.near(DEFAULT_CLASS_THRESHOLD).all(|c| c != SingularClass::Wrist));
     let _ = Jaco2.name();
 }
+
+/// docs/jaco2-singularities.md: the paper's Table 3 prints the internal condition with
+/// `d4 s3 + d5 s3 s4`; configurations that satisfy it together with `s2 = 0` keep full rank,
+/// while the derived pair (`s2 = 0`, `c3 d5 s4 + d4 s3 = 0`) is singular.
+#[test]
+fn the_papers_table_3_expression_is_not_a_singularity() {
+    let (d4, d5) = (Jaco2::TABLE.links[3].d, Jaco2::TABLE.links[4].d);
+    let q4 = (-d4 / d5).asin(); // d4 + d5 s4 = 0, so d4 s3 + d5 s3 s4 = 0 for every q3
+    for q3 in [0.3, 1.1, -2.0] {
+        let q = [0.4, std::f64::consts::PI, q3, q4, 0.5, 1.2, 0.2];
+        let printed = d4 * q3.sin() + d5 * q3.sin() * q4.sin();
+        assert!(printed.abs() < 1e-15);
+        // Near the boundary (|s4| = 0.03) but not on any condition: small, not zero.
+        let s = sigma_min(&Jaco2::jacobian(&q));
+        assert!(s > 1e-5, "q3 = {q3}: sigma_min {s:e}");
+    }
+    // The derived condition: s2 = 0 and c3 d5 s4 + d4 s3 = 0.
+    let q3 = 0.7f64;
+    let q4 = (-d4 * q3.sin() / (d5 * q3.cos())).asin();
+    let q = [0.4, std::f64::consts::PI, q3, q4, 0.5, 1.2, 0.2];
+    assert!(sigma_min(&Jaco2::jacobian(&q)) < 1e-9);
+}

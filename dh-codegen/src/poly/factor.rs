@@ -90,14 +90,22 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
             );
             continue;
         }
+        // All joints at once (factors mixing joints hide through each), then one at a time
+        // (smaller substitutions, when the joint pieces are too many or too large together).
+        let cosines: Vec<VarId> = q
+            .variables()
+            .into_iter()
+            .filter(|&c| vars.sin_of_cos(c).is_some())
+            .collect();
         let mut split = None;
-        if q.total_degree() >= 2 {
-            for c in q.variables() {
-                if vars.sin_of_cos(c).is_some() {
-                    split = half_angle_split(&q, c, vars, &mut s)?;
+        if q.total_degree() >= 2 && !cosines.is_empty() {
+            split = half_angle_split(&q, &cosines, vars, &mut s)?;
+            if cosines.len() > 1 {
+                for c in &cosines {
                     if split.is_some() {
                         break;
                     }
+                    split = half_angle_split(&q, &[*c], vars, &mut s)?;
                 }
             }
         }
@@ -124,43 +132,80 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
     Ok(f)
 }
 
-/// `Some((f, q))` with `f * q == p` modulo the identity, `f` one of `c_j`, `s_j +- c_j`,
-/// `c_j +- 1` for a cosine `c_j` of `p`, and `q` reduced. Each split lowers the total degree.
+/// `Some((f, q))` with `f * q == p` modulo the identity and `q` reduced, `f` a candidate that
+/// the reduction can hide: `c_j`, `s_j +- c_j`, `c_j +- 1` for a cosine `c_j` of `p`, and the
+/// sines and cosines of sums and differences of two angles (`s_i*c_j + c_i*s_j`, ...) for two
+/// cosines of `p`. Each split lowers the total degree.
 fn trig_split(p: &Poly, vars: &VarSet) -> PolyResult<Option<(Poly, Poly)>> {
     if p.total_degree() < 2 {
         return Ok(None);
     }
-    for c in p.variables() {
-        let Some(sv) = vars.sin_of_cos(c) else {
-            continue;
-        };
-        let (cp, sp, one) = (Poly::var(c), Poly::var(sv), Poly::one());
-        let cands = [
+    let joints: Vec<(VarId, VarId)> = p
+        .variables()
+        .into_iter()
+        .filter_map(|c| vars.sin_of_cos(c).map(|s| (s, c)))
+        .collect();
+    let mut cands: Vec<PolyResult<(Poly, Vec<VarId>)>> = Vec::new();
+    for &(s, c) in &joints {
+        let (cp, sp, one) = (Poly::var(c), Poly::var(s), Poly::one());
+        for f in [
             Ok(cp.clone()),
             sp.checked_add(&cp),
             sp.checked_sub(&cp),
             cp.checked_add(&one),
             cp.checked_sub(&one),
-        ];
-        for cand in cands {
-            let (_, f) = cand?.primitive_part()?;
-            if let Some(Some(q)) = soft(div_mod_identity(p, &f, c, vars))?
-                && !q.is_constant()
-            {
-                return Ok(Some((f, q)));
+        ] {
+            cands.push(f.map(|f| (f, vec![c])));
+        }
+    }
+    for (k, &(si, ci)) in joints.iter().enumerate() {
+        for &(sj, cj) in &joints[k + 1..] {
+            let (psi, pci, psj, pcj) = (Poly::var(si), Poly::var(ci), Poly::var(sj), Poly::var(cj));
+            let (sc, cs) = (psi.checked_mul(&pcj)?, pci.checked_mul(&psj)?);
+            let (cc, ss) = (pci.checked_mul(&pcj)?, psi.checked_mul(&psj)?);
+            for f in [
+                sc.checked_add(&cs),
+                sc.checked_sub(&cs),
+                cc.checked_sub(&ss),
+                cc.checked_add(&ss),
+            ] {
+                cands.push(f.map(|f| (f, vec![ci, cj])));
             }
+        }
+    }
+    for cand in cands {
+        let (f, cos) = cand?;
+        let (_, f) = f.primitive_part()?;
+        if f.total_degree() >= p.total_degree() {
+            continue;
+        }
+        if let Some(Some(q)) = soft(div_mod_identity(p, &f, &cos, vars))?
+            && !q.is_constant()
+        {
+            return Ok(Some((f, q)));
         }
     }
     Ok(None)
 }
 
-/// `p / f` modulo the identity, for `f` whose only cosine is `c`: with `f'` the conjugate
-/// (`c -> -c`), `n = f f'` is free of cosines, and `f | p` exactly when `n` divides the normal
-/// form of `p f'` (the reduced ring is a free module over the cosine-free polynomials).
-fn div_mod_identity(p: &Poly, f: &Poly, c: VarId, vars: &VarSet) -> PolyResult<Option<Poly>> {
-    let conj = f.substitute(c, &-Poly::var(c))?;
+/// `p / f` modulo the identity, for `f` whose cosines are `cos`: with `f'` the product of the
+/// other conjugates of `f` (every sign pattern of `c -> -c` on `cos`), `n = f f'` is free of
+/// cosines, and `f | p` exactly when `n` divides the normal form of `p f'` (the reduced ring is
+/// a free module over the cosine-free polynomials, with a basis of square-free cosine
+/// monomials).
+fn div_mod_identity(p: &Poly, f: &Poly, cos: &[VarId], vars: &VarSet) -> PolyResult<Option<Poly>> {
+    let mut conj = Poly::one();
+    for mask in 1..(1usize << cos.len()) {
+        let mut g = f.clone();
+        for (k, &c) in cos.iter().enumerate() {
+            if mask & (1 << k) != 0 {
+                g = g.substitute(c, &-Poly::var(c))?;
+            }
+        }
+        conj = conj.checked_mul(&g)?.trig_reduce(vars)?;
+    }
     let n = f.checked_mul(&conj)?.trig_reduce(vars)?;
-    if n.is_zero() {
+    if n.is_zero() || cos.iter().any(|&c| n.degree_in(c) > 0) {
         return Ok(None);
     }
     let g = p.checked_mul(&conj)?.trig_reduce(vars)?;
@@ -289,7 +334,123 @@ fn split(q: &Poly, s: &mut Search) -> PolyResult<Split> {
             return Ok(sp);
         }
     }
+    if let [x] = vars.as_slice()
+        && let Some(f) = quadratic_search(q, *x, s)?
+        && let Some(sp) = parts(q, f)?
+    {
+        return Ok(sp);
+    }
     Ok(Split::Unknown)
+}
+
+/// A quadratic factor of a univariate polynomial of degree >= 4 (Kronecker's method): a
+/// factor's values at three integers divide the polynomial's values there, and three values
+/// determine the quadratic. Points with few divisors are used; bounded by the budget.
+fn quadratic_search(q: &Poly, x: VarId, s: &mut Search) -> PolyResult<Option<Poly>> {
+    if q.degree_in(x) < 4 || s.budget == 0 {
+        return Ok(None);
+    }
+    let coeffs: Vec<Rational> = q
+        .coefficients_in(x)
+        .iter()
+        .map(|c| c.constant_value().unwrap_or(Rational::ZERO))
+        .collect();
+    // (point, positive divisors of the value there)
+    let mut points: Vec<(i128, Vec<i128>)> = Vec::new();
+    for xv in [0i128, 1, -1, 2, -2, 3, -3, 4, -4] {
+        let mut v = Rational::ZERO;
+        let mut ok = true;
+        for c in coeffs.iter().rev() {
+            match v
+                .checked_mul(Rational::from_i128(xv)?)
+                .and_then(|w| w.checked_add(*c))
+            {
+                Ok(w) => v = w,
+                Err(_) => ok = false,
+            }
+        }
+        if !ok || !v.is_integer() {
+            continue;
+        }
+        if v.is_zero() {
+            return Ok(Some(
+                Poly::var(x).checked_sub(&Poly::constant(Rational::from_i128(xv)?))?,
+            ));
+        }
+        let ds = all_divisors(v.numer().unsigned_abs());
+        if !ds.is_empty() {
+            points.push((xv, ds));
+        }
+    }
+    if points.len() < 3 {
+        return Ok(None);
+    }
+    points.sort_by_key(|p| p.1.len());
+    points.truncate(3);
+    let xs = [points[0].0, points[1].0, points[2].0];
+    let signed = |ds: &Vec<i128>| ds.iter().flat_map(|&d| [d, -d]).collect::<Vec<i128>>();
+    let (d1s, d2s) = (signed(&points[1].1), signed(&points[2].1));
+    for &v0 in &points[0].1 {
+        for &v1 in &d1s {
+            for &v2 in &d2s {
+                if s.budget == 0 {
+                    return Ok(None);
+                }
+                s.budget -= 1;
+                let Some(f) = soft(interpolate_quadratic(x, xs, [v0, v1, v2]))?.flatten() else {
+                    continue;
+                };
+                if let Some(Some(_)) = soft(q.div_exact(&f))? {
+                    return Ok(Some(f));
+                }
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// The polynomial of degree exactly 2 through `(xs[i], vs[i])`, if any.
+fn interpolate_quadratic(x: VarId, xs: [i128; 3], vs: [i128; 3]) -> PolyResult<Option<Poly>> {
+    let (mut a, mut b, mut c) = (Rational::ZERO, Rational::ZERO, Rational::ZERO);
+    for i in 0..3 {
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        let den = Rational::from_i128((xs[i] - xs[j]) * (xs[i] - xs[k]))?;
+        let w = Rational::from_i128(vs[i])?.checked_div(den)?;
+        a = a.checked_add(w)?;
+        b = b.checked_sub(w.checked_mul(Rational::from_i128(xs[j] + xs[k])?)?)?;
+        c = c.checked_add(w.checked_mul(Rational::from_i128(xs[j] * xs[k])?)?)?;
+    }
+    if a.is_zero() {
+        return Ok(None);
+    }
+    let xp = Poly::var(x);
+    let f = xp
+        .checked_pow(2)?
+        .checked_scale(a)?
+        .checked_add(&xp.checked_scale(b)?)?
+        .checked_add(&Poly::constant(c))?;
+    Ok(Some(f.primitive_part()?.1))
+}
+
+/// All positive divisors of `n` (empty when `n` is too large to enumerate cheaply).
+fn all_divisors(n: u128) -> Vec<i128> {
+    if n == 0 || n > 1_000_000_000_000 {
+        return vec![];
+    }
+    let n = n as i128;
+    let (mut small, mut large) = (Vec::new(), Vec::new());
+    let mut d: i128 = 1;
+    while d * d <= n {
+        if n % d == 0 {
+            small.push(d);
+            if d * d != n {
+                large.push(n / d);
+            }
+        }
+        d += 1;
+    }
+    small.extend(large.into_iter().rev());
+    small
 }
 
 /// Looks for a factor `alpha*a*x + beta*b` of `q` (degree >= 2 in `x`, content 1 in `x`), with
@@ -379,25 +540,15 @@ fn poly_divisors(factors: &[(Poly, u32)]) -> PolyResult<Vec<(Poly, BTreeSet<Poly
 /// Positive divisors of an integer constant, smallest first (just 1 for large or fractional
 /// values).
 fn int_divisors(c: Rational) -> Vec<i128> {
-    let n = c.numer().unsigned_abs();
-    if !c.is_integer() || n == 0 || n > 1_000_000_000_000 {
+    if !c.is_integer() {
         return vec![1];
     }
-    let n = n as i128;
-    let (mut small, mut large) = (Vec::new(), Vec::new());
-    let mut d: i128 = 1;
-    while d * d <= n {
-        if n % d == 0 {
-            small.push(d);
-            if d * d != n {
-                large.push(n / d);
-            }
-        }
-        d += 1;
+    let mut ds = all_divisors(c.numer().unsigned_abs());
+    if ds.is_empty() {
+        return vec![1];
     }
-    small.extend(large.into_iter().rev());
-    small.truncate(MAX_INT_DIVISORS);
-    small
+    ds.truncate(MAX_INT_DIVISORS);
+    ds
 }
 
 /// Adds multiplicities of equal factors.
@@ -925,5 +1076,70 @@ mod tests {
                 assert!(f.proven_irreducible);
             }
         }
+    }
+}
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod explore {
+    use super::super::testutil::{Rng, var};
+    use super::*;
+    #[test]
+    fn explore_hidden() {
+        let mut rng = Rng(99);
+        let names = ["s1", "c1", "s2", "c2", "d1", "d3"];
+        let mut ok = 0;
+        let mut tot = 0;
+        let t0 = std::time::Instant::now();
+        for _ in 0..200 {
+            let mut vs = VarSet::new();
+            for n in names {
+                var(&mut vs, n);
+            }
+            let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
+            let mut p = Poly::one();
+            let nf = rng.int(2, 3);
+            let mut count = 0;
+            let mut orig: Vec<String> = Vec::new();
+            for _ in 0..nf {
+                let mut f = Poly::int(rng.int(-2, 2));
+                for _ in 0..rng.int(2, 3) {
+                    let a = Poly::var(ids[rng.int(0, 5) as usize]);
+                    let b = if rng.int(0, 2) == 0 {
+                        Poly::var(ids[rng.int(0, 5) as usize])
+                    } else {
+                        Poly::one()
+                    };
+                    f = f
+                        .checked_add(
+                            &a.checked_mul(&b)
+                                .unwrap()
+                                .checked_scale(Rational::int(rng.int(-3, 3)))
+                                .unwrap(),
+                        )
+                        .unwrap();
+                }
+                let fr = f.trig_reduce(&vs).unwrap();
+                if fr.is_constant() {
+                    continue;
+                }
+                count += factor(&fr, &vs)
+                    .unwrap()
+                    .factors
+                    .iter()
+                    .map(|x| x.1)
+                    .sum::<u32>();
+                orig.push(factor(&fr, &vs).unwrap().display(&vs).to_string());
+                p = p.checked_mul(&fr).unwrap();
+            }
+            let f = factor(&p, &vs).unwrap();
+            let n: u32 = f.factors.iter().map(|x| x.1).sum();
+            tot += 1;
+            if n >= count {
+                ok += 1;
+            } else {
+                eprintln!("MISS {} {:?} -> {}", count, orig, f.display(&vs));
+            }
+        }
+        eprintln!("EXPLORE {ok}/{tot} in {:?}", t0.elapsed());
     }
 }

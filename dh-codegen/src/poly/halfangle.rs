@@ -8,95 +8,198 @@
 //! `(s, c)` becomes `P~(t) / (1+t^2)^m` with `P~` an ordinary polynomial, which factors in a
 //! UFD. Every polynomial `F(t)` of degree `<= 2d` maps back to a trigonometric polynomial
 //! `F / (1+t^2)^d` of degree `d` (`t^i/(1+t^2)^d = sin^i(theta/2) cos^(2d-i)(theta/2)`), so the
-//! factors of `P~` are grouped (odd-degree ones paired, or left single while the degree
-//! deficit `2m - deg P~` allows), mapped back, and the leftover powers of `1/(1+t^2)` become
-//! factors `(1 + c)/2`.
+//! factors of `P~` are grouped (every set partition is tried for a few factors), each group is
+//! mapped back, and the leftover powers of `1/(1+t^2)` become factors `(1 + c)/2`. Several
+//! joints are substituted at once (one `t_j` each), because factors mixing two joints are
+//! hidden through both.
 
 use super::factor::{Search, factor_core, soft};
-use super::{Poly, PolyResult, Rational, VarId, VarSet};
+use super::{Poly, PolyError, PolyResult, Rational, VarId, VarSet};
 use std::collections::BTreeMap;
 
-/// Most factors of `P~` (with multiplicity) considered for grouping.
-const MAX_PIECES: usize = 12;
-/// Most odd-degree factors for which every pairing is tried (beyond: pairs in order).
-const MAX_ODD_EXHAUSTIVE: usize = 6;
+/// Most factors of `P~` (with multiplicity) for which groupings are searched (Bell(7) = 877
+/// partitions, 127 distinct groups).
+const MAX_PIECES: usize = 7;
+/// Largest `P~` (in terms) worth factoring.
+const MAX_TERMS: usize = 3000;
+
+/// One substituted joint.
+struct Joint {
+    c: VarId,
+    t: VarId,
+    /// The degree of the polynomial in `(s_j, c_j)`.
+    m: u32,
+    sin_half: Poly,
+    /// Powers of `(1 - c)/2 = sin^2(theta/2)` and `(1 + c)/2 = cos^2(theta/2)`, up to `m`.
+    minus: Vec<Poly>,
+    plus: Vec<Poly>,
+}
+
+impl Joint {
+    fn new(c: VarId, s: VarId, t: VarId, m: u32) -> PolyResult<Joint> {
+        let half = Rational::new(1, 2)?;
+        let cp = Poly::var(c);
+        let h = Poly::one().checked_sub(&cp)?.checked_scale(half)?;
+        let g = Poly::one().checked_add(&cp)?.checked_scale(half)?;
+        let (mut minus, mut plus) = (vec![Poly::one()], vec![Poly::one()]);
+        for k in 1..=m as usize {
+            minus.push(minus[k - 1].checked_mul(&h)?);
+            plus.push(plus[k - 1].checked_mul(&g)?);
+        }
+        let sin_half = Poly::var(s).checked_scale(half)?;
+        Ok(Joint {
+            c,
+            t,
+            m,
+            sin_half,
+            minus,
+            plus,
+        })
+    }
+
+    /// `t^i / (1+t^2)^d` in `s`, `c`: `sin^i(theta/2) cos^(2d-i)(theta/2)`, for `i <= 2d`.
+    fn basis(&self, i: usize, d: usize) -> PolyResult<Poly> {
+        let get = |v: &Vec<Poly>, k: Option<usize>| {
+            k.and_then(|k| v.get(k)).cloned().ok_or(PolyError::Overflow)
+        };
+        if i % 2 == 0 {
+            get(&self.minus, Some(i / 2))?.checked_mul(&get(&self.plus, d.checked_sub(i / 2))?)
+        } else {
+            get(&self.minus, Some(i / 2))?
+                .checked_mul(&get(&self.plus, d.checked_sub(i / 2 + 1))?)?
+                .checked_mul(&self.sin_half)
+        }
+    }
+
+    /// `F / (1+t^2)^d` with `t` eliminated.
+    fn back(&self, f: &Poly, d: u32) -> PolyResult<Poly> {
+        let mut acc = Poly::zero();
+        for (i, coeff) in f.coefficients_in(self.t).iter().enumerate() {
+            if !coeff.is_zero() {
+                acc = acc.checked_add(&coeff.checked_mul(&self.basis(i, d as usize)?)?)?;
+            }
+        }
+        Ok(acc)
+    }
+}
 
 /// `Some((k, parts))` with `k * product(parts) == p` modulo the identity and at least two
-/// non-constant parts, each of lower degree in `(s_j, c_j)` than `p`; `c` is the cosine `c_j`.
+/// non-constant parts, by substituting `t_j` for each cosine in `cosines` (those of degree
+/// >= 2 in `(s_j, c_j)` are used).
 pub(super) fn half_angle_split(
     p: &Poly,
-    c: VarId,
+    cosines: &[VarId],
     vars: &VarSet,
     search: &mut Search,
 ) -> PolyResult<Option<(Rational, Vec<Poly>)>> {
-    let (Some(s), Some(t)) = (vars.sin_of_cos(c), vars.fresh_id()) else {
-        return Ok(None);
-    };
-    let m = p
-        .terms()
-        .map(|(mo, _)| mo.degree(s) + mo.degree(c))
-        .max()
-        .unwrap_or(0);
-    if m < 2 {
+    let mut joints = Vec::new();
+    for &c in cosines {
+        let (Some(s), Some(t)) = (vars.sin_of_cos(c), vars.fresh_id(joints.len())) else {
+            continue;
+        };
+        let m = p
+            .terms()
+            .map(|(mo, _)| mo.degree(s) + mo.degree(c))
+            .max()
+            .unwrap_or(0);
+        if m >= 2 {
+            joints.push((Joint::new(c, s, t, m)?, s));
+        }
+    }
+    if joints.is_empty() {
         return Ok(None);
     }
-    let Some(pt) = soft(to_half_angle(p, s, c, t, m))? else {
-        return Ok(None);
-    };
+    let mut pt = p.clone();
+    for (j, s) in &joints {
+        let Some(q) = soft(to_half_angle(&pt, *s, j.c, j.t, j.m))? else {
+            return Ok(None);
+        };
+        if q.len() > MAX_TERMS {
+            return Ok(None);
+        }
+        pt = q;
+    }
+    let joints: Vec<Joint> = joints.into_iter().map(|x| x.0).collect();
     let Some(ft) = soft(factor_core(&pt, search))? else {
         return Ok(None);
     };
-    let mut pieces: Vec<(Poly, u32)> = Vec::new();
+    let mut pieces: Vec<Poly> = Vec::new();
     for (f, e) in &ft.factors {
         for _ in 0..*e {
-            pieces.push((f.clone(), f.degree_in(t)));
-            if pieces.len() > MAX_PIECES {
-                return Ok(None);
-            }
+            pieces.push(f.clone());
         }
     }
-    if pieces.len() < 2 {
+    if pieces.len() < 2 || pieces.len() > MAX_PIECES {
         return Ok(None);
     }
-    let deficit = (2 * m).saturating_sub(pt.degree_in(t));
-    let conv = Converter::new(s, c, t, m, vars)?;
-    let mut best: Option<(usize, Vec<Poly>, u32)> = None;
-    for groups in groupings(&pieces, deficit) {
-        let Some(option) = soft(conv.convert_groups(&pieces, &groups, m))? else {
+    // Each group (a bit mask of pieces): its trigonometric degrees and its image, on demand.
+    let n = pieces.len();
+    let mut cache: BTreeMap<usize, Option<(Vec<u32>, Poly)>> = BTreeMap::new();
+    let mut best: Option<(usize, usize, Vec<usize>, Vec<u32>)> = None;
+    for partition in set_partitions(n) {
+        let mut used = vec![0u32; joints.len()];
+        let mut cost = 0usize;
+        let mut valid = true;
+        for &mask in &partition {
+            if let std::collections::btree_map::Entry::Vacant(e) = cache.entry(mask) {
+                e.insert(soft(convert_group(&pieces, mask, &joints, vars))?);
+            }
+            let Some(Some((ds, poly))) = cache.get(&mask) else {
+                valid = false;
+                break;
+            };
+            for (u, d) in used.iter_mut().zip(ds) {
+                *u += d;
+            }
+            cost += poly.len();
+        }
+        if !valid || used.iter().zip(&joints).any(|(u, j)| *u > j.m) {
             continue;
-        };
-        let Some((parts, e)) = option else { continue };
-        let nonconst = parts.iter().filter(|q| !q.is_constant()).count() + e as usize;
+        }
+        let leftover: Vec<u32> = used.iter().zip(&joints).map(|(u, j)| j.m - u).collect();
+        let e_total: usize = leftover.iter().map(|&e| e as usize).sum();
+        let nonconst = partition
+            .iter()
+            .filter(|m| {
+                cache
+                    .get(m)
+                    .is_some_and(|x| x.as_ref().is_some_and(|x| !x.1.is_constant()))
+            })
+            .count()
+            + e_total;
         if nonconst < 2 {
             continue;
         }
-        let cost = parts.iter().map(Poly::len).sum::<usize>() + 2 * e as usize;
-        let better = match &best {
-            None => true,
-            Some((bc, bp, be)) => {
-                cost < *bc || (cost == *bc && parts.len() + e as usize > bp.len() + *be as usize)
-            }
-        };
+        cost += 2 * e_total;
+        let groups = partition.len() + e_total;
+        let better = best
+            .as_ref()
+            .is_none_or(|(bc, bg, _, _)| cost < *bc || (cost == *bc && groups > *bg));
         if better {
-            best = Some((cost, parts, e));
+            best = Some((cost, groups, partition, leftover));
         }
     }
-    let Some((_, parts, e)) = best else {
+    let Some((_, _, partition, leftover)) = best else {
         return Ok(None);
     };
-    // p = k * prod(parts) * ((1 + c)/2)^e.
+    // p = k * prod(groups) * prod_j ((1 + c_j)/2)^e_j.
+    let e_total: u32 = leftover.iter().sum();
     let mut k = ft
         .constant
-        .checked_mul(Rational::new(1, 2)?.checked_pow(e)?)?;
+        .checked_mul(Rational::new(1, 2)?.checked_pow(e_total)?)?;
     let mut out = Vec::new();
-    for q in parts {
-        match q.constant_value() {
-            Some(v) => k = k.checked_mul(v)?,
-            None => out.push(q),
+    for mask in &partition {
+        if let Some(Some((_, q))) = cache.get(mask) {
+            match q.constant_value() {
+                Some(v) => k = k.checked_mul(v)?,
+                None => out.push(q.clone()),
+            }
         }
     }
-    let one_plus_c = Poly::var(c).checked_add(&Poly::one())?;
-    out.extend((0..e).map(|_| one_plus_c.clone()));
+    for (j, &e) in joints.iter().zip(&leftover) {
+        let one_plus_c = Poly::var(j.c).checked_add(&Poly::one())?;
+        out.extend((0..e).map(|_| one_plus_c.clone()));
+    }
     // Safety net: the product must give back p.
     let mut prod = Poly::constant(k);
     for q in &out {
@@ -106,6 +209,59 @@ pub(super) fn half_angle_split(
         return Ok(None);
     }
     Ok(Some((k, out)))
+}
+
+/// The product of the pieces in `mask`, its degree `d_j = ceil(deg_tj / 2)` per joint, and its
+/// image `F / prod (1+t_j^2)^d_j` in the sines and cosines (reduced).
+fn convert_group(
+    pieces: &[Poly],
+    mask: usize,
+    joints: &[Joint],
+    vars: &VarSet,
+) -> PolyResult<(Vec<u32>, Poly)> {
+    let mut f = Poly::one();
+    for (i, piece) in pieces.iter().enumerate() {
+        if mask & (1 << i) != 0 {
+            f = f.checked_mul(piece)?;
+        }
+    }
+    let mut ds = Vec::with_capacity(joints.len());
+    for j in joints {
+        let d = f.degree_in(j.t).div_ceil(2);
+        ds.push(d);
+        if d > j.m {
+            return Err(PolyError::Overflow);
+        }
+        f = j.back(&f, d)?;
+    }
+    Ok((ds, f.trig_reduce(vars)?))
+}
+
+/// All set partitions of `0..n` as lists of bit masks (restricted growth strings).
+fn set_partitions(n: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut labels = vec![0usize; n];
+    fn rec(i: usize, max: usize, labels: &mut Vec<usize>, out: &mut Vec<Vec<usize>>) {
+        if i == labels.len() {
+            let mut masks = vec![0usize; max + 1];
+            for (k, &l) in labels.iter().enumerate() {
+                masks[l] |= 1 << k;
+            }
+            out.push(masks);
+            return;
+        }
+        for l in 0..=max + 1 {
+            if i == 0 && l > 0 {
+                break;
+            }
+            labels[i] = l;
+            rec(i + 1, if i == 0 { 0 } else { max.max(l) }, labels, out);
+        }
+    }
+    if n > 0 {
+        rec(0, 0, &mut labels, &mut out);
+    }
+    out
 }
 
 /// `(1+t^2)^m * p(s = 2t/(1+t^2), c = (1-t^2)/(1+t^2))`, a polynomial.
@@ -137,151 +293,23 @@ fn to_half_angle(p: &Poly, s: VarId, c: VarId, t: VarId, m: u32) -> PolyResult<P
     Poly::from_terms(terms)
 }
 
-/// Candidate groupings of the pieces (indices), each group becoming one trigonometric factor:
-/// even-degree pieces alone; odd-degree pieces all single (when the deficit allows) or paired
-/// (all pairings for few pieces, else in order), with one single if their number is odd.
-fn groupings(pieces: &[(Poly, u32)], deficit: u32) -> Vec<Vec<Vec<usize>>> {
-    let evens: Vec<Vec<usize>> = (0..pieces.len())
-        .filter(|&i| pieces[i].1 % 2 == 0)
-        .map(|i| vec![i])
-        .collect();
-    let odds: Vec<usize> = (0..pieces.len())
-        .filter(|&i| pieces[i].1 % 2 == 1)
-        .collect();
-    let mut out = Vec::new();
-    let with = |extra: Vec<Vec<usize>>| {
-        let mut g = evens.clone();
-        g.extend(extra);
-        g
-    };
-    if odds.len() <= deficit as usize {
-        out.push(with(odds.iter().map(|&i| vec![i]).collect()));
-    }
-    let (singles, rest): (Vec<Vec<usize>>, Vec<Vec<usize>>) = if odds.len() % 2 == 1 {
-        if deficit == 0 {
-            return out;
-        }
-        (0..odds.len())
-            .map(|k| {
-                let mut r = odds.clone();
-                let single = r.remove(k);
-                (vec![single], r)
-            })
-            .unzip()
-    } else {
-        (vec![vec![]], vec![odds.clone()])
-    };
-    for (single, rest) in singles.into_iter().zip(rest) {
-        let mut matchings = Vec::new();
-        if rest.len() <= MAX_ODD_EXHAUSTIVE {
-            perfect_matchings(&rest, &mut Vec::new(), &mut matchings);
-        } else {
-            matchings.push(rest.chunks(2).map(<[usize]>::to_vec).collect());
-        }
-        for mut mt in matchings {
-            if !single.is_empty() {
-                mt.push(single.clone());
-            }
-            let g = with(mt);
-            if !out.contains(&g) {
-                out.push(g);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn partitions_are_counted_by_bell_numbers() {
+        let bell = [1, 1, 2, 5, 15, 52, 203, 877];
+        for (n, &b) in bell.iter().enumerate().skip(1) {
+            let ps = set_partitions(n);
+            assert_eq!(ps.len(), b);
+            for p in &ps {
+                assert_eq!(p.iter().fold(0, |a, m| a | m), (1 << n) - 1);
+                assert_eq!(
+                    p.iter().map(|m: &usize| m.count_ones()).sum::<u32>(),
+                    n as u32
+                );
             }
         }
-        if odds.len() > MAX_ODD_EXHAUSTIVE + 1 {
-            break;
-        }
-    }
-    out
-}
-
-fn perfect_matchings(rest: &[usize], acc: &mut Vec<Vec<usize>>, out: &mut Vec<Vec<Vec<usize>>>) {
-    let Some((&first, tail)) = rest.split_first() else {
-        out.push(acc.clone());
-        return;
-    };
-    for k in 0..tail.len() {
-        let mut remaining = tail.to_vec();
-        let partner = remaining.remove(k);
-        acc.push(vec![first, partner]);
-        perfect_matchings(&remaining, acc, out);
-        acc.pop();
-    }
-}
-
-/// Back from `t` to `(s, c)`, with the powers of `(1 -+ c)/2` cached.
-struct Converter<'a> {
-    t: VarId,
-    sin_half: Poly,
-    minus: Vec<Poly>,
-    plus: Vec<Poly>,
-    vars: &'a VarSet,
-}
-
-impl<'a> Converter<'a> {
-    fn new(s: VarId, c: VarId, t: VarId, m: u32, vars: &'a VarSet) -> PolyResult<Converter<'a>> {
-        let half = Rational::new(1, 2)?;
-        let cp = Poly::var(c);
-        // sin^2(theta/2) = (1 - c)/2, cos^2(theta/2) = (1 + c)/2.
-        let h = Poly::one().checked_sub(&cp)?.checked_scale(half)?;
-        let g = Poly::one().checked_add(&cp)?.checked_scale(half)?;
-        let (mut minus, mut plus) = (vec![Poly::one()], vec![Poly::one()]);
-        for k in 1..=m as usize {
-            minus.push(minus[k - 1].checked_mul(&h)?);
-            plus.push(plus[k - 1].checked_mul(&g)?);
-        }
-        let sin_half = Poly::var(s).checked_scale(half)?;
-        Ok(Converter {
-            t,
-            sin_half,
-            minus,
-            plus,
-            vars,
-        })
-    }
-
-    /// `t^i / (1+t^2)^d`: `sin^i(theta/2) cos^(2d-i)(theta/2)` in `s`, `c`.
-    fn basis(&self, i: u32, d: u32) -> PolyResult<Poly> {
-        let (i, d) = (i as usize, d as usize);
-        let get = |v: &Vec<Poly>, k: usize| v.get(k).cloned().ok_or(super::PolyError::Overflow);
-        if i % 2 == 0 {
-            get(&self.minus, i / 2)?.checked_mul(&get(&self.plus, d - i / 2)?)
-        } else {
-            let x =
-                get(&self.minus, (i - 1) / 2)?.checked_mul(&get(&self.plus, d - (i + 1) / 2)?)?;
-            x.checked_mul(&self.sin_half)
-        }
-    }
-
-    /// Each group's product mapped back (reduced), and the leftover power `e` of
-    /// `1/(1+t^2) = (1 + c)/2`; `None` if the groups need more than degree `m`.
-    fn convert_groups(
-        &self,
-        pieces: &[(Poly, u32)],
-        groups: &[Vec<usize>],
-        m: u32,
-    ) -> PolyResult<Option<(Vec<Poly>, u32)>> {
-        let mut used = 0u32;
-        let mut parts = Vec::with_capacity(groups.len());
-        for g in groups {
-            let mut f = Poly::one();
-            let mut k = 0u32;
-            for &i in g {
-                f = f.checked_mul(&pieces[i].0)?;
-                k += pieces[i].1;
-            }
-            let d = k.div_ceil(2);
-            used += d;
-            if used > m {
-                return Ok(None);
-            }
-            let mut acc = Poly::zero();
-            for (i, coeff) in f.coefficients_in(self.t).iter().enumerate() {
-                if !coeff.is_zero() {
-                    acc = acc.checked_add(&coeff.checked_mul(&self.basis(i as u32, d)?)?)?;
-                }
-            }
-            parts.push(acc.trig_reduce(self.vars)?);
-        }
-        Ok(Some((parts, m - used)))
     }
 }

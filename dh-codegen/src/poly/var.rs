@@ -137,10 +137,12 @@ impl VarSet {
         }
     }
 
-    /// An id past the end of the set, for a temporary variable of an internal computation
-    /// (never returned to callers inside a polynomial).
-    pub(crate) fn fresh_id(&self) -> Option<VarId> {
-        u32::try_from(self.vars.len()).ok().map(VarId)
+    /// The `k`-th id past the end of the set, for a temporary variable of an internal
+    /// computation (never returned to callers inside a polynomial).
+    pub(crate) fn fresh_id(&self, k: usize) -> Option<VarId> {
+        u32::try_from(self.vars.len().checked_add(k)?)
+            .ok()
+            .map(VarId)
     }
 
     /// The number of variables.

@@ -30,21 +30,22 @@ pub fn jaco2_home() -> [f64; 7] {
 /// the derived predicates of [`crate::singularity`]; everything that names a class calls this
 /// one function).
 ///
-/// Rule: each class has a defining joint whose sine vanishes on it, `q4` for
-/// [`SingularClass::Boundary`] (elbow stretched), `q6` for [`SingularClass::Wrist`] (axes 5
-/// and 7 aligned) and `q2` for [`SingularClass::Internal`] (axes 1 and 3 aligned, combined
-/// with the wrist). Candidate classes are those where snapping their joints to the nearest
-/// multiple of pi makes `J` singular (`sigma_min < 1e-9`), which rules out `s2 = 0` or `s6 = 0`
-/// alone where the seventh joint compensates; of these the nearest is the one with the
-/// smallest snap distance in radians. `None` if no snap is singular.
+/// Rule: a class is a set of joints whose sines vanish on it: `{q4}` for
+/// [`SingularClass::Boundary`] (elbow stretched: the wrist centre on the workspace boundary),
+/// `{q6}` and `{q2, q6}` for [`SingularClass::Wrist`] (axes 5 and 7 aligned; on the JACO2
+/// this is singular only together with axes 1 and 3 aligned, `s2 = 0`, since the seventh
+/// joint otherwise compensates). Candidates are the sets whose snap (each joint to its
+/// nearest multiple of pi) makes `J` singular (`sigma_min < 1e-9`, checked numerically, so a
+/// set that is not singular on its own never wins); the nearest is the candidate with the
+/// smallest snap distance (sum of `|q_j - snap(q_j)|`, radians). `None` if no snap is
+/// singular.
 pub fn singular_class(q: &[f64; 7]) -> Option<SingularClass> {
     let pi = core::f64::consts::PI;
     let snap = |x: f64| (x / pi).round() * pi;
-    let candidates: [(SingularClass, &[usize]); 4] = [
+    let candidates: [(SingularClass, &[usize]); 3] = [
         (SingularClass::Boundary, &[3]),
         (SingularClass::Wrist, &[5]),
-        (SingularClass::Internal, &[1]),
-        (SingularClass::Internal, &[1, 5]),
+        (SingularClass::Wrist, &[1, 5]),
     ];
     let mut best: Option<(SingularClass, f64)> = None;
     for (class, joints) in candidates {

@@ -236,9 +236,11 @@ impl LinePath {
         }
     }
 
-    /// Ends segment `k` at path parameter `s` (inside it): the later segments keep their
-    /// velocities and durations and start from the point at `s`. Used for turns tied to time.
-    /// No allocation. Does nothing if `s` is not strictly inside segment `k`.
+    /// Ends segment `k` at path parameter `s` (inside it) and re-aims segment `k + 1` from
+    /// the pose there to its original end pose, at its original linear speed (a segment
+    /// without linear motion, or already at its end point, keeps its duration); later segments are unchanged. So the path
+    /// still reaches every later waypoint. Used for turns tied to time. No allocation. Does
+    /// nothing if `s` is not strictly inside segment `k`.
     pub fn cut(&mut self, k: usize, s: f64) {
         let Some((s0, s1)) = self.segment_range(k) else {
             return;
@@ -246,10 +248,32 @@ impl LinePath {
         if !(s > s0 && s < s1) {
             return;
         }
+        // The original end pose of segment k + 1 (if any), before anything moves.
+        let next_end = self.segment_range(k + 1).map(|(_, e)| {
+            let p = self.sample(e);
+            (p.position, p.rotation)
+        });
         if let Some(seg) = self.segments.get_mut(k) {
             seg.duration = s - s0;
         }
         self.recompute_starts(k);
+        if let (Some((p_end, r_end)), Some(&(_, p_c, r_c))) = (next_end, self.starts.get(k + 1)) {
+            if let Some(seg) = self.segments.get_mut(k + 1) {
+                let d = [p_end[0] - p_c[0], p_end[1] - p_c[1], p_end[2] - p_c[2]];
+                let len = rotation::norm3(&d);
+                let speed = rotation::norm3(&seg.velocity);
+                if speed > 0.0 && len > 0.0 {
+                    seg.duration = len / speed;
+                    seg.velocity = d.map(|x| x / seg.duration);
+                } else {
+                    // Already at the end point (or no linear motion): rest, same duration.
+                    seg.velocity = [0.0; 3];
+                }
+                let w = rotation::log(&rotation::mul_transpose(&r_end, &r_c));
+                seg.angular_velocity = w.map(|x| x / seg.duration);
+            }
+            self.recompute_starts(k + 1);
+        }
     }
 
     /// Recomputes the start parameters and poses of segments after `from`.

@@ -84,12 +84,12 @@ pub struct Redundancy {
 }
 
 impl Default for Redundancy {
-    /// `1 / sigma_min^2` with `alpha = 1e-3`: tuned on the JACO2 so that the null-space term
-    /// stays below ~0.1 rad/s away from singularities (see `docs/avoidance.md`).
+    /// The inverse condition number (its gradient stays bounded at singularities, unlike
+    /// those of `1/det` and `1/sigma_min^2`) with `alpha = 1` (see `docs/avoidance.md`).
     fn default() -> Self {
         Redundancy {
-            cost: Cost::InverseSigmaMinSq,
-            alpha: 1e-3,
+            cost: Cost::InverseConditionNumber,
+            alpha: 1.0,
         }
     }
 }

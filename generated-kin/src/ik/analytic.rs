@@ -55,7 +55,7 @@
 //! ([`angle_in_limits`]); a branch with a joint outside its limits is dropped, and every
 //! returned branch is verified by the arm's forward kinematics against the tolerance.
 
-use core::f64::consts::FRAC_PI_2;
+use core::f64::consts::{FRAC_PI_2, PI};
 
 use super::error::IkError;
 use super::options::Tolerance;
@@ -155,6 +155,8 @@ pub(crate) struct Prepared {
     /// `cos theta4` clamped to `[-1, 1]` and `|sin theta4|`.
     c4: f64,
     s4: f64,
+    /// `atan2(|sin theta4|, cos theta4)`: the `Plus` elbow's theta4.
+    th4: f64,
     /// Whether `|cos theta4| <= 1` before clamping (the elbow reaches).
     pub(crate) elbow_reaches: bool,
 }
@@ -337,31 +339,35 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
         let c4_raw = (g.d3 * g.d3 + g.d4 * g.d4 + g.d5 * g.d5 - w2) / (2.0 * g.d3 * g.d5);
         let c4 = c4_raw.clamp(-1.0, 1.0);
+        let s4 = ((1.0 - c4) * (1.0 + c4)).max(0.0).sqrt();
         Ok(Prepared {
             target,
             col0,
             col2,
             w,
             c4,
-            s4: ((1.0 - c4) * (1.0 + c4)).max(0.0).sqrt(),
+            s4,
+            th4: s4.atan2(c4),
             elbow_reaches: c4_raw.abs() <= 1.0,
         })
     }
 
-    /// The closed-form candidates at `theta3` (the joint value `q3`) for the branches whose
-    /// bit (`1 << Branch::index`) is set in `mask`, written to `out`; returns how many.
-    /// `reference` (D-H angles `theta`, offsets included) fills degenerate angles.
+    /// The closed-form candidates at `theta3` (the joint value `q3`; `sc3` the sine and cosine
+    /// of `theta3 + offset3`) for the branches whose bit (`1 << Branch::index`) is set in
+    /// `mask`, written to `out`; returns how many. `reference` (D-H angles `theta`, offsets
+    /// included) fills degenerate angles.
     pub(crate) fn candidates(
         &self,
         p: &Prepared,
         theta3: f64,
+        sc3: (f64, f64),
         mask: u8,
         reference_theta: Option<&[f64; 7]>,
         out: &mut [Candidate; 8],
     ) -> usize {
         let g = &self.geom;
         let th3 = theta3 + g.offsets[2];
-        let (s3, c3) = th3.sin_cos();
+        let (s3, c3) = sc3;
         let w = &p.w;
         let mut n = 0;
         for elbow in [Sign::Plus, Sign::Minus] {
@@ -370,7 +376,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 continue;
             }
             let (s4, c4) = (elbow.value() * p.s4, p.c4);
-            let th4 = s4.atan2(c4);
+            let th4 = elbow.value() * p.th4;
             // u: shoulder to wrist centre in frame 2.
             let u = [
                 g.d4 * s3 + g.d5 * c3 * s4,
@@ -418,23 +424,42 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let s6_abs = (m2[0] * m2[0] + m2[1] * m2[1]).sqrt();
                 let exact = p.elbow_reaches && shoulder_reaches;
                 let deficit = elbow_deficit + (-disc).max(0.0);
+                // The Plus wrist: theta6 in [0, pi]. The Minus wrist is its flip
+                // (theta5 + pi, -theta6, theta7 + pi), except at a singular wrist, where both
+                // keep the reference's theta5.
+                let singular_wrist = s6_abs <= DEGENERATE;
+                let wrist_angles = |sg: f64| -> [f64; 3] {
+                    let (th5, s5, c5) = if singular_wrist {
+                        let t = reference_theta.map_or(0.0, |r| r[4]);
+                        let (s, c) = t.sin_cos();
+                        (t, s, c)
+                    } else {
+                        let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
+                        (s.atan2(c), s, c)
+                    };
+                    let s6 = sg * s6_abs;
+                    let s7 = s5 * m0[0] - c5 * m0[1];
+                    let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
+                    [th5, s6.atan2(c6), s7.atan2(c7)]
+                };
+                let flip = |t: f64| if t > 0.0 { t - PI } else { t + PI };
+                let mut plus: Option<[f64; 3]> = None;
                 for wrist in [Sign::Plus, Sign::Minus] {
                     let bit = base_bit | (if wrist == Sign::Minus { 1 } else { 0 });
                     if mask & (1 << bit) == 0 {
                         continue;
                     }
-                    let sg = wrist.value();
-                    let s6 = sg * s6_abs;
-                    let th5 = if s6_abs > DEGENERATE {
-                        (sg * m2[1]).atan2(sg * m2[0])
-                    } else {
-                        reference_theta.map_or(0.0, |r| r[4])
+                    let [th5, th6, th7] = match (wrist, plus) {
+                        (Sign::Plus, _) => {
+                            let a = wrist_angles(1.0);
+                            plus = Some(a);
+                            a
+                        }
+                        (Sign::Minus, Some([t5, t6, t7])) if !singular_wrist => {
+                            [flip(t5), -t6, flip(t7)]
+                        }
+                        (Sign::Minus, _) => wrist_angles(-1.0),
                     };
-                    let (s5, c5) = th5.sin_cos();
-                    let s7 = s5 * m0[0] - c5 * m0[1];
-                    let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
-                    let th6 = s6.atan2(c6);
-                    let th7 = s7.atan2(c7);
                     if let Some(slot) = out.get_mut(n) {
                         *slot = Candidate {
                             theta: [th1, th2, th3, th4, th5, th6, th7],
@@ -463,7 +488,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         reference: Option<&[f64; 7]>,
     ) -> Option<[f64; 7]> {
         let mut q = [0.0; 7];
-        for i in 0..7 {
+        // The JACO2's limited joints (2, 4, 6) first, so that a branch outside fails fast.
+        for i in [1, 3, 5, 0, 2, 4, 6] {
             q[i] = angle_in_limits(
                 c.theta[i] - self.geom.offsets[i],
                 self.limits[i],
@@ -499,6 +525,11 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             };
         }
         (q, violation)
+    }
+
+    /// The offset of joint 3 (`theta3 = q3 + offset3`).
+    pub(crate) fn offset3(&self) -> f64 {
+        self.geom.offsets[2]
     }
 
     /// The D-H angles `theta = q + offset` of a configuration.
@@ -573,7 +604,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let p = self.prepare(target)?;
         let ref_theta = reference.map(|r| self.theta_of(r));
         let mut cands = [Candidate::EMPTY; 8];
-        let n = self.candidates(&p, theta3, 0xff, ref_theta.as_ref(), &mut cands);
+        let sc3 = (theta3 + self.geom.offsets[2]).sin_cos();
+        let n = self.candidates(&p, theta3, sc3, 0xff, ref_theta.as_ref(), &mut cands);
         let mut out = AnalyticSolutions {
             items: [EMPTY_SOLUTION; 8],
             len: 0,

@@ -78,9 +78,28 @@ pub(crate) fn check_seed<const N: usize>(seed: &[f64; N]) -> Result<(), IkError<
 /// `x` wrapped into `(-pi, pi]`.
 #[inline]
 pub fn wrap_angle(x: f64) -> f64 {
+    // Fast paths without `fmod` for the common cases (within one or two turns).
+    if x > -PI && x <= PI {
+        return x;
+    }
+    let r = if x > PI { x - TAU } else { x + TAU };
+    if r > -PI && r <= PI {
+        return r;
+    }
     let r = (x + PI).rem_euclid(TAU) - PI;
     // rem_euclid gives [0, 2pi): r in [-pi, pi); move -pi to pi.
     if r <= -PI { r + TAU } else { r }
+}
+
+/// `x` moved by whole turns into `[lower, lower + 2 pi)`.
+#[inline]
+fn from_lower(x: f64, lower: f64) -> f64 {
+    let r = if x < lower { x + TAU } else { x - TAU };
+    if r >= lower && r < lower + TAU {
+        r
+    } else {
+        lower + (x - lower).rem_euclid(TAU)
+    }
 }
 
 /// Slack (radians) with which an angle just outside a joint limit through rounding is still
@@ -112,7 +131,10 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
             wrap_angle(v - x).abs() <= LIMIT_SLACK
         });
     }
-    let r = lim.lower + (x - lim.lower).rem_euclid(TAU);
+    if lim.contains(x) {
+        return Some(x);
+    }
+    let r = from_lower(x, lim.lower);
     if r <= lim.upper {
         return Some(r);
     }

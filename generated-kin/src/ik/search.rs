@@ -185,11 +185,19 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             previous: self.previous_mapped.as_ref(),
             limits: self.ik.limits(),
         };
+        // sin/cos along the grid by rotation (one sin_cos a layer); the drift over a layer
+        // (~k ulp) is far below the verification tolerance of the final solution.
+        let (mut s3, mut c3) = (start + self.ik.offset3()).sin_cos();
+        let (sd, cd) = step.sin_cos();
         for k in 0..count {
             let theta3 = start + step * k as f64;
+            if k > 0 {
+                (s3, c3) = (s3 * cd + c3 * sd, c3 * cd - s3 * sd);
+            }
             let n = self.ik.candidates(
                 &self.prepared,
                 theta3,
+                (s3, c3),
                 mask,
                 self.reference_theta.as_ref(),
                 &mut self.buf,

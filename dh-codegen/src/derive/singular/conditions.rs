@@ -3,6 +3,7 @@
 
 use super::chain::Symbols;
 use super::{Analysis, Factor, Factored, Minor, Wrist};
+use crate::poly::Poly;
 use std::collections::BTreeSet;
 
 /// The kind of a singular configuration, as the paper sorts them.
@@ -90,7 +91,8 @@ pub(super) fn derive(symbols: &Symbols, factors: &[Factor], w: &Wrist) -> (Vec<C
     let position = minimal_hitting_sets(&position_sets, factors, symbols, 3);
     let full_sets: Vec<_> = w.full_minors.iter().filter_map(|m| zero_set(m, factors)).collect();
     let wrist_factors: BTreeSet<usize> = w.det_j22.factors.iter().map(|&(i, _)| i).collect();
-    let conditions = minimal_hitting_sets(&full_sets, factors, symbols, 3)
+    let position = simplify_all(position, factors, symbols);
+    let conditions = simplify_all(minimal_hitting_sets(&full_sets, factors, symbols, 3), factors, symbols)
         .into_iter()
         .map(|set| {
             let class = if set.iter().any(|i| wrist_factors.contains(i)) {
@@ -104,6 +106,74 @@ pub(super) fn derive(symbols: &Symbols, factors: &[Factor], w: &Wrist) -> (Vec<C
         })
         .collect();
     (conditions, position)
+}
+
+/// Simplifies every condition and keeps the minimal distinct ones, in order.
+fn simplify_all(sets: Vec<Vec<usize>>, factors: &[Factor], symbols: &Symbols) -> Vec<Vec<usize>> {
+    let sets: Vec<Vec<usize>> = sets.into_iter().map(|s| simplify(s, factors, symbols)).collect();
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for (i, s) in sets.iter().enumerate() {
+        let dominated = sets.iter().enumerate().any(|(j, t)| {
+            j != i && t.iter().all(|x| s.contains(x)) && (t.len() < s.len() || j < i)
+        });
+        if !dominated && !out.contains(s) {
+            out.push(s.clone());
+        }
+    }
+    out
+}
+
+/// Drops the factors a condition implies: where the condition sets `s_j = 0` (so
+/// `c_j = +-1`), a factor that then becomes a constant multiple of another factor of the
+/// condition (or zero) vanishes with it. `{s2, c2*c3*d5*s4 - ... , c3*d5*s4 + d4*s3}`
+/// becomes `{s2, c3*d5*s4 + d4*s3}`.
+fn simplify(mut set: Vec<usize>, factors: &[Factor], symbols: &Symbols) -> Vec<usize> {
+    let sines: Vec<_> = set
+        .iter()
+        .filter_map(|&i| {
+            let p = &factors[i].poly;
+            let v = p.variables().into_iter().next()?;
+            let is_var = p.len() == 1 && p.variables().len() == 1 && p.total_degree() == 1;
+            (is_var && symbols.vars.sin_of_cos(v).is_none()).then_some(v)
+        })
+        .filter_map(|s| Some((s, cos_of(symbols, s)?)))
+        .collect();
+    if sines.is_empty() {
+        return set;
+    }
+    let implied = |f: usize, set: &[usize]| -> bool {
+        [1i64, -1].iter().all(|&sign| {
+            let mut p = factors[f].poly.clone();
+            for &(s, c) in &sines {
+                let Ok(q) = p.substitute(s, &Poly::zero()).and_then(|q| q.substitute(c, &Poly::int(sign))) else {
+                    return false;
+                };
+                p = q;
+            }
+            p.is_zero()
+                || set.iter().any(|&g| {
+                    g != f && {
+                        let r = &factors[g].poly;
+                        matches!(p.div_exact(r), Ok(Some(k)) if k.is_constant())
+                    }
+                })
+        })
+    };
+    let mut k = 0;
+    while k < set.len() {
+        let f = set[k];
+        let is_sine = sines.iter().any(|&(s, _)| factors[f].poly == Poly::var(s));
+        if !is_sine && implied(f, &set) {
+            set.remove(k);
+        } else {
+            k += 1;
+        }
+    }
+    set
+}
+
+fn cos_of(symbols: &Symbols, s: crate::poly::VarId) -> Option<crate::poly::VarId> {
+    symbols.joint_vars.iter().find(|v| v.first() == Some(&s)).and_then(|v| v.get(1).copied())
 }
 
 /// `constant * f1 * f2^2 ...` as text, factors in parentheses where they are sums.
