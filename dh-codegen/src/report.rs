@@ -345,6 +345,10 @@ impl Report {
     }
 }
 
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
 fn counts_text(c: &OpCounts) -> String {
     format!(
         "{} arithmetic operations ({} add, {} mul, {} div, {} neg), {} sin_cos, {} sqrt",
@@ -404,7 +408,7 @@ impl fmt::Display for Report {
             } else {
                 writeln!(
                     f,
-                    "Spherical wrist: no (the axes of joints {}, {} and {} do not meet in one point for every\nconfiguration).",
+                    "Spherical wrist: no (the axes of joints {}, {} and {} do not meet in one point for every\nconfiguration, or their directions are dependent).",
                     self.dof - 2,
                     self.dof - 1,
                     self.dof
@@ -525,11 +529,13 @@ impl fmt::Display for Report {
         writeln!(f)?;
         writeln!(
             f,
-            "Emitted singularity(q): {} factors, {} minors, det(J22) and det(J J^T): {}.",
+            "Emitted singularity(q): {} factor{}, {} minor{} of J11, det(J22) and det(J J^T), in",
             self.factors.len(),
+            plural(self.factors.len()),
             w.minors.len(),
-            counts_text(&self.singularity_counts)
-        )
+            plural(w.minors.len()),
+        )?;
+        writeln!(f, "{}.", counts_text(&self.singularity_counts))
     }
 }
 
@@ -556,14 +562,11 @@ impl Report {
     fn write_gram_only(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "{} (the manipulability squared) is emitted as straight-line code: the sum of the squared",
+            "{} (the manipulability squared) is emitted as straight-line code: the sum of the",
             self.gram_name()
         )?;
-        writeln!(
-            f,
-            "maximal minors of J (Cauchy-Binet), {}.",
-            counts_text(&self.singularity_counts)
-        )
+        writeln!(f, "squared maximal minors of J (Cauchy-Binet), in")?;
+        writeln!(f, "{}.", counts_text(&self.singularity_counts))
     }
 
     /// The paper's Table 2: which (non-constant) factor divides which minor.

@@ -199,17 +199,19 @@ impl Evaluator<'_> {
                 fixed((value / f.bound).abs())
             )?;
         }
-        write!(out, "{:<16}", "distance")?;
-        for class in SingularClass::ALL {
-            let d = report.distance[class as usize];
-            let shown = if d.is_finite() {
-                fixed(d)
-            } else {
-                "none".to_owned()
-            };
-            write!(out, "{} {}   ", class.name(), shown.trim())?;
-        }
-        writeln!(out)?;
+        let distances: Vec<String> = SingularClass::ALL
+            .iter()
+            .map(|&class| {
+                let d = report.distance[class as usize];
+                let shown = if d.is_finite() {
+                    fixed(d)
+                } else {
+                    "none".to_owned()
+                };
+                format!("{} {shown}", class.name())
+            })
+            .collect();
+        writeln!(out, "{:<16}{}", "distance", distances.join("   "))?;
         let near: Vec<&str> = self.near(v).iter().map(|c| c.name()).collect();
         let near = if near.is_empty() {
             "none".to_owned()

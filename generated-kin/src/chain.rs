@@ -55,12 +55,17 @@ pub fn matrix_to_pose(m: &Matrix4<f64>) -> Pose<f64> {
 /// The link matrix `T_i = {i-1}_T_{i}` of one D-H row at joint value `q` (radians for a
 /// revolute joint, metres for a prismatic one), in the given convention.
 pub fn link_matrix(convention: Convention, link: &Link, q: f64) -> Matrix4<f64> {
+    link_matrix_with_twist(convention, link, link.alpha.sin_cos(), q)
+}
+
+/// [`link_matrix`] with the twist's `(sin, cos)` computed beforehand: chains compute them once
+/// when they are built, so a call costs one `sin_cos`, of the joint angle.
+fn link_matrix_with_twist(convention: Convention, link: &Link, (sa, ca): (f64, f64), q: f64) -> Matrix4<f64> {
     let (theta, d) = match link.kind {
         JointKind::Revolute => (q + link.theta, link.d),
         JointKind::Prismatic => (link.theta, q + link.d),
     };
     let (st, ct) = theta.sin_cos();
-    let (sa, ca) = link.alpha.sin_cos();
     let a = link.a;
     #[rustfmt::skip]
     let m = match convention {
@@ -153,14 +158,15 @@ fn axis_of(m: &Matrix4<f64>) -> (Vector3<f64>, Vector3<f64>) {
 fn fill_frames(
     convention: Convention,
     links: &[Link],
+    twists: &[(f64, f64)],
     q: &[f64],
     base: &Matrix4<f64>,
     tool: &Matrix4<f64>,
     out: &mut [Matrix4<f64>],
 ) -> Matrix4<f64> {
     let mut t = *base;
-    for ((link, &qi), slot) in links.iter().zip(q).zip(out.iter_mut()) {
-        t *= link_matrix(convention, link, qi);
+    for (((link, &twist), &qi), slot) in links.iter().zip(twists).zip(q).zip(out.iter_mut()) {
+        t *= link_matrix_with_twist(convention, link, twist, qi);
         *slot = t;
     }
     t * tool
@@ -208,6 +214,8 @@ pub struct Chain<const N: usize> {
     name: &'static str,
     convention: Convention,
     links: [Link; N],
+    /// `(sin, cos)` of each link's twist, computed once.
+    twists: [(f64, f64); N],
     limits: [Option<JointLimits>; N],
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
@@ -222,6 +230,7 @@ impl<const N: usize> Chain<N> {
             name: table.name,
             convention: table.convention,
             links: table.links,
+            twists: table.links.map(|l| l.alpha.sin_cos()),
             limits: table.limits,
             base: pose_to_matrix(&table.base),
             tool: pose_to_matrix(&table.tool),
@@ -255,6 +264,7 @@ impl<const N: usize> Chain<N> {
         let tool = fill_frames(
             self.convention,
             &self.links,
+            &self.twists,
             q,
             &self.base,
             &self.tool,
@@ -324,6 +334,8 @@ pub struct DynChain {
     name: String,
     convention: Convention,
     links: Vec<Link>,
+    /// `(sin, cos)` of each link's twist, computed once.
+    twists: Vec<(f64, f64)>,
     limits: Vec<Option<JointLimits>>,
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
@@ -399,6 +411,7 @@ impl DynChain {
         Ok(DynChain {
             name,
             convention,
+            twists: links.iter().map(|l| l.alpha.sin_cos()).collect(),
             links,
             limits,
             base: pose_to_matrix(&base),
@@ -477,6 +490,7 @@ impl DynChain {
         let tool = fill_frames(
             self.convention,
             &self.links,
+            &self.twists,
             q,
             &self.base,
             &self.tool,

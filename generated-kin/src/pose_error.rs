@@ -221,7 +221,8 @@ mod tests {
     fn log_recovers_axis_angle_over_the_whole_range() {
         let axis = [0.3, -0.5, 0.8];
         let n = (0.09f64 + 0.25 + 0.64).sqrt();
-        for &angle in &[0.0, 1e-9, 1e-4, 0.5, 1.5, 2.0, 3.0, 3.14159, 3.141592653, 3.1415926535] {
+        let pi = core::f64::consts::PI;
+        for &angle in &[0.0, 1e-9, 1e-4, 0.5, 1.5, 2.0, 3.0, pi - 1e-5, pi - 1e-9, pi - 1e-10] {
             let w = rotation_log(&rot(axis, angle));
             for k in 0..3 {
                 let expect = axis[k] / n * angle;

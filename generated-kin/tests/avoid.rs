@@ -711,3 +711,14 @@ fn experiment_4_2_runs_and_its_summary_is_sane() {
     assert!(slowest < 0.1);
     println!("experiment 4.2 in {elapsed:?} (this build's profile)");
 }
+
+#[test]
+#[ignore]
+fn debug_sigma_case() {
+    let q = [0.9372627611955382, 3.6609934103476145, 2.297823878117563, 5.218908426855676, 2.8870603891435023, 4.283134063477018, -1.6078420924901042];
+    let j = Jaco2::jacobian(&q);
+    let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+    println!("{}", m.svd(false, false).singular_values);
+    let e = Lq::new(&j).sigma_min(None);
+    println!("{e:?}");
+}

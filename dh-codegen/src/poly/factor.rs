@@ -632,7 +632,7 @@ fn sort_factors(factors: &mut [(Poly, u32)], vars: Option<&VarSet>) {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
-    use super::super::testutil::{Rng, parse, random_point};
+    use super::super::testutil::{Rng, parse, random_point, var};
     use super::super::{determinant, mat_mul};
     use super::*;
 
@@ -749,6 +749,13 @@ mod tests {
         assert_eq!(s, "c4^3*(c3*c4*d5 + d4*s3)");
         let (_, s, _) = check("(1 + c1)*(s1 + c1*x)*(s2 - c2)");
         assert_eq!(s, "(s2 - c2)*(c1 + 1)*(c1*x + s1)", "half-angle factor");
+        // sin(t2 + t3) * cos(t2 + t3) * d5: both hidden (c2^2 and c3^2 are rewritten).
+        let (f, s, _) = check("(s2*c3 + c2*s3)*(c2*c3 - s2*s3)*d5");
+        assert_eq!(f.factors.len(), 3, "{s}");
+        // Two hidden factors in one joint with numeric coefficients (univariate after the
+        // half-angle substitution): needs the quadratic search.
+        let (f, s, _) = check("(s1 + 3*c1 - 2)*(5*c1 - 2)");
+        assert_eq!(f.factors.len(), 2, "{s}");
         // s(a)c(a) forms: 2 s1 c1 (c1^2 - s1^2) = sin(4 t1)/2
         let (_, s, _) = check("2*s1*c1*(c1^2 - s1^2)");
         assert_eq!(s, "-2*c1*s1*(2*s1^2 - 1)");
@@ -1077,14 +1084,9 @@ mod tests {
             }
         }
     }
-}
-#[cfg(test)]
-#[allow(clippy::unwrap_used)]
-mod explore {
-    use super::super::testutil::{Rng, var};
-    use super::*;
+
     #[test]
-    fn explore_hidden() {
+    fn hidden_trig_products_are_mostly_recovered() {
         let mut rng = Rng(99);
         let names = ["s1", "c1", "s2", "c2", "d1", "d3"];
         let mut ok = 0;
@@ -1134,12 +1136,46 @@ mod explore {
             let f = factor(&p, &vs).unwrap();
             let n: u32 = f.factors.iter().map(|x| x.1).sum();
             tot += 1;
+            check_against(&p, &f, &vs);
             if n >= count {
                 ok += 1;
             } else {
-                eprintln!("MISS {} {:?} -> {}", count, orig, f.display(&vs));
+                eprintln!("not fully split: {orig:?} -> {}", f.display(&vs));
             }
         }
-        eprintln!("EXPLORE {ok}/{tot} in {:?}", t0.elapsed());
+        // Known misses: factors that become quadratic in every variable after the substitution
+        // (e.g. `(3*c1 - c2 - 2)` against another factor in c1 and c2).
+        assert!(ok * 100 >= tot * 97, "{ok}/{tot} in {:?}", t0.elapsed());
+    }
+}
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod scratch {
+    use super::super::testutil::{Rng, var};
+    use super::*;
+    #[test]
+    fn scratch_time() {
+        let names = ["s1", "c1", "s2", "c2", "s3", "c3", "s4", "c4", "d1", "d3", "d5"];
+        for (nterms, deg) in [(20, 4), (60, 4), (150, 5), (400, 6)] {
+            let mut rng = Rng(nterms as u64);
+            let mut vs = VarSet::new();
+            for n in names { var(&mut vs, n); }
+            let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
+            let mut p = Poly::zero();
+            for _ in 0..nterms {
+                let mut m = Poly::int(rng.int(-5, 5));
+                for _ in 0..rng.int(1, deg) { m = m.checked_mul(&Poly::var(ids[rng.int(0, 10) as usize])).unwrap(); }
+                p = p.checked_add(&m).unwrap();
+            }
+            let p = p.trig_reduce(&vs).unwrap();
+            let t = std::time::Instant::now();
+            let f = factor(&p, &vs).unwrap();
+            eprintln!("SCRATCH {} terms: {} factors in {:?}", p.len(), f.factors.len(), t.elapsed());
+            // and a product of two
+            let q = p.checked_mul(&p.substitute(ids[8], &Poly::var(ids[9])).unwrap()).unwrap().trig_reduce(&vs).unwrap();
+            let t = std::time::Instant::now();
+            let f = factor(&q, &vs).unwrap();
+            eprintln!("SCRATCH product {} terms: {} factors in {:?}", q.len(), f.factors.len(), t.elapsed());
+        }
     }
 }

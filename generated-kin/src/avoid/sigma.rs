@@ -8,10 +8,12 @@
 //! `J J^T` keeps the accuracy of the small singular values (forming `J J^T` would square the
 //! condition number).
 //!
-//! - `sigma_min`: inverse iteration on `L L^T` (two triangular solves a step, started from a
-//!   LINPACK-style growth vector or from the previous step's vector), the value taken as
-//!   `|L^T u|` for the converged unit vector `u`: the error is second order in the error of
-//!   `u`, and the result agrees with an SVD to ~1e-12 relative on ordinary configurations.
+//! - `sigma_min`: subspace inverse iteration on `L L^T` (a block of three vectors, two
+//!   triangular solves each, Rayleigh-Ritz on the block; seeded with LINPACK-style growth
+//!   vectors or the previous step's vector), the value taken as `|L^T u|` for the converged
+//!   unit vector `u`: the error is second order in the error of `u`, and the result agrees
+//!   with an SVD to ~1e-12 relative on ordinary configurations, and to the rounding level
+//!   `~1e-16 sigma_max` at singular ones.
 //! - `adj(J J^T) x = adj(L)^T adj(L) x`, with `adj(L) = det(L) L^-1` applied by a
 //!   division-free substitution (products of the diagonal instead of divisions by it): an
 //!   exact polynomial in the entries of `L`, finite (and exactly zero where it should be) at
@@ -306,21 +308,25 @@ impl<const N: usize> Lq<N> {
         core::array::from_fn(|i| (0..=i).map(|c| self.l[i][c] * x[c]).sum())
     }
 
-    /// The smallest singular value of `J` (and its left singular vector), by inverse iteration
-    /// on `L L^T`. `start` (e.g. the previous control step's `u`) speeds it up; `None` starts
-    /// from a LINPACK-style growth vector.
+    /// The smallest singular value of `J` (and its left singular vector), by subspace
+    /// inverse iteration on `L L^T` with a block of three vectors and Rayleigh-Ritz
+    /// projection: the smallest Ritz value converges like `(sigma_6 / sigma_3)^(4k)`, so a
+    /// close second-smallest singular value does not slow it down. `start` (e.g. the previous
+    /// control step's `u`) seeds the block; `None` seeds it with LINPACK-style growth vectors.
+    /// The value is `|L^T u|` for the final Ritz vector `u`.
     pub fn sigma_min(&self, start: Option<&[f64; 6]>) -> SigmaMin {
         let l = &self.l;
         let scale = (0..6).map(|k| l[k][k].abs()).fold(0.0, f64::max);
+        let fallback = SigmaMin {
+            sigma: 0.0,
+            u: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            iterations: 0,
+        };
         if !(scale > 0.0) || !scale.is_finite() {
-            return SigmaMin {
-                sigma: 0.0,
-                u: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-                iterations: 0,
-            };
+            return fallback;
         }
-        // Pivots guarded against exact zeros (a perturbation of relative size 2^-60, far
-        // below rounding of the result; the value below is taken with the true L).
+        // Pivots guarded against exact zeros (a perturbation of relative size ~1e-24, far
+        // below rounding of the result; the value is taken with the true L).
         let tiny = scale * f64::EPSILON * f64::EPSILON.sqrt();
         let piv: [f64; 6] = core::array::from_fn(|k| {
             let d = l[k][k];
@@ -330,7 +336,16 @@ impl<const N: usize> Lq<N> {
                 d
             }
         });
-        // (L L^T)^-1 x: L z = x (forward), L^T y = z (back).
+        // L^T y = b by back substitution.
+        let back = |b: &[f64; 6]| -> [f64; 6] {
+            let mut y = [0.0; 6];
+            for i in (0..6).rev() {
+                let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
+                y[i] = (b[i] - acc) / piv[i];
+            }
+            y
+        };
+        // (L L^T)^-1 x: L z = x (forward), normalise, L^T y = z (back).
         let solve = |x: &[f64; 6]| -> [f64; 6] {
             let mut z = [0.0; 6];
             for i in 0..6 {
@@ -338,47 +353,69 @@ impl<const N: usize> Lq<N> {
                 z[i] = (x[i] - acc) / piv[i];
             }
             normalize(&mut z);
+            back(&z)
+        };
+        // The block: the start (or a growth vector: L^T y = b with b_i = +-1 picked to make
+        // |y_i| grow, LINPACK's estimator, rich in the smallest singular direction), then
+        // two more growth-style vectors.
+        let growth = |flip: bool| -> [f64; 6] {
             let mut y = [0.0; 6];
             for i in (0..6).rev() {
                 let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
-                y[i] = (z[i] - acc) / piv[i];
+                let b = if (acc > 0.0) != (flip && i % 2 == 0) { -1.0 } else { 1.0 };
+                y[i] = (b - acc) / piv[i];
             }
             y
         };
-        let mut x = match start {
+        let first = match start {
             Some(s) if s.iter().all(|v| v.is_finite()) && s.iter().any(|v| *v != 0.0) => *s,
-            _ => {
-                // L^T y = b with b_i = +-1 picked to make |y_i| grow (LINPACK's estimator):
-                // y is rich in the direction of the smallest singular vector.
-                let mut y = [0.0; 6];
-                for i in (0..6).rev() {
-                    let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
-                    let b = if acc > 0.0 { -1.0 } else { 1.0 };
-                    y[i] = (b - acc) / piv[i];
-                }
-                y
-            }
+            _ => growth(false),
         };
-        normalize(&mut x);
-        let mut lambda = norm2(&self.lt(&x));
+        let kmin = (0..6).fold(0, |k, i| if l[i][i].abs() < l[k][k].abs() { i } else { k });
+        let mut e = [0.0; 6];
+        e[kmin] = 1.0;
+        let mut x = [first, growth(true), back(&e)];
+        if !orthonormalize(&mut x) {
+            return fallback;
+        }
+        let mut lambda = f64::INFINITY;
+        let mut u = x[0];
         let mut iterations = 0;
-        for _ in 0..64 {
-            let mut y = solve(&x);
-            if !normalize(&mut y) {
+        for _ in 0..100 {
+            let mut y = [solve(&x[0]), solve(&x[1]), solve(&x[2])];
+            if !orthonormalize(&mut y) {
                 break;
             }
-            x = y;
+            // Rayleigh-Ritz: B = (L^T Y)^T (L^T Y), 3x3; its eigenvectors rotate the block.
+            let w = [self.lt(&y[0]), self.lt(&y[1]), self.lt(&y[2])];
+            let mut b = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    b[i][j] = (0..6).map(|k| w[i][k] * w[j][k]).sum();
+                }
+            }
+            let (vals, vecs) = jacobi3(b);
+            let mut order = [0, 1, 2];
+            order.sort_by(|&a, &c| vals[a].total_cmp(&vals[c]));
+            x = order.map(|c| core::array::from_fn(|k| (0..3).map(|i| y[i][k] * vecs[i][c]).sum()));
+            if !normalize(&mut x[0]) {
+                break;
+            }
             iterations += 1;
-            let next = norm2(&self.lt(&x));
+            let next = norm2(&self.lt(&x[0]));
             let done = (lambda - next).abs() <= 1e-15 * next.max(tiny * tiny);
             lambda = next;
+            u = x[0];
             if done {
                 break;
             }
         }
+        if !lambda.is_finite() {
+            lambda = norm2(&self.lt(&u));
+        }
         SigmaMin {
             sigma: lambda.max(0.0).sqrt(),
-            u: x,
+            u,
             iterations,
         }
     }
@@ -434,6 +471,92 @@ fn normalize(x: &mut [f64; 6]) -> bool {
         *v /= n;
     }
     true
+}
+
+/// Orthonormalises the three vectors in place (modified Gram-Schmidt, twice); a vector that
+/// collapses (rounding: the block converged onto fewer directions) is replaced by a unit
+/// vector orthogonal to the others. `false` only if nothing finite is left.
+fn orthonormalize(x: &mut [[f64; 6]; 3]) -> bool {
+    for i in 0..3 {
+        let before = norm2(&x[i]).sqrt();
+        for _ in 0..2 {
+            for j in 0..i {
+                let d: f64 = (0..6).map(|k| x[i][k] * x[j][k]).sum();
+                for k in 0..6 {
+                    x[i][k] -= d * x[j][k];
+                }
+            }
+        }
+        let after = norm2(&x[i]).sqrt();
+        if !(after > 1e-8 * before) || !after.is_finite() {
+            // Replace by the unit vector e_c with the largest component left after projection.
+            let mut found = false;
+            for c in 0..6 {
+                let mut v = [0.0; 6];
+                v[c] = 1.0;
+                for _ in 0..2 {
+                    for j in 0..i {
+                        let d: f64 = (0..6).map(|k| v[k] * x[j][k]).sum();
+                        for k in 0..6 {
+                            v[k] -= d * x[j][k];
+                        }
+                    }
+                }
+                if norm2(&v) > 0.25 {
+                    x[i] = v;
+                    found = true;
+                    break;
+                }
+            }
+            if !found {
+                return false;
+            }
+        }
+        if !normalize(&mut x[i]) {
+            return false;
+        }
+    }
+    true
+}
+
+/// Eigenvalues and eigenvectors (columns) of a symmetric 3x3 matrix by cyclic Jacobi
+/// rotations.
+fn jacobi3(mut a: [[f64; 3]; 3]) -> ([f64; 3], [[f64; 3]; 3]) {
+    let mut v = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    for _ in 0..50 {
+        let off = a[0][1].abs() + a[0][2].abs() + a[1][2].abs();
+        let diag = a[0][0].abs() + a[1][1].abs() + a[2][2].abs();
+        if !(off > f64::EPSILON * 1e-3 * diag) {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            if a[p][q] == 0.0 {
+                continue;
+            }
+            let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+            let t = if theta == 0.0 { 1.0 } else { t };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            // A <- J^T A J with the rotation in the (p, q) plane.
+            for k in 0..3 {
+                let (akp, akq) = (a[k][p], a[k][q]);
+                a[k][p] = c * akp - s * akq;
+                a[k][q] = s * akp + c * akq;
+            }
+            for k in 0..3 {
+                let (apk, aqk) = (a[p][k], a[q][k]);
+                a[p][k] = c * apk - s * aqk;
+                a[q][k] = s * apk + c * aqk;
+            }
+            for row in v.iter_mut() {
+                let (vp, vq) = (row[p], row[q]);
+                row[p] = c * vp - s * vq;
+                row[q] = s * vp + c * vq;
+            }
+        }
+    }
+    ([a[0][0], a[1][1], a[2][2]], v)
 }
 
 /// `sigma_min(J)` without an SVD (LQ factorisation, then inverse iteration): see [`Lq`].

@@ -49,6 +49,7 @@
 //!      `s7 = s5 M00 - c5 M10`, `c7 = c6 (c5 M00 + s5 M10) + s6 M20` (exact identities), so
 //!      theta7 is consistent with theta5 even at and near the wrist singularity `s6 = 0`, where
 //!      only `theta5 +- theta7` is defined and the reference's theta5 (or 0) is used.
+//!
 //!    Flipping the wrist branch turns theta5 and theta7 by pi and negates theta6.
 //!
 //! Then `q_i = theta_i - offset_i`, each mapped to its representative in the joint limits

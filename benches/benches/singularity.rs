@@ -1,0 +1,76 @@
+//! The JACO2's derived singularity predicates against the generated Jacobian and against
+//! nalgebra's SVD of the 6x7 Jacobian (the textbook way to find sigma_min), same inputs.
+//!
+//!     cargo bench -p benches --bench singularity
+
+use std::hint::black_box;
+use std::time::{Duration, SystemTime};
+
+use benches::{N, N_INPUTS, criterion_home, jaco2_inputs};
+use criterion::{Criterion, Throughput, criterion_group};
+use generated_kin::arms::Jaco2;
+use nalgebra::SMatrix;
+
+const GROUPS: [&str; 1] = ["singularity"];
+const FUNCTIONS: [&str; 3] = ["predicates", "jacobian", "svd"];
+
+fn bench_singularity(c: &mut Criterion) {
+    let qs = jaco2_inputs(N_INPUTS);
+    let jacobians: Vec<SMatrix<f64, 6, N>> = qs
+        .iter()
+        .map(|q| {
+            let j = Jaco2::jacobian(q);
+            SMatrix::<f64, 6, N>::from_fn(|r, c| j[r][c])
+        })
+        .collect();
+    let mut g = c.benchmark_group("singularity");
+    g.throughput(Throughput::Elements(qs.len() as u64));
+    // Every factor, the minors of J11, det(J22) and det(J J^T).
+    g.bench_function("predicates", |b| {
+        b.iter(|| {
+            for q in black_box(&qs) {
+                black_box(Jaco2::singularity(q));
+            }
+        })
+    });
+    g.bench_function("jacobian", |b| {
+        b.iter(|| {
+            for q in black_box(&qs) {
+                black_box(Jaco2::jacobian(q));
+            }
+        })
+    });
+    // The singular values alone, of Jacobians computed beforehand.
+    g.bench_function("svd", |b| {
+        b.iter(|| {
+            for j in black_box(&jacobians) {
+                black_box(j.singular_values());
+            }
+        })
+    });
+    g.finish();
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_millis(2500))
+        .sample_size(50)
+}
+
+criterion_group! {
+    name = singularity;
+    config = config();
+    targets = bench_singularity
+}
+
+fn main() {
+    let start = SystemTime::now() - Duration::from_secs(1);
+    singularity();
+    let criterion = Criterion::default().configure_from_args();
+    criterion.final_summary();
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
+        println!("{}", benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start));
+    }
+}
