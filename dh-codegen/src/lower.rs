@@ -23,12 +23,19 @@ pub struct OpCounts {
     pub sin_cos: u32,
     /// Square roots.
     pub sqrt: u32,
+    /// Multiply-adds emitted as one `mul_add` (each is also counted in `add` and `mul`).
+    pub fma: u32,
 }
 
 impl OpCounts {
     /// Arithmetic operations: additions, multiplications, divisions and negations.
     pub fn arithmetic(&self) -> u32 {
         self.add + self.mul + self.div + self.neg
+    }
+
+    /// Arithmetic instructions on a target with fused multiply-add: each `mul_add` is one.
+    pub fn fused(&self) -> u32 {
+        self.arithmetic() - self.fma
     }
 }
 
@@ -67,6 +74,8 @@ pub enum Expr {
     Bin(BinOp, Box<Expr>, Box<Expr>),
     /// `sqrt(x)`.
     Sqrt(Box<Expr>),
+    /// `a * b + c`, emitted as `mul_add` (one rounding where the target has FMA).
+    MulAdd(Box<Expr>, Box<Expr>, Box<Expr>),
 }
 
 /// One statement of the program.
@@ -141,7 +150,8 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
     }
     counts.sin_cos = angles.len() as u32;
 
-    let mut lowering = Lowering { g, var_of: vec![None; n], names: Vec::new(), stmts: Vec::new() };
+    let shared: Vec<bool> = (0..n).map(|i| live[i] && uses[i] >= 2).collect();
+    let mut lowering = Lowering { g, shared, var_of: vec![None; n], names: Vec::new(), stmts: Vec::new() };
     let mut temps = 0usize;
     let mut emitted = std::collections::BTreeSet::new();
     for (i, node) in g.nodes().iter().enumerate() {
@@ -174,7 +184,9 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
             _ => {}
         }
     }
-    let outputs = outputs.iter().map(|&o| lowering.expr(o)).collect();
+    let outputs: Vec<Expr> = outputs.iter().map(|&o| lowering.expr(o)).collect();
+    counts.fma = lowering.stmts.iter().map(Stmt::fma_count).sum::<u32>()
+        + outputs.iter().map(Expr::fma_count).sum::<u32>();
     Program { names: lowering.names, stmts: lowering.stmts, outputs, counts }
 }
 
@@ -196,12 +208,23 @@ fn angle_suffix(g: &Graph, a: ExprId) -> Option<String> {
 
 struct Lowering<'g> {
     g: &'g Graph,
+    /// Nodes that get a temporary (used twice or more); known before statements are built.
+    shared: Vec<bool>,
     var_of: Vec<Option<usize>>,
     names: Vec<String>,
     stmts: Vec<Stmt>,
 }
 
 impl Lowering<'_> {
+    /// The operands of `id` if it is a product that will be inlined (no temporary of its own),
+    /// so its user can fuse it into a `mul_add`.
+    fn inlined_mul(&self, id: ExprId) -> Option<(ExprId, ExprId)> {
+        match self.g.node(id) {
+            Node::Mul(p, q) if self.var_of[id.index()].is_none() && !self.shared[id.index()] => Some((p, q)),
+            _ => None,
+        }
+    }
+
     fn define(&mut self, id: ExprId, name: String) -> usize {
         self.names.push(name);
         let var = self.names.len() - 1;
@@ -224,14 +247,45 @@ impl Lowering<'_> {
             Node::Const(bits) => Expr::Operand(Operand::Const(f64::from_bits(bits))),
             Node::Input(i) => Expr::Operand(Operand::Input(i)),
             Node::Neg(x) => Expr::Neg(b(x)),
-            Node::Add(x, y) => Expr::Bin(BinOp::Add, b(x), b(y)),
-            Node::Sub(x, y) => Expr::Bin(BinOp::Sub, b(x), b(y)),
+            Node::Add(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+                (Some((p, q)), _) => Expr::MulAdd(b(p), b(q), b(y)),
+                (None, Some((p, q))) => Expr::MulAdd(b(p), b(q), b(x)),
+                _ => Expr::Bin(BinOp::Add, b(x), b(y)),
+            },
+            Node::Sub(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+                // x*y - c = mul_add(x, y, -c); c - x*y = mul_add(-x, y, c). The negations
+                // are free: FMA instructions come in all four sign variants.
+                (Some((p, q)), _) => Expr::MulAdd(b(p), b(q), Box::new(Expr::Neg(b(y)))),
+                (None, Some((p, q))) => Expr::MulAdd(Box::new(Expr::Neg(b(p))), b(q), b(x)),
+                _ => Expr::Bin(BinOp::Sub, b(x), b(y)),
+            },
             Node::Mul(x, y) => Expr::Bin(BinOp::Mul, b(x), b(y)),
             Node::Div(x, y) => Expr::Bin(BinOp::Div, b(x), b(y)),
             Node::Sqrt(x) => Expr::Sqrt(b(x)),
             // Sines and cosines always have temporaries; reaching here means an unscheduled
             // pair, which `lower` never produces. Read it as the angle's temporary anyway.
             Node::Sin(x) | Node::Cos(x) => self.expr(x),
+        }
+    }
+}
+
+impl Expr {
+    /// How many `mul_add`s the expression holds.
+    pub fn fma_count(&self) -> u32 {
+        match self {
+            Expr::Operand(_) => 0,
+            Expr::Neg(x) | Expr::Sqrt(x) => x.fma_count(),
+            Expr::Bin(_, x, y) => x.fma_count() + y.fma_count(),
+            Expr::MulAdd(a, b, c) => 1 + a.fma_count() + b.fma_count() + c.fma_count(),
+        }
+    }
+}
+
+impl Stmt {
+    fn fma_count(&self) -> u32 {
+        match self {
+            Stmt::Let { expr, .. } => expr.fma_count(),
+            Stmt::SinCos { arg, .. } => arg.fma_count(),
         }
     }
 }
@@ -265,6 +319,8 @@ fn eval_expr(e: &Expr, vars: &[f64], inputs: &[f64]) -> f64 {
         Expr::Operand(Operand::Const(c)) => *c,
         Expr::Neg(x) => -eval_expr(x, vars, inputs),
         Expr::Sqrt(x) => eval_expr(x, vars, inputs).sqrt(),
+        // Unfused, as `Scalar::mul_add` is without a hardware FMA.
+        Expr::MulAdd(a, b, c) => eval_expr(a, vars, inputs) * eval_expr(b, vars, inputs) + eval_expr(c, vars, inputs),
         Expr::Bin(op, x, y) => {
             let (x, y) = (eval_expr(x, vars, inputs), eval_expr(y, vars, inputs));
             match op {

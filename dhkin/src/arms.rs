@@ -40,7 +40,7 @@ pub struct Predicates {
 }
 
 /// A generated arm's inherent `singularity(q)`, behind a trait so the adapter stays generic:
-/// implemented for each bundled arm by [`bundled_arms!`].
+/// implemented for each bundled arm by `bundled_arms!`.
 pub trait EmittedPredicates<const N: usize> {
     /// Writes the values at `q` into `out` (its vectors cleared first).
     fn predicates(q: &[f64; N], out: &mut Predicates);

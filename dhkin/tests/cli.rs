@@ -338,3 +338,368 @@ fn emit_prints_rust_with_counts() {
     };
     assert_eq!(body(&stdout(&from_file)), body(&code));
 }
+
+/// `HOME_DEG` with joint 4 at 180 degrees: `s4 = 0`, the elbow stretched (the boundary).
+const STRETCHED_DEG: &str = "283.24,162.71,0,180,265.23,257.52,288.14";
+
+fn json_value(text: &str) -> serde_json::Value {
+    match serde_json::from_str(text) {
+        Ok(v) => v,
+        Err(e) => panic!("{e}: {text}"),
+    }
+}
+
+fn f64_of(value: &serde_json::Value) -> f64 {
+    value.as_f64().unwrap_or(f64::NAN)
+}
+
+fn class_names(value: &serde_json::Value) -> Vec<String> {
+    value["classes"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .map(|c| c.as_str().unwrap_or_default().to_owned())
+                .collect()
+        })
+        .unwrap_or_else(|| panic!("no classes array in {value}"))
+}
+
+/// The lines of the section that starts with `heading`, up to the next blank line.
+fn section<'a>(text: &'a str, heading: &str) -> Vec<&'a str> {
+    text.lines()
+        .skip_while(|l| !l.starts_with(heading))
+        .skip(1)
+        .take_while(|l| !l.is_empty())
+        .collect()
+}
+
+#[test]
+fn derive_jaco2_shows_the_analysis_with_the_library_signs() {
+    let output = dhkin(&["derive", "--arm", "jaco2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("Spherical wrist: yes"), "{text}");
+    assert!(text.contains("d3 = -0.41"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l == "det(J22) = s6 (the wrist factor)"),
+        "{text}"
+    );
+    assert!(
+        text.lines()
+            .any(|l| l.contains(" s6 ") && l.ends_with("the wrist factor det(J22)")),
+        "{text}"
+    );
+
+    // The minors as the library (the code the macro generated) has them, signs included.
+    let info = generated_kin::arms::Jaco2::SINGULARITY;
+    assert_eq!(info.minors.len(), 4);
+    for (i, m) in info.minors.iter().enumerate() {
+        let cols: Vec<String> = m.columns.iter().map(|c| (c + 1).to_string()).collect();
+        let label = format!("M{} (columns {}) = ", i + 1, cols.join(","));
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(&label))
+            .unwrap_or_else(|| panic!("no {label:?} in\n{text}"));
+        if m.text == "0" {
+            assert!(line.contains("= 0, identically"), "{line}");
+            assert!(line.contains("meet in one point"), "{line}");
+        } else {
+            assert!(
+                line.ends_with(&format!("= {}", m.text)),
+                "{line} vs {}",
+                m.text
+            );
+        }
+    }
+    // M1 (columns 1,2,3) vanishes identically: the shoulder axes meet in one point.
+    assert_eq!(info.minors[0].text, "0");
+
+    let conditions = section(&text, "Singular conditions");
+    assert!(conditions.contains(&"  boundary  s4 = 0"), "{conditions:?}");
+    assert!(
+        conditions.iter().any(|l| l.starts_with("  internal  ")),
+        "{conditions:?}"
+    );
+    assert!(
+        conditions
+            .iter()
+            .filter(|l| l.starts_with("  wrist  "))
+            .all(|l| l.contains("s6 = 0")),
+        "{conditions:?}"
+    );
+    // The same conditions as the library's, with its classes.
+    assert_eq!(conditions.len(), info.conditions.len());
+    for c in info.conditions {
+        let texts: Vec<String> = c
+            .factors
+            .iter()
+            .map(|&i| format!("{} = 0", info.factors[i].text))
+            .collect();
+        let expect = format!("  {:<10}{}", c.class.name(), texts.join(", "));
+        assert!(
+            conditions.contains(&expect.as_str()),
+            "{expect:?} in {conditions:?}"
+        );
+    }
+    assert!(!section(&text, "Position singularities").is_empty());
+    assert!(text.contains("Which factor zeros which minor"), "{text}");
+}
+
+#[test]
+fn derive_panda_has_no_spherical_wrist() {
+    let output = dhkin(&["derive", "--arm", "panda"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("Spherical wrist: no"), "{text}");
+    assert!(text.contains("straight-line code"), "{text}");
+    let ops = generated_kin::arms::Panda::SINGULARITY_OPS.arithmetic();
+    assert!(
+        text.contains(&format!("{ops} arithmetic operations")),
+        "{text}"
+    );
+
+    let output = dhkin(&["derive", "--arm", "panda", "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert_eq!(value["spherical_wrist"], false);
+    assert_eq!(value["minors"], serde_json::json!([]));
+    assert_eq!(value["conditions"], serde_json::json!([]));
+    assert!(value["wrist_centre_frame"].is_null());
+}
+
+#[test]
+fn derive_json_has_the_keys() {
+    let output = dhkin(&["derive", "--arm", "jaco2", "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_eq!(text.lines().count(), 1);
+    let value = json_value(&text);
+    for key in [
+        "arm",
+        "spherical_wrist",
+        "wrist_centre_frame",
+        "frame",
+        "factors",
+        "minors",
+        "det_j22",
+        "full_minors",
+        "conditions",
+        "position_conditions",
+        "lengths",
+    ] {
+        assert!(value.get(key).is_some(), "no {key} in {value}");
+    }
+    assert_eq!(value["arm"], "Jaco2");
+    assert_eq!(value["spherical_wrist"], true);
+    assert_eq!(value["wrist_centre_frame"], 5);
+    assert_eq!(value["det_j22"], "s6");
+    assert_eq!(value["minors"][0]["columns"], serde_json::json!([1, 2, 3]));
+    assert_eq!(value["minors"][0]["identically_zero"], true);
+    assert_eq!(value["minors"][1]["identically_zero"], false);
+    assert_eq!(value["full_minors"].as_array().map(Vec::len), Some(7));
+    let info = generated_kin::arms::Jaco2::SINGULARITY;
+    let factors = value["factors"].as_array().cloned().unwrap_or_default();
+    assert_eq!(factors.len(), info.factors.len());
+    for (i, (f, expect)) in factors.iter().zip(info.factors).enumerate() {
+        assert_eq!(f["name"], format!("F{}", i + 1));
+        assert_eq!(f["text"], expect.text);
+        assert_eq!(f["constant"], expect.constant);
+    }
+    assert_eq!(factors[0]["joints"], serde_json::json!([6]));
+    let boundary = serde_json::json!({ "factors": ["s4"], "class": "boundary" });
+    let conditions = value["conditions"].as_array().cloned().unwrap_or_default();
+    assert!(conditions.contains(&boundary), "{conditions:?}");
+    assert!((f64_of(&value["lengths"]["d3"]) + 0.41).abs() < 1e-15);
+
+    // A table file derives the same at run time.
+    let from_file = dhkin(&["derive", "--table", JACO2_TABLE, "--json"]);
+    assert!(from_file.status.success(), "{}", stderr(&from_file));
+    assert_eq!(json_value(&stdout(&from_file)), value);
+}
+
+#[test]
+fn singularity_at_home_is_far_from_every_class() {
+    let output = dhkin(&["singularity", "--arm", "jaco2", "--deg", HOME_DEG, "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    let (det, sigma) = (f64_of(&value["det_jjt"]), f64_of(&value["sigma_min"]));
+    // The home pose is well conditioned (outside the paper's singular region, sigma >= 0.1).
+    assert!(sigma.is_finite() && sigma >= 0.1, "{value}");
+    assert!(det.is_finite() && det > 0.0, "{value}");
+    assert_eq!(class_names(&value), Vec::<String>::new());
+    let minors = value["minors"].as_array().cloned().unwrap_or_default();
+    assert_eq!(minors.len(), 4);
+    assert!(minors.iter().all(|m| f64_of(m).is_finite()));
+    assert!(f64_of(&value["det_j22"]).is_finite());
+    let info = generated_kin::arms::Jaco2::SINGULARITY;
+    let factors = value["factors"].as_object().cloned().unwrap_or_default();
+    assert_eq!(factors.len(), info.factors.len());
+    for f in info.factors {
+        assert!(f64_of(&factors[f.text]).is_finite(), "{}", f.text);
+    }
+    for class in ["boundary", "internal", "wrist"] {
+        let d = f64_of(&value["distance"][class]);
+        assert!(d.is_finite() && d > 0.02, "{class}: {value}");
+    }
+
+    // The text form says the same.
+    let output = dhkin(&["singularity", "--arm", "jaco2", "--deg", HOME_DEG]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let sigma_text: f64 = text
+        .lines()
+        .find_map(|l| l.strip_prefix("sigma_min"))
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no sigma_min in\n{text}"));
+    assert!((sigma_text - sigma).abs() < 1e-6 * sigma, "{text}");
+    assert!(
+        text.lines().any(|l| l.starts_with("near            none")),
+        "{text}"
+    );
+
+    // A larger threshold reports the nearest classes, nearest first.
+    let output = dhkin(&[
+        "singularity",
+        "--arm",
+        "jaco2",
+        "--deg",
+        HOME_DEG,
+        "--json",
+        "--threshold",
+        "0.68",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert_eq!(class_names(&value), vec!["internal".to_owned()]);
+    let output = dhkin(&[
+        "singularity",
+        "--arm",
+        "jaco2",
+        "--deg",
+        HOME_DEG,
+        "--threshold",
+        "-1",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+}
+
+#[test]
+fn singularity_with_the_elbow_stretched_is_boundary() {
+    let output = dhkin(&[
+        "singularity",
+        "--arm",
+        "jaco2",
+        "--deg",
+        STRETCHED_DEG,
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert!(
+        class_names(&value).contains(&"boundary".to_owned()),
+        "{value}"
+    );
+    let (det, sigma) = (f64_of(&value["det_jjt"]), f64_of(&value["sigma_min"]));
+    assert!(sigma < 1e-9, "{value}");
+    assert!(det.abs() < 1e-20, "{value}");
+    assert!(f64_of(&value["factors"]["s4"]).abs() < 1e-15, "{value}");
+    assert!(f64_of(&value["distance"]["boundary"]) < 1e-15, "{value}");
+
+    let output = dhkin(&["singularity", "--arm", "jaco2", "--deg", STRETCHED_DEG]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("near            boundary")),
+        "{text}"
+    );
+}
+
+#[test]
+fn singularity_batch_stops_at_the_first_bad_line() {
+    let input =
+        "0.1,0.2,0.3,0.4,0.5,0.6,0.7\n# comment\n1,2,3,4,5,6,7\n1,2,3,4,5,6\n0,0,0,0,0,0,0\n";
+    for json in [false, true] {
+        let mut args = vec!["singularity", "--arm", "jaco2", "--input", "-"];
+        if json {
+            args.push("--json");
+        }
+        let output = dhkin_stdin(&args, input);
+        assert_eq!(output.status.code(), Some(2));
+        let out = stdout(&output);
+        assert_eq!(out.lines().count(), 2, "{out}");
+        let err = stderr(&output);
+        assert!(
+            err.contains("error: line 4: expected 7 joint values, got 6"),
+            "{err}"
+        );
+        for line in out.lines() {
+            if json {
+                let value = json_value(line);
+                assert!(f64_of(&value["sigma_min"]).is_finite(), "{line}");
+                assert_eq!(value["minors"].as_array().map(Vec::len), Some(4));
+            } else {
+                // det_jjt, sigma_min, det_j22, 4 minors, 11 factors, 3 distances, the classes.
+                let fields: Vec<&str> = line.split(',').collect();
+                let nf = generated_kin::arms::Jaco2::SINGULARITY.factors.len();
+                assert_eq!(fields.len(), 3 + 4 + nf + 3 + 1, "{line}");
+                let (numbers_part, classes) = fields.split_at(fields.len() - 1);
+                assert!(
+                    numbers_part.iter().all(|f| f.parse::<f64>().is_ok()),
+                    "{line}"
+                );
+                assert!(
+                    classes[0]
+                        .split(';')
+                        .filter(|c| !c.is_empty())
+                        .all(|c| ["boundary", "internal", "wrist"].contains(&c)),
+                    "{line}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn singularity_of_a_table_file_gives_det_and_sigma() {
+    let arm = dhkin_stdin(&["singularity", "--arm", "jaco2", "--input", "-"], CONFIGS);
+    let table = dhkin_stdin(
+        &["singularity", "--table", JACO2_TABLE, "--input", "-"],
+        CONFIGS,
+    );
+    assert!(arm.status.success(), "{}", stderr(&arm));
+    assert!(table.status.success(), "{}", stderr(&table));
+    let (arm, table) = (stdout(&arm), stdout(&table));
+    assert_eq!(table.lines().count(), 4);
+    for (a, t) in arm.lines().zip(table.lines()) {
+        let t = numbers(t);
+        assert_eq!(t.len(), 2, "{t:?}");
+        let a: Vec<f64> = a
+            .split(',')
+            .take(2)
+            .map(|f| f.parse().unwrap_or(f64::NAN))
+            .collect();
+        // The emitted det(J J^T) (sum of squared factored minors) against nalgebra's LU of
+        // J J^T on the generic chain; the SVDs of the two Jacobians.
+        assert!(
+            (a[0] - t[0]).abs() <= 1e-9 * a[0].abs().max(1e-12),
+            "{a:?} vs {t:?}"
+        );
+        assert!((a[1] - t[1]).abs() <= 1e-9, "{a:?} vs {t:?}");
+    }
+    let output = dhkin(&[
+        "singularity",
+        "--table",
+        JACO2_TABLE,
+        "--deg",
+        HOME_DEG,
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert_eq!(class_names(&value), Vec::<String>::new());
+    assert_eq!(value["minors"], serde_json::json!([]));
+    assert!(f64_of(&value["sigma_min"]) >= 0.1, "{value}");
+}

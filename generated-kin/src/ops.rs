@@ -16,11 +16,18 @@ pub struct OpCounts {
     pub sin_cos: u32,
     /// Square roots.
     pub sqrt: u32,
+    /// Multiply-adds emitted as one `mul_add` (each also counted in `add` and `mul`).
+    pub fma: u32,
 }
 
 impl OpCounts {
     /// Arithmetic operations: additions, multiplications, divisions and negations.
     pub const fn arithmetic(&self) -> u32 {
         self.add + self.mul + self.div + self.neg
+    }
+
+    /// Arithmetic instructions on a target with fused multiply-add: each `mul_add` is one.
+    pub const fn fused(&self) -> u32 {
+        self.arithmetic() - self.fma
     }
 }

@@ -123,7 +123,14 @@ pub fn rotation_log(r: &Mat3) -> [f64; 3] {
 pub fn pose_error(target: &Pose<f64>, current: &Pose<f64>) -> [f64; 6] {
     let (pt, pc) = (&target.translation, &current.translation);
     let w = rotation_log(&mat_mul_transpose(&target.rotation, &current.rotation));
-    [pt[0] - pc[0], pt[1] - pc[1], pt[2] - pc[2], w[0], w[1], w[2]]
+    [
+        pt[0] - pc[0],
+        pt[1] - pc[1],
+        pt[2] - pc[2],
+        w[0],
+        w[1],
+        w[2],
+    ]
 }
 
 /// The two residuals of a pose error: `(|e[0..3]|` metres, `|e[3..6]|` radians`)`.
@@ -222,7 +229,18 @@ mod tests {
         let axis = [0.3, -0.5, 0.8];
         let n = (0.09f64 + 0.25 + 0.64).sqrt();
         let pi = core::f64::consts::PI;
-        for &angle in &[0.0, 1e-9, 1e-4, 0.5, 1.5, 2.0, 3.0, pi - 1e-5, pi - 1e-9, pi - 1e-10] {
+        for &angle in &[
+            0.0,
+            1e-9,
+            1e-4,
+            0.5,
+            1.5,
+            2.0,
+            3.0,
+            pi - 1e-5,
+            pi - 1e-9,
+            pi - 1e-10,
+        ] {
             let w = rotation_log(&rot(axis, angle));
             for k in 0..3 {
                 let expect = axis[k] / n * angle;

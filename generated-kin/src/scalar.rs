@@ -43,6 +43,13 @@ macro_rules! impl_float {
             fn sqrt(self) -> Self {
                 <$t>::sqrt(self)
             }
+            // Fused only where the target has the instruction: elsewhere `mul_add` is a slow
+            // libm call, and the unfused form is what the emitted code means.
+            #[cfg(target_feature = "fma")]
+            #[inline(always)]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                <$t>::mul_add(self, a, b)
+            }
         }
     };
 }

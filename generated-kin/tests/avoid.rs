@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::avoid::strategy::cost_and_gradient;
 use generated_kin::avoid::*;
-use generated_kin::{Chain, Jacobian, Kinematics, Pose, SingularClass};
+use generated_kin::{Chain, Jacobian, SingularClass};
 use nalgebra::{DMatrix, Matrix6, SMatrix, Vector6};
 
 // ---------------------------------------------------------------------------------------------
@@ -38,7 +38,11 @@ impl Rng {
 
     fn unit3(&mut self) -> [f64; 3] {
         loop {
-            let v = [self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0), self.uniform(-1.0, 1.0)];
+            let v = [
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+                self.uniform(-1.0, 1.0),
+            ];
             let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
             if n > 0.1 && n <= 1.0 {
                 return v.map(|x| x / n);
@@ -61,11 +65,6 @@ fn svd_sigmas(j: &Jacobian<f64, 7>) -> (f64, f64) {
     let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
     let s = m.svd(false, false).singular_values;
     (s.min(), s.max())
-}
-
-fn jjt(j: &Jacobian<f64, 7>) -> Matrix6<f64> {
-    let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
-    m * m.transpose()
 }
 
 /// The adjugate by cofactors: `adj(A)_{ij} = (-1)^{i+j} det(A without row j, column i)`.
@@ -106,13 +105,27 @@ fn sigma_min_matches_svd_on_random_configurations() {
         let rel = (est.sigma - smin).abs() / smin;
         worst = worst.max(rel);
         iterations = iterations.max(est.iterations);
-        assert!(rel < 1e-9, "q {q:?}: lq {} svd {smin} (rel {rel:e})", est.sigma);
+        assert!(
+            rel < 1e-9,
+            "q {q:?}: lq {} svd {smin} (rel {rel:e})",
+            est.sigma
+        );
         assert_eq!(sigma_min(&j), est.sigma);
         // The largest, and det(J J^T) = prod sigma_i^2.
         let (top, _) = lq.sigma_max();
         assert!((top - smax).abs() < 1e-10 * smax, "{top} vs {smax}");
-        let det = jjt(&j).determinant();
-        assert!((lq.det_jjt() - det).abs() <= 1e-9 * det.abs().max(1e-12), "{} vs {det}", lq.det_jjt());
+        let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+        let det: f64 = m
+            .svd(false, false)
+            .singular_values
+            .iter()
+            .map(|s| s * s)
+            .product();
+        assert!(
+            (lq.det_jjt() - det).abs() <= 1e-9 * det,
+            "{} vs {det}",
+            lq.det_jjt()
+        );
         // Warm start from the answer converges at once to the same value.
         let warm = lq.sigma_min(Some(&est.u));
         assert!((warm.sigma - est.sigma).abs() <= 1e-12 * est.sigma);
@@ -184,7 +197,10 @@ fn lq_pseudo_inverse_null_space_and_adjugate() {
         let via_inverse = a.determinant() * a.try_inverse().unwrap() * Vector6::from(x);
         let via_cofactors = adjugate(&a) * Vector6::from(x);
         let s = via_cofactors.norm().max(1e-300);
-        assert!((adj_x - via_inverse).norm() < 1e-8 * s, "{adj_x} vs {via_inverse}");
+        assert!(
+            (adj_x - via_inverse).norm() < 1e-8 * s,
+            "{adj_x} vs {via_inverse}"
+        );
         assert!((adj_x - via_cofactors).norm() < 1e-8 * s);
     }
 }
@@ -209,7 +225,10 @@ fn adjugate_is_finite_and_right_at_exact_singularities() {
         let via_cofactors = adjugate(&a) * Vector6::from(x);
         // Rank 5: adj(A) is rank one, prod(lambda_1..5) u6 u6^T; compare at the scale of A^5.
         let scale = a.norm().powi(5) * 0.5;
-        assert!((adj_x - via_cofactors).norm() <= 1e-10 * scale, "{adj_x} vs {via_cofactors}");
+        assert!(
+            (adj_x - via_cofactors).norm() <= 1e-10 * scale,
+            "{adj_x} vs {via_cofactors}"
+        );
         // The pseudo-inverse refuses, as a value.
         assert!(matches!(lq.pinv(&x), Err(SingularJjt { .. })));
         // f = J^T adj(J J^T) x vanishes at the boundary (J^T u6 = 0): finite, tiny.
@@ -241,7 +260,8 @@ fn dual_jacobian_derivatives_match_closed_form_and_differences() {
             qp[k] += h;
             qm[k] -= h;
             let (jp, jm) = (Jaco2::jacobian(&qp), Jaco2::jacobian(&qm));
-            let fd: Jacobian<f64, 7> = std::array::from_fn(|r| std::array::from_fn(|c| (jp[r][c] - jm[r][c]) / (2.0 * h)));
+            let fd: Jacobian<f64, 7> =
+                std::array::from_fn(|r| std::array::from_fn(|c| (jp[r][c] - jm[r][c]) / (2.0 * h)));
             assert!(max_abs_diff(&dj[k], &fd) < 1e-8);
         }
         // A modified-D-H arm: generated duals against the chain's closed form.
@@ -263,14 +283,23 @@ fn cost_gradients_match_central_differences() {
         let s = lq.sigma_min(None);
         cost_and_gradient(cost, &j, &dj, &lq, &s).unwrap()
     };
-    for cost in [Cost::InverseDet, Cost::InverseSigmaMinSq, Cost::InverseConditionNumber] {
+    for cost in [
+        Cost::InverseDet,
+        Cost::InverseSigmaMinSq,
+        Cost::InverseConditionNumber,
+    ] {
         let mut checked = 0;
         while checked < 50 {
             let q = rng.jaco2_q();
             let j = Jaco2::jacobian(&q);
             // Keep away from near-repeated singular values (the smallest must be simple).
             let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
-            let mut s: Vec<f64> = m.svd(false, false).singular_values.iter().copied().collect();
+            let mut s: Vec<f64> = m
+                .svd(false, false)
+                .singular_values
+                .iter()
+                .copied()
+                .collect();
             s.sort_by(f64::total_cmp);
             if s[1] < 1.2 * s[0] || s[5] < 1.2 * s[4] || s[0] < 0.02 {
                 continue;
@@ -284,7 +313,11 @@ fn cost_gradients_match_central_differences() {
                 qm[k] -= h;
                 let fd = (cost_at(cost, &qp).0 - cost_at(cost, &qm).0) / (2.0 * h);
                 let tol = 1e-6 * (value.abs() + grad[k].abs()).max(1e-3);
-                assert!((grad[k] - fd).abs() < tol, "{cost:?} joint {k}: {} vs {fd}", grad[k]);
+                assert!(
+                    (grad[k] - fd).abs() < tol,
+                    "{cost:?} joint {k}: {} vs {fd}",
+                    grad[k]
+                );
             }
         }
     }
@@ -313,7 +346,10 @@ fn line_paths_sample_and_cut() {
     let p0 = start.translation;
     let path = LinePath::through_points(
         &start,
-        &[[p0[0], p0[1], p0[2] + 0.3], [p0[0] + 0.1, p0[1], p0[2] + 0.3]],
+        &[
+            [p0[0], p0[1], p0[2] + 0.3],
+            [p0[0] + 0.1, p0[1], p0[2] + 0.3],
+        ],
         0.1,
     )
     .unwrap();
@@ -346,8 +382,6 @@ fn line_paths_sample_and_cut() {
     )
     .unwrap();
     let r = turning.sample(1.0).rotation;
-    let expect = Pose::from_euler_xyz([0.0, 0.0, 0.0], [0.0; 3]);
-    let _ = expect;
     let (c, s) = (0.2f64.cos(), 0.2f64.sin());
     let rz = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
     for i in 0..3 {
@@ -356,7 +390,10 @@ fn line_paths_sample_and_cut() {
             assert!((r[i][k] - v).abs() < 1e-12);
         }
     }
-    assert!(matches!(LinePath::new(&start, vec![]), Err(PathError::Empty)));
+    assert!(matches!(
+        LinePath::new(&start, vec![]),
+        Err(PathError::Empty)
+    ));
     assert!(LinePath::line(&start, [0.0, 0.0, 0.1], -1.0).is_err());
     assert!(LinePath::through_points(&start, &[p0], f64::NAN).is_err());
 }
@@ -370,7 +407,10 @@ fn follower_rejects_bad_settings_as_values() {
         Follower::new(&Jaco2, path.clone(), q0, strategy, config).is_err()
     };
     let ok = FollowerConfig::<7>::default();
-    assert!(bad(FollowerConfig { dt: 0.0, ..ok }, Strategy::PseudoInverse));
+    assert!(bad(
+        FollowerConfig { dt: 0.0, ..ok },
+        Strategy::PseudoInverse
+    ));
     assert!(bad(
         FollowerConfig {
             speed_limits: Some([1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 1.0]),
@@ -392,7 +432,13 @@ fn follower_rejects_bad_settings_as_values() {
             ..Consistent::default()
         })
     ));
-    assert!(bad(ok, Strategy::Dls(Dls { eps: -1.0, lambda_max_sq: 0.1 })));
+    assert!(bad(
+        ok,
+        Strategy::Dls(Dls {
+            eps: -1.0,
+            lambda_max_sq: 0.1
+        })
+    ));
     let mut q_nan = q0;
     q_nan[2] = f64::NAN;
     assert!(Follower::new(&Jaco2, path.clone(), q_nan, Strategy::PseudoInverse, ok).is_err());
@@ -475,19 +521,40 @@ fn singular_case(rng: &mut Rng, kind: Kind, through: bool, duration: f64) -> ([f
     (q0, path)
 }
 
-fn assert_finite_and_within_limits(run: &Run<7>, limits: Option<&[f64; 7]>, norm_max: Option<f64>, what: &str) {
+fn assert_finite_and_within_limits(
+    run: &Run<7>,
+    limits: Option<&[f64; 7]>,
+    norm_max: Option<f64>,
+    what: &str,
+) {
     assert!(
-        !matches!(run.outcome, Outcome::NonFinite { .. } | Outcome::Failed { .. }),
+        !matches!(
+            run.outcome,
+            Outcome::NonFinite { .. } | Outcome::Failed { .. }
+        ),
         "{what}: {:?}",
         run.outcome
     );
     for s in &run.samples {
-        let values = s.q.iter().chain(&s.dq).chain(&s.position_error).chain(&s.orientation_error);
-        assert!(values.clone().all(|v| v.is_finite()), "{what}: NaN at t = {}", s.t);
+        let values =
+            s.q.iter()
+                .chain(&s.dq)
+                .chain(&s.position_error)
+                .chain(&s.orientation_error);
+        assert!(
+            values.clone().all(|v| v.is_finite()),
+            "{what}: NaN at t = {}",
+            s.t
+        );
         assert!(s.sigma_min.is_finite() && s.det_jjt.is_finite() && s.s.is_finite());
         if let Some(lim) = limits {
             for i in 0..7 {
-                assert!(s.dq[i].abs() <= lim[i] * (1.0 + 1e-9), "{what}: joint {i} at {} rad/s (t = {})", s.dq[i], s.t);
+                assert!(
+                    s.dq[i].abs() <= lim[i] * (1.0 + 1e-9),
+                    "{what}: joint {i} at {} rad/s (t = {})",
+                    s.dq[i],
+                    s.t
+                );
             }
         }
         if let Some(m) = norm_max {
@@ -499,7 +566,10 @@ fn assert_finite_and_within_limits(run: &Run<7>, limits: Option<&[f64; 7]>, norm
 
 fn max_errors(run: &Run<7>) -> (f64, f64) {
     run.samples.iter().fold((0.0f64, 0.0f64), |(p, o), s| {
-        (p.max(s.position_error_norm()), o.max(s.orientation_error_norm()))
+        (
+            p.max(s.position_error_norm()),
+            o.max(s.orientation_error_norm()),
+        )
     })
 }
 
@@ -512,7 +582,11 @@ fn dls_and_consistent_stay_finite_bounded_and_consistent_stays_on_the_path() {
         for n in 0..12 {
             let through = n % 2 == 1;
             let (q0, path) = singular_case(&mut rng, kind, through, 2.0);
-            let limits = if n % 4 < 2 { Some(KINOVA_SPEED_LIMITS) } else { None };
+            let limits = if n % 4 < 2 {
+                Some(KINOVA_SPEED_LIMITS)
+            } else {
+                None
+            };
             let feedback = if n % 3 == 2 {
                 Feedback::ClosedLoop { gain: 10.0 }
             } else {
@@ -524,19 +598,39 @@ fn dls_and_consistent_stay_finite_bounded_and_consistent_stays_on_the_path() {
                 joint_limits: false,
                 ..FollowerConfig::default()
             };
-            let what = format!("{kind:?} through={through} limits={} {feedback:?}", limits.is_some());
+            let what = format!(
+                "{kind:?} through={through} limits={} {feedback:?}",
+                limits.is_some()
+            );
             // dls
-            let dls = Follower::new(&Jaco2, path.clone(), q0, Strategy::Dls(Dls::default()), config)
-                .unwrap()
-                .run();
+            let dls = Follower::new(
+                &Jaco2,
+                path.clone(),
+                q0,
+                Strategy::Dls(Dls::default()),
+                config,
+            )
+            .unwrap()
+            .run();
             assert_finite_and_within_limits(&dls, limits.as_ref(), None, &format!("dls {what}"));
             assert!(dls.outcome.completed());
             // consistent
             let params = Consistent::default();
-            let sc = Follower::new(&Jaco2, path.clone(), q0, Strategy::Consistent(params), config)
-                .unwrap()
-                .run();
-            assert_finite_and_within_limits(&sc, limits.as_ref(), Some(params.dq_max), &format!("consistent {what}"));
+            let sc = Follower::new(
+                &Jaco2,
+                path.clone(),
+                q0,
+                Strategy::Consistent(params),
+                config,
+            )
+            .unwrap()
+            .run();
+            assert_finite_and_within_limits(
+                &sc,
+                limits.as_ref(),
+                Some(params.dq_max),
+                &format!("consistent {what}"),
+            );
             let (ep, eo) = max_errors(&sc);
             assert!(ep <= 2e-3, "consistent {what}: {ep} m off the path");
             worst_consistent = (worst_consistent.0.max(ep), worst_consistent.1.max(eo));
@@ -544,7 +638,8 @@ fn dls_and_consistent_stay_finite_bounded_and_consistent_stays_on_the_path() {
             let none = Follower::new(&Jaco2, path.clone(), q0, Strategy::PseudoInverse, config)
                 .unwrap()
                 .run();
-            let exact = Lq::new(&Jaco2::jacobian(&q0)).rcond() <= generated_kin::avoid::sigma::PINV_RCOND;
+            let exact =
+                Lq::new(&Jaco2::jacobian(&q0)).rcond() <= generated_kin::avoid::sigma::PINV_RCOND;
             if exact {
                 assert!(
                     matches!(none.outcome, Outcome::Failed { t, error: RateError::Singular(_) } if t == 0.0),
@@ -553,7 +648,10 @@ fn dls_and_consistent_stay_finite_bounded_and_consistent_stays_on_the_path() {
                 );
             }
             if !none.outcome.completed() {
-                assert!(matches!(none.outcome, Outcome::Failed { .. } | Outcome::NonFinite { .. }));
+                assert!(matches!(
+                    none.outcome,
+                    Outcome::Failed { .. } | Outcome::NonFinite { .. }
+                ));
             }
             cases += 1;
         }
@@ -583,9 +681,15 @@ fn consistent_from_the_exact_boundary_stays_put_or_leaves_along_the_path() {
                 joint_limits: false,
                 ..FollowerConfig::default()
             };
-            let run = Follower::new(&Jaco2, path, q, Strategy::Consistent(Consistent::default()), config)
-                .unwrap()
-                .run();
+            let run = Follower::new(
+                &Jaco2,
+                path,
+                q,
+                Strategy::Consistent(Consistent::default()),
+                config,
+            )
+            .unwrap()
+            .run();
             assert_finite_and_within_limits(&run, None, Some(1.0), "boundary");
             let (ep, _) = max_errors(&run);
             assert!(ep < 2e-3, "sign {sign}: {ep}");
@@ -619,9 +723,15 @@ fn closed_loop_feedback_removes_the_open_loop_drift() {
             feedback,
             ..FollowerConfig::default()
         };
-        let r = Follower::new(&Jaco2, path.clone(), jaco2_home(), Strategy::PseudoInverse, config)
-            .unwrap()
-            .run();
+        let r = Follower::new(
+            &Jaco2,
+            path.clone(),
+            jaco2_home(),
+            Strategy::PseudoInverse,
+            config,
+        )
+        .unwrap()
+        .run();
         r.samples.last().unwrap().position_error_norm()
     };
     let open = run(Feedback::OpenLoop);
@@ -692,7 +802,13 @@ fn experiment_4_2_runs_and_its_summary_is_sane() {
         assert!((4.0..4.3).contains(&entry), "{entry}");
         assert_eq!(s.singular_class, Some(SingularClass::Boundary));
     }
-    let get = |name: &str| &exp.runs.iter().find(|r| r.summary.strategy == name).unwrap().summary;
+    let get = |name: &str| {
+        &exp.runs
+            .iter()
+            .find(|r| r.summary.strategy == name)
+            .unwrap()
+            .summary
+    };
     // none: joint speeds explode at the boundary, joint 4 through pi, and it is reported.
     let none = get("none");
     assert!(none.peak_joint_speed_rad_s > 10.0 && none.blow_up_cycles > 0);
@@ -703,22 +819,24 @@ fn experiment_4_2_runs_and_its_summary_is_sane() {
     // consistent: smooth bounded speeds, on the path, completed by slowing down.
     let sc = get("consistent");
     assert!(sc.peak_joint_speed_rad_s <= 1.0 + 1e-9);
-    assert!(sc.max_position_error_m < 2e-3, "{}", sc.max_position_error_m);
+    assert!(
+        sc.max_position_error_m < 2e-3,
+        "{}",
+        sc.max_position_error_m
+    );
     assert!(sc.completed);
     let sc_run = &exp.runs[3].run;
-    assert!(sc_run.samples.iter().all(|s| s.b.is_some_and(f64::is_finite) || s.t == sc.duration_s));
-    let slowest = sc_run.samples.iter().map(|s| s.path_rate).fold(f64::INFINITY, f64::min);
+    assert!(
+        sc_run
+            .samples
+            .iter()
+            .all(|s| s.b.is_some_and(f64::is_finite) || s.t == sc.duration_s)
+    );
+    let slowest = sc_run
+        .samples
+        .iter()
+        .map(|s| s.path_rate)
+        .fold(f64::INFINITY, f64::min);
     assert!(slowest < 0.1);
     println!("experiment 4.2 in {elapsed:?} (this build's profile)");
-}
-
-#[test]
-#[ignore]
-fn debug_sigma_case() {
-    let q = [0.9372627611955382, 3.6609934103476145, 2.297823878117563, 5.218908426855676, 2.8870603891435023, 4.283134063477018, -1.6078420924901042];
-    let j = Jaco2::jacobian(&q);
-    let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
-    println!("{}", m.svd(false, false).singular_values);
-    let e = Lq::new(&j).sigma_min(None);
-    println!("{e:?}");
 }

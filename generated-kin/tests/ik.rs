@@ -10,8 +10,8 @@ use std::time::Instant;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
     AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NullSpace,
-    NumericOptions, SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm,
-    solve_numeric, validate_target, wrap_angle,
+    NumericOptions, SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
+    validate_target, wrap_angle,
 };
 use generated_kin::pose_error::{pose_residuals, rotation_log};
 use generated_kin::{Chain, JointLimits, Kinematics, Pose};
@@ -94,7 +94,11 @@ fn pose_error_is_zero_at_the_target_and_the_rotation_angle_elsewhere() {
         assert!(ep == 0.0 && eo < 1e-15);
         // A rotation by a known angle about a random axis, applied in world coordinates.
         let angle = rng.uniform(0.0, PI);
-        let a = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+        let a = [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ];
         let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
         let (x, y, z) = (a[0] / n, a[1] / n, a[2] / n);
         let (s, c) = angle.sin_cos();
@@ -153,7 +157,10 @@ fn analytic_ik_recovers_random_configurations_and_every_branch_reaches_the_targe
         for s in &sols {
             assert!(in_limits(&s.q), "{s}");
             // Residuals as reported and recomputed by the generated fk and the generic chain.
-            assert!(s.position_error_m <= 1e-10 && s.orientation_error_rad <= 1e-10, "{s}");
+            assert!(
+                s.position_error_m <= 1e-10 && s.orientation_error_rad <= 1e-10,
+                "{s}"
+            );
             let (p, o) = residuals(&s.q, &target);
             assert!(p <= 1e-10 && o <= 1e-10, "{p} {o}");
             let (p, o) = pose_residuals(&target, &Chain::new(&Jaco2::TABLE).fk(&s.q));
@@ -174,6 +181,62 @@ fn analytic_ik_recovers_random_configurations_and_every_branch_reaches_the_targe
         "analytic: {n} random configurations recovered, {:.2} in-limit branches on average",
         branches_total as f64 / n as f64
     );
+}
+
+#[test]
+fn analytic_ik_handles_offsets_base_and_tool_transforms_in_general() {
+    // A JACO2-like table with joint offsets, another alpha7, a translated and rotated base and
+    // a tool with an offset: the closed form must follow, verified by the generic chain.
+    let mut table = Jaco2::TABLE;
+    let offsets = [0.3, -0.7, 0.2, 1.1, -0.4, 0.9, 2.0];
+    for (l, o) in table.links.iter_mut().zip(offsets) {
+        l.theta = o;
+    }
+    table.links[6].alpha = 0.4;
+    table.links[3].d = 0.05;
+    table.limits = [None; 7];
+    let (s, c) = 0.5f64.sin_cos();
+    table.base = Pose {
+        rotation: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+        translation: [0.1, -0.2, 0.3],
+    };
+    table.tool = Pose {
+        rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+        translation: [0.01, 0.02, 0.15],
+    };
+    let chain = Chain::new(&table);
+    let ik = AnalyticIk::new(chain.clone(), &table).expect("structure holds");
+    let mut rng = Rng(31);
+    for _ in 0..200 {
+        let q: [f64; 7] = std::array::from_fn(|_| rng.uniform(-PI, PI));
+        let target = chain.fk(&q);
+        let sols = ik.solve_all(&target, q[2], None).unwrap();
+        // No limits, but at a fixed theta3 the other elbow root changes |uy| and with it
+        // whether the shoulder reaches: 4 or 8 branches.
+        assert!(sols.len() == 4 || sols.len() == 8, "{}", sols.len());
+        assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-9));
+        for s in &sols {
+            let (p, o) = pose_residuals(&target, &chain.fk(&s.q));
+            assert!(p <= 1e-10 && o <= 1e-10, "{s}");
+        }
+    }
+}
+
+#[test]
+fn analytic_ik_reports_poses_too_near_and_too_far() {
+    let ik = AnalyticIk::jaco2();
+    let mut target = Jaco2::fk(&home());
+    // The wrist centre (0.2638 m behind the tool along its z) on the shoulder (0.2755 m up).
+    let z = [0, 1, 2].map(|r| target.rotation[r][2]);
+    let on_shoulder = [0.2638 * z[0], 0.2638 * z[1], 0.2755 + 0.2638 * z[2]];
+    for p in [on_shoulder, [1.5, 0.0, 0.0], [0.0, 0.0, 1.5]] {
+        target.translation = p;
+        match ik.solve_all(&target, 0.0, None) {
+            Err(IkError::Unreachable { closest: Some(c) }) => assert!(c.position_error_m > 1e-3),
+            Err(IkError::NoSolutionInLimits { closest: Some(_) }) => {}
+            other => panic!("{p:?}: {other:?}"),
+        }
+    }
 }
 
 #[test]
@@ -213,7 +276,9 @@ fn analytic_ik_with_other_theta3_values_reaches_the_target() {
             Err(e) => panic!("{e}"),
         }
     }
-    println!("analytic at random theta3: {ok} ok, {unreachable} unreachable, {limits} only outside limits");
+    println!(
+        "analytic at random theta3: {ok} ok, {unreachable} unreachable, {limits} only outside limits"
+    );
     assert!(ok > 100);
 }
 
@@ -227,7 +292,11 @@ fn analytic_ik_of_the_home_pose() {
         .iter()
         .find(|s| angle_distance(&s.q, &q) < 1e-9)
         .expect("home among the branches");
-    println!("home: branch {}, {} branches in limits", s.branch.unwrap(), sols.len());
+    println!(
+        "home: branch {}, {} branches in limits",
+        s.branch.unwrap(),
+        sols.len()
+    );
     let nearest = ik.solve_nearest(&target, q[2], Some(&q)).unwrap();
     assert!(angle_distance(&nearest.q, &q) < 1e-9);
     // With the home configuration as reference, the free joints keep home's representatives.
@@ -295,7 +364,9 @@ fn search_with_motion_cost_from_the_true_configuration_returns_it() {
     for _ in 0..200 {
         let q = rng.config();
         let target = Jaco2::fk(&q);
-        let s = ik.search(&target, Some(&q), &Cost::default(), &options).unwrap();
+        let s = ik
+            .search(&target, Some(&q), &Cost::default(), &options)
+            .unwrap();
         samples.push(s.iterations as f64);
         assert!(angle_distance(&s.q, &q) < 1e-4, "{s} vs {q:?}");
         assert_eq!(s.branch, Some(ik.branch_of(&q)));
@@ -353,12 +424,18 @@ fn search_policies_and_narrow_intervals() {
     let q = home();
     let target = Jaco2::fk(&q);
     let b = ik.branch_of(&q);
-    for branch in [BranchPolicy::All, BranchPolicy::Previous, BranchPolicy::Fixed(b)] {
+    for branch in [
+        BranchPolicy::All,
+        BranchPolicy::Previous,
+        BranchPolicy::Fixed(b),
+    ] {
         let options = SearchOptions {
             branch,
             ..SearchOptions::default()
         };
-        let s = ik.search(&target, Some(&q), &Cost::default(), &options).unwrap();
+        let s = ik
+            .search(&target, Some(&q), &Cost::default(), &options)
+            .unwrap();
         assert_eq!(s.branch, Some(b));
         assert!(angle_distance(&s.q, &q) < 1e-4);
     }
@@ -367,7 +444,9 @@ fn search_policies_and_narrow_intervals() {
         theta3_interval: Some((q[2] - 1e-7, q[2] + 1e-7)),
         ..SearchOptions::default()
     };
-    let s = ik.search(&target, None, &Cost::default(), &options).unwrap();
+    let s = ik
+        .search(&target, None, &Cost::default(), &options)
+        .unwrap();
     assert!(angle_distance(&s.q, &q) < 1e-6 || s.branch != Some(b));
     // A fixed branch that is infeasible everywhere gives an error with a candidate.
     let far = Branch {
@@ -482,7 +561,9 @@ fn limit_cost(q: &[f64; 7]) -> f64 {
         .limits
         .iter()
         .zip(q)
-        .filter_map(|(l, &x)| l.map(|l| ((x - 0.5 * (l.lower + l.upper)) / (l.upper - l.lower)).powi(2)))
+        .filter_map(|(l, &x)| {
+            l.map(|l| ((x - 0.5 * (l.lower + l.upper)) / (l.upper - l.lower)).powi(2))
+        })
         .sum()
 }
 
@@ -526,7 +607,9 @@ fn algorithm2_null_space_objectives_keep_the_task() {
                 }
             }
         }
-        println!("algorithm 2 with {null_space:?}: {ok}/50 converged, objective improved on {improved}");
+        println!(
+            "algorithm 2 with {null_space:?}: {ok}/50 converged, objective improved on {improved}"
+        );
         assert!(ok >= 45, "{null_space:?}: {ok}");
     }
 }
@@ -590,7 +673,12 @@ fn levenberg_marquardt_works_on_the_generic_chain_and_other_arms() {
             rng.uniform(l.lower, l.upper)
         });
         let target = Panda::fk(&q);
-        if let Ok(s) = solve_lm(&Panda, &target, &[0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0], &LmOptions::default()) {
+        if let Ok(s) = solve_lm(
+            &Panda,
+            &target,
+            &[0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0],
+            &LmOptions::default(),
+        ) {
             let (p, o) = pose_residuals(&target, &Panda::fk(&s.q));
             assert!(p <= 1e-9 && o <= 1e-9);
             ok += 1;
@@ -629,16 +717,28 @@ fn bad_targets_are_error_values() {
         assert!(!msg.is_empty());
         let _: &dyn std::error::Error = &e;
         match what {
-            "nan" => assert!(matches!(e, IkError::NonFiniteTarget { entry: 10, .. }), "{e:?}"),
-            "inf" => assert!(matches!(e, IkError::NonFiniteTarget { entry: 6, .. }), "{e:?}"),
+            "nan" => assert!(
+                matches!(e, IkError::NonFiniteTarget { entry: 10, .. }),
+                "{e:?}"
+            ),
+            "inf" => assert!(
+                matches!(e, IkError::NonFiniteTarget { entry: 6, .. }),
+                "{e:?}"
+            ),
             "skew" | "mirror" => {
-                assert!(matches!(e, IkError::NotARotation { error, .. } if error > 1e-6), "{e:?}")
+                assert!(
+                    matches!(e, IkError::NotARotation { error, .. } if error > 1e-6),
+                    "{e:?}"
+                )
             }
             "far" => assert!(
                 matches!(
                     e,
                     IkError::Unreachable { closest: Some(_) }
-                        | IkError::NotConverged { closest: Some(_), .. }
+                        | IkError::NotConverged {
+                            closest: Some(_),
+                            ..
+                        }
                 ),
                 "{e:?}"
             ),
@@ -654,8 +754,13 @@ fn bad_targets_are_error_values() {
     ] {
         check(ik.solve_all(&target, 0.0, None).unwrap_err(), what);
         check(
-            ik.search(&target, Some(&q), &Cost::default(), &SearchOptions::default())
-                .unwrap_err(),
+            ik.search(
+                &target,
+                Some(&q),
+                &Cost::default(),
+                &SearchOptions::default(),
+            )
+            .unwrap_err(),
             what,
         );
         check(
@@ -692,7 +797,10 @@ fn bad_targets_are_error_values() {
             ..NumericOptions::default()
         },
     );
-    assert!(matches!(r, Err(IkError::InvalidParameter { name: "step", .. })));
+    assert!(matches!(
+        r,
+        Err(IkError::InvalidParameter { name: "step", .. })
+    ));
 }
 
 #[test]
@@ -712,7 +820,10 @@ fn limits_make_some_poses_unsolvable_at_a_given_theta3() {
     }
     // The search over theta3 cannot help: |w| fixes q4 (or its mirror 350 deg, also outside).
     let r = ik.search(&target, None, &Cost::default(), &SearchOptions::default());
-    assert!(matches!(r, Err(IkError::NoSolutionInLimits { closest: Some(_) })), "{r:?}");
+    assert!(
+        matches!(r, Err(IkError::NoSolutionInLimits { closest: Some(_) })),
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -752,16 +863,18 @@ fn path_along_y_is_continuous_for_both_methods() {
             .unwrap_or_else(|e| panic!("point {k}: {e}"));
         let n = solve_numeric(&Jaco2, &target, &prev_n, &NumericOptions::default())
             .unwrap_or_else(|e| panic!("point {k}: {e}"));
-        for (s, prev, worst) in [(&a, &mut prev_a, &mut worst_a), (&n, &mut prev_n, &mut worst_n)] {
+        for (s, prev, worst) in [
+            (&a, &mut prev_a, &mut worst_a),
+            (&n, &mut prev_n, &mut worst_n),
+        ] {
             let (p, o) = residuals(&s.q, &target);
             assert!(p <= 1e-9 && o <= 1e-9);
             // Plain differences: the reported representatives themselves are continuous.
-            let jump = s
-                .q
-                .iter()
-                .zip(prev.iter())
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
+            let jump =
+                s.q.iter()
+                    .zip(prev.iter())
+                    .map(|(x, y)| (x - y).abs())
+                    .fold(0.0, f64::max);
             assert!(jump < 0.2, "point {k}: jump {jump} rad");
             *worst = worst.max(jump);
             *prev = s.q;
@@ -798,7 +911,12 @@ fn timings() {
             angle_in_limits(prev[i], Jaco2::TABLE.limits[i], None).unwrap_or(q[i])
         });
         let t = Instant::now();
-        let a = ik.search(&target, Some(&prev), &Cost::default(), &SearchOptions::default());
+        let a = ik.search(
+            &target,
+            Some(&prev),
+            &Cost::default(),
+            &SearchOptions::default(),
+        );
         t_search.push(t.elapsed().as_secs_f64() * 1e6);
         assert!(a.is_ok());
         let t = Instant::now();

@@ -8,12 +8,13 @@
 //! zero (`sin` near `k*pi`, `cos` near `(k + 1/2)*pi`): there one ulp of the result is far
 //! smaller than one ulp of the argument, and a common relaxation is an absolute tolerance
 //! `|a - b| <= ulp(x)`. No such relaxation is applied or needed: the range reduction carries
-//! `pi/2` to 152 bits, so even `sin(45.553093477052) ~ 6.2e-19` (the double closest to a multiple
+//! `pi/2` to 152 bits, so even `cos(45.553093477052) ~ 6.2e-19` (the double closest to a multiple
 //! of `pi/2` below `1e5`) is within an ulp of libm. `Stats::abs_scaled` reports the relaxed
 //! figure anyway (the error in units of `ulp(max(1, |x|))`, the argument's scale) for comparison.
 //!
-//! `accuracy_quick` runs in every `cargo test` (about 1.2 million angles, ~2 s in debug);
-//! `accuracy_full` (about 6 million) is ignored in debug builds and runs with
+//! `accuracy_quick` runs in every `cargo test` (about 2 million angles, ~3 s in debug);
+//! `accuracy_full` (about 6.7 million, under 1 s in release) is ignored in debug builds and runs
+//! with
 //!
 //! ```text
 //! cargo test --release -p generated-kin --test trig -- --nocapture
@@ -377,6 +378,32 @@ fn fallback_is_libm() {
     }
 }
 
+/// The doubles closest to a multiple of pi/2 below 1e5 (found with 300-bit arithmetic over every
+/// multiple): there `sin` or `cos` cancels to about 1e-18, the hardest case for the reduction.
+#[test]
+fn worst_cases_of_the_reduction() {
+    // x, and the exact |x - k*pi/2|.
+    let worst = [
+        (45.553093477052, 6.189806365883577e-19),    // k = 29
+        (91.106186954104, 1.2379612731767154e-18),   // k = 58
+        (182.212373908208, 2.475922546353431e-18),   // k = 116
+        (364.424747816416, 4.951845092706862e-18),   // k = 232
+        (1.5707963267948966, 6.123233995736766e-17), // k = 1
+    ];
+    for (x, r) in worst {
+        for x in [x, -x] {
+            let (s, c) = sin_cos_array(&[x]);
+            let (ls, lc) = x.sin_cos();
+            let tiny = if s[0].abs() < c[0].abs() { s[0] } else { c[0] };
+            assert!(
+                (tiny.abs() - r).abs() <= 1e-15 * r,
+                "x = {x}: {tiny:e} vs {r:e}"
+            );
+            assert!(ulps(s[0], ls) <= 1 && ulps(c[0], lc) <= 1, "x = {x}");
+        }
+    }
+}
+
 /// Signed zeros and tiny angles: sin(+-0) = +-0 exactly, cos = 1; subnormals give sin x = x.
 #[test]
 fn zeros_and_tiny() {
@@ -465,8 +492,8 @@ fn f32_version() {
     }
     let (s, c) = sin_cos_array_f32(&[f32::NAN, f32::INFINITY, 1e30]);
     assert!(s[0].is_nan() && c[0].is_nan() && s[1].is_nan() && c[1].is_nan());
-    assert_eq!(s[2], (1e30f64.sin()) as f32);
-    assert_eq!(c[2], (1e30f64.cos()) as f32);
+    assert_eq!(s[2], f64::from(1e30f32).sin() as f32);
+    assert_eq!(c[2], f64::from(1e30f32).cos() as f32);
     eprintln!("f32: max ulp vs f64-rounded {max_ref}, vs libm f32 {max_libm}");
     assert!(max_ref <= 1 && max_libm <= 2, "{max_ref} {max_libm}");
 }
@@ -480,12 +507,13 @@ fn f32_version() {
 #[test]
 #[ignore = "timing; run in release with --ignored --nocapture"]
 fn timing() {
+    type SinCos7 = ([f64; 7], [f64; 7]);
     #[inline(never)]
-    fn fast(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {
+    fn fast(q: &[f64; 7]) -> SinCos7 {
         sin_cos_array(q)
     }
     #[inline(never)]
-    fn libm(q: &[f64; 7]) -> ([f64; 7], [f64; 7]) {
+    fn libm(q: &[f64; 7]) -> SinCos7 {
         let mut s = [0.0; 7];
         let mut c = [0.0; 7];
         for i in 0..7 {
@@ -493,7 +521,7 @@ fn timing() {
         }
         (s, c)
     }
-    fn time(f: fn(&[f64; 7]) -> ([f64; 7], [f64; 7]), qs: &[[f64; 7]]) -> (f64, f64) {
+    fn time(f: fn(&[f64; 7]) -> SinCos7, qs: &[[f64; 7]]) -> (f64, f64) {
         let mut per = Vec::new();
         for _ in 0..21 {
             let t0 = Instant::now();

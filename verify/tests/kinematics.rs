@@ -71,9 +71,13 @@ macro_rules! arm_properties {
 
                 #[test]
                 fn fk_jacobian_equals_fk_and_jacobian(q in any_config::<$n>()) {
+                    // Equal to rounding: where the target fuses multiply-adds, a product shared in
+                    // one function and not in the other may round differently.
                     let (pose, jac) = $arm::fk_jacobian(&q);
-                    prop_assert_eq!(pose, $arm::fk(&q));
-                    prop_assert_eq!(jac, $arm::jacobian(&q));
+                    let err = max_abs_diff(pose.to_row_major().iter(), $arm::fk(&q).to_row_major().iter());
+                    prop_assert!(err < 1e-14, "fk_jacobian's pose vs fk: {err:e}");
+                    let err = max_abs_diff(jac.iter().flatten(), $arm::jacobian(&q).iter().flatten());
+                    prop_assert!(err < 1e-14, "fk_jacobian's jacobian vs jacobian: {err:e}");
                     let (tp, tj) = Kinematics::fk_jacobian(&$arm, &q);
                     prop_assert_eq!((tp, tj), (pose, jac));
                 }

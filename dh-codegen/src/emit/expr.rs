@@ -50,6 +50,10 @@ fn expr(p: &Program, e: &Expr, ctx: u8) -> TokenStream {
             let x = expr(p, x, 0);
             (2, quote! { ::generated_kin::Scalar::sqrt(#x) })
         }
+        Expr::MulAdd(a, b, c) => {
+            let (a, b, c) = (expr(p, a, 0), expr(p, b, 0), expr(p, c, 0));
+            (2, quote! { ::generated_kin::Scalar::mul_add(#a, #b, #c) })
+        }
         Expr::Bin(op, x, y) => {
             let (prec, lhs_ctx, rhs_ctx) = match op {
                 // Rust's operators associate to the left; floating-point arithmetic does not

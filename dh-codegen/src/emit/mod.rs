@@ -70,6 +70,7 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
     });
     let (nf_lit, nm_lit) = (Literal::usize_unsuffixed(nf), Literal::usize_unsuffixed(nm));
     let sing_info = singularity_info(analysis.filter(|_| nf > 0));
+    let sing_doc = singularity_doc(analysis.filter(|_| nf > 0));
     let sing_ops = ops_tokens(&programs.singularity.counts);
     let table_const = table_tokens(table);
     let (fk_ops, jac_ops, both_ops) = (
@@ -108,6 +109,8 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
 
             /// The singularity predicates at `q`: the value of every factor of
             /// [`Self::SINGULARITY`], the minors of `J11`, `det(J22)` and `det(J J^T)`.
+            ///
+            #[doc = #sing_doc]
             #[inline]
             pub fn singularity<T: ::generated_kin::Scalar>(
                 q: &[T; #n_lit],
@@ -179,6 +182,24 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
             }
         }
     }
+}
+
+/// The factors and minors of `singularity`, readable, for its doc comment.
+fn singularity_doc(analysis: Option<&Analysis>) -> String {
+    let Some((a, w)) = analysis.and_then(|a| a.wrist.as_ref().map(|w| (a, w))) else {
+        return " No spherical wrist: only `det(J J^T)` (by Cauchy-Binet) is derived.".into();
+    };
+    let mut doc = String::from(" Factors (`s_i = sin(theta_i)`, `c_i = cos(theta_i)`):\n\n");
+    for (i, f) in a.factors.iter().enumerate() {
+        doc.push_str(&format!(" - `factors[{i}]` = `{}`\n", f.text));
+    }
+    doc.push_str("\n Minors of `J11` (columns are joints, 1-based):\n\n");
+    for (i, m) in w.minors.iter().enumerate() {
+        let cols: Vec<String> = m.columns.iter().map(|c| (c + 1).to_string()).collect();
+        doc.push_str(&format!(" - `minors[{i}]` (columns {}) = `{}`\n", cols.join(", "), a.factored_text(&m.value)));
+    }
+    doc.push_str(&format!("\n `det_j22` = `{}`\n", a.factored_text(&w.det_j22)));
+    doc
 }
 
 fn singularity_info(analysis: Option<&Analysis>) -> TokenStream {
@@ -301,10 +322,12 @@ fn table_tokens(table: &DhTable) -> TokenStream {
 
 fn ops_tokens(c: &OpCounts) -> TokenStream {
     let f = |v: u32| Literal::u32_unsuffixed(v);
-    let (add, mul, div, neg, sin_cos, sqrt) =
-        (f(c.add), f(c.mul), f(c.div), f(c.neg), f(c.sin_cos), f(c.sqrt));
+    let (add, mul, div, neg, sin_cos, sqrt, fma) =
+        (f(c.add), f(c.mul), f(c.div), f(c.neg), f(c.sin_cos), f(c.sqrt), f(c.fma));
     quote! {
-        ::generated_kin::OpCounts { add: #add, mul: #mul, div: #div, neg: #neg, sin_cos: #sin_cos, sqrt: #sqrt }
+        ::generated_kin::OpCounts {
+            add: #add, mul: #mul, div: #div, neg: #neg, sin_cos: #sin_cos, sqrt: #sqrt, fma: #fma,
+        }
     }
 }
 

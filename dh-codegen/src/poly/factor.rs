@@ -1155,27 +1155,73 @@ mod scratch {
     use super::*;
     #[test]
     fn scratch_time() {
-        let names = ["s1", "c1", "s2", "c2", "s3", "c3", "s4", "c4", "d1", "d3", "d5"];
-        for (nterms, deg) in [(20, 4), (60, 4), (150, 5), (400, 6)] {
+        let names = [
+            "s1", "c1", "s2", "c2", "s3", "c3", "s4", "c4", "d1", "d3", "d5",
+        ];
+        for (nterms, deg) in [(60, 4), (150, 5), (400, 6)] {
             let mut rng = Rng(nterms as u64);
             let mut vs = VarSet::new();
-            for n in names { var(&mut vs, n); }
+            for n in names {
+                var(&mut vs, n);
+            }
             let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
             let mut p = Poly::zero();
             for _ in 0..nterms {
                 let mut m = Poly::int(rng.int(-5, 5));
-                for _ in 0..rng.int(1, deg) { m = m.checked_mul(&Poly::var(ids[rng.int(0, 10) as usize])).unwrap(); }
+                for _ in 0..rng.int(1, deg) {
+                    m = m
+                        .checked_mul(&Poly::var(ids[rng.int(0, 10) as usize]))
+                        .unwrap();
+                }
                 p = p.checked_add(&m).unwrap();
             }
             let p = p.trig_reduce(&vs).unwrap();
             let t = std::time::Instant::now();
+            let f = factor_plain(&p).unwrap();
+            eprintln!(
+                "SCRATCH plain {} terms: {} factors in {:?}",
+                p.len(),
+                f.factors.len(),
+                t.elapsed()
+            );
+            let t = std::time::Instant::now();
+            let _ = trig_split(&p, &vs).unwrap();
+            eprintln!("SCRATCH trig_split {:?}", t.elapsed());
+            let t = std::time::Instant::now();
+            let cos: Vec<VarId> = p
+                .variables()
+                .into_iter()
+                .filter(|&c| vs.sin_of_cos(c).is_some())
+                .collect();
+            let _ = half_angle_split(&p, &cos, &vs, &mut Search { budget: BUDGET }).unwrap();
+            eprintln!("SCRATCH half all {:?}", t.elapsed());
+            let t = std::time::Instant::now();
+            for c in &cos {
+                let _ = half_angle_split(&p, &[*c], &vs, &mut Search { budget: BUDGET }).unwrap();
+            }
+            eprintln!("SCRATCH half singles {:?}", t.elapsed());
+            let t = std::time::Instant::now();
             let f = factor(&p, &vs).unwrap();
-            eprintln!("SCRATCH {} terms: {} factors in {:?}", p.len(), f.factors.len(), t.elapsed());
-            // and a product of two
-            let q = p.checked_mul(&p.substitute(ids[8], &Poly::var(ids[9])).unwrap()).unwrap().trig_reduce(&vs).unwrap();
+            eprintln!(
+                "SCRATCH {} terms: {} factors in {:?}",
+                p.len(),
+                f.factors.len(),
+                t.elapsed()
+            );
+            continue;
+            let q = p
+                .checked_mul(&p.substitute(ids[8], &Poly::var(ids[9])).unwrap())
+                .unwrap()
+                .trig_reduce(&vs)
+                .unwrap();
             let t = std::time::Instant::now();
             let f = factor(&q, &vs).unwrap();
-            eprintln!("SCRATCH product {} terms: {} factors in {:?}", q.len(), f.factors.len(), t.elapsed());
+            eprintln!(
+                "SCRATCH product {} terms: {} factors in {:?}",
+                q.len(),
+                f.factors.len(),
+                t.elapsed()
+            );
         }
     }
 }

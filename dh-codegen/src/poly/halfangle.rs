@@ -120,7 +120,10 @@ pub(super) fn half_angle_split(
         pt = q;
     }
     let joints: Vec<Joint> = joints.into_iter().map(|x| x.0).collect();
-    let Some(ft) = soft(factor_core(&pt, search))? else {
+    let t0 = std::time::Instant::now();
+    let ftt = soft(factor_core(&pt, search));
+    if std::env::var("HA_DEBUG").is_ok() { eprintln!("HA {} joints, pt {} terms, factor_core {:?}", joints.len(), pt.len(), t0.elapsed()); }
+    let Some(ft) = ftt? else {
         return Ok(None);
     };
     let mut pieces: Vec<Poly> = Vec::new();

@@ -84,7 +84,10 @@ impl<const M: usize> Mul for Dual<M> {
     }
 }
 
-#[allow(clippy::suspicious_arithmetic_impl, reason = "the quotient rule multiplies")]
+#[allow(
+    clippy::suspicious_arithmetic_impl,
+    reason = "the quotient rule multiplies"
+)]
 impl<const M: usize> Div for Dual<M> {
     type Output = Self;
     #[inline]

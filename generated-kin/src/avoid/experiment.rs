@@ -248,7 +248,11 @@ impl core::fmt::Display for ExperimentError {
 impl std::error::Error for ExperimentError {}
 
 /// The path of experiment 4.2 from `start`: up at `speed` for `leg` seconds, then down.
-pub fn experiment_path(start: &crate::Pose<f64>, speed: f64, leg: f64) -> Result<LinePath, PathError> {
+pub fn experiment_path(
+    start: &crate::Pose<f64>,
+    speed: f64,
+    leg: f64,
+) -> Result<LinePath, PathError> {
     let seg = |vz: f64| Segment {
         velocity: [0.0, 0.0, vz],
         angular_velocity: [0.0; 3],
@@ -263,7 +267,8 @@ pub fn experiment_path(start: &crate::Pose<f64>, speed: f64, leg: f64) -> Result
 pub fn run_experiment_4_2(config: &Experiment42Config) -> Result<Experiment42, ExperimentError> {
     let arm = Jaco2;
     let start = Jaco2::fk(&config.home);
-    let path = experiment_path(&start, config.speed, config.leg_duration).map_err(ExperimentError::Path)?;
+    let path = experiment_path(&start, config.speed, config.leg_duration)
+        .map_err(ExperimentError::Path)?;
     let follower_config = FollowerConfig {
         dt: config.dt,
         feedback: config.feedback,

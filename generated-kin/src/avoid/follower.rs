@@ -111,11 +111,18 @@ pub enum FollowerError {
 impl core::fmt::Display for FollowerError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            FollowerError::BadPeriod(dt) => write!(f, "control period {dt} must be finite and positive"),
-            FollowerError::BadSpeedLimit { joint } => {
-                write!(f, "speed limit of joint {joint} must be finite and positive")
+            FollowerError::BadPeriod(dt) => {
+                write!(f, "control period {dt} must be finite and positive")
             }
-            FollowerError::BadStart { joint } => write!(f, "start value of joint {joint} is not finite"),
+            FollowerError::BadSpeedLimit { joint } => {
+                write!(
+                    f,
+                    "speed limit of joint {joint} must be finite and positive"
+                )
+            }
+            FollowerError::BadStart { joint } => {
+                write!(f, "start value of joint {joint} is not finite")
+            }
             FollowerError::BadParameter(p) => write!(f, "parameter {p} is out of range"),
         }
     }
@@ -335,10 +342,10 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         if !(config.dt.is_finite() && config.dt > 0.0) {
             return Err(FollowerError::BadPeriod(config.dt));
         }
-        if let Some(lim) = &config.speed_limits {
-            if let Some(joint) = lim.iter().position(|l| !(l.is_finite() && *l > 0.0)) {
-                return Err(FollowerError::BadSpeedLimit { joint });
-            }
+        if let Some(lim) = &config.speed_limits
+            && let Some(joint) = lim.iter().position(|l| !(l.is_finite() && *l > 0.0))
+        {
+            return Err(FollowerError::BadSpeedLimit { joint });
         }
         if let Some(joint) = q0.iter().position(|x| !x.is_finite()) {
             return Err(FollowerError::BadStart { joint });
@@ -401,10 +408,11 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
             // Cut the current segment if its nominal end time has passed.
             // The last segment is never cut: the path's end is where the parameter gets to.
             let k = self.path.segment_at(self.s);
-            if let Some(&tk) = self.turn_times.get(k) {
-                if k + 1 < self.turn_times.len() && t >= tk - 1e-9 * self.config.dt {
-                    self.path.cut(k, self.s);
-                }
+            if let Some(&tk) = self.turn_times.get(k)
+                && k + 1 < self.turn_times.len()
+                && t >= tk - 1e-9 * self.config.dt
+            {
+                self.path.cut(k, self.s);
             }
         }
         let (pose, jac) = self.arm.fk_jacobian(&self.q);
@@ -430,7 +438,15 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         }
     }
 
-    fn sample(&self, st: &State<N>, dq: [f64; N], damping: f64, path_rate: f64, b: Option<f64>, events: Events) -> Sample<N> {
+    fn sample(
+        &self,
+        st: &State<N>,
+        dq: [f64; N],
+        damping: f64,
+        path_rate: f64,
+        b: Option<f64>,
+        events: Events,
+    ) -> Sample<N> {
         let v = strategy::j_mul(&st.jac, &dq);
         Sample {
             t: st.t,
@@ -459,11 +475,11 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         let mut clamped = false;
         if self.config.joint_limits {
             for (qi, lim) in q.iter_mut().zip(&self.limits) {
-                if let Some(l) = lim {
-                    if !l.contains(*qi) {
-                        *qi = qi.clamp(l.lower, l.upper);
-                        clamped = true;
-                    }
+                if let Some(l) = lim
+                    && !l.contains(*qi)
+                {
+                    *qi = qi.clamp(l.lower, l.upper);
+                    clamped = true;
                 }
             }
         }
@@ -491,7 +507,10 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         let finish = |this: &mut Self, st: &State<N>, outcome: Outcome| {
             this.done = Some(outcome);
             let rate = if this.consistent() { 0.0 } else { 1.0 };
-            (this.sample(st, zero, 0.0, rate, None, Events::default()), Some(outcome))
+            (
+                this.sample(st, zero, 0.0, rate, None, Events::default()),
+                Some(outcome),
+            )
         };
         if let Some(outcome) = self.done {
             return finish(self, &st, outcome);
@@ -524,7 +543,11 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
                 }
                 let mut events = Events::default();
                 if let Some(lim) = &self.config.speed_limits {
-                    let ratio = dq.iter().zip(lim).map(|(v, l)| v.abs() / l).fold(0.0, f64::max);
+                    let ratio = dq
+                        .iter()
+                        .zip(lim)
+                        .map(|(v, l)| v.abs() / l)
+                        .fold(0.0, f64::max);
                     if ratio > 1.0 {
                         dq = dq.map(|v| v / ratio);
                         events.speed_scaled = true;
@@ -542,7 +565,11 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         }
     }
 
-    fn time_driven_rates(&self, st: &State<N>, x: &[f64; 6]) -> Result<strategy::Rates<N>, RateError> {
+    fn time_driven_rates(
+        &self,
+        st: &State<N>,
+        x: &[f64; 6],
+    ) -> Result<strategy::Rates<N>, RateError> {
         match self.strategy {
             Strategy::PseudoInverse => Ok(strategy::Rates {
                 dq: st.lq.pinv(x)?,
@@ -577,7 +604,13 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         x: &[f64; 6],
     ) -> (Sample<N>, Option<Outcome>) {
         let dt = self.config.dt;
-        let r = strategy::consistent_rates(params, &st.jac, &st.lq, x, self.config.speed_limits.as_ref());
+        let r = strategy::consistent_rates(
+            params,
+            &st.jac,
+            &st.lq,
+            x,
+            self.config.speed_limits.as_ref(),
+        );
         if !(r.dq.iter().all(|v| v.is_finite()) && r.ds.is_finite()) {
             self.done = Some(Outcome::NonFinite { t: st.t });
             let sample = self.sample(st, [0.0; N], 0.0, 0.0, None, Events::default());
@@ -594,10 +627,12 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         }
         let control = params.step_control;
         let scale = control.map_or(0.0, |c| c.length_scale);
-        let measure = |ep: &[f64; 3], eo: &[f64; 3]| rotation::norm3(ep) + scale * rotation::norm3(eo);
+        let measure =
+            |ep: &[f64; 3], eo: &[f64; 3]| rotation::norm3(ep) + scale * rotation::norm3(eo);
         let e0 = measure(&st.ep, &st.eo);
         let tw = st.point.twist();
-        let speed = rotation::norm3(&[tw[0], tw[1], tw[2]]) + scale * rotation::norm3(&[tw[3], tw[4], tw[5]]);
+        let speed = rotation::norm3(&[tw[0], tw[1], tw[2]])
+            + scale * rotation::norm3(&[tw[3], tw[4], tw[5]]);
         let gain = match self.config.feedback {
             Feedback::OpenLoop => 0.0,
             Feedback::ClosedLoop { gain } => gain,
@@ -619,7 +654,12 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
             }
             let pose = self.arm.fk(&q_new);
             let point = self.path.sample(s_new);
-            let (ep, eo) = rotation::pose_error(&point.position, &point.rotation, &pose.translation, &pose.rotation);
+            let (ep, eo) = rotation::pose_error(
+                &point.position,
+                &point.rotation,
+                &pose.translation,
+                &pose.rotation,
+            );
             let predicted = e0 * (1.0 - gain * ds_step).max(0.0);
             let allowed = c.tolerance.max(predicted + c.growth * speed * ds_step);
             if measure(&ep, &eo) <= allowed {
@@ -642,7 +682,11 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
     /// Runs to the end (path completed, time budget, or failure) and returns the log.
     pub fn run(mut self) -> Run<N> {
         let cycles = (self.budget / self.config.dt).ceil();
-        let capacity = if cycles.is_finite() && cycles < 1e7 { cycles as usize + 2 } else { 0 };
+        let capacity = if cycles.is_finite() && cycles < 1e7 {
+            cycles as usize + 2
+        } else {
+            0
+        };
         let mut samples = Vec::with_capacity(capacity);
         loop {
             let (sample, outcome) = self.step();
@@ -661,14 +705,17 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
 }
 
 /// Checks the strategy's and the feedback's parameters.
-fn check_parameters<const N: usize>(strategy: &Strategy, config: &FollowerConfig<N>) -> Result<(), FollowerError> {
+fn check_parameters<const N: usize>(
+    strategy: &Strategy,
+    config: &FollowerConfig<N>,
+) -> Result<(), FollowerError> {
     let ok = |x: f64| x.is_finite() && x >= 0.0;
-    if let Feedback::ClosedLoop { gain } = config.feedback {
-        if !ok(gain) {
-            return Err(FollowerError::BadParameter("gain"));
-        }
+    if let Feedback::ClosedLoop { gain } = config.feedback
+        && !ok(gain)
+    {
+        return Err(FollowerError::BadParameter("gain"));
     }
-    if !(config.blow_up_speed > 0.0) {
+    if config.blow_up_speed.is_nan() || config.blow_up_speed <= 0.0 {
         return Err(FollowerError::BadParameter("blow_up_speed"));
     }
     match strategy {
@@ -680,12 +727,13 @@ fn check_parameters<const N: usize>(strategy: &Strategy, config: &FollowerConfig
         Strategy::Consistent(p)
             if ok(p.dq_max)
                 && p.dq_max > 0.0
-                && p
-                    .step_control
+                && p.step_control
                     .is_none_or(|c| ok(c.tolerance) && ok(c.growth) && ok(c.length_scale)) =>
         {
             Ok(())
         }
-        Strategy::Consistent(_) => Err(FollowerError::BadParameter("consistent dq_max / tolerances")),
+        Strategy::Consistent(_) => Err(FollowerError::BadParameter(
+            "consistent dq_max / tolerances",
+        )),
     }
 }

@@ -28,13 +28,17 @@ pub mod strategy;
 
 pub use dual::Dual;
 pub use experiment::{
-    Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS, StrategyRun, Summary,
-    experiment_path, jaco2_home, run_experiment_4_2, singular_class,
+    Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS,
+    StrategyRun, Summary, experiment_path, jaco2_home, run_experiment_4_2, singular_class,
 };
-pub use follower::{Events, Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Sample, Turns};
+pub use follower::{
+    Events, Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Sample, Turns,
+};
 pub use path::{LinePath, PathError, PathPoint, Segment};
 pub use sigma::{Lq, SigmaMin, SingularJjt, sigma_min};
-pub use strategy::{Consistent, Cost, Dls, RateError, Redundancy, StepControl, Strategy, TimeScaling};
+pub use strategy::{
+    Consistent, Cost, Dls, RateError, Redundancy, StepControl, Strategy, TimeScaling,
+};
 
 use nalgebra::Vector3;
 
@@ -53,7 +57,7 @@ use crate::table::JointKind;
 /// ```ignore
 /// impl JacobianDerivatives<N> for Arm {
 ///     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
-///         dual::jacobian_derivatives_with(q, |qd| Arm::jacobian(qd))
+///         dual::jacobian_derivatives_with(q, Arm::jacobian)
 ///     }
 /// }
 /// ```
@@ -67,19 +71,19 @@ pub trait JacobianDerivatives<const N: usize>: Kinematics<N> {
 
 impl JacobianDerivatives<7> for Jaco2 {
     fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, |qd| Jaco2::jacobian(qd))
+        dual::jacobian_derivatives_with(q, Jaco2::jacobian)
     }
 }
 
 impl JacobianDerivatives<7> for Panda {
     fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, |qd| Panda::jacobian(qd))
+        dual::jacobian_derivatives_with(q, Panda::jacobian)
     }
 }
 
 impl JacobianDerivatives<6> for Puma560 {
     fn jacobian_derivatives(&self, q: &[f64; 6]) -> (Jacobian<f64, 6>, [Jacobian<f64, 6>; 6]) {
-        dual::jacobian_derivatives_with(q, |qd| Puma560::jacobian(qd))
+        dual::jacobian_derivatives_with(q, Puma560::jacobian)
     }
 }
 
@@ -112,12 +116,22 @@ impl<const N: usize> JacobianDerivatives<N> for Chain<N> {
             let (o_k, z_k) = axes[k];
             let revolute_k = kinds[k] == JointKind::Revolute;
             // Motion of a point x and of a direction d under joint k.
-            let dpoint = |x: &Vector3<f64>| if revolute_k { z_k.cross(&(x - o_k)) } else { z_k };
+            let dpoint = |x: &Vector3<f64>| {
+                if revolute_k {
+                    z_k.cross(&(x - o_k))
+                } else {
+                    z_k
+                }
+            };
             let ddir = |d: &Vector3<f64>| if revolute_k { z_k.cross(d) } else { zero };
             let dp = dpoint(&p);
             for j in 0..N {
                 let (o_j, z_j) = axes[j];
-                let (dz, d_o) = if k < j { (ddir(&z_j), dpoint(&o_j)) } else { (zero, zero) };
+                let (dz, d_o) = if k < j {
+                    (ddir(&z_j), dpoint(&o_j))
+                } else {
+                    (zero, zero)
+                };
                 let dcol = match kinds[j] {
                     JointKind::Revolute => (dz.cross(&(p - o_j)) + z_j.cross(&(dp - d_o)), dz),
                     JointKind::Prismatic => (dz, zero),

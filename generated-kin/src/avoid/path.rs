@@ -103,7 +103,10 @@ impl LinePath {
         for (index, s) in segments.iter().enumerate() {
             let ok = s.duration.is_finite()
                 && s.duration > 0.0
-                && s.velocity.iter().chain(&s.angular_velocity).all(|x| x.is_finite());
+                && s.velocity
+                    .iter()
+                    .chain(&s.angular_velocity)
+                    .all(|x| x.is_finite());
             if !ok {
                 return Err(PathError::BadSegment { index });
             }
@@ -202,7 +205,7 @@ impl LinePath {
     /// are zero.
     pub fn sample(&self, s: f64) -> PathPoint {
         let total = self.duration();
-        let past_end = !(s < total);
+        let past_end = s.is_nan() || s >= total;
         let s = if s.is_nan() { 0.0 } else { s.clamp(0.0, total) };
         let k = self.segment_at(s);
         let (Some(seg), Some(&(s0, p0, r0))) = (self.segments.get(k), self.starts.get(k)) else {
@@ -279,7 +282,8 @@ impl LinePath {
     /// Recomputes the start parameters and poses of segments after `from`.
     fn recompute_starts(&mut self, from: usize) {
         for k in from + 1..self.segments.len() {
-            let (Some(&(s0, p0, r0)), Some(seg)) = (self.starts.get(k - 1), self.segments.get(k - 1))
+            let (Some(&(s0, p0, r0)), Some(seg)) =
+                (self.starts.get(k - 1), self.segments.get(k - 1))
             else {
                 return;
             };

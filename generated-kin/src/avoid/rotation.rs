@@ -7,13 +7,17 @@ pub(crate) type Mat3 = [[f64; 3]; 3];
 /// `a * b`.
 #[inline]
 pub(crate) fn mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    core::array::from_fn(|r| core::array::from_fn(|c| a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c]))
+    core::array::from_fn(|r| {
+        core::array::from_fn(|c| a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c])
+    })
 }
 
 /// `a * b^T`.
 #[inline]
 pub(crate) fn mul_transpose(a: &Mat3, b: &Mat3) -> Mat3 {
-    core::array::from_fn(|r| core::array::from_fn(|c| a[r][0] * b[c][0] + a[r][1] * b[c][1] + a[r][2] * b[c][2]))
+    core::array::from_fn(|r| {
+        core::array::from_fn(|c| a[r][0] * b[c][0] + a[r][1] * b[c][1] + a[r][2] * b[c][2])
+    })
 }
 
 /// The rotation `exp([w]x)` (Rodrigues), `w` a rotation vector (axis times angle, radians).
@@ -29,9 +33,21 @@ pub(crate) fn exp(w: &[f64; 3]) -> Mat3 {
     };
     let [x, y, z] = *w;
     [
-        [1.0 - b * (y * y + z * z), b * x * y - a * z, b * x * z + a * y],
-        [b * x * y + a * z, 1.0 - b * (x * x + z * z), b * y * z - a * x],
-        [b * x * z - a * y, b * y * z + a * x, 1.0 - b * (x * x + y * y)],
+        [
+            1.0 - b * (y * y + z * z),
+            b * x * y - a * z,
+            b * x * z + a * y,
+        ],
+        [
+            b * x * y + a * z,
+            1.0 - b * (x * x + z * z),
+            b * y * z - a * x,
+        ],
+        [
+            b * x * z - a * y,
+            b * y * z + a * x,
+            1.0 - b * (x * x + y * y),
+        ],
     ]
 }
 

@@ -22,6 +22,10 @@
 //! Everything is fixed-size (arrays on the stack); nothing allocates. `N >= 6` is required
 //! (checked at compile time).
 
+// Index loops mirror the formulas (triangular solves, Householder steps); `!(x > t)` is the
+// NaN-safe form of the tests (true for NaN).
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::pose::Jacobian;
 
 /// `|l_kk| <= PINV_RCOND * max |l_ii|` makes [`Lq::pinv`] refuse: `J J^T` is numerically
@@ -362,7 +366,11 @@ impl<const N: usize> Lq<N> {
             let mut y = [0.0; 6];
             for i in (0..6).rev() {
                 let acc: f64 = (i + 1..6).map(|j| l[j][i] * y[j]).sum();
-                let b = if (acc > 0.0) != (flip && i % 2 == 0) { -1.0 } else { 1.0 };
+                let b = if (acc > 0.0) != (flip && i % 2 == 0) {
+                    -1.0
+                } else {
+                    1.0
+                };
                 y[i] = (b - acc) / piv[i];
             }
             y
@@ -378,15 +386,53 @@ impl<const N: usize> Lq<N> {
         if !orthonormalize(&mut x) {
             return fallback;
         }
+        let (lambda, u, iterations) = self.ritz_block(solve, x, true, tiny * tiny);
+        SigmaMin {
+            sigma: lambda.max(0.0).sqrt(),
+            u,
+            iterations,
+        }
+    }
+
+    /// The largest singular value of `J` and its left singular vector, by block power
+    /// iteration on `L L^T` with Rayleigh-Ritz (as [`Lq::sigma_min`]; used by the
+    /// inverse-condition-number cost).
+    pub fn sigma_max(&self) -> (f64, [f64; 6]) {
+        // Start from the three rows of L with the largest norms.
+        let mut rows = [0usize, 1, 2, 3, 4, 5];
+        let norms: [f64; 6] = core::array::from_fn(|r| self.l[r].iter().map(|x| x * x).sum());
+        rows.sort_by(|&a, &b| norms[b].total_cmp(&norms[a]));
+        let mut x = [[0.0; 6]; 3];
+        for (xi, &r) in x.iter_mut().zip(&rows) {
+            xi[r] = 1.0;
+        }
+        let apply = |v: &[f64; 6]| self.lmul(&self.lt(v));
+        let (lambda, u, _) = self.ritz_block(apply, x, false, 0.0);
+        (lambda.max(0.0).sqrt(), u)
+    }
+
+    /// Subspace iteration with a block of three vectors: `Y = apply(X)`, orthonormalise,
+    /// Rayleigh-Ritz with `B = (L^T Y)^T (L^T Y)`; returns the smallest (or largest) Ritz
+    /// value as `|L^T u|^2`, its vector and the iterations, stopping when the value changes
+    /// by less than `1e-15` relative (`floor` absolute) or after 100 iterations.
+    fn ritz_block(
+        &self,
+        apply: impl Fn(&[f64; 6]) -> [f64; 6],
+        mut x: [[f64; 6]; 3],
+        smallest: bool,
+        floor: f64,
+    ) -> (f64, [f64; 6], usize) {
+        if !orthonormalize(&mut x) {
+            return (0.0, [1.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0);
+        }
         let mut lambda = f64::INFINITY;
         let mut u = x[0];
         let mut iterations = 0;
         for _ in 0..100 {
-            let mut y = [solve(&x[0]), solve(&x[1]), solve(&x[2])];
+            let mut y = [apply(&x[0]), apply(&x[1]), apply(&x[2])];
             if !orthonormalize(&mut y) {
                 break;
             }
-            // Rayleigh-Ritz: B = (L^T Y)^T (L^T Y), 3x3; its eigenvectors rotate the block.
             let w = [self.lt(&y[0]), self.lt(&y[1]), self.lt(&y[2])];
             let mut b = [[0.0; 3]; 3];
             for i in 0..3 {
@@ -396,14 +442,20 @@ impl<const N: usize> Lq<N> {
             }
             let (vals, vecs) = jacobi3(b);
             let mut order = [0, 1, 2];
-            order.sort_by(|&a, &c| vals[a].total_cmp(&vals[c]));
+            order.sort_by(|&a, &c| {
+                if smallest {
+                    vals[a].total_cmp(&vals[c])
+                } else {
+                    vals[c].total_cmp(&vals[a])
+                }
+            });
             x = order.map(|c| core::array::from_fn(|k| (0..3).map(|i| y[i][k] * vecs[i][c]).sum()));
             if !normalize(&mut x[0]) {
                 break;
             }
             iterations += 1;
             let next = norm2(&self.lt(&x[0]));
-            let done = (lambda - next).abs() <= 1e-15 * next.max(tiny * tiny);
+            let done = (lambda - next).abs() <= 1e-15 * next.max(floor);
             lambda = next;
             u = x[0];
             if done {
@@ -413,44 +465,7 @@ impl<const N: usize> Lq<N> {
         if !lambda.is_finite() {
             lambda = norm2(&self.lt(&u));
         }
-        SigmaMin {
-            sigma: lambda.max(0.0).sqrt(),
-            u,
-            iterations,
-        }
-    }
-
-    /// The largest singular value of `J`, by power iteration on `L L^T` (relative accuracy
-    /// ~1e-12; used only by the inverse-condition-number cost).
-    pub fn sigma_max(&self) -> (f64, [f64; 6]) {
-        // Start from the row of L with the largest norm: never orthogonal to the top vector
-        // unless L is zero.
-        let mut best = 0;
-        let mut best_norm = -1.0;
-        for r in 0..6 {
-            let n: f64 = self.l[r].iter().map(|x| x * x).sum();
-            if n > best_norm {
-                best_norm = n;
-                best = r;
-            }
-        }
-        let mut x = [0.0; 6];
-        x[best] = 1.0;
-        let mut lambda = 0.0;
-        for _ in 0..200 {
-            let mut y = self.lmul(&self.lt(&x));
-            if !normalize(&mut y) {
-                return (0.0, x);
-            }
-            x = y;
-            let next = norm2(&self.lt(&x));
-            let done = (next - lambda).abs() <= 1e-14 * next;
-            lambda = next;
-            if done {
-                break;
-            }
-        }
-        (lambda.max(0.0).sqrt(), x)
+        (lambda, u, iterations)
     }
 }
 

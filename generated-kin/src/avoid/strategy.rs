@@ -196,7 +196,9 @@ impl Strategy {
 
     /// The strategy called `name` ([`Strategy::name`]) with default parameters.
     pub fn from_name(name: &str) -> Option<Strategy> {
-        Strategy::all_default().into_iter().find(|s| s.name() == name)
+        Strategy::all_default()
+            .into_iter()
+            .find(|s| s.name() == name)
     }
 
     /// Whether it needs `dJ/dq` ([`super::JacobianDerivatives`]).

@@ -356,7 +356,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
     /// The closed-form candidates at `theta3` (the joint value `q3`; `sc3` the sine and cosine
     /// of `theta3 + offset3`) for the branches whose bit (`1 << Branch::index`) is set in
     /// `mask`, written to `out`; returns how many. `reference` (D-H angles `theta`, offsets
-    /// included) fills degenerate angles.
+    /// included) fills degenerate angles. With `prune`, candidates that cannot be feasible are
+    /// skipped early: inexact ones, and those with joint 2 or 4 outside its limits.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn candidates(
         &self,
         p: &Prepared,
@@ -364,6 +366,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         sc3: (f64, f64),
         mask: u8,
         reference_theta: Option<&[f64; 7]>,
+        prune: bool,
         out: &mut [Candidate; 8],
     ) -> usize {
         let g = &self.geom;
@@ -378,6 +381,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             }
             let (s4, c4) = (elbow.value() * p.s4, p.c4);
             let th4 = elbow.value() * p.th4;
+            if prune && !self.joint_fits(3, th4) {
+                continue;
+            }
             // u: shoulder to wrist centre in frame 2.
             let u = [
                 g.d4 * s3 + g.d5 * c3 * s4,
@@ -387,6 +393,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             let rho2 = u[0] * u[0] + u[2] * u[2];
             let disc = rho2 - w[2] * w[2];
             let shoulder_reaches = disc >= 0.0;
+            if prune && !(shoulder_reaches && p.elbow_reaches) {
+                continue;
+            }
             let root = disc.max(0.0).sqrt();
             let elbow_deficit = if p.elbow_reaches { 0.0 } else { 1.0 };
             for shoulder in [Sign::Plus, Sign::Minus] {
@@ -407,6 +416,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                     reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
                 };
                 let th2 = s2.atan2(c2);
+                if prune && !self.joint_fits(1, th2) {
+                    continue;
+                }
                 // theta1: [w_x, w_y] = Rz(theta1) [a, -uy].
                 let sy = a * w[1] + u[1] * w[0];
                 let cx = a * w[0] - u[1] * w[1];
@@ -528,6 +540,12 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         (q, violation)
     }
 
+    /// Whether the D-H angle `theta` of joint `i` has a representative in its limits.
+    #[inline]
+    fn joint_fits(&self, i: usize, theta: f64) -> bool {
+        angle_in_limits(theta - self.geom.offsets[i], self.limits[i], None).is_some()
+    }
+
     /// The offset of joint 3 (`theta3 = q3 + offset3`).
     pub(crate) fn offset3(&self) -> f64 {
         self.geom.offsets[2]
@@ -606,7 +624,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let ref_theta = reference.map(|r| self.theta_of(r));
         let mut cands = [Candidate::EMPTY; 8];
         let sc3 = (theta3 + self.geom.offsets[2]).sin_cos();
-        let n = self.candidates(&p, theta3, sc3, 0xff, ref_theta.as_ref(), &mut cands);
+        let n = self.candidates(&p, theta3, sc3, 0xff, ref_theta.as_ref(), false, &mut cands);
         let mut out = AnalyticSolutions {
             items: [EMPTY_SOLUTION; 8],
             len: 0,

@@ -110,7 +110,10 @@ impl<const N: usize> fmt::Display for IkError<N> {
                 write!(f, "invalid solver parameter {name} = {value}")
             }
             IkError::UnsupportedArm { reason } => {
-                write!(f, "the analytic solver does not apply to this arm: {reason}")
+                write!(
+                    f,
+                    "the analytic solver does not apply to this arm: {reason}"
+                )
             }
             IkError::Unreachable { closest } => {
                 write!(f, "the target pose is out of reach")?;

@@ -126,9 +126,16 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
         // Several representatives fit: the one nearest the reference (or x itself).
         let target = reference.unwrap_or(x);
         let near = target + wrap_angle(x - target);
-        return Some(near.clamp(lim.lower, lim.upper)).filter(|v| {
-            // The clamped value must still be the same angle.
-            wrap_angle(v - x).abs() <= LIMIT_SLACK
+        let mut best: Option<f64> = None;
+        for v in [near, near - TAU, near + TAU] {
+            if lim.contains(v) && best.is_none_or(|b| (v - target).abs() < (b - target).abs()) {
+                best = Some(v);
+            }
+        }
+        return best.or_else(|| {
+            // Only by rounding outside: clamp.
+            let v = near.clamp(lim.lower, lim.upper);
+            (wrap_angle(v - x).abs() <= LIMIT_SLACK).then_some(v)
         });
     }
     if lim.contains(x) {
@@ -192,5 +199,16 @@ mod tests {
         assert!((r - (0.1 + 2.0 * TAU)).abs() < 1e-12);
         assert!((project_into_limits(0.5, lim) - 49f64.to_radians()).abs() < 1e-12);
         assert!((project_into_limits(-0.5, lim) - 311f64.to_radians()).abs() < 1e-12);
+        // Limits wider than a turn: the in-limit representative nearest the reference.
+        let wide = Some(JointLimits {
+            lower: (-200f64).to_radians(),
+            upper: 200f64.to_radians(),
+        });
+        let r = angle_in_limits(240f64.to_radians(), wide, Some(250f64.to_radians()));
+        assert!((r.unwrap_or(0.0) - (-120f64).to_radians()).abs() < 1e-12);
+        let r = angle_in_limits(190f64.to_radians(), wide, Some(170f64.to_radians()));
+        assert!((r.unwrap_or(0.0) - 190f64.to_radians()).abs() < 1e-12);
+        let r = angle_in_limits(190f64.to_radians(), wide, Some(-170f64.to_radians()));
+        assert!((r.unwrap_or(0.0) - (-170f64).to_radians()).abs() < 1e-12);
     }
 }

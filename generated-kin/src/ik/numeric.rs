@@ -117,7 +117,8 @@ fn null_space_phi<K: Kinematics<N>, const N: usize>(
                 let (mut qp, mut qm) = (*q, *q);
                 qp[i] += step;
                 qm[i] -= step;
-                phi[i] = gain * (manipulability(kin, &qp) - manipulability(kin, &qm)) / (2.0 * step);
+                phi[i] =
+                    gain * (manipulability(kin, &qp) - manipulability(kin, &qm)) / (2.0 * step);
             }
             Some(phi)
         }
@@ -347,7 +348,8 @@ pub fn solve_lm<K: Kinematics<N>, const N: usize>(
             if !dq.amax().is_finite() {
                 break;
             }
-            let q_new: [f64; N] = core::array::from_fn(|i| project_into_limits(q[i] + dq[i], limits[i]));
+            let q_new: [f64; N] =
+                core::array::from_fn(|i| project_into_limits(q[i] + dq[i], limits[i]));
             let (pose_new, jac_new) = kin.fk_jacobian(&q_new);
             let e_new = pose_error(&target, &pose_new);
             let err2_new = squared(&e_new);

@@ -71,7 +71,11 @@ impl Branch {
 
     const fn from_bits(i: usize) -> Branch {
         const fn s(i: usize, bit: usize) -> Sign {
-            if i & bit == 0 { Sign::Plus } else { Sign::Minus }
+            if i & bit == 0 {
+                Sign::Plus
+            } else {
+                Sign::Minus
+            }
         }
         Branch {
             elbow: s(i, 4),

@@ -200,6 +200,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 (s3, c3),
                 mask,
                 self.reference_theta.as_ref(),
+                // Before anything is feasible the infeasible candidates are needed for the
+                // error's closest candidate; afterwards they are skipped early.
+                self.best.is_some(),
                 &mut self.buf,
             );
             self.samples += 1;
@@ -233,7 +236,15 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
 
     /// Layer 0 over `[lo, hi]`, densified while nothing is feasible. Returns the spacing of
     /// the last grid.
-    fn coarse(&mut self, lo: f64, hi: f64, periodic: bool, n: usize, densify: u32, mask: u8) -> f64 {
+    fn coarse(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        periodic: bool,
+        n: usize,
+        densify: u32,
+        mask: u8,
+    ) -> f64 {
         let mut count = n;
         let mut spacing = 0.0;
         for _ in 0..=densify {
@@ -321,8 +332,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         };
         let prepared = self.prepare(target)?;
         let limits = self.limits();
-        let previous_mapped =
-            previous.map(|p| core::array::from_fn(|i| angle_in_limits(p[i], limits[i], None).unwrap_or(p[i])));
+        let previous_mapped = previous.map(|p| {
+            core::array::from_fn(|i| angle_in_limits(p[i], limits[i], None).unwrap_or(p[i]))
+        });
         let mut s = Search {
             ik: self,
             cost,
@@ -396,9 +408,12 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             return IkError::Unreachable { closest: None };
         };
         let (q, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
-        let sol = self
-            .ik
-            .evaluate(&self.prepared.target, q, Some(c.candidate.branch), self.samples);
+        let sol = self.ik.evaluate(
+            &self.prepared.target,
+            q,
+            Some(c.candidate.branch),
+            self.samples,
+        );
         if c.in_reach {
             IkError::NoSolutionInLimits { closest: Some(sol) }
         } else {
