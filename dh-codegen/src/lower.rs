@@ -88,14 +88,16 @@ pub enum Stmt {
         /// Its value.
         expr: Expr,
     },
-    /// `let (names[sin], names[cos]) = arg.sin_cos();` (either may be unused: `None`).
+    /// `let ([names[sin[0]], ..], [names[cos[0]], ..]) = sin_cos_array([args[0], ..]);`:
+    /// the sines and cosines of several angles at once (one angle: a plain `sin_cos`). Either
+    /// of a pair may be unused (`None`).
     SinCos {
-        /// The sine's temporary.
-        sin: Option<usize>,
-        /// The cosine's temporary.
-        cos: Option<usize>,
-        /// The angle.
-        arg: Expr,
+        /// The sines' temporaries.
+        sin: Vec<Option<usize>>,
+        /// The cosines' temporaries.
+        cos: Vec<Option<usize>>,
+        /// The angles.
+        args: Vec<Expr>,
     },
 }
 
@@ -154,6 +156,21 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
     let mut lowering = Lowering { g, shared, var_of: vec![None; n], names: Vec::new(), stmts: Vec::new() };
     let mut temps = 0usize;
     let mut emitted = std::collections::BTreeSet::new();
+    // Angles that depend on the inputs alone (a joint variable plus a constant, as D-H angles
+    // are) are computed together at the top, in one batched call.
+    let batch: Vec<ExprId> = angles.keys().copied().filter(|&a| angle_suffix(g, a).is_some()).collect();
+    if !batch.is_empty() {
+        let mut stmt = (Vec::new(), Vec::new(), Vec::new());
+        for &a in &batch {
+            emitted.insert(a);
+            let (sin, cos) = angles.get(&a).copied().unwrap_or_default();
+            let suffix = angle_suffix(g, a).unwrap_or_default();
+            stmt.0.push(sin.map(|s| lowering.define(s, format!("s{suffix}"))));
+            stmt.1.push(cos.map(|c| lowering.define(c, format!("c{suffix}"))));
+            stmt.2.push(lowering.expr(a));
+        }
+        lowering.stmts.push(Stmt::SinCos { sin: stmt.0, cos: stmt.1, args: stmt.2 });
+    }
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
             continue;
@@ -165,14 +182,12 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
                     continue;
                 }
                 let (sin, cos) = angles.get(&a).copied().unwrap_or_default();
-                let suffix = angle_suffix(g, a).unwrap_or_else(|| {
-                    temps += 1;
-                    format!("a{temps}")
-                });
+                temps += 1;
+                let suffix = format!("a{temps}");
                 let sin = sin.map(|s| lowering.define(s, format!("s{suffix}")));
                 let cos = cos.map(|c| lowering.define(c, format!("c{suffix}")));
                 let arg = lowering.expr(a);
-                lowering.stmts.push(Stmt::SinCos { sin, cos, arg });
+                lowering.stmts.push(Stmt::SinCos { sin: vec![sin], cos: vec![cos], args: vec![arg] });
             }
             Node::Const(_) | Node::Input(_) => {}
             _ if uses[i] >= 2 => {
@@ -285,7 +300,7 @@ impl Stmt {
     fn fma_count(&self) -> u32 {
         match self {
             Stmt::Let { expr, .. } => expr.fma_count(),
-            Stmt::SinCos { arg, .. } => arg.fma_count(),
+            Stmt::SinCos { args, .. } => args.iter().map(Expr::fma_count).sum(),
         }
     }
 }
@@ -297,13 +312,15 @@ impl Program {
         for stmt in &self.stmts {
             match stmt {
                 Stmt::Let { var, expr } => vars[*var] = eval_expr(expr, &vars, inputs),
-                Stmt::SinCos { sin, cos, arg } => {
-                    let (s, c) = eval_expr(arg, &vars, inputs).sin_cos();
-                    if let Some(v) = sin {
-                        vars[*v] = s;
-                    }
-                    if let Some(v) = cos {
-                        vars[*v] = c;
+                Stmt::SinCos { sin, cos, args } => {
+                    for ((s, c), arg) in sin.iter().zip(cos).zip(args) {
+                        let (sv, cv) = eval_expr(arg, &vars, inputs).sin_cos();
+                        if let Some(v) = s {
+                            vars[*v] = sv;
+                        }
+                        if let Some(v) = c {
+                            vars[*v] = cv;
+                        }
                     }
                 }
             }

@@ -471,12 +471,13 @@ impl fmt::Display for Report {
         writeln!(f, "det(J22) = {} (the wrist factor)", w.det_j22)?;
         writeln!(f)?;
 
+        writeln!(f, "Maximal (6x6) minors of Jw:")?;
+        write_minors(f, &w.full_minors)?;
         writeln!(
             f,
-            "Maximal (6x6) minors of Jw: det(J J^T) = det(Jw Jw^T) = {}",
+            "det(J J^T) = det(Jw Jw^T) = {} (Cauchy-Binet)",
             sum_of_squares(w.full_minors.iter())
         )?;
-        write_minors(f, &w.full_minors)?;
         writeln!(f)?;
 
         writeln!(f, "Factors:")?;

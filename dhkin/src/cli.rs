@@ -32,12 +32,17 @@ pub enum Command {
     Jacobian(EvalArgs),
     /// Print the Rust code that the `arm!` macro generates for a table, with operation counts.
     Emit(EmitArgs),
-    /// Print the singularity analysis derived for an arm: spherical wrist, the factored minors
-    /// of the wrist-centre Jacobian, det(J22), the factors and the singular conditions.
+    /// Print the singularity analysis derived for a table: minors, factors, conditions.
+    ///
+    /// Whether the arm has a spherical wrist, the factored minors of the wrist-centre
+    /// Jacobian, det(J22), the factors, the factor/minor table and the singular conditions with
+    /// their classes.
     #[command(after_long_help = DERIVE_FORMATS)]
     Derive(DeriveArgs),
-    /// The singularity report at configurations: every factor's value, the minors, det(J22),
-    /// det(J J^T), the smallest singular value of J (SVD) and the distance to each class.
+    /// The singularity report at configurations: factors, det(J J^T), classes near.
+    ///
+    /// Every factor's value, the minors, det(J22), det(J J^T), the smallest singular value of
+    /// J (from an SVD, for comparison), the distance to each class and the classes near.
     #[command(after_long_help = SINGULARITY_FORMATS)]
     Singularity(SingularityArgs),
 }

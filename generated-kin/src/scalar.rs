@@ -21,6 +21,17 @@ pub trait Scalar:
     fn sin_cos(self) -> (Self, Self);
     /// The square root.
     fn sqrt(self) -> Self;
+    /// `(sin, cos)` of every entry: the emitted code computes all joint angles in one call,
+    /// which types with SIMD kernels override (`f64` and `f32` use [`crate::trig`]).
+    #[inline(always)]
+    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let (mut s, mut c) = (x, x);
+        for i in 0..N {
+            (s[i], c[i]) = x[i].sin_cos();
+        }
+        (s, c)
+    }
+
     /// `self * a + b`; types with a fused instruction may round once.
     #[inline(always)]
     fn mul_add(self, a: Self, b: Self) -> Self {
@@ -29,7 +40,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_float {
-    ($t:ty) => {
+    ($t:ty, $batch:path) => {
         impl Scalar for $t {
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -38,6 +49,10 @@ macro_rules! impl_float {
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 <$t>::sin_cos(self)
+            }
+            #[inline(always)]
+            fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+                $batch(&x)
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
@@ -54,5 +69,5 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(f64);
-impl_float!(f32);
+impl_float!(f64, crate::trig::sin_cos_array);
+impl_float!(f32, crate::trig::sin_cos_array_f32);

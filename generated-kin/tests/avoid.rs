@@ -840,3 +840,117 @@ fn experiment_4_2_runs_and_its_summary_is_sane() {
     assert!(slowest < 0.1);
     println!("experiment 4.2 in {elapsed:?} (this build's profile)");
 }
+
+/// Not a check: prints experiment 4.2 under other settings, for `docs/avoidance.md`
+/// (`cargo test --release -p generated-kin --test avoid variants -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn variants_of_experiment_4_2() {
+    let print = |label: &str, cfg: &Experiment42Config| {
+        let t0 = std::time::Instant::now();
+        let exp = run_experiment_4_2(cfg).unwrap();
+        let dt = t0.elapsed();
+        println!("## {label} ({dt:?})");
+        for r in &exp.runs {
+            let s = &r.summary;
+            let slowest = r
+                .run
+                .samples
+                .iter()
+                .map(|x| x.path_rate)
+                .fold(f64::INFINITY, f64::min);
+            println!(
+                "{:<11} entry {:>5} class {:<8} blow-up {:>5} peak {:>9.3} (j{} t {:.2}) err {:.4} m {:.4} rad completed {} {:.2} s min-sigma {:.1e}@{:.2} slowest-rate {:.3} limits-hit {}",
+                s.strategy,
+                s.singular_entry_s.map_or("-".into(), |t| format!("{t:.2}")),
+                s.singular_class.map_or("-", |c| c.name()),
+                s.first_blow_up_s.map_or("-".into(), |t| format!("{t:.2}")),
+                s.peak_joint_speed_rad_s,
+                s.peak_joint + 1,
+                s.peak_joint_speed_t_s,
+                s.max_position_error_m,
+                s.max_orientation_error_rad,
+                s.completed,
+                s.duration_s,
+                s.min_sigma_min,
+                s.min_sigma_t_s,
+                slowest,
+                s.joint_limit_cycles,
+            );
+        }
+    };
+    let base = Experiment42Config::default();
+    print("paper setting: open loop, no speed limits", &base);
+    print(
+        "closed loop, gain 10/s",
+        &Experiment42Config {
+            feedback: Feedback::ClosedLoop { gain: 10.0 },
+            ..base.clone()
+        },
+    );
+    print(
+        "Kinova speed limits",
+        &Experiment42Config {
+            speed_limits: Some(KINOVA_SPEED_LIMITS),
+            ..base.clone()
+        },
+    );
+    print(
+        "no joint limits",
+        &Experiment42Config {
+            joint_limits: false,
+            ..base.clone()
+        },
+    );
+    let mut strategies = vec![];
+    for dq_max in [0.2, 0.3, 0.4, 0.5, 1.0] {
+        strategies.push(Strategy::Consistent(Consistent {
+            dq_max,
+            time_scaling: TimeScaling::ConstantJointSpeed,
+            ..Consistent::default()
+        }));
+    }
+    strategies.push(Strategy::Consistent(Consistent {
+        step_control: None,
+        ..Consistent::default()
+    }));
+    println!(
+        "consistent variants: ConstantJointSpeed dq_max 0.2, 0.3, 0.4, 0.5, 1.0; Nominal without step control"
+    );
+    print(
+        "consistent variants",
+        &Experiment42Config {
+            strategies,
+            ..base.clone()
+        },
+    );
+    let mut strategies = vec![];
+    for cost in [
+        Cost::InverseDet,
+        Cost::InverseSigmaMinSq,
+        Cost::InverseConditionNumber,
+    ] {
+        for alpha in [1e-4, 1e-2, 1.0] {
+            strategies.push(Strategy::Redundancy(Redundancy { cost, alpha }));
+        }
+    }
+    println!(
+        "redundancy variants: 1/det, 1/sigma^2, inverse condition number x alpha 1e-4, 1e-2, 1"
+    );
+    print(
+        "redundancy variants",
+        &Experiment42Config {
+            strategies,
+            ..base.clone()
+        },
+    );
+    let t0 = std::time::Instant::now();
+    let n = 20;
+    for _ in 0..n {
+        std::hint::black_box(run_experiment_4_2(&base).unwrap());
+    }
+    println!(
+        "one run of the whole experiment (4 strategies): {:?}",
+        t0.elapsed() / n
+    );
+}

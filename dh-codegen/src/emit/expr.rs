@@ -23,7 +23,7 @@ fn stmt(p: &Program, s: &Stmt) -> TokenStream {
             let e = expr(p, e, 0);
             quote! { let #name = #e; }
         }
-        Stmt::SinCos { sin, cos, arg } => {
+        Stmt::SinCos { sin, cos, args } => {
             let pat = |v: &Option<usize>| match v {
                 Some(v) => {
                     let n = local(&p.names[*v]);
@@ -31,9 +31,14 @@ fn stmt(p: &Program, s: &Stmt) -> TokenStream {
                 }
                 None => quote! { _ },
             };
-            let (s, c) = (pat(sin), pat(cos));
-            let arg = expr(p, arg, 2);
-            quote! { let (#s, #c) = ::generated_kin::Scalar::sin_cos(#arg); }
+            let (s, c): (Vec<_>, Vec<_>) = (sin.iter().map(pat).collect(), cos.iter().map(pat).collect());
+            let args: Vec<_> = args.iter().map(|a| expr(p, a, 0)).collect();
+            match (s.as_slice(), c.as_slice(), args.as_slice()) {
+                ([s], [c], [arg]) => quote! { let (#s, #c) = ::generated_kin::Scalar::sin_cos(#arg); },
+                _ => quote! {
+                    let ([#(#s),*], [#(#c),*]) = ::generated_kin::Scalar::sin_cos_array([#(#args),*]);
+                },
+            }
         }
     }
 }

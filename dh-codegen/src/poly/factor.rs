@@ -18,8 +18,8 @@
 
 use super::display::name_key;
 use super::gcd::{as_monomial, content_in, gcd};
-use super::halfangle::half_angle_split;
-use super::{Monomial, Poly, PolyError, PolyResult, Rational, VarId, VarSet};
+use super::halfangle::{HalfAngle, half_angle_split};
+use super::{Monomial, Poly, PolyError, PolyResult, Rational, VarId, VarSet, modp};
 use std::collections::BTreeSet;
 
 /// `constant * product(factor^multiplicity)`, equal to the factored polynomial modulo
@@ -91,26 +91,27 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
             continue;
         }
         // All joints at once (factors mixing joints hide through each), then one at a time
-        // (smaller substitutions, when the joint pieces are too many or too large together).
+        // (smaller substitutions, when the joint pieces are too many or too large together),
+        // unless the first attempt proved the piece irreducible.
         let cosines: Vec<VarId> = q
             .variables()
             .into_iter()
             .filter(|&c| vars.sin_of_cos(c).is_some())
             .collect();
-        let mut split = None;
+        let mut found = HalfAngle::Unknown;
         if q.total_degree() >= 2 && !cosines.is_empty() {
-            split = half_angle_split(&q, &cosines, vars, &mut s)?;
+            found = half_angle_split(&q, &cosines, vars, &mut s)?;
             if cosines.len() > 1 {
                 for c in &cosines {
-                    if split.is_some() {
+                    if !matches!(found, HalfAngle::Unknown) {
                         break;
                     }
-                    split = half_angle_split(&q, &[*c], vars, &mut s)?;
+                    found = half_angle_split(&q, &[*c], vars, &mut s)?;
                 }
             }
         }
-        match split {
-            Some((k, parts)) => {
+        match found {
+            HalfAngle::Split(k, parts) => {
                 f.constant = f.constant.checked_mul(k.checked_pow(e)?)?;
                 for part in parts {
                     let fp = factor_core(&part, &mut s)?;
@@ -123,7 +124,7 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
                     );
                 }
             }
-            None => out.push((q, e)),
+            HalfAngle::Irreducible | HalfAngle::Unknown => out.push((q, e)),
         }
     }
     f.factors = merge(out);
@@ -475,6 +476,8 @@ fn linear_search(q: &Poly, x: VarId, s: &mut Search) -> PolyResult<Option<Poly>>
     let ia = int_divisors(fa.constant);
     let ib = int_divisors(fb.constant);
     let xp = Poly::var(x);
+    // Image of q in F_p[x]: a candidate whose root there is not a root of q cannot divide it.
+    let q_img = modp::image(q, x, 0);
     for (a, sa) in &da {
         for &alpha in &ia {
             let ax = a
@@ -498,6 +501,13 @@ fn linear_search(q: &Poly, x: VarId, s: &mut Search) -> PolyResult<Option<Poly>>
                         let Some(f) = soft(ax.checked_add(&bt))? else {
                             continue;
                         };
+                        if let (Some(qi), Some(r)) = (
+                            &q_img,
+                            modp::image(&f, x, 0).as_deref().and_then(modp::linear_root),
+                        ) && modp::eval(qi, r) != 0
+                        {
+                            continue;
+                        }
                         if let Some(Some(_)) = soft(q.div_exact(&f))? {
                             return Ok(Some(f));
                         }
@@ -1208,7 +1218,7 @@ mod scratch {
                 f.factors.len(),
                 t.elapsed()
             );
-            continue;
+            if nterms > 150 { continue; }
             let q = p
                 .checked_mul(&p.substitute(ids[8], &Poly::var(ids[9])).unwrap())
                 .unwrap()

@@ -1,7 +1,7 @@
 //! Multivariate GCD over the rationals: recursive content / primitive part with a primitive
 //! pseudo-remainder sequence in one main variable at a time.
 
-use super::{Monomial, Poly, PolyResult, Rational, VarId};
+use super::{Monomial, Poly, PolyResult, VarId, modp};
 use std::collections::BTreeSet;
 
 /// The normalised GCD of `a` and `b` in `Q[variables]` (no trigonometric identity): coprime
@@ -137,75 +137,9 @@ fn pseudo_rem(a: &Poly, b: &Poly, x: VarId) -> PolyResult<Poly> {
     Ok(p.primitive_part()?.1)
 }
 
-/// A deterministic small integer for `v` (avoiding 0 and +-1, where polynomials vanish or
-/// collapse most often), varied by `salt`.
-pub(crate) fn sample_value(v: VarId, salt: usize) -> i128 {
-    const PRIMES: [i128; 12] = [2, 3, 5, 7, 11, 13, -2, -3, -5, -7, 17, 19];
-    PRIMES[(v.index() * 5 + salt * 7 + 3) % PRIMES.len()]
-}
-
-/// The image of `p` in `Q[x]` with every other variable replaced by `value(v)`, as dense
-/// coefficients (index = power); `None` on overflow.
-pub(crate) fn univariate_image(
-    p: &Poly,
-    x: VarId,
-    value: impl Fn(VarId) -> i128,
-) -> Option<Vec<Rational>> {
-    let mut out = vec![Rational::ZERO; p.degree_in(x) as usize + 1];
-    for (m, c) in p.terms() {
-        let mut t = c;
-        for (v, e) in m.exponents() {
-            if v != x {
-                t = t
-                    .checked_mul(Rational::from_i128(value(v)).ok()?.checked_pow(e).ok()?)
-                    .ok()?;
-            }
-        }
-        let k = m.degree(x) as usize;
-        out[k] = out[k].checked_add(t).ok()?;
-    }
-    while out.len() > 1 && out.last().is_some_and(|c| c.is_zero()) {
-        out.pop();
-    }
-    Some(out)
-}
-
-/// Degree of the GCD of two dense univariate polynomials (monic Euclid); `None` on overflow.
-fn univariate_gcd_degree(a: &[Rational], b: &[Rational]) -> Option<usize> {
-    let (mut a, mut b) = (a.to_vec(), b.to_vec());
-    let trim = |v: &mut Vec<Rational>| {
-        while v.last().is_some_and(|c| c.is_zero()) {
-            v.pop();
-        }
-    };
-    trim(&mut a);
-    trim(&mut b);
-    if a.len() < b.len() {
-        core::mem::swap(&mut a, &mut b);
-    }
-    while !b.is_empty() {
-        // a = a rem b, with b made monic first.
-        let inv = b.last()?.checked_recip().ok()?;
-        for c in b.iter_mut() {
-            *c = c.checked_mul(inv).ok()?;
-        }
-        while a.len() >= b.len() {
-            let lead = *a.last()?;
-            let shift = a.len() - b.len();
-            for (k, bk) in b.iter().enumerate() {
-                a[shift + k] = a[shift + k].checked_sub(lead.checked_mul(*bk).ok()?).ok()?;
-            }
-            a.pop();
-            trim(&mut a);
-        }
-        core::mem::swap(&mut a, &mut b);
-    }
-    Some(a.len().saturating_sub(1))
-}
-
 /// Whether `gcd(a, b)` is certainly 1 (false means "unknown"). For each variable `x`, images
-/// in `Q[x]` at a point where both leading coefficients in `x` survive have a GCD whose degree
-/// bounds that of the true GCD; degree 0 in every variable means a constant GCD. Cheap
+/// in `F_p[x]` at a point where both leading coefficients in `x` survive have a GCD whose
+/// degree bounds that of the true GCD; degree 0 in every variable means a constant GCD. Cheap
 /// compared with a remainder sequence, and the common case when looking for contents.
 pub(crate) fn coprime_by_images(a: &Poly, b: &Poly) -> bool {
     let vars: BTreeSet<VarId> = a.variables().union(&b.variables()).copied().collect();
@@ -215,19 +149,16 @@ pub(crate) fn coprime_by_images(a: &Poly, b: &Poly) -> bool {
             continue;
         }
         for salt in 0..3 {
-            let value = |v: VarId| sample_value(v, salt + x.index());
-            let (Some(ia), Some(ib)) =
-                (univariate_image(a, x, value), univariate_image(b, x, value))
-            else {
+            let (Some(ia), Some(ib)) = (modp::image(a, x, salt), modp::image(b, x, salt)) else {
                 return false;
             };
             if ia.len() != da + 1 || ib.len() != db + 1 {
                 continue; // a leading coefficient vanished at this point
             }
-            match univariate_gcd_degree(&ia, &ib) {
-                Some(0) => continue 'vars,
-                _ => return false,
+            if modp::gcd_degree(&ia, &ib) == 0 {
+                continue 'vars;
             }
+            return false;
         }
         return false;
     }
@@ -245,7 +176,7 @@ pub(crate) fn as_monomial(p: &Poly) -> Option<&Monomial> {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
-    use super::super::VarSet;
+    use super::super::{Rational, VarSet};
     use super::*;
 
     #[test]

@@ -83,15 +83,28 @@ impl Joint {
     }
 }
 
-/// `Some((k, parts))` with `k * product(parts) == p` modulo the identity and at least two
-/// non-constant parts, by substituting `t_j` for each cosine in `cosines` (those of degree
-/// >= 2 in `(s_j, c_j)` are used).
+/// What the substitution found.
+#[derive(Debug)]
+pub(super) enum HalfAngle {
+    /// `k * product(parts) == p` modulo the identity, at least two non-constant parts, each of
+    /// lower degree in the substituted joints than `p`.
+    Split(Rational, Vec<Poly>),
+    /// `P~` is proven irreducible with no degree deficit: `p` has no non-trivial factorisation
+    /// even modulo the identity (a factorisation would map to one of `P~` up to powers of
+    /// `1 + t_j^2`, which would show as a deficit).
+    Irreducible,
+    /// Nothing found (too large, too many pieces, or a search gave up).
+    Unknown,
+}
+
+/// Substitutes `t_j` for each cosine in `cosines` of degree >= 2 in `(s_j, c_j)`, factors
+/// `P~` and maps the best grouping of its factors back.
 pub(super) fn half_angle_split(
     p: &Poly,
     cosines: &[VarId],
     vars: &VarSet,
     search: &mut Search,
-) -> PolyResult<Option<(Rational, Vec<Poly>)>> {
+) -> PolyResult<HalfAngle> {
     let mut joints = Vec::new();
     for &c in cosines {
         let (Some(s), Some(t)) = (vars.sin_of_cos(c), vars.fresh_id(joints.len())) else {
@@ -107,24 +120,21 @@ pub(super) fn half_angle_split(
         }
     }
     if joints.is_empty() {
-        return Ok(None);
+        return Ok(HalfAngle::Unknown);
     }
     let mut pt = p.clone();
     for (j, s) in &joints {
         let Some(q) = soft(to_half_angle(&pt, *s, j.c, j.t, j.m))? else {
-            return Ok(None);
+            return Ok(HalfAngle::Unknown);
         };
         if q.len() > MAX_TERMS {
-            return Ok(None);
+            return Ok(HalfAngle::Unknown);
         }
         pt = q;
     }
     let joints: Vec<Joint> = joints.into_iter().map(|x| x.0).collect();
-    let t0 = std::time::Instant::now();
-    let ftt = soft(factor_core(&pt, search));
-    if std::env::var("HA_DEBUG").is_ok() { eprintln!("HA {} joints, pt {} terms, factor_core {:?}", joints.len(), pt.len(), t0.elapsed()); }
-    let Some(ft) = ftt? else {
-        return Ok(None);
+    let Some(ft) = soft(factor_core(&pt, search))? else {
+        return Ok(HalfAngle::Unknown);
     };
     let mut pieces: Vec<Poly> = Vec::new();
     for (f, e) in &ft.factors {
@@ -132,8 +142,12 @@ pub(super) fn half_angle_split(
             pieces.push(f.clone());
         }
     }
-    if pieces.len() < 2 || pieces.len() > MAX_PIECES {
-        return Ok(None);
+    let no_deficit = joints.iter().all(|j| pt.degree_in(j.t) == 2 * j.m);
+    if pieces.len() == 1 && ft.proven_irreducible && no_deficit {
+        return Ok(HalfAngle::Irreducible);
+    }
+    if pieces.is_empty() || pieces.len() > MAX_PIECES {
+        return Ok(HalfAngle::Unknown);
     }
     // Each group (a bit mask of pieces): its trigonometric degrees and its image, on demand.
     let n = pieces.len();
@@ -183,7 +197,7 @@ pub(super) fn half_angle_split(
         }
     }
     let Some((_, _, partition, leftover)) = best else {
-        return Ok(None);
+        return Ok(HalfAngle::Unknown);
     };
     // p = k * prod(groups) * prod_j ((1 + c_j)/2)^e_j.
     let e_total: u32 = leftover.iter().sum();
@@ -209,9 +223,9 @@ pub(super) fn half_angle_split(
         prod = prod.checked_mul(q)?.trig_reduce(vars)?;
     }
     if !prod.trig_eq(p, vars)? {
-        return Ok(None);
+        return Ok(HalfAngle::Unknown);
     }
-    Ok(Some((k, out)))
+    Ok(HalfAngle::Split(k, out))
 }
 
 /// The product of the pieces in `mask`, its degree `d_j = ceil(deg_tj / 2)` per joint, and its

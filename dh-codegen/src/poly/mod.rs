@@ -20,6 +20,7 @@ mod factor;
 mod gcd;
 mod halfangle;
 mod matrix;
+mod modp;
 mod monomial;
 #[allow(clippy::module_inception)]
 mod poly;

@@ -142,6 +142,8 @@ pub struct Summary {
     pub path_duration_s: f64,
     /// Cycles flagged as blow-ups (a joint above the follower's `blow_up_speed`).
     pub blow_up_cycles: usize,
+    /// The first of them, seconds; `None` if none.
+    pub first_blow_up_s: Option<f64>,
     /// Cycles with joints clamped at a position limit.
     pub joint_limit_cycles: usize,
     /// Cycles scaled down by the speed limits.
@@ -198,6 +200,7 @@ impl Summary {
             final_path_parameter_s: run.samples.last().map_or(0.0, |s| s.s),
             path_duration_s: run.path.duration(),
             blow_up_cycles: blow,
+            first_blow_up_s: run.samples.iter().find(|s| s.events.blow_up).map(|s| s.t),
             joint_limit_cycles: lim,
             speed_limited_cycles: spd,
             speed_limits_rad_s: run.config.speed_limits.map(|l| l.to_vec()),

@@ -30,7 +30,9 @@
 //!    reported `Unreachable` with it as the closest candidate.
 //!
 //! With `n = 10` and `epsilon = 1e-6` rad (the defaults) the whole circle takes 1 + 10
-//! refinement layers: 110 samples.
+//! refinement layers, at most 110 samples. When the best sample of a layer has both
+//! neighbours in that layer, those neighbours are the next layer's end points `t* +- d` and are
+//! not evaluated again (typically 92-100 samples in all).
 //!
 //! Limitations (it is greedy): a minimum narrower than the coarse grid spacing, or in a feasible
 //! island the coarse layer misses, can be missed.
@@ -174,12 +176,26 @@ struct Search<'a, K, C> {
     best: Option<Best>,
     closest: Option<Closest>,
     samples: usize,
+    /// Whether the last layer improved the best at a sample with both neighbours evaluated.
+    interior_best: bool,
     buf: [Candidate; 8],
 }
 
 impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
     /// Evaluates `count` samples `start + k * step` with the branches of `mask`.
-    fn layer(&mut self, start: f64, step: f64, count: usize, mask: u8) {
+    /// With `skip_ends`, the two end points are not evaluated (they were in the previous
+    /// layer). Sets `interior_best` to whether this layer improved the best at a sample whose
+    /// two neighbours at `+-step` were evaluated too.
+    fn layer(
+        &mut self,
+        start: f64,
+        step: f64,
+        count: usize,
+        mask: u8,
+        skip_ends: bool,
+        periodic: bool,
+    ) {
+        self.interior_best = false;
         let ctx = CostContext {
             kinematics: self.ik.kinematics(),
             previous: self.previous_mapped.as_ref(),
@@ -193,6 +209,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             let theta3 = start + step * k as f64;
             if k > 0 {
                 (s3, c3) = (s3 * cd + c3 * sd, c3 * cd - s3 * sd);
+            }
+            if skip_ends && (k == 0 || k + 1 == count) {
+                continue;
             }
             let n = self.ik.candidates(
                 &self.prepared,
@@ -229,6 +248,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                         q,
                         branch: c.branch,
                     });
+                    self.interior_best = periodic || (k > 0 && k + 1 < count);
                 }
             }
         }
@@ -253,7 +273,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             } else {
                 (hi - lo) / (count - 1) as f64
             };
-            self.layer(lo, spacing, count, mask);
+            self.layer(lo, spacing, count, mask, false, periodic);
             if self.best.is_some() {
                 break;
             }
@@ -345,12 +365,13 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             best: None,
             closest: None,
             samples: 0,
+            interior_best: false,
             buf: [Candidate::EMPTY; 8],
         };
 
         if !prepared.elbow_reaches {
             // No theta4 for any theta3: report the clamped closed form at one theta3.
-            s.layer(previous.map_or(0.0, |p| p[2]), 0.0, 1, 0xff);
+            s.layer(previous.map_or(0.0, |p| p[2]), 0.0, 1, 0xff, false, false);
             return Err(s.failure());
         }
 
@@ -383,7 +404,10 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 b = b.min(hi);
             }
             let step = (b - a) / (n - 1) as f64;
-            s.layer(a, step, n, mask);
+            // When the best sample is the previous layer's, with both neighbours in that layer,
+            // the new end points t* +- d are those neighbours: not evaluated again.
+            let skip_ends = s.interior_best;
+            s.layer(a, step, n, mask, skip_ends, false);
             spacing = step;
             layers += 1;
         }
