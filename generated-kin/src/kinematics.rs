@@ -2,6 +2,7 @@
 //! kinematics and singularity avoidance work with either.
 
 use crate::pose::{Jacobian, Pose};
+use crate::scalar::Scalar;
 use crate::table::JointLimits;
 
 /// Forward kinematics and the geometric Jacobian of an N-joint serial arm, in `f64`.
@@ -22,4 +23,18 @@ pub trait Kinematics<const N: usize> {
     fn fk_jacobian(&self, q: &[f64; N]) -> (Pose<f64>, Jacobian<f64, N>) {
         (self.fk(q), self.jacobian(q))
     }
+}
+
+/// The generic entry points of a generated arm: the same straight-line code in any
+/// [`Scalar`] (`f64`, `f32`, dual numbers for derivatives, SIMD lanes for batches), so generic
+/// code (batch evaluation, gradients in the avoidance strategies) can reach it.
+pub trait GeneratedArm<const N: usize>: Kinematics<N> {
+    /// `world_T_tool` at `q`.
+    fn fk_in<T: Scalar>(q: &[T; N]) -> Pose<T>;
+    /// The geometric Jacobian at `q`.
+    fn jacobian_in<T: Scalar>(q: &[T; N]) -> Jacobian<T, N>;
+    /// Both at once.
+    fn fk_jacobian_in<T: Scalar>(q: &[T; N]) -> (Pose<T>, Jacobian<T, N>);
+    /// `det(J J^T)` (`det(J^T J)` for fewer than six joints), from the derived predicates.
+    fn det_jjt_in<T: Scalar>(q: &[T; N]) -> T;
 }

@@ -25,7 +25,7 @@ pub use chain::{Chain, DynChain};
 pub use dh_macro::arm;
 pub use error::ChainError;
 pub use ik::{IkError, IkSolution};
-pub use kinematics::Kinematics;
+pub use kinematics::{GeneratedArm, Kinematics};
 pub use ops::OpCounts;
 pub use pose::{Jacobian, Pose};
 pub use scalar::Scalar;

@@ -118,6 +118,13 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
                 #sing_body
             }
 
+            /// `det(J J^T)` at `q` (`det(J^T J)` for fewer than six joints): the manipulability
+            /// squared, from the derived predicates (the unused ones are optimised away).
+            #[inline]
+            pub fn det_jjt<T: ::generated_kin::Scalar>(q: &[T; #n_lit]) -> T {
+                #name::singularity(q).det_jjt
+            }
+
             /// `world_T_tool` at joint values `q` (radians or metres), base and tool transforms
             /// included. Total: finite `q` gives a finite pose.
             #[inline]
@@ -138,6 +145,27 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
                 q: &[T; #n_lit],
             ) -> (::generated_kin::Pose<T>, ::generated_kin::Jacobian<T, #n_lit>) {
                 #both_body
+            }
+        }
+
+        impl ::generated_kin::GeneratedArm<#n_lit> for #name {
+            #[inline]
+            fn fk_in<T: ::generated_kin::Scalar>(q: &[T; #n_lit]) -> ::generated_kin::Pose<T> {
+                #name::fk(q)
+            }
+            #[inline]
+            fn jacobian_in<T: ::generated_kin::Scalar>(q: &[T; #n_lit]) -> ::generated_kin::Jacobian<T, #n_lit> {
+                #name::jacobian(q)
+            }
+            #[inline]
+            fn fk_jacobian_in<T: ::generated_kin::Scalar>(
+                q: &[T; #n_lit],
+            ) -> (::generated_kin::Pose<T>, ::generated_kin::Jacobian<T, #n_lit>) {
+                #name::fk_jacobian(q)
+            }
+            #[inline]
+            fn det_jjt_in<T: ::generated_kin::Scalar>(q: &[T; #n_lit]) -> T {
+                #name::det_jjt(q)
             }
         }
 

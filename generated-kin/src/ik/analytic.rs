@@ -599,7 +599,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
     /// without limits and the free angle at a singular shoulder or wrist; the returned `q[2]`
     /// is `theta3`'s representative.
     ///
-    /// Errors: the target's ([`validate_target`](super::validate_target)); a non-finite
+    /// Errors: the target's ([`validate_target`]); a non-finite
     /// `theta3` or reference; [`IkError::Unreachable`] when no branch is geometrically
     /// possible at this theta3 (closest: the clamped closed form with the least deficit);
     /// [`IkError::NoSolutionInLimits`] when every possible branch violates a limit (closest:

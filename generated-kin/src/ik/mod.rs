@@ -10,7 +10,7 @@
 //! found. Nothing panics, and an `Ok` never exceeds its tolerance.
 //!
 //! Targets are checked first ([`validate_target`]): every entry finite, the rotation
-//! orthonormal with `det = +1` within [`ROTATION_TOLERANCE`](crate::pose_error::ROTATION_TOLERANCE)
+//! orthonormal with `det = +1` within [`ROTATION_TOLERANCE`]
 //! (`1e-6` on the entries of `R R^T - I` and on `det R - 1`); a rotation within the tolerance
 //! is replaced by its nearest rotation before solving, and residuals are measured against
 //! that projected target.

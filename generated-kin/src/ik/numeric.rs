@@ -3,7 +3,7 @@
 //! solver with random restarts.
 //!
 //! Both iterate on the pose error `e = [p_t - p(q); log(R_t R(q)^T)]` (world coordinates, see
-//! [`pose_error`](crate::pose_error::pose_error)), which the geometric Jacobian maps to first
+//! [`pose_error`]), which the geometric Jacobian maps to first
 //! order: `e ~ J dq`. All linear algebra is on fixed-size nalgebra matrices
 //! (`SMatrix<f64, 6, N>`, `Matrix6`): nothing is allocated, in the loop or outside it.
 //!

@@ -32,7 +32,7 @@
 //! With `n = 10` and `epsilon = 1e-6` rad (the defaults) the whole circle takes 1 + 10
 //! refinement layers, at most 110 samples. When the best sample of a layer has both
 //! neighbours in that layer, those neighbours are the next layer's end points `t* +- d` and are
-//! not evaluated again (typically 92-100 samples in all).
+//! not evaluated again (typically 92-108 samples in all).
 //!
 //! Limitations (it is greedy): a minimum narrower than the coarse grid spacing, or in a feasible
 //! island the coarse layer misses, can be missed.
