@@ -251,7 +251,8 @@ fn dual_jacobian_derivatives_match_closed_form_and_differences() {
         let (j, dj) = Jaco2.jacobian_derivatives(&q);
         let (jc, djc) = chain.jacobian_derivatives(&q);
         assert!(max_abs_diff(&j, &jc) < 1e-12);
-        assert!(max_abs_diff(&j, &Jaco2::jacobian(&q)) == 0.0);
+        // The f64 code may fuse multiply-adds; the dual code does not.
+        assert!(max_abs_diff(&j, &Jaco2::jacobian(&q)) < 1e-14);
         for k in 0..7 {
             assert!(max_abs_diff(&dj[k], &djc[k]) < 1e-12, "joint {k}");
             // Central differences of the generated Jacobian.

@@ -1,20 +1,32 @@
 //! Factoring of (trigonometric) polynomials into `constant * product of factors`.
 //!
-//! Strategy, on the trigonometric normal form (degree <= 1 in every cosine), in `Q[variables]`:
+//! Strategy. First the trigonometric normal form (degree <= 1 in every cosine), factored in
+//! `Q[variables]`:
 //! 1. numeric content (into the constant) and monomial content (each variable a factor);
-//! 2. then, per remaining piece: the content with respect to each variable in turn (a
-//!    non-constant content is a factor free of that variable); a piece of degree 1 in some
-//!    variable with trivial content in it is *irreducible* (certified), which covers almost
-//!    every kinematic factor, since cosines occur linearly;
+//! 2. per remaining piece: the content with respect to each variable in turn (a non-constant
+//!    content is a factor free of that variable); a piece of degree 1 in some variable with
+//!    trivial content in it is *irreducible* (certified), which covers almost every kinematic
+//!    factor, since cosines and link lengths occur linearly;
 //! 3. square-free splitting: `gcd(p, dp/dx)`;
 //! 4. a search for factors linear in some variable `x`: `a*x + b` with `a` dividing the leading
-//!    and `b` the trailing coefficient in `x` (both factored recursively), bounded by a budget;
-//! 5. post-processing with the identity: `(s_j - 1)(s_j + 1)` becomes `-c_j^2`.
+//!    and `b` the trailing coefficient in `x` (both factored recursively), and for univariate
+//!    pieces a search for quadratic factors (Kronecker), bounded by a budget.
 //!
-//! Limits: factors of degree >= 2 in every one of their variables are not searched for (such a
-//! piece stays whole and [`Factorization::proven_irreducible`] is false); the ring modulo
-//! `s^2 + c^2 = 1` is not a unique factorisation domain (`s^2 = (1 - c)(1 + c)`), so "the"
-//! factorisation is the one of the normal form, which is canonical.
+//! GCDs are exact (primitive remainder sequences), with a modular pre-test that certifies the
+//! common case of coprime inputs cheaply. Then, for factors the reduction hid (the ring modulo
+//! `s^2 + c^2 = 1` is not a unique factorisation domain: `c2 * (c1*c2 - s1*s2)` reduces to
+//! an irreducible polynomial):
+//! 5. trial division modulo the identity by `c_j`, `s_j +- c_j`, `c_j +- 1` and the sines and
+//!    cosines of sums and differences of two angles (after a modular vanishing test);
+//! 6. the tangent half-angle substitution (module `halfangle`): factor in `Q[t_j, ...]` and
+//!    map the factors back;
+//! 7. `(s_j - 1)(s_j + 1)` is written `-c_j^2`.
+//!
+//! Limits: a factor that is of degree >= 2 in every one of its variables (after the
+//! substitution, for hidden ones) is found only when the piece is univariate; such a piece
+//! stays whole and [`Factorization::proven_irreducible`] is false. Factorisations modulo the
+//! identity are not unique (`s^2 = (1 - c)(1 + c)`); the one returned is the finest found,
+//! preferring the normal form's own factors, and deterministic.
 
 use super::display::name_key;
 use super::gcd::{as_monomial, content_in, gcd};
@@ -146,39 +158,78 @@ fn trig_split(p: &Poly, vars: &VarSet) -> PolyResult<Option<(Poly, Poly)>> {
         .into_iter()
         .filter_map(|c| vars.sin_of_cos(c).map(|s| (s, c)))
         .collect();
-    let mut cands: Vec<PolyResult<(Poly, Vec<VarId>)>> = Vec::new();
+    // (candidate, its cosines, zeros: (sine, cosine, value of s, value of c) on one joint)
+    type Zero = (VarId, VarId, u64, u64);
+    let mut cands: Vec<(Poly, Vec<VarId>, Vec<Zero>)> = Vec::new();
+    let base = modp::Point::on_circles(vars, 0);
+    let (one, m1, half_root) = (1u64, modp::neg(1), modp::sqrt_half());
     for &(s, c) in &joints {
-        let (cp, sp, one) = (Poly::var(c), Poly::var(s), Poly::one());
-        for f in [
-            Ok(cp.clone()),
-            sp.checked_add(&cp),
-            sp.checked_sub(&cp),
-            cp.checked_add(&one),
-            cp.checked_sub(&one),
-        ] {
-            cands.push(f.map(|f| (f, vec![c])));
-        }
+        let (cp, sp, po) = (Poly::var(c), Poly::var(s), Poly::one());
+        let z = |a: u64, b: u64| (s, c, a, b);
+        cands.push((cp.clone(), vec![c], vec![z(one, 0), z(m1, 0)]));
+        // s = -+c on the circle: s = c = +-sqrt(1/2) (no filter if the root is missing).
+        let diag = |plus: bool| match half_root {
+            Some(r) if plus => vec![z(r, modp::neg(r)), z(modp::neg(r), r)],
+            Some(r) => vec![z(r, r), z(modp::neg(r), modp::neg(r))],
+            None => vec![],
+        };
+        cands.push((sp.checked_add(&cp)?, vec![c], diag(true)));
+        cands.push((sp.checked_sub(&cp)?, vec![c], diag(false)));
+        cands.push((cp.checked_add(&po)?, vec![c], vec![z(0, m1)]));
+        cands.push((cp.checked_sub(&po)?, vec![c], vec![z(0, one)]));
     }
     for (k, &(si, ci)) in joints.iter().enumerate() {
         for &(sj, cj) in &joints[k + 1..] {
             let (psi, pci, psj, pcj) = (Poly::var(si), Poly::var(ci), Poly::var(sj), Poly::var(cj));
             let (sc, cs) = (psi.checked_mul(&pcj)?, pci.checked_mul(&psj)?);
             let (cc, ss) = (pci.checked_mul(&pcj)?, psi.checked_mul(&psj)?);
-            for f in [
-                sc.checked_add(&cs),
-                sc.checked_sub(&cs),
-                cc.checked_sub(&ss),
-                cc.checked_add(&ss),
-            ] {
-                cands.push(f.map(|f| (f, vec![ci, cj])));
-            }
+            // Zeros of each, with joint i at its base angle (a, b) = (sin, cos).
+            let (a, b) = match &base {
+                Some(pt) => (pt.get(si).unwrap_or(0), pt.get(ci).unwrap_or(0)),
+                None => (0, 0),
+            };
+            let n = modp::neg;
+            let z = |x: u64, y: u64| (sj, cj, x, y);
+            // sin(ti + tj) = 0: tj = -ti or pi - ti; sin(ti - tj) = 0: tj = ti or ti + pi;
+            // cos(ti + tj) = 0: tj = pi/2 - ti or -pi/2 - ti; cos(ti - tj) = 0: tj = ti -+ pi/2.
+            cands.push((
+                sc.checked_add(&cs)?,
+                vec![ci, cj],
+                vec![z(n(a), b), z(a, n(b))],
+            ));
+            cands.push((
+                sc.checked_sub(&cs)?,
+                vec![ci, cj],
+                vec![z(a, b), z(n(a), n(b))],
+            ));
+            cands.push((
+                cc.checked_sub(&ss)?,
+                vec![ci, cj],
+                vec![z(b, a), z(n(b), n(a))],
+            ));
+            cands.push((
+                cc.checked_add(&ss)?,
+                vec![ci, cj],
+                vec![z(n(b), a), z(b, n(a))],
+            ));
         }
     }
-    for cand in cands {
-        let (f, cos) = cand?;
+    for (f, cos, zeros) in cands {
         let (_, f) = f.primitive_part()?;
         if f.total_degree() >= p.total_degree() {
             continue;
+        }
+        // Necessary: p vanishes on the zero set of f (checked at points of the variety mod p).
+        if let Some(pt) = &base {
+            let vanishes = zeros.iter().all(|&(s, c, x, y)| {
+                let mut q = pt.clone();
+                q.set(s, x);
+                q.set(c, y);
+                q.eval(p).is_none_or(|v| v == 0)
+            });
+            if !vanishes {
+                continue;
+            }
         }
         if let Some(Some(q)) = soft(div_mod_identity(p, &f, &cos, vars))?
             && !q.is_constant()
@@ -1156,82 +1207,5 @@ mod tests {
         // Known misses: factors that become quadratic in every variable after the substitution
         // (e.g. `(3*c1 - c2 - 2)` against another factor in c1 and c2).
         assert!(ok * 100 >= tot * 97, "{ok}/{tot} in {:?}", t0.elapsed());
-    }
-}
-#[cfg(test)]
-#[allow(clippy::unwrap_used)]
-mod scratch {
-    use super::super::testutil::{Rng, var};
-    use super::*;
-    #[test]
-    fn scratch_time() {
-        let names = [
-            "s1", "c1", "s2", "c2", "s3", "c3", "s4", "c4", "d1", "d3", "d5",
-        ];
-        for (nterms, deg) in [(60, 4), (150, 5), (400, 6)] {
-            let mut rng = Rng(nterms as u64);
-            let mut vs = VarSet::new();
-            for n in names {
-                var(&mut vs, n);
-            }
-            let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
-            let mut p = Poly::zero();
-            for _ in 0..nterms {
-                let mut m = Poly::int(rng.int(-5, 5));
-                for _ in 0..rng.int(1, deg) {
-                    m = m
-                        .checked_mul(&Poly::var(ids[rng.int(0, 10) as usize]))
-                        .unwrap();
-                }
-                p = p.checked_add(&m).unwrap();
-            }
-            let p = p.trig_reduce(&vs).unwrap();
-            let t = std::time::Instant::now();
-            let f = factor_plain(&p).unwrap();
-            eprintln!(
-                "SCRATCH plain {} terms: {} factors in {:?}",
-                p.len(),
-                f.factors.len(),
-                t.elapsed()
-            );
-            let t = std::time::Instant::now();
-            let _ = trig_split(&p, &vs).unwrap();
-            eprintln!("SCRATCH trig_split {:?}", t.elapsed());
-            let t = std::time::Instant::now();
-            let cos: Vec<VarId> = p
-                .variables()
-                .into_iter()
-                .filter(|&c| vs.sin_of_cos(c).is_some())
-                .collect();
-            let _ = half_angle_split(&p, &cos, &vs, &mut Search { budget: BUDGET }).unwrap();
-            eprintln!("SCRATCH half all {:?}", t.elapsed());
-            let t = std::time::Instant::now();
-            for c in &cos {
-                let _ = half_angle_split(&p, &[*c], &vs, &mut Search { budget: BUDGET }).unwrap();
-            }
-            eprintln!("SCRATCH half singles {:?}", t.elapsed());
-            let t = std::time::Instant::now();
-            let f = factor(&p, &vs).unwrap();
-            eprintln!(
-                "SCRATCH {} terms: {} factors in {:?}",
-                p.len(),
-                f.factors.len(),
-                t.elapsed()
-            );
-            if nterms > 150 { continue; }
-            let q = p
-                .checked_mul(&p.substitute(ids[8], &Poly::var(ids[9])).unwrap())
-                .unwrap()
-                .trig_reduce(&vs)
-                .unwrap();
-            let t = std::time::Instant::now();
-            let f = factor(&q, &vs).unwrap();
-            eprintln!(
-                "SCRATCH product {} terms: {} factors in {:?}",
-                q.len(),
-                f.factors.len(),
-                t.elapsed()
-            );
-        }
     }
 }

@@ -62,7 +62,7 @@ impl Joint {
         let get = |v: &Vec<Poly>, k: Option<usize>| {
             k.and_then(|k| v.get(k)).cloned().ok_or(PolyError::Overflow)
         };
-        if i % 2 == 0 {
+        if i.is_multiple_of(2) {
             get(&self.minus, Some(i / 2))?.checked_mul(&get(&self.plus, d.checked_sub(i / 2))?)
         } else {
             get(&self.minus, Some(i / 2))?
@@ -119,7 +119,7 @@ pub(super) fn half_angle_split(
             joints.push((Joint::new(c, s, t, m)?, s));
         }
     }
-    if joints.is_empty() {
+    if joints.is_empty() || p.len() > MAX_TERMS {
         return Ok(HalfAngle::Unknown);
     }
     let mut pt = p.clone();

@@ -3,7 +3,7 @@
 //! candidate factor that cannot divide). Nothing here decides a result on its own except in
 //! the direction that is certain.
 
-use super::{Poly, Rational, VarId};
+use super::{Poly, Rational, VarId, VarKind, VarSet};
 
 /// The Mersenne prime `2^61 - 1`.
 const P: u64 = (1 << 61) - 1;
@@ -113,10 +113,93 @@ pub(crate) fn gcd_degree(a: &[u64], b: &[u64]) -> usize {
     a.len().saturating_sub(1)
 }
 
+/// `-a`.
+pub(crate) fn neg(a: u64) -> u64 {
+    sub(0, a)
+}
+
+/// `sqrt(1/2)`: 2 is a square modulo `p` (`p = 7 mod 8`), and `p = 3 mod 4` gives the root as a
+/// power.
+pub(crate) fn sqrt_half() -> Option<u64> {
+    let half = inv(2)?;
+    let r = pow(half, (P + 1) / 4);
+    (mul(r, r) == half).then_some(r)
+}
+
+/// A point of the variety `s_j^2 + c_j^2 = 1` over `F_p`: every joint of a [`VarSet`] at a
+/// pseudo-random angle (`s = 2u/(1+u^2)`, `c = (1-u^2)/(1+u^2)`; `1 + u^2` never vanishes
+/// since -1 is not a square), every other variable at a pseudo-random value. A polynomial that
+/// vanishes wherever a candidate factor does must vanish here when the candidate's zero set
+/// is imposed on one or two joints.
+#[derive(Debug, Clone)]
+pub(crate) struct Point {
+    vals: Vec<u64>,
+}
+
+impl Point {
+    pub(crate) fn on_circles(vars: &VarSet, salt: u64) -> Option<Point> {
+        let mut vals = vec![0u64; vars.len()];
+        for (v, _, kind) in vars.iter() {
+            match kind {
+                VarKind::Sin(_) => {
+                    let c = vars.cos_of_sin(v)?;
+                    let u = point(v, salt);
+                    let d = inv(add(1, mul(u, u)))?;
+                    vals[v.index()] = mul(mul(2, u), d);
+                    vals[c.index()] = mul(sub(1, mul(u, u)), d);
+                }
+                VarKind::Cos(_) => {}
+                VarKind::Length | VarKind::Other => vals[v.index()] = point(v, salt),
+            }
+        }
+        Some(Point { vals })
+    }
+
+    /// The value of a variable.
+    pub(crate) fn get(&self, v: VarId) -> Option<u64> {
+        self.vals.get(v.index()).copied()
+    }
+
+    /// Sets a variable's value.
+    pub(crate) fn set(&mut self, v: VarId, x: u64) {
+        if let Some(slot) = self.vals.get_mut(v.index()) {
+            *slot = x;
+        }
+    }
+
+    /// `p` at this point (`None` for a variable outside the set or a denominator `p` divides).
+    pub(crate) fn eval(&self, p: &Poly) -> Option<u64> {
+        let mut acc = 0;
+        for (m, c) in p.terms() {
+            let mut t = from_rational(c)?;
+            for (v, e) in m.exponents() {
+                t = mul(t, pow(self.get(v)?, e as u64));
+            }
+            acc = add(acc, t);
+        }
+        Some(acc)
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn points_lie_on_the_circles() {
+        let mut vs = VarSet::new();
+        let (s1, c1) = vs.sin_cos(1).unwrap();
+        let d = vs.length("d").unwrap();
+        let pt = Point::on_circles(&vs, 3).unwrap();
+        let one = Poly::var(s1)
+            .checked_pow(2)
+            .unwrap()
+            .checked_add(&Poly::var(c1).checked_pow(2).unwrap())
+            .unwrap();
+        assert_eq!(pt.eval(&one), Some(1));
+        assert!(pt.get(d).is_some_and(|x| x != 0));
+    }
 
     #[test]
     fn field_arithmetic() {
@@ -134,5 +217,7 @@ mod tests {
         assert_eq!(gcd_degree(&f, &[1, 1]), 0);
         assert_eq!(eval(&f, 2), 0);
         assert_eq!(linear_root(&[sub(0, 6), 3]), Some(2));
+        let r = sqrt_half().unwrap();
+        assert_eq!(mul(mul(r, r), 2), 1);
     }
 }

@@ -136,7 +136,7 @@ pub struct Summary {
     pub duration_s: f64,
     /// How it ended.
     pub outcome: Outcome,
-    /// Path parameter reached and the path's (nominal) duration, seconds.
+    /// The path parameter reached at the end of the run, seconds.
     pub final_path_parameter_s: f64,
     /// The path's nominal duration (after time-tied cuts), seconds.
     pub path_duration_s: f64,

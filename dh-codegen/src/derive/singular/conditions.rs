@@ -60,6 +60,105 @@ fn feasible(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
     !single.iter().any(|&a| single.iter().any(|&b| symbols.vars.sin_of_cos(b) == Some(a)))
 }
 
+/// Whether the factors have a common zero: Gauss-Newton on the joint angles from fixed
+/// starting points (minimum-norm steps), accepted when every factor falls below `1e-10` of its
+/// bound. Rules out combinations like `{d5 s3 s4 - c3 d4, c3 d5 s4 + d4 s3}`, which together
+/// force `d4 = 0`.
+fn solvable(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
+    use crate::poly::VarKind;
+    let polys: Vec<&Poly> = set.iter().map(|&i| &factors[i].poly).collect();
+    let joints: Vec<usize> = set.iter().flat_map(|&i| factors[i].joints.iter().copied()).collect::<BTreeSet<_>>().into_iter().collect();
+    // d f / d (joint variable): for an angle, c * df/ds - s * df/dc; for a length, df/dd.
+    let mut partials: Vec<Vec<(Poly, Poly)>> = Vec::new();
+    for p in &polys {
+        let mut row = Vec::new();
+        for &j in &joints {
+            let vars = &symbols.joint_vars[j];
+            let d = |k: usize| vars.get(k).and_then(|&v| p.derivative(v).ok()).unwrap_or_else(Poly::zero);
+            row.push((d(0), d(1)));
+        }
+        partials.push(row);
+    }
+    let value = |x: &[f64], v: crate::poly::VarId| -> f64 {
+        if let Some(c) = symbols.constant_value(v) {
+            return c;
+        }
+        match symbols.vars.kind(v) {
+            Some(VarKind::Sin(j)) => joints.iter().position(|&k| k + 1 == *j).map_or(0.0, |k| x[k].sin()),
+            Some(VarKind::Cos(j)) => joints.iter().position(|&k| k + 1 == *j).map_or(1.0, |k| x[k].cos()),
+            _ => joints.iter().position(|&k| symbols.joint_vars[k].contains(&v)).map_or(0.0, |k| x[k]),
+        }
+    };
+    let is_angle = |k: usize| symbols.joint_vars[joints[k]].len() == 2;
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 6.0 - 3.0
+    };
+    for _start in 0..24 {
+        let mut x: Vec<f64> = joints.iter().map(|_| next()).collect();
+        for _iter in 0..60 {
+            let f: Vec<f64> = polys.iter().map(|p| p.eval_with(|v| value(&x, v))).collect();
+            if f.iter().zip(set).all(|(fi, &i)| fi.abs() <= 1e-10 * factors[i].bound.max(1e-300)) {
+                return true;
+            }
+            // Rows of the Jacobian of f with respect to x.
+            let jac: Vec<Vec<f64>> = partials
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .enumerate()
+                        .map(|(k, (ds, dc))| {
+                            let (a, b) = (ds.eval_with(|v| value(&x, v)), dc.eval_with(|v| value(&x, v)));
+                            if is_angle(k) { a * x[k].cos() - b * x[k].sin() } else { a }
+                        })
+                        .collect()
+                })
+                .collect();
+            let Some(step) = min_norm_step(&jac, &f) else { break };
+            for (xi, si) in x.iter_mut().zip(step) {
+                *xi -= si;
+            }
+        }
+    }
+    false
+}
+
+/// `J^T (J J^T + mu I)^-1 f` for a small `m x k` system (m <= 3): the minimum-norm Gauss-Newton
+/// step, with a tiny damping so rank-deficient rows do not blow it up.
+fn min_norm_step(jac: &[Vec<f64>], f: &[f64]) -> Option<Vec<f64>> {
+    let m = f.len();
+    let k = jac.first().map_or(0, Vec::len);
+    let mut a = vec![vec![0.0; m + 1]; m];
+    for r in 0..m {
+        for c in 0..m {
+            a[r][c] = (0..k).map(|i| jac[r][i] * jac[c][i]).sum::<f64>() + if r == c { 1e-14 } else { 0.0 };
+        }
+        a[r][m] = f[r];
+    }
+    // Gaussian elimination with partial pivoting.
+    for col in 0..m {
+        let piv = (col..m).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
+        a.swap(col, piv);
+        if a[col][col].abs() < 1e-300 {
+            return None;
+        }
+        for r in 0..m {
+            if r != col {
+                let factor = a[r][col] / a[col][col];
+                for c in col..=m {
+                    a[r][c] -= factor * a[col][c];
+                }
+            }
+        }
+    }
+    let delta: Vec<f64> = (0..m).map(|r| a[r][m] / a[r][r]).collect();
+    let step: Vec<f64> = (0..k).map(|i| (0..m).map(|r| jac[r][i] * delta[r]).sum()).collect();
+    step.iter().all(|s| s.is_finite()).then_some(step)
+}
+
 /// The minimal combinations (up to `max` factors) that hit every zero set: each set contains
 /// one of the combination's factors. Smallest first, deterministic.
 fn minimal_hitting_sets(
@@ -76,7 +175,10 @@ fn minimal_hitting_sets(
             if found.iter().any(|f| f.iter().all(|x| combo.contains(x))) {
                 continue;
             }
-            if sets.iter().all(|s| s.iter().any(|x| combo.contains(x))) && feasible(&combo, factors, symbols) {
+            if sets.iter().all(|s| s.iter().any(|x| combo.contains(x)))
+                && feasible(&combo, factors, symbols)
+                && solvable(&combo, factors, symbols)
+            {
                 found.push(combo);
             }
         }

@@ -2,7 +2,7 @@
 
 use super::chain::{frames_in, PFrame, Symbols};
 use super::{file_factors, Factor, Minor, Wrist};
-use crate::model::{Convention, DhTable};
+use crate::model::{Convention, DhTable, JointKind};
 use crate::poly::{determinant, Poly, PolyResult, VarSet};
 
 /// The axis of joint `j` (0-based) in the given frames: `(direction, a point on it)`.
@@ -42,7 +42,8 @@ pub(super) fn analyse(
     factors: &mut Vec<Factor>,
 ) -> PolyResult<Option<Wrist>> {
     let n = links.len();
-    if n < 6 {
+    // A spherical wrist is three revolute joints.
+    if n < 6 || table.joints[n - 3..].iter().any(|j| j.kind != JointKind::Revolute) {
         // J11 needs three arm columns for its 3x3 minors.
         return Ok(None);
     }
@@ -84,8 +85,17 @@ pub(super) fn analyse(
     let mut j21 = Vec::with_capacity(n - 3);
     for j in 0..n - 3 {
         let (z, o) = axis(&frames, table.convention, j);
-        j11.push(cross(&z, &sub3(&w, &o)?, vars)?);
-        j21.push(z);
+        match table.joints[j].kind {
+            JointKind::Revolute => {
+                j11.push(cross(&z, &sub3(&w, &o)?, vars)?);
+                j21.push(z);
+            }
+            // A sliding joint moves the wrist centre along its axis and turns nothing.
+            JointKind::Prismatic => {
+                j11.push(z);
+                j21.push([Poly::zero(), Poly::zero(), Poly::zero()]);
+            }
+        }
     }
     let j22 = [0, 1, 2].map(|i| axis(&frames, table.convention, n - 3 + i).0);
 
