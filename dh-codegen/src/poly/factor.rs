@@ -86,63 +86,82 @@ pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
     let mut s = Search { budget: BUDGET };
     let mut f = factor_core(&n, &mut s)?;
     // Factors hidden by the reduction (`c2 * (c1*c2 - s1*s2)` reduces to an irreducible
-    // `c1 - c1*s2^2 - c2*s1*s2`): trial division modulo the identity.
+    // `c1 - c1*s2^2 - c2*s1*s2`). Overflow there just keeps the piece whole.
     let mut out = Vec::new();
     let mut work = core::mem::take(&mut f.factors);
     while let Some((q, e)) = work.pop() {
-        if let Some((a, b)) = trig_split(&q, vars)? {
-            let fb = factor_core(&b, &mut s)?;
-            f.constant = f.constant.checked_mul(fb.constant.checked_pow(e)?)?;
-            f.proven_irreducible &= fb.proven_irreducible;
-            out.push((a, e));
-            work.extend(
-                fb.factors
-                    .into_iter()
-                    .map(|(g, k)| (g, k.saturating_mul(e))),
-            );
-            continue;
-        }
-        // All joints at once (factors mixing joints hide through each), then one at a time
-        // (smaller substitutions, when the joint pieces are too many or too large together),
-        // unless the first attempt proved the piece irreducible.
-        let cosines: Vec<VarId> = q
-            .variables()
-            .into_iter()
-            .filter(|&c| vars.sin_of_cos(c).is_some())
-            .collect();
-        let mut found = HalfAngle::Unknown;
-        if q.total_degree() >= 2 && !cosines.is_empty() {
-            found = half_angle_split(&q, &cosines, vars, &mut s)?;
-            if cosines.len() > 1 {
-                for c in &cosines {
-                    if !matches!(found, HalfAngle::Unknown) {
-                        break;
-                    }
-                    found = half_angle_split(&q, &[*c], vars, &mut s)?;
-                }
+        match soft(split_hidden(&q, vars, &mut s))? {
+            Some(Some(h)) => {
+                f.constant = f.constant.checked_mul(h.constant.checked_pow(e)?)?;
+                f.proven_irreducible &= h.proven;
+                out.extend(h.done.into_iter().map(|(g, k)| (g, k.saturating_mul(e))));
+                work.extend(h.again.into_iter().map(|(g, k)| (g, k.saturating_mul(e))));
             }
-        }
-        match found {
-            HalfAngle::Split(k, parts) => {
-                f.constant = f.constant.checked_mul(k.checked_pow(e)?)?;
-                for part in parts {
-                    let fp = factor_core(&part, &mut s)?;
-                    f.constant = f.constant.checked_mul(fp.constant.checked_pow(e)?)?;
-                    f.proven_irreducible &= fp.proven_irreducible;
-                    work.extend(
-                        fp.factors
-                            .into_iter()
-                            .map(|(g, k)| (g, k.saturating_mul(e))),
-                    );
-                }
-            }
-            HalfAngle::Irreducible | HalfAngle::Unknown => out.push((q, e)),
+            _ => out.push((q, e)),
         }
     }
     f.factors = merge(out);
     combine_cos_squares(&mut f, vars)?;
     sort_factors(&mut f.factors, Some(vars));
     Ok(f)
+}
+
+/// A piece split modulo the identity: `constant * done * again == piece`, where `again` still
+/// has to be searched for hidden factors.
+struct Hidden {
+    constant: Rational,
+    done: Vec<(Poly, u32)>,
+    again: Vec<(Poly, u32)>,
+    proven: bool,
+}
+
+/// One step of the search for hidden factors of a piece of the normal form: the candidates of
+/// [`trig_split`], then the half-angle substitution, all joints at once (factors mixing joints
+/// hide through each) and then one at a time (smaller substitutions), unless the first
+/// attempt proved the piece irreducible.
+fn split_hidden(q: &Poly, vars: &VarSet, s: &mut Search) -> PolyResult<Option<Hidden>> {
+    if let Some((a, b)) = trig_split(q, vars)? {
+        let fb = factor_core(&b, s)?;
+        return Ok(Some(Hidden {
+            constant: fb.constant,
+            done: vec![(a, 1)],
+            again: fb.factors,
+            proven: fb.proven_irreducible,
+        }));
+    }
+    let cosines: Vec<VarId> = q
+        .variables()
+        .into_iter()
+        .filter(|&c| vars.sin_of_cos(c).is_some())
+        .collect();
+    if q.total_degree() < 2 || cosines.is_empty() {
+        return Ok(None);
+    }
+    let mut found = half_angle_split(q, &cosines, vars, s)?;
+    if cosines.len() > 1 {
+        for c in &cosines {
+            if !matches!(found, HalfAngle::Unknown) {
+                break;
+            }
+            found = half_angle_split(q, &[*c], vars, s)?;
+        }
+    }
+    let HalfAngle::Split(k, parts) = found else {
+        return Ok(None);
+    };
+    let mut h = Hidden {
+        constant: k,
+        done: vec![],
+        again: vec![],
+        proven: true,
+    };
+    for part in parts {
+        let fp = factor_core(&part, s)?;
+        h.constant = h.constant.checked_mul(fp.constant)?;
+        h.proven &= fp.proven_irreducible;
+        h.again.extend(fp.factors);
+    }
+    Ok(Some(h))
 }
 
 /// `Some((f, q))` with `f * q == p` modulo the identity and `q` reduced, `f` a candidate that
