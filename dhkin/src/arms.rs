@@ -37,6 +37,8 @@ pub struct Predicates {
     pub det_j22: f64,
     /// `det(J J^T)` (`det(J^T J)` for fewer than six joints).
     pub det_jjt: f64,
+    /// The class distances, from the arm's `Singularities` implementation.
+    pub report: Option<generated_kin::SingularityReport>,
 }
 
 /// A generated arm's inherent `singularity(q)`, behind a trait so the adapter stays generic:
@@ -83,7 +85,9 @@ where
     }
 
     fn predicates(&self, q: &[f64], out: &mut Predicates) -> Result<bool, Error> {
-        K::predicates(&joints::<N>(q)?, out);
+        let q = joints::<N>(q)?;
+        K::predicates(&q, out);
+        out.report = Some(self.0.singularity_report(&q, &mut out.factors));
         Ok(true)
     }
 }

@@ -2,8 +2,10 @@
 //!
 //! `dhkin fk|jacobian --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--json]` and
 //! `dhkin emit --arm NAME|--table FILE [--counts]`,
-//! `dhkin derive --arm NAME|--table FILE [--json]` and
+//! `dhkin derive --arm NAME|--table FILE [--json]`,
 //! `dhkin singularity --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--threshold X]
+//! [--json]` and
+//! `dhkin ik --arm NAME --method analytic|numeric --pose ..|--input FILE [--seed-deg ..]
 //! [--json]`; see `dhkin help`.
 
 mod arms;
@@ -13,6 +15,7 @@ mod derive;
 mod emit;
 mod error;
 mod eval;
+mod ik;
 mod output;
 mod singularity;
 mod table;
@@ -32,8 +35,8 @@ fn main() -> ExitCode {
     let result = run(&cli.command, &mut out);
     // Flush what was computed before reporting an error, so it is not lost.
     let flushed = out.flush().map_err(Error::stdout);
-    match result.and(flushed) {
-        Ok(()) => ExitCode::SUCCESS,
+    match result.and_then(|code| flushed.map(|()| code)) {
+        Ok(code) => code,
         // The reader went away (`dhkin ... | head`): nothing to report.
         Err(e) if e.is_broken_pipe() => ExitCode::SUCCESS,
         Err(e) => {
@@ -45,12 +48,15 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(command: &Command, out: &mut impl Write) -> Result<(), Error> {
-    match command {
+fn run(command: &Command, out: &mut impl Write) -> Result<ExitCode, Error> {
+    let done = match command {
         Command::Fk(args) => eval::run(Quantity::Fk, args, out),
         Command::Jacobian(args) => eval::run(Quantity::Jacobian, args, out),
         Command::Emit(args) => emit::run(args, out),
         Command::Derive(args) => derive::run(args, out),
         Command::Singularity(args) => singularity::run(args, out),
-    }
+        // `ik` chooses its own status (3 when a pose was not solved).
+        Command::Ik(args) => return ik::run(args, out),
+    };
+    done.map(|()| ExitCode::SUCCESS)
 }

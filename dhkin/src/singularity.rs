@@ -79,11 +79,10 @@ impl Evaluator<'_> {
             (true, Some(info)) => Values {
                 det_jjt: self.predicates.det_jjt,
                 sigma_min,
-                report: Some(SingularityReport::new(
-                    info,
-                    &self.predicates.factors,
-                    self.predicates.det_jjt,
-                )),
+                report: self
+                    .predicates
+                    .report
+                    .filter(|_| !info.conditions.is_empty() || info.spherical_wrist),
             },
             _ => {
                 // The generic chain: det(J J^T) (det(J^T J) for fewer than six joints) by LU.

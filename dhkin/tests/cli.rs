@@ -703,3 +703,290 @@ fn singularity_of_a_table_file_gives_det_and_sigma() {
     assert_eq!(value["minors"], serde_json::json!([]));
     assert!(f64_of(&value["sigma_min"]) >= 0.1, "{value}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// ik
+// ---------------------------------------------------------------------------------------------
+
+/// `values` comma-separated in full precision.
+fn joined(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| v.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn f64s(value: &serde_json::Value) -> Vec<f64> {
+    match value.as_array() {
+        Some(a) => a.iter().map(f64_of).collect(),
+        None => panic!("not an array: {value}"),
+    }
+}
+
+/// `fk --json` of `q` (radians): position and rotation row-major.
+fn fk_json(arm: &str, q: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let output = dhkin(&["fk", "--arm", arm, "--rad", &joined(q), "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    let rotation: Vec<f64> = match value["rotation"].as_array() {
+        Some(rows) => rows.iter().flat_map(f64s).collect(),
+        None => panic!("no rotation in {value}"),
+    };
+    (
+        f64s(&value["position"]),
+        rotation,
+        f64s(&value["euler_xyz"]),
+    )
+}
+
+/// In-limit JACO2 configurations (radians): home, and one on another branch.
+const IK_CONFIGS: [&str; 2] = [
+    "4.943471,2.839825,0,0.760614,4.629137,4.494572,5.028992",
+    "1.0,3.5,0.5,2.0,-1.0,2.5,0.3",
+];
+
+#[test]
+fn ik_of_fk_reaches_the_pose_with_both_methods_and_formats() {
+    for config in IK_CONFIGS {
+        let q = numbers(config);
+        let (p, r, euler) = fk_json("jaco2", &q);
+        let euler_pose = joined(&[p.clone(), euler].concat());
+        let matrix_pose = joined(&[p.clone(), r.clone()].concat());
+        for method in ["analytic", "numeric"] {
+            for pose in [&euler_pose, &matrix_pose] {
+                let args = ["ik", "--arm", "jaco2", "--method", method, "--pose", pose];
+                let output = dhkin(&[&args[..], &["--json"]].concat());
+                assert!(
+                    output.status.success(),
+                    "{method} {pose}: {}",
+                    stderr(&output)
+                );
+                let value = json_value(&stdout(&output));
+                assert_eq!(value["ok"], serde_json::json!(true), "{value}");
+                assert!(value.get("error").is_none(), "{value}");
+                assert!(f64_of(&value["position_error_m"]) <= 1e-9, "{value}");
+                assert!(f64_of(&value["orientation_error_rad"]) <= 1e-9, "{value}");
+                assert!(f64_of(&value["solve_us"]) > 0.0, "{value}");
+                assert!(
+                    value["iterations"].as_u64().is_some_and(|n| n >= 1),
+                    "{value}"
+                );
+                assert_eq!(value["branch"].is_string(), method == "analytic", "{value}");
+                let solved = f64s(&value["q"]);
+                assert_eq!(solved.len(), 7);
+                let (p2, r2, _) = fk_json("jaco2", &solved);
+                assert_close(&p2, &p, 1e-9);
+                assert_close(&r2, &r, 1e-9);
+                // The text form: status, the same joints in full precision, residuals.
+                let text = stdout(&dhkin(&args));
+                assert!(text.starts_with("ok q="), "{text}");
+                let q_text = text
+                    .split_whitespace()
+                    .find_map(|f| f.strip_prefix("q="))
+                    .map(numbers)
+                    .unwrap_or_default();
+                // (serde_json's default float parsing may be off by an ulp.)
+                assert_close(&q_text, &solved, 1e-14);
+                assert!(text.contains(" position_error_m="), "{text}");
+                assert!(text.contains(" orientation_error_rad="), "{text}");
+            }
+        }
+    }
+}
+
+#[test]
+fn ik_of_a_far_pose_is_a_failed_result_with_a_candidate() {
+    for method in ["analytic", "numeric"] {
+        let args = [
+            "ik",
+            "--arm",
+            "jaco2",
+            "--method",
+            method,
+            "--pose",
+            "2,2,2,0,0,0",
+        ];
+        let output = dhkin(&[&args[..], &["--json"]].concat());
+        // Not an input error: the result line is written, and the status says a pose failed.
+        assert_eq!(
+            output.status.code(),
+            Some(3),
+            "{method}: {}",
+            stderr(&output)
+        );
+        assert_eq!(stderr(&output), "");
+        let value = json_value(&stdout(&output));
+        assert_eq!(value["ok"], serde_json::json!(false), "{value}");
+        assert!(
+            value["error"].as_str().is_some_and(|e| !e.is_empty()),
+            "{value}"
+        );
+        assert_eq!(f64s(&value["q"]).len(), 7, "{value}");
+        // The candidate's residual says how far it is: the pose is 3 m away, the arm ~1 m long.
+        assert!(f64_of(&value["position_error_m"]) > 1.0, "{value}");
+        let text = dhkin(&args);
+        assert_eq!(text.status.code(), Some(3));
+        let text = stdout(&text);
+        assert!(text.starts_with("fail q="), "{text}");
+        assert!(text.contains(" error="), "{text}");
+    }
+}
+
+#[test]
+fn ik_nan_in_a_pose_line_is_bad_input_after_the_earlier_output() {
+    let (p, _, euler) = fk_json("jaco2", &numbers(IK_CONFIGS[0]));
+    let good = joined(&[p, euler].concat());
+    let input = format!("{good}\n0.2,NaN,0.5,1.6,1.1,0.1\n{good}\n");
+    for method in ["analytic", "numeric"] {
+        let output = dhkin_stdin(
+            &["ik", "--arm", "jaco2", "--method", method, "--input", "-"],
+            &input,
+        );
+        assert_eq!(output.status.code(), Some(2), "{method}");
+        let out = stdout(&output);
+        assert_eq!(out.lines().count(), 1, "{out}");
+        assert!(out.starts_with("ok "), "{out}");
+        let err = stderr(&output);
+        assert!(
+            err.contains("error: line 2: field 2: `NaN` is not finite"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn ik_batch_json_is_one_object_a_line_along_a_path() {
+    // Three points 1 cm apart along y from the home pose, orientation held (experiment 4.1),
+    // with a comment, a blank line and CRLF line endings.
+    let (p, _, euler) = fk_json("jaco2", &numbers(IK_CONFIGS[0]));
+    let mut input = String::from("# x,y,z,a,b,c\r\n\r\n");
+    for k in 1..=3 {
+        let mut point = p.clone();
+        point[1] += 0.01 * f64::from(k);
+        input.push_str(&joined(&[point, euler.clone()].concat()));
+        input.push_str("\r\n");
+    }
+    for method in ["analytic", "numeric"] {
+        let output = dhkin_stdin(
+            &[
+                "ik", "--arm", "jaco2", "--method", method, "--input", "-", "--json",
+            ],
+            &input,
+        );
+        assert!(output.status.success(), "{method}: {}", stderr(&output));
+        let out = stdout(&output);
+        assert_eq!(out.lines().count(), 3, "{out}");
+        let mut previous = numbers(IK_CONFIGS[0]);
+        for line in out.lines() {
+            let value = json_value(line);
+            assert_eq!(value["ok"], serde_json::json!(true), "{value}");
+            for key in [
+                "q",
+                "position_error_m",
+                "orientation_error_rad",
+                "iterations",
+                "branch",
+                "solver",
+                "solve_us",
+            ] {
+                assert!(value.get(key).is_some(), "{key} missing: {value}");
+            }
+            // Seeded by the previous solution: a small step, no jump between branches.
+            let q = f64s(&value["q"]);
+            assert_close(&q, &previous, 0.1);
+            previous = q;
+        }
+    }
+}
+
+#[test]
+fn ik_refuses_bad_poses_seeds_and_unsupported_arms() {
+    let rotation_skewed = "0.3,0.1,0.5,1,0,0,0,1,0,0,0.5,1";
+    for (args, expect) in [
+        (
+            vec![
+                "--arm",
+                "jaco2",
+                "--method",
+                "numeric",
+                "--pose",
+                "1,2,3,4,5,6,7",
+            ],
+            "--pose: expected a pose of 6 numbers",
+        ),
+        (
+            vec![
+                "--arm",
+                "jaco2",
+                "--method",
+                "analytic",
+                "--pose",
+                rotation_skewed,
+            ],
+            "--pose: target rotation is not orthonormal",
+        ),
+        (
+            vec![
+                "--arm",
+                "puma560",
+                "--method",
+                "analytic",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+            ],
+            "--method analytic does not apply to puma560",
+        ),
+        (
+            vec![
+                "--arm",
+                "panda",
+                "--method",
+                "analytic",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+            ],
+            "--method analytic does not apply to panda",
+        ),
+        (
+            vec![
+                "--arm",
+                "jaco2",
+                "--method",
+                "numeric",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+                "--seed-deg",
+                "1,2,3",
+            ],
+            "--seed-deg: expected 7 joint values, got 3",
+        ),
+    ] {
+        let output = dhkin(&[&["ik"][..], &args].concat());
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        assert_eq!(stdout(&output), "", "{args:?}");
+        assert!(stderr(&output).contains(expect), "{}", stderr(&output));
+    }
+}
+
+#[test]
+fn ik_numeric_works_for_the_other_arms() {
+    for (arm, q) in [
+        ("panda", "0.3,-0.4,0.2,-2.0,0.1,1.8,0.5"),
+        ("puma560", "0.3,0.6,-1.2,0.4,0.7,-0.5"),
+    ] {
+        let q = numbers(q);
+        let (p, r, euler) = fk_json(arm, &q);
+        let pose = joined(&[p.clone(), euler].concat());
+        let output = dhkin(&[
+            "ik", "--arm", arm, "--method", "numeric", "--pose", &pose, "--json",
+        ]);
+        assert!(output.status.success(), "{arm}: {}", stderr(&output));
+        let value = json_value(&stdout(&output));
+        let solved = f64s(&value["q"]);
+        assert_eq!(solved.len(), q.len());
+        let (p2, r2, _) = fk_json(arm, &solved);
+        assert_close(&p2, &p, 1e-9);
+        assert_close(&r2, &r, 1e-9);
+    }
+}

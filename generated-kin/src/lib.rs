@@ -8,19 +8,23 @@
 extern crate self as generated_kin;
 
 pub mod chain;
+pub mod dual;
 pub mod error;
 pub mod ik;
 pub mod arms;
+pub mod batch;
 pub mod avoid;
 pub mod kinematics;
 pub mod ops;
 pub mod pose;
 pub mod pose_error;
 pub mod scalar;
+pub mod simd;
 pub mod singularity;
 pub mod table;
 pub mod trig;
 
+pub use batch::BatchError;
 pub use chain::{Chain, DynChain};
 pub use dh_macro::arm;
 pub use error::ChainError;

@@ -3,7 +3,9 @@
 //! The macro factors the minors of the wrist-centre Jacobian into irreducible factors and finds
 //! the combinations of factors (conditions) under which the end Jacobian loses rank. Emitted
 //! code evaluates the factors (straight-line, generic over the scalar); this module turns
-//! their values into distances to each class of singularity.
+//! their values and gradients into distances to each class of singularity.
+
+use crate::dual::Dual;
 
 /// The classes of singular configurations, as the paper sorts them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -91,36 +93,43 @@ pub struct SingularityValues<T, const F: usize, const M: usize> {
     pub det_jjt: T,
 }
 
-/// Distance of a configuration to each class, from the factor values.
+/// Distance of a configuration to each class of singularity.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingularityReport {
-    /// Per class (in [`SingularClass::ALL`] order): the smallest, over the class's conditions,
-    /// of the largest normalised factor `|f| / bound` of the condition; in `[0, 1]`, and
-    /// `f64::INFINITY` for a class without conditions. Zero means exactly singular.
+    /// Per class (in [`SingularClass::ALL`] order): an estimate of how far the joints must
+    /// move (radians, metres for prismatic joints) to reach the nearest condition of the class,
+    /// `f64::INFINITY` for a class without conditions. For a condition with factors `f` and
+    /// their gradients `G` (rows, by dual numbers through the emitted predicates) it is the
+    /// length of the minimum-norm Gauss-Newton step onto `f = 0`, `sqrt(f^T (G G^T)^-1 f)`:
+    /// first-order exact, zero exactly on the condition.
     pub distance: [f64; 3],
+    /// Per class, the number of factors of its nearest condition (`usize::MAX` for none).
+    pub codimension: [usize; 3],
     /// `det(J J^T)`.
     pub det_jjt: f64,
 }
 
-/// The default threshold on [`SingularityReport::distance`] for reporting a class: chosen
-/// so that configurations outside the paper's singular region (`sigma_min >= 0.1`) are
-/// reported near no class (checked by a property test in `verify`).
-pub const DEFAULT_CLASS_THRESHOLD: f64 = 0.02;
+/// The default threshold on [`SingularityReport::distance`] for reporting a class: 0.1 rad of
+/// joint motion. Configurations outside the paper's singular region (`sigma_min >= 0.1`) are
+/// reported near no class: over 200,000 random JACO2 configurations the smallest class
+/// distance among them was 0.33 rad (`verify/tests/singularity.rs`, `calibrate_...`), and a
+/// property test checks it.
+pub const DEFAULT_CLASS_THRESHOLD: f64 = 0.1;
 
 impl SingularityReport {
-    /// The report for factor values `factors` of an arm described by `info`.
-    pub fn new(info: &SingularityInfo, factors: &[f64], det_jjt: f64) -> SingularityReport {
+    /// The report from the factor values and their gradients (`factors[i].eps` is the
+    /// gradient of factor `i` with respect to the joints), for an arm described by `info`.
+    pub fn from_factors<const N: usize>(info: &SingularityInfo, factors: &[Dual<N>], det_jjt: f64) -> SingularityReport {
         let mut distance = [f64::INFINITY; 3];
+        let mut codimension = [usize::MAX; 3];
         for c in info.conditions {
-            let mut worst: f64 = 0.0;
-            for &i in c.factors {
-                let (v, b) = (factors.get(i).copied().unwrap_or(f64::NAN), info.factors.get(i).map_or(1.0, |f| f.bound));
-                worst = worst.max((v / b).abs());
+            let d = step_length(c.factors, factors);
+            let k = c.class as usize;
+            if d < distance[k] {
+                (distance[k], codimension[k]) = (d, c.factors.len());
             }
-            let slot = &mut distance[c.class as usize];
-            *slot = slot.min(worst);
         }
-        SingularityReport { distance, det_jjt }
+        SingularityReport { distance, codimension, det_jjt }
     }
 
     /// The classes within `threshold`, nearest first.
@@ -130,14 +139,69 @@ impl SingularityReport {
         order.into_iter().filter(move |c| self.distance[*c as usize] < threshold)
     }
 
-    /// The nearest class and its distance, if the arm has any conditions.
+    /// The nearest class and its distance, if the arm has any conditions. Distances within 2%
+    /// of each other are a tie, won by the condition with fewer factors: near the meeting of
+    /// `{s4 = 0}` and `{s2 = 0, c3 d5 s4 + d4 s3 = 0}` (which at `q3 = 0` lies inside
+    /// `s4 = 0`), the configuration is at the boundary.
     pub fn nearest(&self) -> Option<(SingularClass, f64)> {
-        SingularClass::ALL
+        let best = SingularClass::ALL
             .into_iter()
             .map(|c| (c, self.distance[c as usize]))
             .filter(|(_, d)| d.is_finite())
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        SingularClass::ALL
+            .into_iter()
+            .filter(|&c| self.distance[c as usize] <= best.1 * 1.02)
+            .min_by_key(|&c| (self.codimension[c as usize], c))
+            .map(|c| (c, self.distance[c as usize]))
     }
+}
+
+/// `sqrt(f^T (G G^T)^-1 f)` over the factors `which` (at most a few: conditions are small),
+/// with a tiny relative damping so a vanishing gradient cannot divide by zero; a condition
+/// with more than three factors uses its three largest residuals.
+fn step_length<const N: usize>(which: &[usize], factors: &[Dual<N>]) -> f64 {
+    let mut rows: [Dual<N>; 3] = [Dual::constant(0.0); 3];
+    let mut m = 0;
+    for &i in which.iter().take(3) {
+        match factors.get(i) {
+            Some(f) => {
+                rows[m] = *f;
+                m += 1;
+            }
+            None => return f64::NAN,
+        }
+    }
+    // A = G G^T (m x m), b = f.
+    let mut a = [[0.0f64; 3]; 3];
+    let mut trace = 0.0;
+    for r in 0..m {
+        for c in 0..m {
+            a[r][c] = (0..N).map(|k| rows[r].eps[k] * rows[c].eps[k]).sum();
+        }
+        trace += a[r][r];
+    }
+    let mu = 1e-12 * trace.max(f64::MIN_POSITIVE);
+    for (r, row) in a.iter_mut().enumerate().take(m) {
+        row[r] += mu;
+    }
+    let b: [f64; 3] = core::array::from_fn(|r| if r < m { rows[r].re } else { 0.0 });
+    // Solve A x = b by Cholesky (A is symmetric positive definite after damping).
+    let mut l = [[0.0f64; 3]; 3];
+    for r in 0..m {
+        for c in 0..=r {
+            let s: f64 = a[r][c] - (0..c).map(|k| l[r][k] * l[c][k]).sum::<f64>();
+            l[r][c] = if r == c { crate::scalar::Scalar::sqrt(s.max(mu)) } else { s / l[c][c] };
+        }
+    }
+    // |L^-1 b|^2 = b^T A^-1 b.
+    let mut y = [0.0f64; 3];
+    let mut norm2 = 0.0;
+    for r in 0..m {
+        y[r] = (b[r] - (0..r).map(|k| l[r][k] * y[k]).sum::<f64>()) / l[r][r];
+        norm2 += y[r] * y[r];
+    }
+    crate::scalar::Scalar::sqrt(norm2)
 }
 
 /// Arms with derived singularity predicates (every generated arm).
@@ -145,6 +209,7 @@ pub trait Singularities<const N: usize> {
     /// What the macro derived.
     fn singularity_info(&self) -> &'static SingularityInfo;
     /// Writes the factor values at `q` into `factors` (length `info.factors.len()`; extra
-    /// entries are left alone) and returns the class distances and `det(J J^T)`.
+    /// entries are left alone) and returns the class distances and `det(J J^T)`. Evaluates the
+    /// predicates once in dual numbers, for the factors' gradients.
     fn singularity_report(&self, q: &[f64; N], factors: &mut [f64]) -> SingularityReport;
 }

@@ -4,7 +4,7 @@
 
 use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::singularity::DEFAULT_CLASS_THRESHOLD;
-use generated_kin::{Chain, Kinematics, SingularClass, Singularities, SingularityReport};
+use generated_kin::{Chain, Kinematics, SingularClass, Singularities};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use proptest::prelude::*;
 use verify::strategies::{any_config, cases};
@@ -98,14 +98,13 @@ proptest! {
         let s = sigma_min(&Jaco2::jacobian(&q));
         prop_assert!(s < 1e-9, "{:?} condition {:?}: sigma_min {s:e} at {q:?}", condition.class, condition.factors);
         // The report names the class at distance 0.
-        let report = SingularityReport::new(&Jaco2::SINGULARITY, &v.factors, v.det_jjt);
-        prop_assert!(report.distance[condition.class as usize] < 1e-12);
+        let report = Jaco2.singularity_report(&q, &mut [0.0; 16]);
+        prop_assert!(report.distance[condition.class as usize] < 1e-9, "{:?}", report.distance);
     }
 
     #[test]
     fn away_from_every_condition_the_rank_is_full(q in any_config::<7>()) {
-        let v = Jaco2::singularity(&q);
-        let report = SingularityReport::new(&Jaco2::SINGULARITY, &v.factors, v.det_jjt);
+        let report = Jaco2.singularity_report(&q, &mut [0.0; 16]);
         let s = sigma_min(&Jaco2::jacobian(&q));
         if report.near(1e-3).next().is_none() {
             prop_assert!(s > 1e-6, "no condition within 1e-3 but sigma_min {s:e}");
@@ -195,4 +194,33 @@ fn the_papers_table_3_expression_is_not_a_singularity() {
     let q4 = (-d4 * q3.sin() / (d5 * q3.cos())).asin();
     let q = [0.4, std::f64::consts::PI, q3, q4, 0.5, 1.2, 0.2];
     assert!(sigma_min(&Jaco2::jacobian(&q)) < 1e-9);
+}
+
+/// How the default threshold was chosen: over many random configurations, the smallest class
+/// distance among those outside the paper's singular region (`sigma_min >= 0.1`). Run with
+/// `cargo test --release -p verify --test singularity calibrate -- --ignored --nocapture`.
+#[test]
+#[ignore = "calibration report, not a check"]
+fn calibrate_the_class_threshold() {
+    let mut state = 0x1234_5678_9abc_def1u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 * std::f64::consts::PI
+    };
+    let (mut min_outside, mut flagged_inside, mut inside) = (f64::INFINITY, 0usize, 0usize);
+    for _ in 0..200_000 {
+        let q: [f64; 7] = core::array::from_fn(|_| next());
+        let s = sigma_min(&Jaco2::jacobian(&q));
+        let d = Jaco2.singularity_report(&q, &mut [0.0; 16]).nearest().map_or(f64::INFINITY, |x| x.1);
+        if s >= 0.1 {
+            min_outside = min_outside.min(d);
+        } else {
+            inside += 1;
+            flagged_inside += usize::from(d < DEFAULT_CLASS_THRESHOLD);
+        }
+    }
+    eprintln!("smallest class distance with sigma_min >= 0.1: {min_outside}");
+    eprintln!("sigma_min < 0.1: {inside} configurations, {flagged_inside} near a class at {DEFAULT_CLASS_THRESHOLD}");
 }

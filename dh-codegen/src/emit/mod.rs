@@ -178,11 +178,11 @@ pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Anal
                 q: &[::core::primitive::f64; #n_lit],
                 factors: &mut [::core::primitive::f64],
             ) -> ::generated_kin::SingularityReport {
-                let v = #name::singularity(q);
+                let v = #name::singularity(&::generated_kin::dual::Dual::seed(q));
                 for (slot, value) in factors.iter_mut().zip(v.factors) {
-                    *slot = value;
+                    *slot = value.re;
                 }
-                ::generated_kin::SingularityReport::new(&Self::SINGULARITY, &v.factors, v.det_jjt)
+                ::generated_kin::SingularityReport::from_factors(&Self::SINGULARITY, &v.factors, v.det_jjt.re)
             }
         }
 

@@ -1,32 +1,6 @@
 //! Factoring of (trigonometric) polynomials into `constant * product of factors`.
 //!
-//! Strategy. First the trigonometric normal form (degree <= 1 in every cosine), factored in
-//! `Q[variables]`:
-//! 1. numeric content (into the constant) and monomial content (each variable a factor);
-//! 2. per remaining piece: the content with respect to each variable in turn (a non-constant
-//!    content is a factor free of that variable); a piece of degree 1 in some variable with
-//!    trivial content in it is *irreducible* (certified), which covers almost every kinematic
-//!    factor, since cosines and link lengths occur linearly;
-//! 3. square-free splitting: `gcd(p, dp/dx)`;
-//! 4. a search for factors linear in some variable `x`: `a*x + b` with `a` dividing the leading
-//!    and `b` the trailing coefficient in `x` (both factored recursively), and for univariate
-//!    pieces a search for quadratic factors (Kronecker), bounded by a budget.
-//!
-//! GCDs are exact (primitive remainder sequences), with a modular pre-test that certifies the
-//! common case of coprime inputs cheaply. Then, for factors the reduction hid (the ring modulo
-//! `s^2 + c^2 = 1` is not a unique factorisation domain: `c2 * (c1*c2 - s1*s2)` reduces to
-//! an irreducible polynomial):
-//! 5. trial division modulo the identity by `c_j`, `s_j +- c_j`, `c_j +- 1` and the sines and
-//!    cosines of sums and differences of two angles (after a modular vanishing test);
-//! 6. the tangent half-angle substitution (module `halfangle`): factor in `Q[t_j, ...]` and
-//!    map the factors back;
-//! 7. `(s_j - 1)(s_j + 1)` is written `-c_j^2`.
-//!
-//! Limits: a factor that is of degree >= 2 in every one of its variables (after the
-//! substitution, for hidden ones) is found only when the piece is univariate; such a piece
-//! stays whole and [`Factorization::proven_irreducible`] is false. Factorisations modulo the
-//! identity are not unique (`s^2 = (1 - c)(1 + c)`); the one returned is the finest found,
-//! preferring the normal form's own factors, and deterministic.
+//! See [`factor`] for the strategy and its limits.
 
 use super::display::name_key;
 use super::gcd::{as_monomial, content_in, gcd};
@@ -77,10 +51,38 @@ impl Factorization {
     }
 }
 
-/// Factors `p` modulo `s_j^2 + c_j^2 = 1`: trig-reduces it, factors the normal form, and writes
-/// `(s_j - 1)(s_j + 1)` as `-c_j^2`. See the module documentation for the strategy and limits.
-/// Errors only if the normal form itself overflows; overflow inside the optional searches just
-/// leaves a piece unsplit.
+/// Factors `p` modulo `s_j^2 + c_j^2 = 1`: the product of the result equals `p` as a function
+/// of the angles (check with [`Factorization::expand`] and [`Poly::trig_eq`]). Errors only if
+/// the normal form itself overflows; overflow inside the optional searches just leaves a piece
+/// unsplit.
+///
+/// Strategy. First the trigonometric normal form (degree <= 1 in every cosine), factored in
+/// `Q[variables]`:
+/// 1. numeric content (into the constant) and monomial content (each variable a factor);
+/// 2. per remaining piece: the content with respect to each variable in turn (a non-constant
+///    content is a factor free of that variable); a piece of degree 1 in some variable with
+///    trivial content in it is *irreducible* (certified), which covers almost every kinematic
+///    factor, since cosines and link lengths occur linearly;
+/// 3. square-free splitting: `gcd(p, dp/dx)`;
+/// 4. a search for factors linear in some variable `x`: `a*x + b` with `a` dividing the leading
+///    and `b` the trailing coefficient in `x` (both factored recursively), and for univariate
+///    pieces a search for quadratic factors (Kronecker), bounded by a budget.
+///
+/// GCDs are exact (primitive remainder sequences), with a modular pre-test that certifies the
+/// common case of coprime inputs cheaply. Then, for factors the reduction hid (the ring modulo
+/// `s^2 + c^2 = 1` is not a unique factorisation domain: `c2 * (c1*c2 - s1*s2)` reduces to
+/// an irreducible polynomial):
+/// 5. trial division modulo the identity by `c_j`, `s_j +- c_j`, `c_j +- 1` and the sines and
+///    cosines of sums and differences of two angles (after a modular vanishing test);
+/// 6. the tangent half-angle substitution (`t_j = tan(theta_j/2)`): factor in `Q[t_j, ...]` and
+///    map the factors back;
+/// 7. `(s_j - 1)(s_j + 1)` is written `-c_j^2`.
+///
+/// Limits: a factor that is of degree >= 2 in every one of its variables (after the
+/// substitution, for hidden ones) is found only when the piece is univariate; such a piece
+/// stays whole and [`Factorization::proven_irreducible`] is false. Factorisations modulo the
+/// identity are not unique (`s^2 = (1 - c)(1 + c)`); the one returned is the finest found,
+/// preferring the normal form's own factors, and deterministic.
 pub fn factor(p: &Poly, vars: &VarSet) -> PolyResult<Factorization> {
     let n = p.trig_reduce(vars)?;
     let mut s = Search { budget: BUDGET };
@@ -399,14 +401,14 @@ fn split(q: &Poly, s: &mut Search) -> PolyResult<Split> {
         return Ok(sp);
     }
     for &x in &vars {
-        if let Some(f) = linear_search(q, x, s)?
+        if let Some(f) = soft(linear_search(q, x, s))?.flatten()
             && let Some(sp) = parts(q, f)?
         {
             return Ok(sp);
         }
     }
     if let [x] = vars.as_slice()
-        && let Some(f) = quadratic_search(q, *x, s)?
+        && let Some(f) = soft(quadratic_search(q, *x, s))?.flatten()
         && let Some(sp) = parts(q, f)?
     {
         return Ok(sp);
@@ -503,25 +505,58 @@ fn interpolate_quadratic(x: VarId, xs: [i128; 3], vs: [i128; 3]) -> PolyResult<O
     Ok(Some(f.primitive_part()?.1))
 }
 
-/// All positive divisors of `n` (empty when `n` is too large to enumerate cheaply).
+/// Positive divisors of `n`, smallest first: all of them when `n` has no prime factor above
+/// `10^5` besides at most one cofactor, else those built from the small primes and the
+/// cofactor (every entry divides `n`; 1 and `n` are always present). At most 256.
 fn all_divisors(n: u128) -> Vec<i128> {
-    if n == 0 || n > 1_000_000_000_000 {
+    let Ok(mut m) = i128::try_from(n) else {
+        return vec![];
+    };
+    if m == 0 {
         return vec![];
     }
-    let n = n as i128;
-    let (mut small, mut large) = (Vec::new(), Vec::new());
-    let mut d: i128 = 1;
-    while d * d <= n {
-        if n % d == 0 {
-            small.push(d);
-            if d * d != n {
-                large.push(n / d);
+    let mut primes: Vec<(i128, u32)> = Vec::new();
+    let mut p: i128 = 2;
+    while p <= 100_000 && p * p <= m {
+        if m % p == 0 {
+            let mut e = 0;
+            while m % p == 0 {
+                m /= p;
+                e += 1;
+            }
+            primes.push((p, e));
+        }
+        p += if p == 2 { 1 } else { 2 };
+    }
+    if m > 1 {
+        primes.push((m, 1));
+    }
+    let mut out = vec![1i128];
+    for (p, e) in primes {
+        let mut next = Vec::new();
+        for &d in &out {
+            let mut x = d;
+            next.push(x);
+            for _ in 0..e {
+                match x.checked_mul(p) {
+                    Some(y) => x = y,
+                    None => break,
+                }
+                next.push(x);
             }
         }
-        d += 1;
+        next.sort_unstable();
+        next.dedup();
+        next.truncate(256);
+        out = next;
     }
-    small.extend(large.into_iter().rev());
-    small
+    if let Ok(full) = i128::try_from(n)
+        && !out.contains(&full)
+    {
+        out.push(full);
+    }
+    out.sort_unstable();
+    out
 }
 
 /// Looks for a factor `alpha*a*x + beta*b` of `q` (degree >= 2 in `x`, content 1 in `x`), with
@@ -617,8 +652,8 @@ fn poly_divisors(factors: &[(Poly, u32)]) -> PolyResult<Vec<(Poly, BTreeSet<Poly
     Ok(out)
 }
 
-/// Positive divisors of an integer constant, smallest first (just 1 for large or fractional
-/// values).
+/// Positive divisors of an integer constant, smallest first, the constant itself always
+/// included (just 1 for fractional values).
 fn int_divisors(c: Rational) -> Vec<i128> {
     if !c.is_integer() {
         return vec![1];
@@ -627,7 +662,12 @@ fn int_divisors(c: Rational) -> Vec<i128> {
     if ds.is_empty() {
         return vec![1];
     }
-    ds.truncate(MAX_INT_DIVISORS);
+    // Keep the largest (the whole content) among the few tried.
+    if ds.len() > MAX_INT_DIVISORS {
+        let last = ds[ds.len() - 1];
+        ds.truncate(MAX_INT_DIVISORS - 1);
+        ds.push(last);
+    }
     ds
 }
 
@@ -965,24 +1005,37 @@ mod tests {
             .checked_sub(&x.checked_pow(2).unwrap())
             .unwrap();
         let pq = p.checked_mul(&q).unwrap();
-        match factor(&pq, &vs) {
-            Ok(f) => assert_eq!(f.expand().unwrap(), pq),
-            Err(e) => assert_eq!(e, PolyError::Overflow),
-        }
+        let f = factor(&pq, &vs).unwrap();
+        assert_eq!(f.expand().unwrap(), pq);
+        assert_eq!(f.factors.len(), 2, "{}", f.display(&vs));
+        assert_eq!(all_divisors(12), vec![1, 2, 3, 4, 6, 12]);
+        assert_eq!(
+            all_divisors((1 << 62) + 1).last(),
+            Some(&((1i128 << 62) + 1))
+        );
         let near_max = Poly::constant(Rational::from_i128(i128::MAX).unwrap());
         let r = x
             .checked_mul(&near_max)
             .unwrap()
             .checked_add(&y.checked_mul(&y).unwrap())
             .unwrap();
-        match factor(
-            &r.checked_mul(&x.checked_add(&Poly::one()).unwrap())
-                .unwrap_or(r.clone()),
-            &vs,
-        ) {
-            Ok(f) => assert!(!f.factors.is_empty()),
-            Err(e) => assert_eq!(e, PolyError::Overflow),
-        }
+        let rx = r
+            .checked_mul(&x.checked_add(&Poly::one()).unwrap())
+            .unwrap();
+        let f = factor(&rx, &vs).unwrap();
+        assert_eq!(f.expand().unwrap(), rx);
+        // Huge coefficients with the identity: (2^100 c1 + s1)^2 overflows in the reduction.
+        let mut vs = VarSet::new();
+        let t = parse("(s1 + c1)*(s1 - c1)", &mut vs);
+        let hc = parse("c1", &mut vs)
+            .checked_mul(&big)
+            .unwrap()
+            .checked_add(&parse("s1", &mut vs))
+            .unwrap();
+        let res = factor(&hc.checked_pow(2).unwrap_or(hc.clone()), &vs);
+        assert!(matches!(res, Ok(_) | Err(PolyError::Overflow)));
+        let f = factor(&t.checked_mul(&hc).unwrap(), &vs).unwrap();
+        check_against(&t.checked_mul(&hc).unwrap(), &f, &vs);
     }
 
     /// Cross product of polynomial 3-vectors.

@@ -12,8 +12,14 @@
 //! - [`Monomial`] and [`Poly`]: sparse polynomials in a fixed monomial order (graded lex).
 //! - [`Poly::trig_reduce`]: the canonical normal form modulo `s_i^2 + c_i^2 = 1`.
 //! - [`determinant`], [`mat_mul`]: small polynomial matrices.
-//! - [`gcd`], [`factor`], [`Factorization`]: content, GCD and factoring of the normal form.
+//! - [`gcd`], [`content_in`], [`factor`], [`factor_plain`], [`Factorization`]: GCD, contents
+//!   and factoring, including factors that the reduction hides (see [`factor`]).
 //! - [`Poly::display`], [`Factorization::display`]: paper-like text.
+//!
+//! For lowering to expression trees: [`Poly::terms`] yields `(monomial, coefficient)` in
+//! descending monomial order, [`Monomial::exponents`] yields `(variable, exponent)` in
+//! increasing [`VarId`] order, and [`Rational::numer`] / [`Rational::denom`] give the exact
+//! coefficient.
 
 mod display;
 mod factor;
@@ -32,7 +38,7 @@ mod var;
 pub use display::{FactorizationDisplay, MonomialDisplay, PolyDisplay};
 pub use factor::{Factorization, factor, factor_plain};
 pub use gcd::{content_in, gcd};
-pub use matrix::{determinant, mat_mul};
+pub use matrix::{MAX_DET_SIZE, determinant, mat_mul};
 pub use monomial::Monomial;
 pub use poly::Poly;
 pub use rational::Rational;

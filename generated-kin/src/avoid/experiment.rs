@@ -5,7 +5,6 @@
 
 use super::follower::{Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Turns};
 use super::path::{LinePath, PathError, Segment};
-use super::sigma::Lq;
 use super::strategy::Strategy;
 use crate::arms::Jaco2;
 use crate::singularity::SingularClass;
@@ -26,42 +25,13 @@ pub fn jaco2_home() -> [f64; 7] {
     JACO2_HOME_DEG.map(f64::to_radians)
 }
 
-/// The nearest singular class of a JACO2 configuration, by a simple rule (to be replaced by
-/// the derived predicates of [`crate::singularity`]; everything that names a class calls this
-/// one function).
-///
-/// Rule: a class is a set of joints whose sines vanish on it: `{q4}` for
-/// [`SingularClass::Boundary`] (elbow stretched: the wrist centre on the workspace boundary),
-/// `{q6}` and `{q2, q6}` for [`SingularClass::Wrist`] (axes 5 and 7 aligned; on the JACO2
-/// this is singular only together with axes 1 and 3 aligned, `s2 = 0`, since the seventh
-/// joint otherwise compensates). Candidates are the sets whose snap (each joint to its
-/// nearest multiple of pi) makes `J` singular (`sigma_min < 1e-9`, checked numerically, so a
-/// set that is not singular on its own never wins); the nearest is the candidate with the
-/// smallest snap distance (sum of `|q_j - snap(q_j)|`, radians). `None` if no snap is
-/// singular.
+/// The nearest singular class of a JACO2 configuration, from the compiler's derived
+/// predicates: the class whose conditions' factors are closest to zero
+/// ([`crate::SingularityReport::nearest`]).
 pub fn singular_class(q: &[f64; 7]) -> Option<SingularClass> {
-    let pi = core::f64::consts::PI;
-    let snap = |x: f64| (x / pi).round() * pi;
-    let candidates: [(SingularClass, &[usize]); 3] = [
-        (SingularClass::Boundary, &[3]),
-        (SingularClass::Wrist, &[5]),
-        (SingularClass::Wrist, &[1, 5]),
-    ];
-    let mut best: Option<(SingularClass, f64)> = None;
-    for (class, joints) in candidates {
-        let mut qs = *q;
-        let mut dist = 0.0;
-        for &j in joints {
-            let to = snap(qs[j]);
-            dist += (qs[j] - to).abs();
-            qs[j] = to;
-        }
-        let sigma = Lq::new(&Jaco2::jacobian(&qs)).sigma_min(None).sigma;
-        if sigma < 1e-9 && best.is_none_or(|(_, d)| dist < d) {
-            best = Some((class, dist));
-        }
-    }
-    best.map(|(c, _)| c)
+    use crate::Singularities;
+    let mut factors = [0.0; 16];
+    Jaco2.singularity_report(q, &mut factors).nearest().map(|(c, _)| c)
 }
 
 /// Settings of experiment 4.2 (defaults: the paper's).
@@ -114,7 +84,8 @@ pub struct Summary {
     pub strategy: &'static str,
     /// First time `sigma_min < eps`, seconds; `None` if never.
     pub singular_entry_s: Option<f64>,
-    /// The nearest class at that time ([`singular_class`]); `None` if never entered.
+    /// The nearest class ([`singular_class`]) at the configuration of smallest `sigma_min`;
+    /// `None` if the region was never entered.
     pub singular_class: Option<SingularClass>,
     /// Smallest `sigma_min` over the run, and when.
     pub min_sigma_min: f64,
@@ -166,12 +137,14 @@ impl Summary {
     ) -> Summary {
         let entry = run.samples.iter().find(|s| s.sigma_min < eps);
         let mut min_sigma = (f64::INFINITY, 0.0);
+        let mut min_sigma_q = None;
         let mut peak = (0.0, 0, 0.0);
         let (mut max_p, mut max_o) = (0.0f64, 0.0f64);
         let (mut blow, mut lim, mut spd) = (0, 0, 0);
         for s in &run.samples {
             if s.sigma_min < min_sigma.0 {
                 min_sigma = (s.sigma_min, s.t);
+                min_sigma_q = Some(s.q);
             }
             let (v, j) = s.peak_joint_speed();
             if v > peak.0 || v.is_nan() {
@@ -186,7 +159,9 @@ impl Summary {
         Summary {
             strategy: run.strategy.name(),
             singular_entry_s: entry.map(|s| s.t),
-            singular_class: entry.and_then(|s| classify(&s.q)),
+            // Classified where the arm comes closest to singular, not where it crosses eps:
+            // the region sigma_min < eps is wide, and at its edge every class is far.
+            singular_class: entry.and(min_sigma_q).and_then(|q| classify(&q)),
             min_sigma_min: min_sigma.0,
             min_sigma_t_s: min_sigma.1,
             peak_joint_speed_rad_s: peak.0,

@@ -10,7 +10,7 @@
 //!   joint-position limits), logging every cycle.
 //! - [`sigma`]: `sigma_min(J)`, `det(J J^T)`, the pseudo-inverse, null-space projector and the
 //!   adjugate of `J J^T`, all from an LQ factorisation: no SVD in the loop.
-//! - [`dual`]: forward-mode dual numbers, so a generated arm's generic Jacobian gives
+//! - [`crate::dual`] (re-exported): forward-mode dual numbers, so a generated arm's generic Jacobian gives
 //!   `dJ/dq_k` exactly ([`JacobianDerivatives`]).
 //! - [`experiment`]: the paper's experiment 4.2 on the JACO2, every strategy, logs and
 //!   summary rows.
@@ -18,7 +18,7 @@
 //! The design, the choices made and the comparison with the paper are in
 //! `docs/avoidance.md`.
 
-pub mod dual;
+pub use crate::dual;
 pub mod experiment;
 pub mod follower;
 pub mod path;
@@ -26,7 +26,7 @@ mod rotation;
 pub mod sigma;
 pub mod strategy;
 
-pub use dual::Dual;
+pub use crate::dual::Dual;
 pub use experiment::{
     Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS,
     StrategyRun, Summary, experiment_path, jaco2_home, run_experiment_4_2, singular_class,

@@ -22,6 +22,7 @@
 
 pub mod analytic;
 pub mod error;
+pub mod experiment;
 pub mod numeric;
 pub mod options;
 pub mod report;

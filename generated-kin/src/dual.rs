@@ -1,6 +1,7 @@
-//! A tiny forward-mode dual number with `M` derivative directions, so the generated
-//! (generic) Jacobian gives all its partial derivatives `dJ/dq_k` in one evaluation, exactly
-//! to rounding: no finite differences in the control loop.
+//! A tiny forward-mode dual number with `M` derivative directions, so generated (generic) code
+//! gives all its partial derivatives in one evaluation, exactly to rounding: `dJ/dq_k` for the
+//! avoidance strategies, the gradients of the singularity factors for the class distances, and
+//! the derivative checks in `verify`. No finite differences anywhere.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 

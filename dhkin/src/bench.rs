@@ -1,0 +1,612 @@
+//! `dhkin bench`: the interface of the peer harness (`../shared/peers`, `tools/dhkin_peer.sh`).
+//!
+//! `dhkin bench [--input FILE] [--reps N] [--json] [--quick] [--arm NAME]` reads configurations
+//! (one a line, comma-separated radians, the format of every `--input`; without `--input`, 10,000
+//! fixed-seed configurations uniform in `[-pi, pi]`), and for each measured function runs one loop
+//! over all of them: once to warm up, then `N` timed repetitions ([`Instant`] around each loop,
+//! outputs kept alive with [`black_box`]). Per repetition the time is divided by the number of
+//! configurations; the median and the minimum over the repetitions are reported, in ns per
+//! configuration.
+//!
+//! With `--json`, one object a line, in the harness's format:
+//!
+//! ```text
+//! {"metric":"fkjac","median_ns":24.113,"min_ns":23.870,"reps":21,"checksum":1.2345678901234567e3}
+//! ```
+//!
+//! The checksum is a sum of two output entries per configuration over every loop, the warm-up
+//! included (the peers' convention: `fk` `p_x + R_22`, `jac` `J_00 + J_5,N-1`, `fkjac` `p_x +
+//! J_00`, the det_jjt and predicate metrics `det(J J^T)` (+ `det(J22)`)), so a loop cannot be
+//! optimised away and runs, functions and peers can be compared: `fkjac`, `generic_fkjac`,
+//! `batch_fkjac` and `par_batch_fkjac` (and the nalgebra peer's `fkjac`) agree to rounding.
+//! Without `--json`, a table with the ratio of each function to the generic chain's.
+//!
+//! Metrics (the generated arm's code unless named `generic_`):
+//! - `fk`, `jac`, `fkjac`: single calls of `fk`, `jacobian`, `fk_jacobian`;
+//! - `generic_fk`, `generic_jac`, `generic_fkjac`: the same on the generic numeric chain
+//!   ([`Chain`]) of the arm's table;
+//! - `batch_fk`, `batch_jac`, `batch_fkjac`: one call of the SIMD batch function of
+//!   [`generated_kin::batch`] over all configurations into preallocated outputs (one core);
+//! - `par_batch_fkjac`: the same across cores with rayon (under the harness's `taskset -c 1`,
+//!   rayon has one thread: then it measures the one-core batch plus rayon's overhead);
+//! - `predicates`: the full `singularity(q)` single call (every factor, minor, `det(J22)` and
+//!   `det(J J^T)`); `det_jjt`: only `det(J J^T)` (the rest optimised away); `batch_det_jjt`: its
+//!   SIMD batch.
+//!
+//! `--quick` (a smoke test): at most 3 repetitions and the first 200 configurations.
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use generated_kin::arms::{Jaco2, Panda, Puma560};
+use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Pose, batch};
+
+use crate::arms::ArmName;
+use crate::batch as input;
+use crate::error::Error;
+
+/// Configurations generated without `--input`.
+pub const DEFAULT_CONFIGS: usize = 10_000;
+/// The seed of the generated configurations (xorshift64*).
+pub const SEED: u64 = 0x9E37_79B9_7F4A_7C15;
+/// `--quick`: at most this many configurations ...
+pub const QUICK_CONFIGS: usize = 200;
+/// ... and repetitions.
+pub const QUICK_REPS: usize = 3;
+
+/// Arguments of `bench`.
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Configurations, one a line, comma-separated radians (`-`: standard input); blank lines
+    /// and lines starting with `#` are skipped. Default: 10,000 fixed-seed configurations
+    /// uniform in [-pi, pi].
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+    /// Timed repetitions of each loop, after one warm-up loop.
+    #[arg(long, value_name = "N", default_value_t = 21)]
+    pub reps: usize,
+    /// One JSON object a line: {"metric", "median_ns", "min_ns", "reps", "checksum"}.
+    #[arg(long)]
+    pub json: bool,
+    /// A smoke test: at most 3 repetitions and 200 configurations.
+    #[arg(long)]
+    pub quick: bool,
+    /// The bundled arm whose generated code is measured.
+    #[arg(long, value_name = "NAME", value_enum, default_value = "jaco2")]
+    pub arm: ArmName,
+}
+
+/// One measured function.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// The metric's name (`fk`, `batch_fkjac`, ...).
+    pub metric: &'static str,
+    /// Median over the repetitions, ns per configuration.
+    pub median_ns: f64,
+    /// Fastest repetition, ns per configuration.
+    pub min_ns: f64,
+    /// Timed repetitions.
+    pub reps: usize,
+    /// Sum of two outputs per configuration over every loop (see the module doc).
+    pub checksum: f64,
+}
+
+impl Measurement {
+    /// The harness's JSON line (no newline). Non-finite numbers (impossible for finite inputs)
+    /// are written as `null`, so the line stays valid JSON.
+    pub fn json(&self) -> String {
+        let num = |x: f64, fixed: bool| match (x.is_finite(), fixed) {
+            (false, _) => "null".to_owned(),
+            (true, true) => format!("{x:.3}"),
+            (true, false) => format!("{x:e}"),
+        };
+        format!(
+            "{{\"metric\":\"{}\",\"median_ns\":{},\"min_ns\":{},\"reps\":{},\"checksum\":{}}}",
+            self.metric,
+            num(self.median_ns, true),
+            num(self.min_ns, true),
+            self.reps,
+            num(self.checksum, false)
+        )
+    }
+}
+
+/// Runs `bench` and writes its lines to `out`.
+///
+/// # Errors
+/// An input error for a bad `--input` line (named by its number), a configuration with the
+/// wrong number of joints, an empty input or `--reps 0`; I/O errors reading the input or
+/// writing `out`.
+pub fn run(args: &BenchArgs, out: &mut dyn Write) -> Result<(), Error> {
+    let reps = if args.quick {
+        args.reps.min(QUICK_REPS)
+    } else {
+        args.reps
+    };
+    if reps == 0 {
+        return Err(Error::input("--reps must be at least 1"));
+    }
+    let limit = if args.quick {
+        QUICK_CONFIGS
+    } else {
+        usize::MAX
+    };
+    let results = match args.arm {
+        ArmName::Jaco2 => measure_arm::<Jaco2, 7>(
+            &Jaco2::TABLE,
+            &load(args, limit)?,
+            reps,
+            |q| {
+                let v = black_box(Jaco2::singularity(q));
+                v.det_jjt + v.det_j22
+            },
+        ),
+        ArmName::Puma560 => measure_arm::<Puma560, 6>(
+            &Puma560::TABLE,
+            &load(args, limit)?,
+            reps,
+            |q| {
+                let v = black_box(Puma560::singularity(q));
+                v.det_jjt + v.det_j22
+            },
+        ),
+        ArmName::Panda => measure_arm::<Panda, 7>(
+            &Panda::TABLE,
+            &load(args, limit)?,
+            reps,
+            |q| {
+                let v = black_box(Panda::singularity(q));
+                v.det_jjt + v.det_j22
+            },
+        ),
+    };
+    let configs = results.1;
+    let write = |out: &mut dyn Write, text: &str| writeln!(out, "{text}").map_err(Error::stdout);
+    if args.json {
+        for m in &results.0 {
+            write(out, &m.json())?;
+        }
+    } else {
+        write(out, &table(&results.0, args.arm_name(), configs))?;
+    }
+    Ok(())
+}
+
+impl BenchArgs {
+    fn arm_name(&self) -> &'static str {
+        match self.arm {
+            ArmName::Jaco2 => Jaco2::TABLE.name,
+            ArmName::Puma560 => Puma560::TABLE.name,
+            ArmName::Panda => Panda::TABLE.name,
+        }
+    }
+}
+
+/// The configurations: `--input`, or [`DEFAULT_CONFIGS`] generated ones; at most `limit`.
+fn load<const N: usize>(args: &BenchArgs, limit: usize) -> Result<Vec<[f64; N]>, Error> {
+    let qs = match &args.input {
+        None => random_configs::<N>(DEFAULT_CONFIGS.min(limit), SEED),
+        Some(path) => {
+            let mut qs = Vec::new();
+            input::for_each_line(input::open(path)?, |v| {
+                if qs.len() < limit {
+                    let q: [f64; N] = v.try_into().map_err(|_| {
+                        Error::input(format!("expected {N} joint values, got {}", v.len()))
+                    })?;
+                    qs.push(q);
+                }
+                Ok(())
+            })?;
+            qs
+        }
+    };
+    if qs.is_empty() {
+        return Err(Error::input("no configurations to measure"));
+    }
+    Ok(qs)
+}
+
+/// `n` configurations uniform in `[-pi, pi]` from `seed` (xorshift64*, 53-bit uniforms: the
+/// same generator as the criterion benches' inputs).
+pub fn random_configs<const N: usize>(n: usize, seed: u64) -> Vec<[f64; N]> {
+    let mut x = if seed == 0 { SEED } else { seed };
+    let mut next = move || {
+        x ^= x >> 12;
+        x ^= x << 25;
+        x ^= x >> 27;
+        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    };
+    (0..n)
+        .map(|_| std::array::from_fn(|_| -PI + 2.0 * PI * next()))
+        .collect()
+}
+
+/// Times `pass` (one loop over all `n` configurations, returning its part of the checksum):
+/// once to warm up, then `reps` times.
+fn time_loop(
+    metric: &'static str,
+    n: usize,
+    reps: usize,
+    mut pass: impl FnMut() -> f64,
+) -> Measurement {
+    time_batch(metric, n, reps, &mut (), |()| pass(), |(), sum| sum)
+}
+
+/// Times `run(state)` (one loop or batch call over all `n` configurations) once to warm up, then
+/// `reps` times; `checksum(state, run's value)` is computed after the clock stops (for the batch
+/// calls, a pass over the outputs in `state`, which is not part of the measured work).
+fn time_batch<S, R>(
+    metric: &'static str,
+    n: usize,
+    reps: usize,
+    state: &mut S,
+    mut run: impl FnMut(&mut S) -> R,
+    mut checksum: impl FnMut(&S, R) -> f64,
+) -> Measurement {
+    let first = run(state);
+    let mut sum = checksum(state, first);
+    let mut per = Vec::with_capacity(reps);
+    for _ in 0..reps {
+        let t0 = Instant::now();
+        let r = run(state);
+        let dt = t0.elapsed();
+        per.push(dt.as_nanos() as f64 / n as f64);
+        sum += checksum(state, r);
+    }
+    per.sort_by(f64::total_cmp);
+    let mid = per.len() / 2;
+    let median_ns = if per.len() % 2 == 1 {
+        per[mid]
+    } else {
+        0.5 * (per[mid - 1] + per[mid])
+    };
+    Measurement {
+        metric,
+        median_ns,
+        min_ns: per.first().copied().unwrap_or(f64::NAN),
+        reps,
+        checksum: sum,
+    }
+}
+
+/// One loop of single calls: `f` at every configuration (inputs and outputs through
+/// [`black_box`]), summing `sum` of each output.
+#[inline(always)]
+fn each<T, const N: usize>(
+    qs: &[[f64; N]],
+    f: impl Fn(&[f64; N]) -> T,
+    sum: impl Fn(&T) -> f64,
+) -> f64 {
+    let mut cs = 0.0;
+    for q in black_box(qs) {
+        let r = black_box(f(black_box(q)));
+        cs += sum(&r);
+    }
+    cs
+}
+
+/// A batch call's checksum part: `sum` over its outputs, NaN (written `null`) if it failed.
+fn batch_sum<T>(ok: bool, out: &[T], sum: impl Fn(&T) -> f64) -> f64 {
+    if ok {
+        out.iter().map(sum).sum()
+    } else {
+        f64::NAN
+    }
+}
+
+/// Every metric for arm `A`, in the order of the module doc; and the number of configurations.
+fn measure_arm<A: GeneratedArm<N> + Default, const N: usize>(
+    table: &ArmTable<N>,
+    qs: &[[f64; N]],
+    reps: usize,
+    predicates: impl Fn(&[f64; N]) -> f64,
+) -> (Vec<Measurement>, usize) {
+    let arm = A::default();
+    let chain = Chain::new(table);
+    let n = qs.len();
+    let fk_sum = |p: &Pose<f64>| p.translation[0] + p.rotation[2][2];
+    let jac_sum = |j: &Jacobian<f64, N>| j[0][0] + j[5][N - 1];
+    let fkjac_sum = |(p, j): &(Pose<f64>, Jacobian<f64, N>)| p.translation[0] + j[0][0];
+    let mut m = Vec::new();
+
+    // Single calls: the generated code, then the generic chain.
+    m.push(time_loop("fk", n, reps, || each(qs, |q| arm.fk(q), fk_sum)));
+    m.push(time_loop("jac", n, reps, || {
+        each(qs, |q| arm.jacobian(q), jac_sum)
+    }));
+    m.push(time_loop("fkjac", n, reps, || {
+        each(qs, |q| arm.fk_jacobian(q), fkjac_sum)
+    }));
+    m.push(time_loop("generic_fk", n, reps, || {
+        each(qs, |q| chain.fk(q), fk_sum)
+    }));
+    m.push(time_loop("generic_jac", n, reps, || {
+        each(qs, |q| chain.jacobian(q), jac_sum)
+    }));
+    m.push(time_loop("generic_fkjac", n, reps, || {
+        each(qs, |q| chain.fk_jacobian(q), fkjac_sum)
+    }));
+
+    // Batches into preallocated outputs, written in place (nothing allocated per repetition).
+    // The lengths are equal by construction, so the calls cannot fail; a failure would show as
+    // a `null` checksum.
+    let mut poses = vec![Pose::identity(); n];
+    let mut jacs: Vec<Jacobian<f64, N>> = vec![[[0.0; N]; 6]; n];
+    let mut dets = vec![0.0; n];
+    m.push(time_batch(
+        "batch_fk",
+        n,
+        reps,
+        &mut poses,
+        |p| batch::fk_batch::<A, N>(black_box(qs), black_box(p)).is_ok(),
+        |p, ok| batch_sum(ok, p, fk_sum),
+    ));
+    m.push(time_batch(
+        "batch_jac",
+        n,
+        reps,
+        &mut jacs,
+        |j| batch::jacobian_batch::<A, N>(black_box(qs), black_box(j)).is_ok(),
+        |j, ok| batch_sum(ok, j, jac_sum),
+    ));
+    let both_sum = |(p, j): &(Vec<Pose<f64>>, Vec<Jacobian<f64, N>>), ok: bool| {
+        if ok {
+            p.iter().zip(j).map(|(p, j)| p.translation[0] + j[0][0]).sum()
+        } else {
+            f64::NAN
+        }
+    };
+    let mut both = (poses, jacs);
+    m.push(time_batch(
+        "batch_fkjac",
+        n,
+        reps,
+        &mut both,
+        |(p, j)| batch::fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j)).is_ok(),
+        both_sum,
+    ));
+    m.push(time_batch(
+        "par_batch_fkjac",
+        n,
+        reps,
+        &mut both,
+        |(p, j)| {
+            batch::par_fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j))
+                .is_ok()
+        },
+        both_sum,
+    ));
+
+    // Singularity predicates.
+    m.push(time_loop("predicates", n, reps, || {
+        each(qs, &predicates, |v| *v)
+    }));
+    m.push(time_loop("det_jjt", n, reps, || {
+        each(qs, |q| A::det_jjt_in::<f64>(q), |v| *v)
+    }));
+    m.push(time_batch(
+        "batch_det_jjt",
+        n,
+        reps,
+        &mut dets,
+        |d| batch::det_jjt_batch::<A, N>(black_box(qs), black_box(d)).is_ok(),
+        |d, ok| batch_sum(ok, d, |v| *v),
+    ));
+    (m, n)
+}
+
+/// The readable table: ns per configuration and the ratio to the generic chain's function of
+/// the same kind (`fk`, `jac`, `fkjac`; `det_jjt` and `predicates` against `generic_jac`).
+fn table(m: &[Measurement], arm: &str, configs: usize) -> String {
+    use std::fmt::Write as _;
+    let get = |name: &str| m.iter().find(|x| x.metric == name).map(|x| x.median_ns);
+    let reference = |metric: &str| -> &'static str {
+        if metric.ends_with("fkjac") {
+            "generic_fkjac"
+        } else if metric.ends_with("fk") {
+            "generic_fk"
+        } else {
+            "generic_jac"
+        }
+    };
+    let reps = m.first().map_or(0, |x| x.reps);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{arm}: {configs} configurations, {reps} repetitions after a warm-up; ns per \
+         configuration"
+    );
+    let _ = writeln!(
+        s,
+        "{:<16} {:>10} {:>10}  {:<24} {:>22}",
+        "metric", "median", "min", "ratio to", "checksum"
+    );
+    for x in m {
+        let r = reference(x.metric);
+        let ratio = match get(r) {
+            Some(b) if b > 0.0 => format!("{:.3} x {r}", x.median_ns / b),
+            _ => "-".to_owned(),
+        };
+        let _ = writeln!(
+            s,
+            "{:<16} {:>10.2} {:>10.2}  {:<24} {:>22.15e}",
+            x.metric, x.median_ns, x.min_ns, ratio, x.checksum
+        );
+    }
+    s.trim_end().to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: BenchArgs,
+    }
+
+    fn parse(argv: &[&str]) -> Result<BenchArgs, clap::Error> {
+        Cli::try_parse_from(std::iter::once("bench").chain(argv.iter().copied())).map(|c| c.args)
+    }
+
+    const REQUIRED: [&str; 12] = [
+        "fk",
+        "jac",
+        "fkjac",
+        "generic_fk",
+        "generic_jac",
+        "generic_fkjac",
+        "batch_fkjac",
+        "par_batch_fkjac",
+        "predicates",
+        "det_jjt",
+        "batch_det_jjt",
+        "batch_fk",
+    ];
+
+    #[test]
+    fn parses_the_harness_command_line() {
+        let a = parse(&["--input", "data/q.csv", "--reps", "7", "--json"]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(a.input, Some(PathBuf::from("data/q.csv")));
+        assert_eq!((a.reps, a.json, a.quick, a.arm), (7, true, false, ArmName::Jaco2));
+        let d = parse(&[]).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!((d.input, d.reps, d.json, d.quick), (None, 21, false, false));
+        let q = parse(&["--quick", "--arm", "panda"]).unwrap_or_else(|e| panic!("{e}"));
+        assert!(q.quick);
+        assert_eq!(q.arm, ArmName::Panda);
+        assert!(parse(&["--reps", "x"]).is_err());
+        assert!(parse(&["--arm", "nope"]).is_err());
+    }
+
+    fn quick_json(input: Option<PathBuf>, arm: ArmName) -> Vec<serde_json::Value> {
+        let args = BenchArgs {
+            input,
+            reps: 21,
+            json: true,
+            quick: true,
+            arm,
+        };
+        let mut out = Vec::new();
+        run(&args, &mut out).unwrap_or_else(|e| panic!("{e}"));
+        let text = String::from_utf8(out).unwrap_or_else(|e| panic!("{e}"));
+        text.lines()
+            .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{l}: {e}")))
+            .collect()
+    }
+
+    #[test]
+    fn quick_json_has_every_metric_in_the_harness_format() {
+        let dir = std::env::temp_dir().join(format!("dhkin-bench-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let file = dir.join("q.csv");
+        let lines: Vec<String> = random_configs::<7>(5, 3)
+            .iter()
+            .map(|q| q.map(|x| format!("{x:.17e}")).join(","))
+            .collect();
+        std::fs::write(&file, format!("# header\n{}\n", lines.join("\n")))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let records = quick_json(Some(file), ArmName::Jaco2);
+        let _ = std::fs::remove_dir_all(&dir);
+        let names: Vec<&str> = records
+            .iter()
+            .filter_map(|r| r.get("metric")?.as_str())
+            .collect();
+        for name in REQUIRED {
+            assert!(names.contains(&name), "{name} missing from {names:?}");
+        }
+        let mut fkjac = Vec::new();
+        for r in &records {
+            let obj = r.as_object().unwrap_or_else(|| panic!("{r}"));
+            let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+            assert_eq!(keys.len(), 5, "{r}");
+            for key in ["median_ns", "min_ns", "checksum"] {
+                let v = r.get(key).and_then(serde_json::Value::as_f64);
+                assert!(v.is_some_and(f64::is_finite), "{key} of {r}");
+            }
+            assert_eq!(r.get("reps").and_then(serde_json::Value::as_u64), Some(3));
+            let name = r.get("metric").and_then(serde_json::Value::as_str).unwrap_or("");
+            if name.ends_with("fkjac") {
+                fkjac.push(r.get("checksum").and_then(serde_json::Value::as_f64).unwrap_or(0.0));
+            }
+        }
+        // Single, generic, batch and rayon fk_jacobian: the same outputs, so the same checksum.
+        assert_eq!(fkjac.len(), 4);
+        for c in &fkjac {
+            assert!((c - fkjac[0]).abs() <= 1e-9 * (1.0 + fkjac[0].abs()), "{fkjac:?}");
+        }
+    }
+
+    #[test]
+    fn quick_runs_other_arms_and_the_table() {
+        for arm in [ArmName::Puma560, ArmName::Panda] {
+            assert!(quick_json(None, arm).len() >= REQUIRED.len());
+        }
+        let args = BenchArgs {
+            input: None,
+            reps: 1,
+            json: false,
+            quick: true,
+            arm: ArmName::Jaco2,
+        };
+        let mut out = Vec::new();
+        run(&args, &mut out).unwrap_or_else(|e| panic!("{e}"));
+        let text = String::from_utf8(out).unwrap_or_default();
+        assert!(text.contains("x generic_fkjac"), "{text}");
+        assert!(text.starts_with("Jaco2: 200 configurations"), "{text}");
+    }
+
+    #[test]
+    fn bad_inputs_are_input_errors() {
+        let dir = std::env::temp_dir().join(format!("dhkin-bench-bad-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let cases = [
+            ("short.csv", "0,0,0,0,0,0,0\n1,2,3\n", "line 2: expected 7 joint values, got 3"),
+            ("empty.csv", "# nothing\n", "no configurations to measure"),
+            ("nan.csv", "0,0,0,NaN,0,0,0\n", "line 1: field 4"),
+        ];
+        for (name, text, expect) in cases {
+            let file = dir.join(name);
+            std::fs::write(&file, text).unwrap_or_else(|e| panic!("{e}"));
+            let args = BenchArgs {
+                input: Some(file),
+                reps: 1,
+                json: true,
+                quick: true,
+                arm: ArmName::Jaco2,
+            };
+            let e = run(&args, &mut Vec::new()).err().unwrap_or_else(|| panic!("{name}"));
+            assert_eq!(e.exit_code(), 2, "{name}");
+            assert!(e.to_string().starts_with(expect), "{name}: {e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+        let zero = BenchArgs {
+            input: None,
+            reps: 0,
+            json: true,
+            quick: false,
+            arm: ArmName::Jaco2,
+        };
+        assert!(run(&zero, &mut Vec::new()).is_err());
+    }
+
+    #[test]
+    fn json_lines_stay_valid() {
+        let m = Measurement {
+            metric: "fk",
+            median_ns: 12.34567,
+            min_ns: f64::NAN,
+            reps: 3,
+            checksum: -1234.5,
+        };
+        assert_eq!(
+            m.json(),
+            r#"{"metric":"fk","median_ns":12.346,"min_ns":null,"reps":3,"checksum":-1.2345e3}"#
+        );
+        assert_eq!(random_configs::<7>(3, SEED), random_configs::<7>(3, SEED));
+    }
+}

@@ -1,0 +1,373 @@
+//! Kinematics of many configurations at once: SIMD lanes on one core, and rayon across cores.
+//!
+//! Slice in, slice out, no allocation: the caller owns the output slices, which must be exactly
+//! as long as the input (else [`BatchError`]). Generic over any generated arm
+//! ([`GeneratedArm`]); the arm is a type parameter:
+//!
+//! ```
+//! use generated_kin::arms::Jaco2;
+//! use generated_kin::{batch, Jacobian, Pose};
+//!
+//! let qs = vec![[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]; 100];
+//! let mut poses = vec![Pose::identity(); qs.len()];
+//! let mut jacobians: Vec<Jacobian<f64, 7>> = vec![[[0.0; 7]; 6]; qs.len()];
+//! batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses, &mut jacobians)?;
+//! assert_eq!(poses[99], Jaco2::fk(&qs[99]));
+//! # Ok::<(), generated_kin::BatchError>(())
+//! ```
+//!
+//! How: [`LANES`] configurations at a time are transposed into structure-of-arrays lane vectors
+//! (`[f64x8; N]`: lane `k` of joint `j` is `qs[i + k][j]`), the arm's straight-line code runs
+//! once on them through the [`Scalar`](crate::Scalar) impl of [`crate::simd`], and the lane
+//! vectors of the results are transposed back into the output structs. The remaining
+//! `len % LANES` configurations take the single `f64` call. Every lane computes exactly what the
+//! `f64` code computes (same sin/cos kernel, `mul_add` fused under the same `cfg`), so the batch
+//! results are bitwise the single-call results (tests/batch.rs checks to `1e-14`).
+//!
+//! The `par_*` functions split the batch into chunks of [`PAR_CHUNK`] configurations and run
+//! the SIMD batch on each in rayon's thread pool (feature `parallel`, on by default). A chunk is
+//! a multiple of [`LANES`], so the results are identical to the one-core functions'. Below
+//! two chunks they run the one-core function directly.
+
+use core::fmt;
+
+use crate::kinematics::GeneratedArm;
+use crate::pose::{Jacobian, Pose};
+use crate::simd::Lanes;
+
+/// The lane vector of the batch functions. 8 lanes measured faster than 4 on this project's
+/// machine (Zen 4) in both the portable build (SSE2: an `f64x8` is four `f64x2`) and with
+/// `-C target-cpu=native` (AVX-512: one register); see the module doc of [`crate::batch`].
+pub type BatchLanes = wide::f64x8;
+
+/// Lanes of [`BatchLanes`]: configurations per SIMD call.
+pub const LANES: usize = 8;
+
+/// Configurations per rayon task in the `par_*` functions (a multiple of [`LANES`]).
+#[cfg(feature = "parallel")]
+pub const PAR_CHUNK: usize = 1024;
+
+/// Why a batch call refused its arguments. Nothing is written when this is returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// An output slice is not exactly as long as the input.
+    LengthMismatch {
+        /// Which output (`"out"`, `"poses"`, `"jacobians"`).
+        output: &'static str,
+        /// The number of configurations given.
+        configurations: usize,
+        /// The output slice's length.
+        len: usize,
+    },
+}
+
+impl fmt::Display for BatchError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BatchError::LengthMismatch {
+                output,
+                configurations,
+                len,
+            } => write!(
+                f,
+                "batch output `{output}` has {len} entries for {configurations} configurations \
+                 (they must be equal)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for BatchError {}
+
+fn check(output: &'static str, configurations: usize, len: usize) -> Result<(), BatchError> {
+    if configurations == len {
+        Ok(())
+    } else {
+        Err(BatchError::LengthMismatch {
+            output,
+            configurations,
+            len,
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Transposition between arrays of structs and lane vectors
+// ---------------------------------------------------------------------------------------------
+
+/// `L` configurations as `N` lane vectors: lane `k` of vector `j` is `qs[k][j]`.
+#[inline(always)]
+fn gather<V: Lanes<L>, const N: usize, const L: usize>(qs: &[[f64; N]; L]) -> [V; N] {
+    core::array::from_fn(|j| V::from_lanes(core::array::from_fn(|k| qs[k][j])))
+}
+
+#[inline(always)]
+fn scatter_pose<V: Lanes<L>, const L: usize>(p: Pose<V>, out: &mut [Pose<f64>; L]) {
+    let r = p.rotation.map(|row| row.map(V::to_lanes));
+    let t = p.translation.map(V::to_lanes);
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = Pose {
+            rotation: core::array::from_fn(|a| core::array::from_fn(|b| r[a][b][k])),
+            translation: core::array::from_fn(|a| t[a][k]),
+        };
+    }
+}
+
+#[inline(always)]
+fn scatter_jacobian<V: Lanes<L>, const N: usize, const L: usize>(
+    j: Jacobian<V, N>,
+    out: &mut [Jacobian<f64, N>; L],
+) {
+    let j = j.map(|row| row.map(V::to_lanes));
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = core::array::from_fn(|r| core::array::from_fn(|c| j[r][c][k]));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// One core, any lane width (lengths checked by the callers)
+// ---------------------------------------------------------------------------------------------
+
+fn fk_lanes<A, V, const N: usize, const L: usize>(qs: &[[f64; N]], out: &mut [Pose<f64>])
+where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    let (qb, qt) = qs.as_chunks::<L>();
+    let (ob, ot) = out.as_chunks_mut::<L>();
+    for (q, o) in qb.iter().zip(ob) {
+        scatter_pose(A::fk_in::<V>(&gather(q)), o);
+    }
+    for (q, o) in qt.iter().zip(ot) {
+        *o = A::fk_in::<f64>(q);
+    }
+}
+
+fn jacobian_lanes<A, V, const N: usize, const L: usize>(
+    qs: &[[f64; N]],
+    out: &mut [Jacobian<f64, N>],
+) where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    let (qb, qt) = qs.as_chunks::<L>();
+    let (ob, ot) = out.as_chunks_mut::<L>();
+    for (q, o) in qb.iter().zip(ob) {
+        scatter_jacobian(A::jacobian_in::<V>(&gather(q)), o);
+    }
+    for (q, o) in qt.iter().zip(ot) {
+        *o = A::jacobian_in::<f64>(q);
+    }
+}
+
+fn fk_jacobian_lanes<A, V, const N: usize, const L: usize>(
+    qs: &[[f64; N]],
+    poses: &mut [Pose<f64>],
+    jacobians: &mut [Jacobian<f64, N>],
+) where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    let (qb, qt) = qs.as_chunks::<L>();
+    let (pb, pt) = poses.as_chunks_mut::<L>();
+    let (jb, jt) = jacobians.as_chunks_mut::<L>();
+    for ((q, p), j) in qb.iter().zip(pb).zip(jb) {
+        let (pose, jac) = A::fk_jacobian_in::<V>(&gather(q));
+        scatter_pose(pose, p);
+        scatter_jacobian(jac, j);
+    }
+    for ((q, p), j) in qt.iter().zip(pt).zip(jt) {
+        (*p, *j) = A::fk_jacobian_in::<f64>(q);
+    }
+}
+
+fn det_jjt_lanes<A, V, const N: usize, const L: usize>(qs: &[[f64; N]], out: &mut [f64])
+where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    let (qb, qt) = qs.as_chunks::<L>();
+    let (ob, ot) = out.as_chunks_mut::<L>();
+    for (q, o) in qb.iter().zip(ob) {
+        *o = A::det_jjt_in::<V>(&gather(q)).to_lanes();
+    }
+    for (q, o) in qt.iter().zip(ot) {
+        *o = A::det_jjt_in::<f64>(q);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The public one-core API
+// ---------------------------------------------------------------------------------------------
+
+/// `out[i] = A::fk(&qs[i])` for every `i`, [`LANES`] configurations per SIMD call.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`] if `out.len() != qs.len()` (nothing is written).
+pub fn fk_batch<A: GeneratedArm<N>, const N: usize>(
+    qs: &[[f64; N]],
+    out: &mut [Pose<f64>],
+) -> Result<(), BatchError> {
+    check("out", qs.len(), out.len())?;
+    fk_lanes::<A, BatchLanes, N, LANES>(qs, out);
+    Ok(())
+}
+
+/// `out[i] = A::jacobian(&qs[i])` for every `i`, [`LANES`] configurations per SIMD call.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`] if `out.len() != qs.len()` (nothing is written).
+pub fn jacobian_batch<A: GeneratedArm<N>, const N: usize>(
+    qs: &[[f64; N]],
+    out: &mut [Jacobian<f64, N>],
+) -> Result<(), BatchError> {
+    check("out", qs.len(), out.len())?;
+    jacobian_lanes::<A, BatchLanes, N, LANES>(qs, out);
+    Ok(())
+}
+
+/// `(poses[i], jacobians[i]) = A::fk_jacobian(&qs[i])` for every `i`, [`LANES`] configurations
+/// per SIMD call.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`] if `poses` or `jacobians` is not as long as `qs` (nothing is
+/// written).
+pub fn fk_jacobian_batch<A: GeneratedArm<N>, const N: usize>(
+    qs: &[[f64; N]],
+    poses: &mut [Pose<f64>],
+    jacobians: &mut [Jacobian<f64, N>],
+) -> Result<(), BatchError> {
+    check("poses", qs.len(), poses.len())?;
+    check("jacobians", qs.len(), jacobians.len())?;
+    fk_jacobian_lanes::<A, BatchLanes, N, LANES>(qs, poses, jacobians);
+    Ok(())
+}
+
+/// `out[i] = det(J J^T)` at `qs[i]` (`det(J^T J)` for fewer than six joints), the cheapest of the
+/// derived singularity predicates, [`LANES`] configurations per SIMD call.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`] if `out.len() != qs.len()` (nothing is written).
+pub fn det_jjt_batch<A: GeneratedArm<N>, const N: usize>(
+    qs: &[[f64; N]],
+    out: &mut [f64],
+) -> Result<(), BatchError> {
+    check("out", qs.len(), out.len())?;
+    det_jjt_lanes::<A, BatchLanes, N, LANES>(qs, out);
+    Ok(())
+}
+
+/// [`fk_jacobian_batch`] with the lane vector chosen by the caller: `V` = [`wide::f64x4`]
+/// (`L = 4`) or [`wide::f64x8`] (`L = 8`), for targets where the other width is faster.
+///
+/// # Errors
+/// As [`fk_jacobian_batch`].
+pub fn fk_jacobian_batch_lanes<A, V, const N: usize, const L: usize>(
+    qs: &[[f64; N]],
+    poses: &mut [Pose<f64>],
+    jacobians: &mut [Jacobian<f64, N>],
+) -> Result<(), BatchError>
+where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    check("poses", qs.len(), poses.len())?;
+    check("jacobians", qs.len(), jacobians.len())?;
+    fk_jacobian_lanes::<A, V, N, L>(qs, poses, jacobians);
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Across cores
+// ---------------------------------------------------------------------------------------------
+
+#[cfg(feature = "parallel")]
+mod par {
+    use rayon::prelude::*;
+
+    use super::*;
+
+    /// [`fk_batch`] on all cores: chunks of [`PAR_CHUNK`] configurations as rayon tasks.
+    ///
+    /// # Errors
+    /// As [`fk_batch`].
+    pub fn par_fk_batch<A: GeneratedArm<N>, const N: usize>(
+        qs: &[[f64; N]],
+        out: &mut [Pose<f64>],
+    ) -> Result<(), BatchError> {
+        check("out", qs.len(), out.len())?;
+        if qs.len() < 2 * PAR_CHUNK {
+            fk_lanes::<A, BatchLanes, N, LANES>(qs, out);
+        } else {
+            qs.par_chunks(PAR_CHUNK)
+                .zip(out.par_chunks_mut(PAR_CHUNK))
+                .for_each(|(q, o)| fk_lanes::<A, BatchLanes, N, LANES>(q, o));
+        }
+        Ok(())
+    }
+
+    /// [`jacobian_batch`] on all cores: chunks of [`PAR_CHUNK`] configurations as rayon tasks.
+    ///
+    /// # Errors
+    /// As [`jacobian_batch`].
+    pub fn par_jacobian_batch<A: GeneratedArm<N>, const N: usize>(
+        qs: &[[f64; N]],
+        out: &mut [Jacobian<f64, N>],
+    ) -> Result<(), BatchError> {
+        check("out", qs.len(), out.len())?;
+        if qs.len() < 2 * PAR_CHUNK {
+            jacobian_lanes::<A, BatchLanes, N, LANES>(qs, out);
+        } else {
+            qs.par_chunks(PAR_CHUNK)
+                .zip(out.par_chunks_mut(PAR_CHUNK))
+                .for_each(|(q, o)| jacobian_lanes::<A, BatchLanes, N, LANES>(q, o));
+        }
+        Ok(())
+    }
+
+    /// [`fk_jacobian_batch`] on all cores: chunks of [`PAR_CHUNK`] configurations as rayon
+    /// tasks.
+    ///
+    /// # Errors
+    /// As [`fk_jacobian_batch`].
+    pub fn par_fk_jacobian_batch<A: GeneratedArm<N>, const N: usize>(
+        qs: &[[f64; N]],
+        poses: &mut [Pose<f64>],
+        jacobians: &mut [Jacobian<f64, N>],
+    ) -> Result<(), BatchError> {
+        check("poses", qs.len(), poses.len())?;
+        check("jacobians", qs.len(), jacobians.len())?;
+        if qs.len() < 2 * PAR_CHUNK {
+            fk_jacobian_lanes::<A, BatchLanes, N, LANES>(qs, poses, jacobians);
+        } else {
+            qs.par_chunks(PAR_CHUNK)
+                .zip(poses.par_chunks_mut(PAR_CHUNK))
+                .zip(jacobians.par_chunks_mut(PAR_CHUNK))
+                .for_each(|((q, p), j)| fk_jacobian_lanes::<A, BatchLanes, N, LANES>(q, p, j));
+        }
+        Ok(())
+    }
+
+    /// [`det_jjt_batch`] on all cores: chunks of [`PAR_CHUNK`] configurations as rayon tasks.
+    ///
+    /// # Errors
+    /// As [`det_jjt_batch`].
+    pub fn par_det_jjt_batch<A: GeneratedArm<N>, const N: usize>(
+        qs: &[[f64; N]],
+        out: &mut [f64],
+    ) -> Result<(), BatchError> {
+        check("out", qs.len(), out.len())?;
+        if qs.len() < 2 * PAR_CHUNK {
+            det_jjt_lanes::<A, BatchLanes, N, LANES>(qs, out);
+        } else {
+            qs.par_chunks(PAR_CHUNK)
+                .zip(out.par_chunks_mut(PAR_CHUNK))
+                .for_each(|(q, o)| det_jjt_lanes::<A, BatchLanes, N, LANES>(q, o));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(feature = "parallel")]
+pub use par::{par_det_jjt_batch, par_fk_batch, par_fk_jacobian_batch, par_jacobian_batch};
