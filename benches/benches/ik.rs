@@ -1,0 +1,234 @@
+//! Inverse kinematics of the JACO2 on 1,000 random reachable poses (the forward kinematics of
+//! random in-limit configurations, fixed seed):
+//!
+//! - `algorithm1`: the paper's Algorithm 1 (search over theta3, n = 10 samples a layer,
+//!   epsilon = 1e-6 rad, motion cost) from the previous configuration of a path, modelled as
+//!   the true configuration with every joint moved by up to 0.01 rad;
+//! - `algorithm2_previous`: Algorithm 2 (pseudo-inverse iteration) from that same point;
+//! - `lm_previous`: Levenberg-Marquardt from that same point;
+//! - `lm_random`: Levenberg-Marquardt (with its random restarts) from a random in-limit seed.
+//!
+//! Before timing, every solver runs on every pose once (warm-up) and once more timed per solve
+//! with `Instant`: the success rates and the per-solve median / 90th percentile are printed.
+//! Criterion then times loops over all 1,000 poses (time per pose = time per loop / 1000).
+//!
+//!     cargo bench -p benches --bench ik
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::time::{Duration, Instant, SystemTime};
+
+use benches::{N, N_INPUTS, SEED, XorShift, criterion_home};
+use criterion::{Criterion, SamplingMode, Throughput, criterion_group};
+use generated_kin::arms::Jaco2;
+use generated_kin::ik::{
+    AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
+    angle_in_limits, solve_lm, solve_numeric, wrap_angle,
+};
+use generated_kin::{Kinematics, Pose};
+
+const GROUPS: [&str; 1] = ["ik"];
+const FUNCTIONS: [&str; 4] = [
+    "algorithm1",
+    "algorithm2_previous",
+    "lm_previous",
+    "lm_random",
+];
+
+/// How far the previous configuration of a path is from the true one, per joint, radians.
+const PATH_STEP: f64 = 0.01;
+
+/// One benchmark input.
+struct Case {
+    /// The configuration the pose was made from.
+    q: [f64; N],
+    /// `Jaco2::fk(q)`.
+    target: Pose<f64>,
+    /// The previous configuration of a path: `q` with each joint moved by up to 0.01 rad
+    /// (kept within the limits).
+    previous: [f64; N],
+    /// A random in-limit configuration.
+    random_seed: [f64; N],
+}
+
+/// A configuration uniform within the JACO2's limits (free joints in `[-pi, pi)`).
+fn in_limits(rng: &mut XorShift) -> [f64; N] {
+    let limits = Jaco2.limits();
+    std::array::from_fn(|i| match limits[i] {
+        Some(l) => rng.uniform(l.lower, l.upper),
+        None => rng.uniform(-PI, PI),
+    })
+}
+
+fn cases(n: usize) -> Vec<Case> {
+    let mut rng = XorShift::new(SEED ^ 0x1c);
+    let limits = Jaco2.limits();
+    (0..n)
+        .map(|_| {
+            let q = in_limits(&mut rng);
+            let previous = std::array::from_fn(|i| {
+                let d = rng.uniform(-PATH_STEP, PATH_STEP);
+                // Moved away from a limit if the step would cross it.
+                angle_in_limits(q[i] + d, limits[i], None)
+                    .or_else(|| angle_in_limits(q[i] - d, limits[i], None))
+                    .unwrap_or(q[i])
+            });
+            Case {
+                q,
+                target: Jaco2.fk(&q),
+                previous,
+                random_seed: in_limits(&mut rng),
+            }
+        })
+        .collect()
+}
+
+type Solve<'a> = Box<dyn Fn(&Case) -> Result<IkSolution<N>, IkError<N>> + 'a>;
+
+fn solvers(ik: &AnalyticIk) -> Vec<(&'static str, Solve<'_>)> {
+    vec![
+        (
+            "algorithm1",
+            Box::new(move |c: &Case| {
+                ik.search(
+                    &c.target,
+                    Some(&c.previous),
+                    &Cost::default(),
+                    &SearchOptions::default(),
+                )
+            }),
+        ),
+        (
+            "algorithm2_previous",
+            Box::new(|c: &Case| {
+                solve_numeric(&Jaco2, &c.target, &c.previous, &NumericOptions::default())
+            }),
+        ),
+        (
+            "lm_previous",
+            Box::new(|c: &Case| solve_lm(&Jaco2, &c.target, &c.previous, &LmOptions::default())),
+        ),
+        (
+            "lm_random",
+            Box::new(|c: &Case| solve_lm(&Jaco2, &c.target, &c.random_seed, &LmOptions::default())),
+        ),
+    ]
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+/// Success rates and per-solve times, measured before criterion runs.
+fn report(cases: &[Case], ik: &AnalyticIk) {
+    let tolerance = Tolerance::default();
+    println!(
+        "JACO2 inverse kinematics, {} random reachable poses (fk of random in-limit \
+         configurations); 'previous' = the true configuration moved by up to {PATH_STEP} rad \
+         per joint; tolerance {:.0e} m / {:.0e} rad",
+        cases.len(),
+        tolerance.position_m,
+        tolerance.orientation_rad
+    );
+    println!(
+        "{:<22} {:>9} {:>12} {:>10} {:>10} {:>10} {:>11}",
+        "solver", "success", "median us", "p90 us", "max us", "mean us", "median work"
+    );
+    for (name, solve) in solvers(ik) {
+        // Warm-up pass.
+        for c in cases {
+            black_box(solve(c)).ok();
+        }
+        let mut times = Vec::with_capacity(cases.len());
+        let mut work = Vec::with_capacity(cases.len());
+        let mut ok = 0usize;
+        let mut same_as_true = 0usize;
+        for c in cases {
+            let start = Instant::now();
+            let r = black_box(solve(c));
+            times.push(start.elapsed().as_secs_f64() * 1e6);
+            if let Ok(s) = r {
+                let (p, o) = generated_kin::pose_error::pose_residuals(&c.target, &Jaco2.fk(&s.q));
+                if p <= tolerance.position_m && o <= tolerance.orientation_rad {
+                    ok += 1;
+                }
+                work.push(s.iterations as f64);
+                let d =
+                    s.q.iter()
+                        .zip(&c.q)
+                        .map(|(a, b)| wrap_angle(a - b).abs())
+                        .fold(0.0, f64::max);
+                if d < 1e-4 {
+                    same_as_true += 1;
+                }
+            }
+        }
+        let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
+        times.sort_by(f64::total_cmp);
+        work.sort_by(f64::total_cmp);
+        println!(
+            "{name:<22} {:>8.1}% {:>12.2} {:>10.2} {:>10.1} {:>10.2} {:>11} \
+             ({same_as_true} returned the true configuration to 1e-4 rad)",
+            100.0 * ok as f64 / cases.len().max(1) as f64,
+            percentile(&times, 0.5),
+            percentile(&times, 0.9),
+            times.last().copied().unwrap_or(f64::NAN),
+            mean,
+            percentile(&work, 0.5),
+        );
+    }
+    println!(
+        "(median work: theta3 samples for algorithm1, iterations over all attempts otherwise)"
+    );
+}
+
+fn bench_ik(c: &mut Criterion) {
+    let cases = cases(N_INPUTS);
+    let ik = AnalyticIk::jaco2();
+    report(&cases, &ik);
+    let mut g = c.benchmark_group("ik");
+    g.throughput(Throughput::Elements(cases.len() as u64));
+    // One iteration is a loop over all poses (milliseconds): flat sampling.
+    g.sampling_mode(SamplingMode::Flat);
+    for (name, solve) in solvers(&ik) {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                for case in black_box(&cases) {
+                    black_box(solve(case)).ok();
+                }
+            })
+        });
+    }
+    g.finish();
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_millis(2500))
+        .sample_size(20)
+}
+
+criterion_group! {
+    name = ik;
+    config = config();
+    targets = bench_ik
+}
+
+fn main() {
+    let start = SystemTime::now() - Duration::from_secs(1);
+    ik();
+    let criterion = Criterion::default().configure_from_args();
+    criterion.final_summary();
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
+        println!(
+            "{}",
+            benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start)
+        );
+    }
+}

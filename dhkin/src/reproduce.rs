@@ -1,0 +1,242 @@
+//! `dhkin reproduce`: the paper's experiments 4.1 (inverse kinematics along a line) and 4.2
+//! (singularity avoidance along a vertical line), with PNG figures, `summary.md` and
+//! `summary.json` in the output folder.
+
+use crate::error::Error;
+use crate::figures::{Chart, Series, draw};
+use generated_kin::avoid::{Experiment42, Experiment42Config, Feedback, Sample, StrategyRun, run_experiment_4_2};
+use serde_json::{Value, json};
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Options of `dhkin reproduce`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReproduceArgs {
+    /// Output folder (created if missing).
+    #[arg(long, default_value = "dhkin-out")]
+    pub out: PathBuf,
+    /// Experiment 4.2 with closed-loop error feedback (`x' = x_d' + gain e`) instead of the
+    /// paper's open-loop rates.
+    #[arg(long, value_name = "GAIN")]
+    pub closed_loop: Option<f64>,
+}
+
+/// Runs both experiments, writes the figures and summaries, prints the summary tables.
+pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
+    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(format!("cannot create {}", args.out.display()), e))?;
+    let mut md = String::from("# dhkin reproduce: the paper's experiments\n\n");
+    let mut summary = serde_json::Map::new();
+    let mut figures = Vec::new();
+
+    progress("experiment 4.1: inverse kinematics along +y, analytic and numerical");
+    let (e41_md, e41_json, mut f41) = crate::reproduce_ik::experiment_4_1(&args.out)?;
+    md.push_str(&e41_md);
+    summary.insert("experiment_4_1".into(), e41_json);
+    figures.append(&mut f41);
+
+    progress("experiment 4.2: +z then -z through the singular region, four strategies");
+    let mut config = Experiment42Config::default();
+    if let Some(gain) = args.closed_loop {
+        if !(gain.is_finite() && gain > 0.0) {
+            return Err(Error::input(format!("--closed-loop: the gain must be positive and finite, got {gain}")));
+        }
+        config.feedback = Feedback::ClosedLoop { gain };
+    }
+    let exp = run_experiment_4_2(&config).map_err(|e| Error::Failure(format!("experiment 4.2: {e}")))?;
+    progress("experiment 4.2: figures");
+    figures.append(&mut figures_4_2(&exp, &args.out)?);
+    md.push_str(&summary_4_2_md(&exp));
+    summary.insert("experiment_4_2".into(), summary_4_2_json(&exp));
+
+    md.push_str("\n## Figures\n\n");
+    for f in &figures {
+        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let _ = writeln!(md, "- ![{name}]({name})");
+    }
+    let write = |name: &str, text: &str| {
+        let path = args.out.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(format!("cannot write {}", path.display()), e))
+    };
+    write("summary.md", &md)?;
+    let json = serde_json::to_string_pretty(&Value::Object(summary)).map_err(|e| Error::Failure(e.to_string()))?;
+    write("summary.json", &format!("{json}\n"))?;
+    progress(&format!("wrote {} figures, summary.md and summary.json to {}", figures.len(), args.out.display()));
+    out.write_all(md.split("\n## Figures").next().unwrap_or("").as_bytes()).map_err(Error::stdout)?;
+    Ok(())
+}
+
+pub(crate) fn progress(msg: &str) {
+    eprintln!("[dhkin reproduce] {msg}");
+}
+
+fn joint_series(samples: &[&Sample<7>], value: impl Fn(&Sample<7>, usize) -> f64) -> Vec<Series> {
+    (0..7).map(|j| Series::new(format!("joint {}", j + 1), samples.iter().map(|s| (s.t, value(s, j))).collect())).collect()
+}
+
+pub(crate) fn figure(dir: &Path, file: &str, chart: &Chart<'_>) -> Result<PathBuf, Error> {
+    let path = dir.join(file);
+    draw(&path, chart).map_err(|e| Error::Failure(format!("cannot draw a figure: {e}")))?;
+    Ok(path)
+}
+
+fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
+    let mut out = Vec::new();
+    for r in &exp.runs {
+        let name = r.summary.strategy;
+        // Logged at 0.1 s as the paper plots, and at every cycle for the zoom.
+        let coarse: Vec<&Sample<7>> = r.run.every(0.1).collect();
+        let fine: Vec<&Sample<7>> = r.run.samples.iter().filter(|s| (4.5..=4.9).contains(&s.t)).collect();
+        let label = strategy_label(name);
+        out.push(figure(dir, &format!("exp42_{name}_joint_positions.png"), &Chart {
+            title: &format!("Experiment 4.2, {label}: joint positions"),
+            x_label: "time (s)",
+            y_label: "joint angle (rad)",
+            series: &joint_series(&coarse, |s, j| s.q[j]),
+            x_range: None,
+        })?);
+        out.push(figure(dir, &format!("exp42_{name}_joint_speeds.png"), &Chart {
+            title: &format!("Experiment 4.2, {label}: joint speeds"),
+            x_label: "time (s)",
+            y_label: "joint speed (rad/s)",
+            series: &joint_series(&coarse, |s, j| s.dq[j]),
+            x_range: None,
+        })?);
+        out.push(figure(dir, &format!("exp42_{name}_joint_speeds_zoom.png"), &Chart {
+            title: &format!("Experiment 4.2, {label}: joint speeds, 4.5-4.9 s (every 0.01 s cycle)"),
+            x_label: "time (s)",
+            y_label: "joint speed (rad/s)",
+            series: &joint_series(&fine, |s, j| s.dq[j]),
+            x_range: Some((4.5, 4.9)),
+        })?);
+        let errors = [
+            Series::new("position error (m)", coarse.iter().map(|s| (s.t, s.position_error_norm())).collect()),
+            Series::new("orientation error (rad)", coarse.iter().map(|s| (s.t, s.orientation_error_norm())).collect()),
+        ];
+        out.push(figure(dir, &format!("exp42_{name}_tracking_errors.png"), &Chart {
+            title: &format!("Experiment 4.2, {label}: tracking errors against the path point"),
+            x_label: "time (s)",
+            y_label: "error (m, rad)",
+            series: &errors,
+            x_range: None,
+        })?);
+        if name == "consistent" {
+            let b = [
+                Series::new("end speed (m/s)", coarse.iter().map(|s| (s.t, s.end_speed)).collect()),
+                Series::new("path rate ds/dt", coarse.iter().map(|s| (s.t, s.path_rate)).collect()),
+                Series::new("b", coarse.iter().map(|s| (s.t, s.b.unwrap_or(f64::NAN))).collect()),
+            ];
+            out.push(figure(dir, "exp42_consistent_speed_and_b.png", &Chart {
+                title: "Experiment 4.2, singularity-consistent: end speed, path rate and b",
+                x_label: "time (s)",
+                y_label: "m/s, 1, b",
+                series: &b,
+                x_range: None,
+            })?);
+        }
+    }
+    let sigma: Vec<Series> = exp
+        .runs
+        .iter()
+        .map(|r| Series::new(strategy_label(r.summary.strategy), r.run.every(0.1).map(|s| (s.t, s.sigma_min)).collect()))
+        .collect();
+    out.push(figure(dir, "exp42_sigma_min.png", &Chart {
+        title: "Experiment 4.2: smallest singular value of J (singular region: below 0.1)",
+        x_label: "time (s)",
+        y_label: "sigma_min",
+        series: &sigma,
+        x_range: None,
+    })?);
+    Ok(out)
+}
+
+fn strategy_label(name: &str) -> &'static str {
+    match name {
+        "none" => "no avoidance (pseudo-inverse)",
+        "dls" => "damped least squares",
+        "redundancy" => "redundancy (null-space gradient)",
+        "consistent" => "singularity-consistent",
+        _ => "strategy",
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("never".into(), |v| format!("{v:.2}"))
+}
+
+fn summary_4_2_md(exp: &Experiment42) -> String {
+    let c = &exp.config;
+    let mut s = String::from("\n## Experiment 4.2: singularity avoidance\n\n");
+    let _ = writeln!(
+        s,
+        "From home, +z at {} m/s for {} s, then -z for {} s, orientation held; control cycle {} s; \
+         {}; joint speed limits: {}; joint limits {}. Singular region: sigma_min < {}.\n",
+        c.speed,
+        c.leg_duration,
+        c.leg_duration,
+        c.dt,
+        match c.feedback {
+            Feedback::OpenLoop => "open-loop rates from the desired end velocity (the paper's equations)".to_string(),
+            Feedback::ClosedLoop { gain } => format!("closed-loop error feedback, gain {gain} 1/s"),
+        },
+        if c.speed_limits.is_some() { "Kinova's" } else { "none (as the paper)" },
+        if c.joint_limits { "enforced" } else { "not enforced" },
+        c.eps,
+    );
+    s.push_str("| strategy | enters singular region (s) | class | peak joint speed (rad/s) | max position error (m) | max orientation error (rad) | completed | duration (s) |\n|---|---|---|---|---|---|---|---|\n");
+    for StrategyRun { summary: r, .. } in &exp.runs {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.3} (joint {} at {:.2} s) | {:.4} | {:.4} | {} | {:.2} |",
+            r.strategy,
+            opt(r.singular_entry_s),
+            r.singular_class.map_or("-", |c| c.name()),
+            r.peak_joint_speed_rad_s,
+            r.peak_joint + 1,
+            r.peak_joint_speed_t_s,
+            r.max_position_error_m,
+            r.max_orientation_error_rad,
+            r.completed,
+            r.duration_s,
+        );
+    }
+    s.push_str(
+        "\nThe class is the nearest class of the derived singularity analysis at the configuration \
+         of smallest sigma_min. Against the paper (without avoidance the arm reaches an external \
+         singularity, joint 4 near pi, at about 4.65 s and the joint speeds explode; DLS keeps the \
+         joint speeds under about 1.5 rad/s with some tracking error; the singularity-consistent \
+         method enters the region at about 4.1 s, stays smooth and on the path by slowing down): \
+         see docs/avoidance.md for the comparison and the reasons where the figures differ. \
+         `none` and `redundancy` after the singular crossing are chaotic (their figures change with \
+         rounding); the stable facts are the blow-up time and the joint.\n",
+    );
+    s
+}
+
+fn summary_4_2_json(exp: &Experiment42) -> Value {
+    let mut m = serde_json::Map::new();
+    for StrategyRun { summary: r, .. } in &exp.runs {
+        m.insert(
+            r.strategy.into(),
+            json!({
+                "singular_entry_s": r.singular_entry_s,
+                "singular_class": r.singular_class.map(|c| c.name()),
+                "peak_joint_speed_rad_s": finite(r.peak_joint_speed_rad_s),
+                "peak_joint": r.peak_joint + 1,
+                "max_position_error_m": finite(r.max_position_error_m),
+                "max_orientation_error_rad": finite(r.max_orientation_error_rad),
+                "completed": r.completed,
+                "duration_s": r.duration_s,
+                "min_sigma_min": finite(r.min_sigma_min),
+                "outcome": r.outcome.name(),
+                "first_blow_up_s": r.first_blow_up_s,
+            }),
+        );
+    }
+    Value::Object(m)
+}
+
+/// JSON has no NaN or infinity: such values become `null`.
+pub(crate) fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
