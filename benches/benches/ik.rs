@@ -6,11 +6,15 @@
 //!   the true configuration with every joint moved by up to 0.01 rad;
 //! - `algorithm2_previous`: Algorithm 2 (pseudo-inverse iteration) from that same point;
 //! - `lm_previous`: Levenberg-Marquardt from that same point;
-//! - `lm_random`: Levenberg-Marquardt (with its random restarts) from a random in-limit seed.
+//! - `lm_random`: Levenberg-Marquardt (with its random restarts) from a random in-limit seed;
+//! - `algorithm1_eps1e-4`: Algorithm 1 with epsilon = 1e-4 rad (the speed knob of `docs/ik.md`).
 //!
-//! Before timing, every solver runs on every pose once (warm-up) and once more timed per solve
-//! with `Instant`: the success rates and the per-solve median / 90th percentile are printed.
-//! Criterion then times loops over all 1,000 poses (time per pose = time per loop / 1000).
+//! Before timing, every solver runs on every pose once (warm-up, and the success rate: `Ok` and
+//! the residuals, recomputed here by `Jaco2::fk`, within 1e-9 m / 1e-9 rad), then
+//! [`TIMED_PASSES`] more times, each solve timed with `Instant`; per pose the fastest of those
+//! (the machine is shared: preemption only ever adds time), and over the poses the median, 90th
+//! percentile, maximum and mean are printed. Criterion then times loops over all 1,000 poses
+//! (its time per pose is the mean over the poses, long tail included).
 //!
 //!     cargo bench -p benches --bench ik
 
@@ -25,15 +29,20 @@ use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
     angle_in_limits, solve_lm, solve_numeric, wrap_angle,
 };
+use generated_kin::pose_error::pose_residuals;
 use generated_kin::{Kinematics, Pose};
 
 const GROUPS: [&str; 1] = ["ik"];
-const FUNCTIONS: [&str; 4] = [
+const FUNCTIONS: [&str; 5] = [
     "algorithm1",
     "algorithm2_previous",
     "lm_previous",
     "lm_random",
+    "algorithm1_eps1e-4",
 ];
+
+/// Timed passes over the poses before criterion runs (per pose: the fastest).
+const TIMED_PASSES: usize = 5;
 
 /// How far the previous configuration of a path is from the true one, per joint, radians.
 const PATH_STEP: f64 = 0.01;
@@ -112,6 +121,16 @@ fn solvers(ik: &AnalyticIk) -> Vec<(&'static str, Solve<'_>)> {
             "lm_random",
             Box::new(|c: &Case| solve_lm(&Jaco2, &c.target, &c.random_seed, &LmOptions::default())),
         ),
+        (
+            "algorithm1_eps1e-4",
+            Box::new(move |c: &Case| {
+                let options = SearchOptions {
+                    epsilon: 1e-4,
+                    ..SearchOptions::default()
+                };
+                ik.search(&c.target, Some(&c.previous), &Cost::default(), &options)
+            }),
+        ),
     ]
 }
 
@@ -129,60 +148,64 @@ fn report(cases: &[Case], ik: &AnalyticIk) {
     println!(
         "JACO2 inverse kinematics, {} random reachable poses (fk of random in-limit \
          configurations); 'previous' = the true configuration moved by up to {PATH_STEP} rad \
-         per joint; tolerance {:.0e} m / {:.0e} rad",
+         per joint; tolerance {:.0e} m / {:.0e} rad; times: per pose the fastest of \
+         {TIMED_PASSES} solves",
         cases.len(),
         tolerance.position_m,
         tolerance.orientation_rad
     );
     println!(
-        "{:<22} {:>9} {:>12} {:>10} {:>10} {:>10} {:>11}",
-        "solver", "success", "median us", "p90 us", "max us", "mean us", "median work"
+        "{:<20} {:>8} {:>10} {:>8} {:>8} {:>8} {:>6} {:>16}",
+        "solver", "success", "median us", "p90 us", "max us", "mean us", "work", "|q - previous|"
     );
     for (name, solve) in solvers(ik) {
-        // Warm-up pass.
-        for c in cases {
-            black_box(solve(c)).ok();
-        }
-        let mut times = Vec::with_capacity(cases.len());
-        let mut work = Vec::with_capacity(cases.len());
+        // Warm-up pass, and the success rate.
         let mut ok = 0usize;
-        let mut same_as_true = 0usize;
+        let mut work = Vec::with_capacity(cases.len());
+        let mut moved = Vec::with_capacity(cases.len());
         for c in cases {
-            let start = Instant::now();
-            let r = black_box(solve(c));
-            times.push(start.elapsed().as_secs_f64() * 1e6);
-            if let Ok(s) = r {
-                let (p, o) = generated_kin::pose_error::pose_residuals(&c.target, &Jaco2.fk(&s.q));
+            if let Ok(s) = black_box(solve(c)) {
+                let (p, o) = pose_residuals(&c.target, &Jaco2.fk(&s.q));
                 if p <= tolerance.position_m && o <= tolerance.orientation_rad {
                     ok += 1;
                 }
                 work.push(s.iterations as f64);
+                // How far the solution is from the previous configuration (the arm is
+                // redundant: the nearest solution, not the true configuration).
                 let d =
                     s.q.iter()
-                        .zip(&c.q)
+                        .zip(&c.previous)
                         .map(|(a, b)| wrap_angle(a - b).abs())
                         .fold(0.0, f64::max);
-                if d < 1e-4 {
-                    same_as_true += 1;
-                }
+                moved.push(d);
+            }
+        }
+        let mut times = vec![f64::INFINITY; cases.len()];
+        for _ in 0..TIMED_PASSES {
+            for (c, best) in cases.iter().zip(&mut times) {
+                let start = Instant::now();
+                black_box(solve(c)).ok();
+                *best = best.min(start.elapsed().as_secs_f64() * 1e6);
             }
         }
         let mean = times.iter().sum::<f64>() / times.len().max(1) as f64;
         times.sort_by(f64::total_cmp);
         work.sort_by(f64::total_cmp);
+        moved.sort_by(f64::total_cmp);
         println!(
-            "{name:<22} {:>8.1}% {:>12.2} {:>10.2} {:>10.1} {:>10.2} {:>11} \
-             ({same_as_true} returned the true configuration to 1e-4 rad)",
+            "{name:<20} {:>7.1}% {:>10.2} {:>8.2} {:>8.1} {:>8.2} {:>6} {:>12.4} rad",
             100.0 * ok as f64 / cases.len().max(1) as f64,
             percentile(&times, 0.5),
             percentile(&times, 0.9),
             times.last().copied().unwrap_or(f64::NAN),
             mean,
             percentile(&work, 0.5),
+            percentile(&moved, 0.5),
         );
     }
     println!(
-        "(median work: theta3 samples for algorithm1, iterations over all attempts otherwise)"
+        "(work: median theta3 samples for algorithm1, iterations over all attempts otherwise; \
+         |q - previous|: median over poses of the largest joint difference, modulo 2 pi)"
     );
 }
 

@@ -121,7 +121,7 @@ impl<const M: usize> Scalar for Dual<M> {
 
     #[inline]
     fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = self.re.sin_cos();
+        let (s, c) = crate::math::sin_cos(self.re);
         (self.chain(s, c), self.chain(c, -s))
     }
 
@@ -129,7 +129,7 @@ impl<const M: usize> Scalar for Dual<M> {
     /// `sqrt(0)` in emitted code never turns derivatives into NaN.
     #[inline]
     fn sqrt(self) -> Self {
-        let r = self.re.sqrt();
+        let r = crate::math::sqrt(self.re);
         let d = if r > 0.0 { 0.5 / r } else { 0.0 };
         self.chain(r, d)
     }

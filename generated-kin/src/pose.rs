@@ -63,23 +63,23 @@ impl Pose<f64> {
         // R = Rx(a) Ry(b) Rz(c): r02 = sin b, r12 = -sin a cos b, r22 = cos a cos b,
         // r01 = -cos b sin c, r00 = cos b cos c.
         let sb = r[0][2].clamp(-1.0, 1.0);
-        let b = sb.asin();
+        let b = crate::math::asin(sb);
         if (1.0 - sb.abs()) > 1e-12 {
-            let a = (-r[1][2]).atan2(r[2][2]);
-            let c = (-r[0][1]).atan2(r[0][0]);
+            let a = crate::math::atan2(-r[1][2], r[2][2]);
+            let c = crate::math::atan2(-r[0][1], r[0][0]);
             [a, b, c]
         } else {
             // Gimbal lock: only a + c (or a - c) is defined; put it all in a.
-            let a = r[2][1].atan2(r[1][1]);
+            let a = crate::math::atan2(r[2][1], r[1][1]);
             [a, b, 0.0]
         }
     }
 
     /// The rotation `Rx(a) Ry(b) Rz(c)` with translation `p`.
     pub fn from_euler_xyz(euler: [f64; 3], p: [f64; 3]) -> Self {
-        let (sa, ca) = euler[0].sin_cos();
-        let (sb, cb) = euler[1].sin_cos();
-        let (sc, cc) = euler[2].sin_cos();
+        let (sa, ca) = crate::math::sin_cos(euler[0]);
+        let (sb, cb) = crate::math::sin_cos(euler[1]);
+        let (sc, cc) = crate::math::sin_cos(euler[2]);
         Pose {
             rotation: [
                 [cb * cc, -cb * sc, sb],

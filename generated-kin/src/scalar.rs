@@ -40,7 +40,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $batch:path) => {
+    ($t:ty, $batch:path, $sin_cos:path, $sqrt:path) => {
         impl Scalar for $t {
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -48,7 +48,7 @@ macro_rules! impl_float {
             }
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
-                <$t>::sin_cos(self)
+                $sin_cos(self)
             }
             #[inline(always)]
             fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
@@ -56,11 +56,11 @@ macro_rules! impl_float {
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
-                <$t>::sqrt(self)
+                $sqrt(self)
             }
             // Fused only where the target has the instruction: elsewhere `mul_add` is a slow
             // libm call, and the unfused form is what the emitted code means.
-            #[cfg(target_feature = "fma")]
+            #[cfg(all(target_feature = "fma", feature = "std"))]
             #[inline(always)]
             fn mul_add(self, a: Self, b: Self) -> Self {
                 <$t>::mul_add(self, a, b)
@@ -69,5 +69,5 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(f64, crate::trig::sin_cos_array);
-impl_float!(f32, crate::trig::sin_cos_array_f32);
+impl_float!(f64, crate::trig::sin_cos_array, crate::math::sin_cos, crate::math::sqrt);
+impl_float!(f32, crate::trig::sin_cos_array_f32, crate::math::sin_cos_f32, crate::math::sqrt_f32);

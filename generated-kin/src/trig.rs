@@ -85,7 +85,7 @@ const SIGN: u64 = 1 << 63;
 fn fix_lanes<const L: usize>(x: [f64; L], s: &mut [f64; L], c: &mut [f64; L]) {
     for i in 0..L {
         if x[i].is_nan() || x[i].abs() > REDUCTION_LIMIT {
-            (s[i], c[i]) = x[i].sin_cos();
+            (s[i], c[i]) = crate::math::sin_cos(x[i]);
         }
     }
 }
