@@ -49,9 +49,7 @@ const PATH_STEP: f64 = 0.01;
 
 /// One benchmark input.
 struct Case {
-    /// The configuration the pose was made from.
-    q: [f64; N],
-    /// `Jaco2::fk(q)`.
+    /// `Jaco2::fk(q)` of a random in-limit configuration `q`.
     target: Pose<f64>,
     /// The previous configuration of a path: `q` with each joint moved by up to 0.01 rad
     /// (kept within the limits).
@@ -83,7 +81,6 @@ fn cases(n: usize) -> Vec<Case> {
                     .unwrap_or(q[i])
             });
             Case {
-                q,
                 target: Jaco2.fk(&q),
                 previous,
                 random_seed: in_limits(&mut rng),

@@ -568,11 +568,12 @@ fn singularity_at_home_is_far_from_every_class() {
         HOME_DEG,
         "--json",
         "--threshold",
-        "0.68",
+        "1.05",
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let value = json_value(&stdout(&output));
-    assert_eq!(class_names(&value), vec!["internal".to_owned()]);
+    // Home is about 0.95 rad of joint motion from the boundary and 1.0 from the internal class.
+    assert_eq!(class_names(&value), vec!["boundary".to_owned(), "internal".to_owned()]);
     let output = dhkin(&[
         "singularity",
         "--arm",

@@ -35,13 +35,32 @@ use crate::kinematics::GeneratedArm;
 use crate::pose::{Jacobian, Pose};
 use crate::simd::Lanes;
 
-/// The lane vector of the batch functions. 8 lanes measured faster than 4 on this project's
-/// machine (Zen 4) in both the portable build (SSE2: an `f64x8` is four `f64x2`) and with
-/// `-C target-cpu=native` (AVX-512: one register); see the module doc of [`crate::batch`].
+/// The lane vector of the batch functions that write one output per configuration:
+/// [`wide::f64x4`] where the target has AVX (one register), else [`wide::f64x8`] (the portable
+/// x86-64 build: four SSE2 registers, more independent work per call). Measured on Zen 4 (see
+/// the module doc): with `-C target-cpu=native` (AVX-512) 4 lanes are faster than 8 here, since
+/// transposing 8-lane results back costs more than the wider arithmetic saves (Zen 4 executes
+/// 512-bit operations as two 256-bit halves); in the portable build 8 lanes are faster.
+#[cfg(target_feature = "avx")]
+pub type BatchLanes = wide::f64x4;
+/// The lane vector of the batch functions that write one output per configuration:
+/// [`wide::f64x4`] where the target has AVX (one register), else [`wide::f64x8`] (the portable
+/// x86-64 build: four SSE2 registers, more independent work per call). Measured on Zen 4 (see
+/// the module doc): with `-C target-cpu=native` (AVX-512) 4 lanes are faster than 8 here, since
+/// transposing 8-lane results back costs more than the wider arithmetic saves (Zen 4 executes
+/// 512-bit operations as two 256-bit halves); in the portable build 8 lanes are faster.
+#[cfg(not(target_feature = "avx"))]
 pub type BatchLanes = wide::f64x8;
 
 /// Lanes of [`BatchLanes`]: configurations per SIMD call.
-pub const LANES: usize = 8;
+pub const LANES: usize = if cfg!(target_feature = "avx") { 4 } else { 8 };
+
+/// The lane vector where nothing but a scalar is transposed back ([`fk_jacobian_batch_soa`]'s
+/// [`FkJacobianLanes`], [`det_jjt_batch`]): the widest, [`wide::f64x8`], is the fastest there.
+pub type SoaLanes = wide::f64x8;
+
+/// Lanes of [`SoaLanes`].
+pub const SOA_LANES: usize = 8;
 
 /// Configurations per rayon task in the `par_*` functions (a multiple of [`LANES`]).
 #[cfg(feature = "parallel")]
@@ -53,11 +72,12 @@ pub const PAR_CHUNK: usize = 1024;
 pub enum BatchError {
     /// An output slice is not exactly as long as the input.
     LengthMismatch {
-        /// Which output (`"out"`, `"poses"`, `"jacobians"`).
+        /// Which output (`"out"`, `"poses"`, `"jacobians"`, `"blocks"`).
         output: &'static str,
-        /// The number of configurations given.
-        configurations: usize,
-        /// The output slice's length.
+        /// The length it must have: the number of configurations (for `"blocks"`, of blocks
+        /// of [`LANES`] configurations).
+        expected: usize,
+        /// Its length.
         len: usize,
     },
 }
@@ -67,12 +87,11 @@ impl fmt::Display for BatchError {
         match self {
             BatchError::LengthMismatch {
                 output,
-                configurations,
+                expected,
                 len,
             } => write!(
                 f,
-                "batch output `{output}` has {len} entries for {configurations} configurations \
-                 (they must be equal)"
+                "batch output `{output}` has {len} entries, expected {expected}"
             ),
         }
     }
@@ -80,13 +99,13 @@ impl fmt::Display for BatchError {
 
 impl std::error::Error for BatchError {}
 
-fn check(output: &'static str, configurations: usize, len: usize) -> Result<(), BatchError> {
-    if configurations == len {
+fn check(output: &'static str, expected: usize, len: usize) -> Result<(), BatchError> {
+    if expected == len {
         Ok(())
     } else {
         Err(BatchError::LengthMismatch {
             output,
-            configurations,
+            expected,
             len,
         })
     }
@@ -102,26 +121,38 @@ fn gather<V: Lanes<L>, const N: usize, const L: usize>(qs: &[[f64; N]; L]) -> [V
     core::array::from_fn(|j| V::from_lanes(core::array::from_fn(|k| qs[k][j])))
 }
 
+// Element by element: each lane vector is stored once, its lanes written to the `L` outputs.
+// (Measured against building each output struct from the lanes, and against 4x4 transposes in
+// registers: this is the fastest of the three, and the compiler keeps it to plain loads and
+// stores.)
 #[inline(always)]
-fn scatter_pose<V: Lanes<L>, const L: usize>(p: Pose<V>, out: &mut [Pose<f64>; L]) {
-    let r = p.rotation.map(|row| row.map(V::to_lanes));
-    let t = p.translation.map(V::to_lanes);
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = Pose {
-            rotation: core::array::from_fn(|a| core::array::from_fn(|b| r[a][b][k])),
-            translation: core::array::from_fn(|a| t[a][k]),
-        };
+fn scatter_pose<V: Lanes<L>, const L: usize>(p: &Pose<V>, out: &mut [Pose<f64>; L]) {
+    for a in 0..3 {
+        for b in 0..3 {
+            let v = p.rotation[a][b].to_lanes();
+            for (o, x) in out.iter_mut().zip(v) {
+                o.rotation[a][b] = x;
+            }
+        }
+        let v = p.translation[a].to_lanes();
+        for (o, x) in out.iter_mut().zip(v) {
+            o.translation[a] = x;
+        }
     }
 }
 
 #[inline(always)]
 fn scatter_jacobian<V: Lanes<L>, const N: usize, const L: usize>(
-    j: Jacobian<V, N>,
+    j: &Jacobian<V, N>,
     out: &mut [Jacobian<f64, N>; L],
 ) {
-    let j = j.map(|row| row.map(V::to_lanes));
-    for (k, o) in out.iter_mut().enumerate() {
-        *o = core::array::from_fn(|r| core::array::from_fn(|c| j[r][c][k]));
+    for r in 0..6 {
+        for c in 0..N {
+            let v = j[r][c].to_lanes();
+            for (o, x) in out.iter_mut().zip(v) {
+                o[r][c] = x;
+            }
+        }
     }
 }
 
@@ -137,7 +168,7 @@ where
     let (qb, qt) = qs.as_chunks::<L>();
     let (ob, ot) = out.as_chunks_mut::<L>();
     for (q, o) in qb.iter().zip(ob) {
-        scatter_pose(A::fk_in::<V>(&gather(q)), o);
+        scatter_pose(&A::fk_in::<V>(&gather(q)), o);
     }
     for (q, o) in qt.iter().zip(ot) {
         *o = A::fk_in::<f64>(q);
@@ -154,7 +185,7 @@ fn jacobian_lanes<A, V, const N: usize, const L: usize>(
     let (qb, qt) = qs.as_chunks::<L>();
     let (ob, ot) = out.as_chunks_mut::<L>();
     for (q, o) in qb.iter().zip(ob) {
-        scatter_jacobian(A::jacobian_in::<V>(&gather(q)), o);
+        scatter_jacobian(&A::jacobian_in::<V>(&gather(q)), o);
     }
     for (q, o) in qt.iter().zip(ot) {
         *o = A::jacobian_in::<f64>(q);
@@ -174,8 +205,8 @@ fn fk_jacobian_lanes<A, V, const N: usize, const L: usize>(
     let (jb, jt) = jacobians.as_chunks_mut::<L>();
     for ((q, p), j) in qb.iter().zip(pb).zip(jb) {
         let (pose, jac) = A::fk_jacobian_in::<V>(&gather(q));
-        scatter_pose(pose, p);
-        scatter_jacobian(jac, j);
+        scatter_pose(&pose, p);
+        scatter_jacobian(&jac, j);
     }
     for ((q, p), j) in qt.iter().zip(pt).zip(jt) {
         (*p, *j) = A::fk_jacobian_in::<f64>(q);
@@ -245,7 +276,7 @@ pub fn fk_jacobian_batch<A: GeneratedArm<N>, const N: usize>(
 }
 
 /// `out[i] = det(J J^T)` at `qs[i]` (`det(J^T J)` for fewer than six joints), the cheapest of the
-/// derived singularity predicates, [`LANES`] configurations per SIMD call.
+/// derived singularity predicates, [`SOA_LANES`] configurations per SIMD call.
 ///
 /// # Errors
 /// [`BatchError::LengthMismatch`] if `out.len() != qs.len()` (nothing is written).
@@ -254,7 +285,92 @@ pub fn det_jjt_batch<A: GeneratedArm<N>, const N: usize>(
     out: &mut [f64],
 ) -> Result<(), BatchError> {
     check("out", qs.len(), out.len())?;
-    det_jjt_lanes::<A, BatchLanes, N, LANES>(qs, out);
+    det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(qs, out);
+    Ok(())
+}
+
+/// The `fk_jacobian` results of [`SOA_LANES`] consecutive configurations as the SIMD code computes
+/// them, structure of arrays: lane `k` of every entry belongs to configuration `k` of the block.
+///
+/// [`fk_jacobian_batch_soa`] fills a slice of these without transposing the results back into
+/// one struct per configuration, which on this project's machine costs about as much as the
+/// kinematics itself (see the module doc): for consumers that can read lanes (a reduction, a
+/// test over all configurations, SIMD code of their own).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FkJacobianLanes<const N: usize> {
+    /// The poses, lane `k` configuration `k`.
+    pub pose: Pose<SoaLanes>,
+    /// The Jacobians, lane `k` configuration `k`.
+    pub jacobian: Jacobian<SoaLanes, N>,
+}
+
+impl<const N: usize> Default for FkJacobianLanes<N> {
+    fn default() -> Self {
+        let z = SoaLanes::ZERO;
+        FkJacobianLanes {
+            pose: Pose {
+                rotation: [[z; 3]; 3],
+                translation: [z; 3],
+            },
+            jacobian: [[z; N]; 6],
+        }
+    }
+}
+
+impl<const N: usize> FkJacobianLanes<N> {
+    /// The pose of configuration `k` of the block; `None` for `k >= SOA_LANES`.
+    pub fn pose(&self, k: usize) -> Option<Pose<f64>> {
+        let lane = |v: &SoaLanes| v.to_lanes().get(k).copied();
+        let p = &self.pose;
+        let mut out = Pose {
+            rotation: [[0.0; 3]; 3],
+            translation: [0.0; 3],
+        };
+        for a in 0..3 {
+            for b in 0..3 {
+                out.rotation[a][b] = lane(&p.rotation[a][b])?;
+            }
+            out.translation[a] = lane(&p.translation[a])?;
+        }
+        Some(out)
+    }
+
+    /// The Jacobian of configuration `k` of the block; `None` for `k >= SOA_LANES`.
+    pub fn jacobian(&self, k: usize) -> Option<Jacobian<f64, N>> {
+        let mut out = [[0.0; N]; 6];
+        for (o, j) in out.iter_mut().zip(&self.jacobian) {
+            for (x, v) in o.iter_mut().zip(j) {
+                *x = v.to_lanes().get(k).copied()?;
+            }
+        }
+        Some(out)
+    }
+}
+
+/// `fk_jacobian` of every configuration into blocks of [`SOA_LANES`] in structure-of-arrays form:
+/// configuration `i` is lane `i % SOA_LANES` of `blocks[i / SOA_LANES]`. The lanes of the last block
+/// past the end of `qs` hold the results at `q = 0`.
+///
+/// # Errors
+/// [`BatchError::LengthMismatch`] (output `"blocks"`) unless `blocks.len()` is
+/// `qs.len().div_ceil(SOA_LANES)` (nothing is written).
+pub fn fk_jacobian_batch_soa<A: GeneratedArm<N>, const N: usize>(
+    qs: &[[f64; N]],
+    blocks: &mut [FkJacobianLanes<N>],
+) -> Result<(), BatchError> {
+    check("blocks", qs.len().div_ceil(SOA_LANES), blocks.len())?;
+    let (qb, qt) = qs.as_chunks::<SOA_LANES>();
+    let (bb, bt) = blocks.split_at_mut(qb.len());
+    for (q, b) in qb.iter().zip(bb) {
+        let (pose, jacobian) = A::fk_jacobian_in::<SoaLanes>(&gather(q));
+        *b = FkJacobianLanes { pose, jacobian };
+    }
+    if let Some(b) = bt.first_mut() {
+        let mut q = [[0.0; N]; SOA_LANES];
+        q[..qt.len()].copy_from_slice(qt);
+        let (pose, jacobian) = A::fk_jacobian_in::<SoaLanes>(&gather(&q));
+        *b = FkJacobianLanes { pose, jacobian };
+    }
     Ok(())
 }
 
@@ -359,11 +475,11 @@ mod par {
     ) -> Result<(), BatchError> {
         check("out", qs.len(), out.len())?;
         if qs.len() < 2 * PAR_CHUNK {
-            det_jjt_lanes::<A, BatchLanes, N, LANES>(qs, out);
+            det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(qs, out);
         } else {
             qs.par_chunks(PAR_CHUNK)
                 .zip(out.par_chunks_mut(PAR_CHUNK))
-                .for_each(|(q, o)| det_jjt_lanes::<A, BatchLanes, N, LANES>(q, o));
+                .for_each(|(q, o)| det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(q, o));
         }
         Ok(())
     }

@@ -107,6 +107,29 @@ fn check_arm<A: GeneratedArm<N> + Default, const N: usize>(seed: u64) {
         }
         assert!(diff.max <= TOL, "{} x4 n = {n}: {:e}", arm.name(), diff.max);
 
+        // Structure of arrays: configuration i is lane i % SOA_LANES of block i / SOA_LANES.
+        let mut blocks = vec![batch::FkJacobianLanes::<N>::default(); n.div_ceil(batch::SOA_LANES)];
+        batch::fk_jacobian_batch_soa::<A, N>(&qs, &mut blocks).unwrap();
+        for (i, q) in qs.iter().enumerate() {
+            let (p, j) = arm.fk_jacobian(q);
+            let b = &blocks[i / batch::SOA_LANES];
+            diff.pose(&b.pose(i % batch::SOA_LANES).unwrap(), &p);
+            diff.jacobian(&b.jacobian(i % batch::SOA_LANES).unwrap(), &j);
+        }
+        if let Some(last) = blocks.last() {
+            // Padding lanes: the results at q = 0.
+            let (p0, j0) = arm.fk_jacobian(&[0.0; N]);
+            if n % batch::SOA_LANES != 0 {
+                for k in n % batch::SOA_LANES..batch::SOA_LANES {
+                    assert_eq!(last.pose(k), Some(p0));
+                    assert_eq!(last.jacobian(k), Some(j0));
+                }
+            }
+            assert_eq!(last.pose(batch::SOA_LANES), None);
+            assert_eq!(last.jacobian(batch::SOA_LANES), None);
+        }
+        assert!(diff.max <= TOL, "{} soa n = {n}: {:e}", arm.name(), diff.max);
+
         #[cfg(feature = "parallel")]
         {
             let (mut pp, mut pj) = (vec![Pose::identity(); n], vec![[[0.0; N]; 6]; n]);
@@ -190,13 +213,13 @@ fn length_mismatches_are_errors() {
         e,
         BatchError::LengthMismatch {
             output: "out",
-            configurations: 5,
+            expected: 5,
             len: 4
         }
     );
     assert_eq!(
         e.to_string(),
-        "batch output `out` has 4 entries for 5 configurations (they must be equal)"
+        "batch output `out` has 4 entries, expected 5"
     );
     let boxed: Box<dyn std::error::Error> = Box::new(e);
     assert!(boxed.source().is_none());
@@ -204,21 +227,21 @@ fn length_mismatches_are_errors() {
 
     assert!(matches!(
         batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses, &mut jacs),
-        Err(BatchError::LengthMismatch { output: "poses", configurations: 5, len: 4 })
+        Err(BatchError::LengthMismatch { output: "poses", expected: 5, len: 4 })
     ));
     let mut poses5 = vec![Pose::identity(); 5];
     let mut jacs3 = vec![[[0.0; 7]; 6]; 3];
     assert!(matches!(
         batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses5, &mut jacs3),
-        Err(BatchError::LengthMismatch { output: "jacobians", configurations: 5, len: 3 })
+        Err(BatchError::LengthMismatch { output: "jacobians", expected: 5, len: 3 })
     ));
     assert!(matches!(
         batch::jacobian_batch::<Jaco2, 7>(&qs, &mut jacs3),
-        Err(BatchError::LengthMismatch { output: "out", configurations: 5, len: 3 })
+        Err(BatchError::LengthMismatch { output: "out", expected: 5, len: 3 })
     ));
     assert!(matches!(
         batch::det_jjt_batch::<Jaco2, 7>(&qs, &mut dets),
-        Err(BatchError::LengthMismatch { output: "out", configurations: 5, len: 6 })
+        Err(BatchError::LengthMismatch { output: "out", expected: 5, len: 6 })
     ));
     assert!(batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x4, 7, 4>(&qs, &mut poses, &mut jacs).is_err());
     #[cfg(feature = "parallel")]
@@ -228,13 +251,22 @@ fn length_mismatches_are_errors() {
         assert!(batch::par_jacobian_batch::<Jaco2, 7>(&qs, &mut jacs3).is_err());
         assert!(batch::par_det_jjt_batch::<Jaco2, 7>(&qs, &mut dets).is_err());
     }
+    let need = qs.len().div_ceil(batch::SOA_LANES);
+    let mut blocks = vec![batch::FkJacobianLanes::<7>::default(); need + 1];
+    assert_eq!(
+        batch::fk_jacobian_batch_soa::<Jaco2, 7>(&qs, &mut blocks),
+        Err(BatchError::LengthMismatch { output: "blocks", expected: need, len: need + 1 })
+    );
+    assert!(batch::fk_jacobian_batch_soa::<Jaco2, 7>(&qs, &mut blocks[..need]).is_ok());
     // Empty is fine.
     batch::fk_jacobian_batch::<Jaco2, 7>(&[], &mut [], &mut []).unwrap();
 }
 
-/// ns per configuration of the JACO2 `fk_jacobian`: single calls, the SIMD batch with 4 and 8
-/// lanes, in blocks that stay in cache and over one 10,000-configuration output, and the rayon
-/// batch at several sizes. Run with
+/// ns per configuration of the JACO2 `fk_jacobian` on 10,000 configurations: single calls, the
+/// SIMD batch with 4 and 8 lanes into one output per configuration (the whole slice, and blocks
+/// of 256 into a reused output that stays in cache), the structure-of-arrays batch, `det_jjt`
+/// single and batched, and the rayon batch at several sizes. Median and (in brackets) the
+/// fastest of 31 repetitions. Run with
 /// `cargo test --release -p generated-kin --test batch -- --ignored --nocapture`
 /// (and with `RUSTFLAGS="-C target-cpu=native"` and a separate `--target-dir`).
 #[test]
@@ -243,9 +275,12 @@ fn timing() {
     use std::hint::black_box;
     use std::time::Instant;
 
-    fn median_ns(n: usize, mut f: impl FnMut()) -> f64 {
+    type Lanes4 = wide::f64x4;
+    type Lanes8 = wide::f64x8;
+
+    fn time(n: usize, mut f: impl FnMut()) -> String {
         f();
-        let mut per: Vec<f64> = (0..21)
+        let mut per: Vec<f64> = (0..31)
             .map(|_| {
                 let t0 = Instant::now();
                 f();
@@ -253,88 +288,85 @@ fn timing() {
             })
             .collect();
         per.sort_by(f64::total_cmp);
-        per[per.len() / 2]
+        format!("{:.1} ({:.1})", per[per.len() / 2], per[0])
     }
     let n = 10_000;
-    let qs = configs::<7>(n, 7)
+    let qs: Vec<[f64; 7]> = configs::<7>(n, 7)
         .into_iter()
         .map(|q| q.map(|x| if x.abs() > PI { x.sin() } else { x }))
-        .collect::<Vec<_>>();
+        .collect();
     let mut poses = vec![Pose::identity(); n];
     let mut jacs: Vec<Jacobian<f64, 7>> = vec![[[0.0; 7]; 6]; n];
+    let mut dets = vec![0.0; n];
+    let mut blocks = vec![batch::FkJacobianLanes::<7>::default(); n.div_ceil(batch::SOA_LANES)];
+    eprintln!("JACO2 fk_jacobian, ns per configuration, median (fastest) of 31, lanes = {}", batch::LANES);
     for _ in 0..2 {
-        let single = median_ns(n, || {
+        let single = time(n, || {
             for q in black_box(&qs) {
                 black_box(Jaco2::fk_jacobian(q));
             }
         });
-        let x8 = median_ns(n, || {
-            batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x8, 7, 8>(
-                black_box(&qs),
-                &mut poses,
-                &mut jacs,
-            )
-            .unwrap();
-            black_box((&poses, &jacs));
-        });
-        let x4 = median_ns(n, || {
-            batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x4, 7, 4>(
-                black_box(&qs),
-                &mut poses,
-                &mut jacs,
-            )
-            .unwrap();
-            black_box((&poses, &jacs));
-        });
-        // Blocks of 256 into one reused output (stays in L2).
-        let block = |lanes: usize| {
-            let (mut p, mut j) = (vec![Pose::identity(); 256], vec![[[0.0; 7]; 6]; 256]);
-            median_ns(n, || {
-                for q in black_box(&qs).chunks(256) {
-                    let m = q.len();
-                    if lanes == 8 {
-                        batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x8, 7, 8>(
-                            q,
-                            &mut p[..m],
-                            &mut j[..m],
-                        )
-                        .unwrap();
-                    } else {
-                        batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x4, 7, 4>(
-                            q,
-                            &mut p[..m],
-                            &mut j[..m],
-                        )
-                        .unwrap();
-                    }
-                    black_box((&p, &j));
-                }
-            })
-        };
-        let (b8, b4) = (block(8), block(4));
-        eprintln!(
-            "fk_jacobian ns/config: single {single:.1}; batch x8 {x8:.1} ({:.2}x single), \
-             x4 {x4:.1} ({:.2}x); blocks of 256 into a reused output: x8 {b8:.1}, x4 {b4:.1}",
-            x8 / single,
-            x4 / single
-        );
-        #[cfg(feature = "parallel")]
-        for m in [1024, 2048, 4096, 10_000, 100_000] {
-            let qm: Vec<[f64; 7]> = qs.iter().cycle().take(m).copied().collect();
-            let (mut p, mut j) = (vec![Pose::identity(); m], vec![[[0.0; 7]; 6]; m]);
-            let serial = median_ns(m, || {
-                batch::fk_jacobian_batch::<Jaco2, 7>(black_box(&qm), &mut p, &mut j).unwrap();
-                black_box((&p, &j));
-            });
-            let par = median_ns(m, || {
-                batch::par_fk_jacobian_batch::<Jaco2, 7>(black_box(&qm), &mut p, &mut j).unwrap();
-                black_box((&p, &j));
-            });
-            eprintln!(
-                "  {m:>6} configurations: one core {serial:.1} ns/config, rayon {par:.1} \
-                 ({:.2}x)",
-                par / serial
-            );
+        macro_rules! whole {
+            ($V:ty, $L:literal) => {
+                time(n, || {
+                    batch::fk_jacobian_batch_lanes::<Jaco2, $V, 7, $L>(
+                        black_box(&qs),
+                        &mut poses,
+                        &mut jacs,
+                    )
+                    .unwrap();
+                    black_box((&poses, &jacs));
+                })
+            };
         }
+        macro_rules! blocks {
+            ($V:ty, $L:literal) => {{
+                let (mut p, mut j) = (vec![Pose::identity(); 256], vec![[[0.0; 7]; 6]; 256]);
+                time(n, || {
+                    for q in black_box(&qs).chunks(256) {
+                        let m = q.len();
+                        batch::fk_jacobian_batch_lanes::<Jaco2, $V, 7, $L>(
+                            q,
+                            &mut p[..m],
+                            &mut j[..m],
+                        )
+                        .unwrap();
+                        black_box((&p, &j));
+                    }
+                })
+            }};
+        }
+        let (w8, w4, b8, b4) = (whole!(Lanes8, 8), whole!(Lanes4, 4), blocks!(Lanes8, 8), blocks!(Lanes4, 4));
+        let soa = time(n, || {
+            batch::fk_jacobian_batch_soa::<Jaco2, 7>(black_box(&qs), &mut blocks).unwrap();
+            black_box(&blocks);
+        });
+        let det1 = time(n, || {
+            for q in black_box(&qs) {
+                black_box(Jaco2::det_jjt(q));
+            }
+        });
+        let detb = time(n, || {
+            batch::det_jjt_batch::<Jaco2, 7>(black_box(&qs), &mut dets).unwrap();
+            black_box(&dets);
+        });
+        eprintln!(
+            "single {single}; batch x8 {w8}, x4 {w4}; blocks of 256: x8 {b8}, x4 {b4}; \
+             soa {soa}; det_jjt single {det1}, batch {detb}"
+        );
+    }
+    #[cfg(feature = "parallel")]
+    for m in [2048, 4096, 10_000, 100_000] {
+        let qm: Vec<[f64; 7]> = qs.iter().cycle().take(m).copied().collect();
+        let (mut p, mut j) = (vec![Pose::identity(); m], vec![[[0.0; 7]; 6]; m]);
+        let serial = time(m, || {
+            batch::fk_jacobian_batch::<Jaco2, 7>(black_box(&qm), &mut p, &mut j).unwrap();
+            black_box((&p, &j));
+        });
+        let par = time(m, || {
+            batch::par_fk_jacobian_batch::<Jaco2, 7>(black_box(&qm), &mut p, &mut j).unwrap();
+            black_box((&p, &j));
+        });
+        eprintln!("  {m:>6} configurations: one core {serial}, rayon {par}");
     }
 }
