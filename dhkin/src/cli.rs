@@ -54,6 +54,12 @@ pub enum Command {
     /// converge, for every bundled arm. A solution meets 1e-9 m and 1e-9 rad.
     #[command(after_long_help = IK_FORMATS)]
     Ik(IkArgs),
+    /// The paper's experiments 4.1 (IK along a line) and 4.2 (singularity avoidance): PNG
+    /// figures, summary.md and summary.json in the output folder.
+    Reproduce(crate::reproduce::ReproduceArgs),
+    /// Time the generated kinematics against the generic chain on the same inputs, in this
+    /// process; one JSON object a line with --json (the peers harness reads it).
+    Bench(crate::bench::BenchArgs),
 }
 
 const FK_FORMATS: &str = "\

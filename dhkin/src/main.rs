@@ -6,17 +6,23 @@
 //! `dhkin singularity --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--threshold X]
 //! [--json]` and
 //! `dhkin ik --arm NAME --method analytic|numeric --pose ..|--input FILE [--seed-deg ..]
-//! [--json]`; see `dhkin help`.
+//! [--json]`,
+//! `dhkin reproduce [--out DIR]` (the main job) and
+//! `dhkin bench [--input FILE] [--reps N] [--json] [--quick]`; see `dhkin help`.
 
 mod arms;
 mod batch;
+mod bench;
 mod cli;
 mod derive;
 mod emit;
+mod figures;
 mod error;
 mod eval;
 mod ik;
 mod output;
+mod reproduce;
+mod reproduce_ik;
 mod singularity;
 mod table;
 
@@ -57,6 +63,8 @@ fn run(command: &Command, out: &mut impl Write) -> Result<ExitCode, Error> {
         Command::Singularity(args) => singularity::run(args, out),
         // `ik` chooses its own status (3 when a pose was not solved).
         Command::Ik(args) => return ik::run(args, out),
+        Command::Reproduce(args) => reproduce::run(args, out),
+        Command::Bench(args) => bench::run(args, out),
     };
     done.map(|()| ExitCode::SUCCESS)
 }

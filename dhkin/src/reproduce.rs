@@ -121,15 +121,22 @@ fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
             x_range: None,
         })?);
         if name == "consistent" {
-            let b = [
+            let speeds = [
                 Series::new("end speed (m/s)", coarse.iter().map(|s| (s.t, s.end_speed)).collect()),
-                Series::new("path rate ds/dt", coarse.iter().map(|s| (s.t, s.path_rate)).collect()),
-                Series::new("b", coarse.iter().map(|s| (s.t, s.b.unwrap_or(f64::NAN))).collect()),
+                Series::new("path rate ds/dt (1 = nominal speed)", coarse.iter().map(|s| (s.t, s.path_rate)).collect()),
             ];
-            out.push(figure(dir, "exp42_consistent_speed_and_b.png", &Chart {
-                title: "Experiment 4.2, singularity-consistent: end speed, path rate and b",
+            out.push(figure(dir, "exp42_consistent_end_speed.png", &Chart {
+                title: "Experiment 4.2, singularity-consistent: the end slows down near the singularity",
                 x_label: "time (s)",
-                y_label: "m/s, 1, b",
+                y_label: "m/s; ds/dt",
+                series: &speeds,
+                x_range: None,
+            })?);
+            let b = [Series::new("b", coarse.iter().map(|s| (s.t, s.b.unwrap_or(f64::NAN))).collect())];
+            out.push(figure(dir, "exp42_consistent_b.png", &Chart {
+                title: "Experiment 4.2, singularity-consistent: the scalar b of dq = b f(q), ds = b det(J J^T)",
+                x_label: "time (s)",
+                y_label: "b",
                 series: &b,
                 x_range: None,
             })?);
@@ -183,14 +190,15 @@ fn summary_4_2_md(exp: &Experiment42) -> String {
         if c.joint_limits { "enforced" } else { "not enforced" },
         c.eps,
     );
-    s.push_str("| strategy | enters singular region (s) | class | peak joint speed (rad/s) | max position error (m) | max orientation error (rad) | completed | duration (s) |\n|---|---|---|---|---|---|---|---|\n");
+    s.push_str("| strategy | enters singular region (s) | class | first joint speed over 10 rad/s (s) | peak joint speed (rad/s) | max position error (m) | max orientation error (rad) | completed | duration (s) |\n|---|---|---|---|---|---|---|---|---|\n");
     for StrategyRun { summary: r, .. } in &exp.runs {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.3} (joint {} at {:.2} s) | {:.4} | {:.4} | {} | {:.2} |",
+            "| {} | {} | {} | {} | {:.3} (joint {} at {:.2} s) | {:.4} | {:.4} | {} | {:.2} |",
             r.strategy,
             opt(r.singular_entry_s),
             r.singular_class.map_or("-", |c| c.name()),
+            opt(r.first_blow_up_s),
             r.peak_joint_speed_rad_s,
             r.peak_joint + 1,
             r.peak_joint_speed_t_s,

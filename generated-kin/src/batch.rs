@@ -33,6 +33,7 @@ use core::fmt;
 
 use crate::kinematics::GeneratedArm;
 use crate::pose::{Jacobian, Pose};
+use crate::scalar::Scalar;
 use crate::simd::Lanes;
 
 /// The lane vector of the batch functions that write one output per configuration:
@@ -160,6 +161,63 @@ fn scatter_jacobian<V: Lanes<L>, const N: usize, const L: usize>(
 // One core, any lane width (lengths checked by the callers)
 // ---------------------------------------------------------------------------------------------
 
+// The SIMD calls, one block of `L` configurations each. Each is the only call site of the
+// arm's `*_in::<V>` in this module, and is never inlined itself: so the compiler inlines the
+// arm's straight-line code into it (a function with one caller), and every program gets the same
+// code. (Measured: when two functions of this module called `fk_jacobian_in::<V>`, it was not
+// inlined, its results went through a copy, and the batch was up to 1.5x slower.) The results
+// are left in the caller's lane vectors, where they are scattered from (or stay, for
+// `fk_jacobian_batch_soa`).
+
+#[inline(never)]
+fn fk_block<A, V, const N: usize, const L: usize>(q: &[[f64; N]; L], pose: &mut Pose<V>)
+where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    *pose = A::fk_in::<V>(&gather(q));
+}
+
+#[inline(never)]
+fn jacobian_block<A, V, const N: usize, const L: usize>(
+    q: &[[f64; N]; L],
+    jac: &mut Jacobian<V, N>,
+) where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    *jac = A::jacobian_in::<V>(&gather(q));
+}
+
+#[inline(never)]
+fn fk_jacobian_block<A, V, const N: usize, const L: usize>(
+    q: &[[f64; N]; L],
+    pose: &mut Pose<V>,
+    jac: &mut Jacobian<V, N>,
+) where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    (*pose, *jac) = A::fk_jacobian_in::<V>(&gather(q));
+}
+
+#[inline(never)]
+fn det_jjt_block<A, V, const N: usize, const L: usize>(q: &[[f64; N]; L]) -> [f64; L]
+where
+    A: GeneratedArm<N>,
+    V: Lanes<L>,
+{
+    A::det_jjt_in::<V>(&gather(q)).to_lanes()
+}
+
+fn zero_pose<V: Scalar>() -> Pose<V> {
+    let z = V::from_f64(0.0);
+    Pose {
+        rotation: [[z; 3]; 3],
+        translation: [z; 3],
+    }
+}
+
 fn fk_lanes<A, V, const N: usize, const L: usize>(qs: &[[f64; N]], out: &mut [Pose<f64>])
 where
     A: GeneratedArm<N>,
@@ -167,8 +225,10 @@ where
 {
     let (qb, qt) = qs.as_chunks::<L>();
     let (ob, ot) = out.as_chunks_mut::<L>();
+    let mut pose = zero_pose::<V>();
     for (q, o) in qb.iter().zip(ob) {
-        scatter_pose(&A::fk_in::<V>(&gather(q)), o);
+        fk_block::<A, V, N, L>(q, &mut pose);
+        scatter_pose(&pose, o);
     }
     for (q, o) in qt.iter().zip(ot) {
         *o = A::fk_in::<f64>(q);
@@ -184,8 +244,10 @@ fn jacobian_lanes<A, V, const N: usize, const L: usize>(
 {
     let (qb, qt) = qs.as_chunks::<L>();
     let (ob, ot) = out.as_chunks_mut::<L>();
+    let mut jac = [[V::from_f64(0.0); N]; 6];
     for (q, o) in qb.iter().zip(ob) {
-        scatter_jacobian(&A::jacobian_in::<V>(&gather(q)), o);
+        jacobian_block::<A, V, N, L>(q, &mut jac);
+        scatter_jacobian(&jac, o);
     }
     for (q, o) in qt.iter().zip(ot) {
         *o = A::jacobian_in::<f64>(q);
@@ -203,8 +265,10 @@ fn fk_jacobian_lanes<A, V, const N: usize, const L: usize>(
     let (qb, qt) = qs.as_chunks::<L>();
     let (pb, pt) = poses.as_chunks_mut::<L>();
     let (jb, jt) = jacobians.as_chunks_mut::<L>();
+    let mut pose = zero_pose::<V>();
+    let mut jac = [[V::from_f64(0.0); N]; 6];
     for ((q, p), j) in qb.iter().zip(pb).zip(jb) {
-        let (pose, jac) = A::fk_jacobian_in::<V>(&gather(q));
+        fk_jacobian_block::<A, V, N, L>(q, &mut pose, &mut jac);
         scatter_pose(&pose, p);
         scatter_jacobian(&jac, j);
     }
@@ -221,7 +285,7 @@ where
     let (qb, qt) = qs.as_chunks::<L>();
     let (ob, ot) = out.as_chunks_mut::<L>();
     for (q, o) in qb.iter().zip(ob) {
-        *o = A::det_jjt_in::<V>(&gather(q)).to_lanes();
+        *o = det_jjt_block::<A, V, N, L>(q);
     }
     for (q, o) in qt.iter().zip(ot) {
         *o = A::det_jjt_in::<f64>(q);
@@ -362,14 +426,12 @@ pub fn fk_jacobian_batch_soa<A: GeneratedArm<N>, const N: usize>(
     let (qb, qt) = qs.as_chunks::<SOA_LANES>();
     let (bb, bt) = blocks.split_at_mut(qb.len());
     for (q, b) in qb.iter().zip(bb) {
-        let (pose, jacobian) = A::fk_jacobian_in::<SoaLanes>(&gather(q));
-        *b = FkJacobianLanes { pose, jacobian };
+        fk_jacobian_block::<A, SoaLanes, N, SOA_LANES>(q, &mut b.pose, &mut b.jacobian);
     }
     if let Some(b) = bt.first_mut() {
         let mut q = [[0.0; N]; SOA_LANES];
         q[..qt.len()].copy_from_slice(qt);
-        let (pose, jacobian) = A::fk_jacobian_in::<SoaLanes>(&gather(&q));
-        *b = FkJacobianLanes { pose, jacobian };
+        fk_jacobian_block::<A, SoaLanes, N, SOA_LANES>(&q, &mut b.pose, &mut b.jacobian);
     }
     Ok(())
 }
