@@ -18,7 +18,8 @@
 //! included (the peers' convention: `fk` `p_x + R_22`, `jac` `J_00 + J_5,N-1`, `fkjac` `p_x +
 //! J_00`, the det_jjt and predicate metrics `det(J J^T)` (+ `det(J22)`)), so a loop cannot be
 //! optimised away and runs, functions and peers can be compared: `fkjac`, `generic_fkjac`,
-//! `batch_fkjac` and `par_batch_fkjac` (and the nalgebra peer's `fkjac`) agree to rounding.
+//! `batch_fkjac`, `batch_fkjac_soa` and `par_batch_fkjac` (and the nalgebra peer's `fkjac`) agree
+//! to rounding.
 //! Without `--json`, a table with the ratio of each function to the generic chain's.
 //!
 //! Metrics (the generated arm's code unless named `generic_`):
@@ -27,7 +28,9 @@
 //!   ([`Chain`]) of the arm's table;
 //! - `batch_fk`, `batch_jac`, `batch_fkjac`: one call of the SIMD batch function of
 //!   [`generated_kin::batch`] over all configurations into preallocated outputs (one core);
-//! - `par_batch_fkjac`: the same across cores with rayon (under the harness's `taskset -c 1`,
+//! - `batch_fkjac_soa`: the SIMD batch into structure-of-arrays blocks
+//!   ([`batch::fk_jacobian_batch_soa`]: the results are not transposed back);
+//! - `par_batch_fkjac`: `batch_fkjac` across cores with rayon (under the harness's `taskset -c 1`,
 //!   rayon has one thread: then it measures the one-core batch plus rayon's overhead);
 //! - `predicates`: the full `singularity(q)` single call (every factor, minor, `det(J22)` and
 //!   `det(J J^T)`); `det_jjt`: only `det(J J^T)` (the rest optimised away); `batch_det_jjt`: its
@@ -135,33 +138,20 @@ pub fn run(args: &BenchArgs, out: &mut dyn Write) -> Result<(), Error> {
         usize::MAX
     };
     let results = match args.arm {
-        ArmName::Jaco2 => measure_arm::<Jaco2, 7>(
-            &Jaco2::TABLE,
-            &load(args, limit)?,
-            reps,
-            |q| {
-                let v = black_box(Jaco2::singularity(q));
-                v.det_jjt + v.det_j22
-            },
-        ),
-        ArmName::Puma560 => measure_arm::<Puma560, 6>(
-            &Puma560::TABLE,
-            &load(args, limit)?,
-            reps,
-            |q| {
+        ArmName::Jaco2 => measure_arm::<Jaco2, 7>(&Jaco2::TABLE, &load(args, limit)?, reps, |q| {
+            let v = black_box(Jaco2::singularity(q));
+            v.det_jjt + v.det_j22
+        }),
+        ArmName::Puma560 => {
+            measure_arm::<Puma560, 6>(&Puma560::TABLE, &load(args, limit)?, reps, |q| {
                 let v = black_box(Puma560::singularity(q));
                 v.det_jjt + v.det_j22
-            },
-        ),
-        ArmName::Panda => measure_arm::<Panda, 7>(
-            &Panda::TABLE,
-            &load(args, limit)?,
-            reps,
-            |q| {
-                let v = black_box(Panda::singularity(q));
-                v.det_jjt + v.det_j22
-            },
-        ),
+            })
+        }
+        ArmName::Panda => measure_arm::<Panda, 7>(&Panda::TABLE, &load(args, limit)?, reps, |q| {
+            let v = black_box(Panda::singularity(q));
+            v.det_jjt + v.det_j22
+        }),
     };
     let configs = results.1;
     let write = |out: &mut dyn Write, text: &str| writeln!(out, "{text}").map_err(Error::stdout);
@@ -354,7 +344,10 @@ fn measure_arm<A: GeneratedArm<N> + Default, const N: usize>(
     ));
     let both_sum = |(p, j): &(Vec<Pose<f64>>, Vec<Jacobian<f64, N>>), ok: bool| {
         if ok {
-            p.iter().zip(j).map(|(p, j)| p.translation[0] + j[0][0]).sum()
+            p.iter()
+                .zip(j)
+                .map(|(p, j)| p.translation[0] + j[0][0])
+                .sum()
         } else {
             f64::NAN
         }
@@ -365,7 +358,9 @@ fn measure_arm<A: GeneratedArm<N> + Default, const N: usize>(
         n,
         reps,
         &mut both,
-        |(p, j)| batch::fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j)).is_ok(),
+        |(p, j)| {
+            batch::fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j)).is_ok()
+        },
         both_sum,
     ));
     m.push(time_batch(
@@ -374,10 +369,30 @@ fn measure_arm<A: GeneratedArm<N> + Default, const N: usize>(
         reps,
         &mut both,
         |(p, j)| {
-            batch::par_fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j))
-                .is_ok()
+            batch::par_fk_jacobian_batch::<A, N>(black_box(qs), black_box(p), black_box(j)).is_ok()
         },
         both_sum,
+    ));
+
+    // Structure of arrays: no transposition back (configuration i is lane i % SOA_LANES of
+    // block i / SOA_LANES; the padding lanes of the last block are left out of the checksum).
+    let mut blocks = vec![batch::FkJacobianLanes::<N>::default(); n.div_ceil(batch::SOA_LANES)];
+    m.push(time_batch(
+        "batch_fkjac_soa",
+        n,
+        reps,
+        &mut blocks,
+        |b| batch::fk_jacobian_batch_soa::<A, N>(black_box(qs), black_box(b)).is_ok(),
+        |b, ok| {
+            let lanes = b.iter().flat_map(|b| {
+                (0..batch::SOA_LANES).filter_map(move |k| Some((b.pose(k)?, b.jacobian(k)?)))
+            });
+            if ok {
+                lanes.take(n).map(|r| fkjac_sum(&r)).sum()
+            } else {
+                f64::NAN
+            }
+        },
     ));
 
     // Singularity predicates.
@@ -398,45 +413,72 @@ fn measure_arm<A: GeneratedArm<N> + Default, const N: usize>(
     (m, n)
 }
 
-/// The readable table: ns per configuration and the ratio to the generic chain's function of
-/// the same kind (`fk`, `jac`, `fkjac`; `det_jjt` and `predicates` against `generic_jac`).
+/// The kind of a metric: `fkjac`, `fk`, `jac` or `det_jjt` (the predicates count as `jac`,
+/// whose cost they are compared with).
+fn kind(metric: &str) -> &'static str {
+    if metric.contains("fkjac") {
+        "fkjac"
+    } else if metric.ends_with("fk") {
+        "fk"
+    } else if metric.contains("det_jjt") {
+        "det_jjt"
+    } else {
+        "jac"
+    }
+}
+
+/// The readable table: ns per configuration, the ratio to the generic chain's function of the
+/// same kind (`det_jjt` and `predicates` against `generic_jac`), and for the batches the ratio to
+/// the generated single call.
 fn table(m: &[Measurement], arm: &str, configs: usize) -> String {
     use std::fmt::Write as _;
     let get = |name: &str| m.iter().find(|x| x.metric == name).map(|x| x.median_ns);
-    let reference = |metric: &str| -> &'static str {
-        if metric.ends_with("fkjac") {
-            "generic_fkjac"
-        } else if metric.ends_with("fk") {
-            "generic_fk"
-        } else {
-            "generic_jac"
-        }
+    let ratio = |x: &Measurement, to: &str| match get(to) {
+        Some(b) if b > 0.0 && x.metric != to => format!("{:.3}", x.median_ns / b),
+        _ => "-".to_owned(),
     };
     let reps = m.first().map_or(0, |x| x.reps);
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{arm}: {configs} configurations, {reps} repetitions after a warm-up; ns per \
-         configuration"
+        "{arm}: {configs} configurations, median and fastest of {reps} repetitions after a \
+         warm-up, ns per configuration"
     );
     let _ = writeln!(
         s,
-        "{:<16} {:>10} {:>10}  {:<24} {:>22}",
-        "metric", "median", "min", "ratio to", "checksum"
+        "{:<16} {:>9} {:>9} {:>15} {:>8} {:>9} {:>23}",
+        "metric", "median", "min", "/generic_same", "", "/single", "checksum"
     );
     for x in m {
-        let r = reference(x.metric);
-        let ratio = match get(r) {
-            Some(b) if b > 0.0 => format!("{:.3} x {r}", x.median_ns / b),
-            _ => "-".to_owned(),
+        let k = kind(x.metric);
+        let generic = if k == "det_jjt" {
+            "generic_jac".to_owned()
+        } else {
+            format!("generic_{k}")
+        };
+        let single = if x.metric.contains("batch") {
+            ratio(x, k)
+        } else {
+            "-".to_owned()
         };
         let _ = writeln!(
             s,
-            "{:<16} {:>10.2} {:>10.2}  {:<24} {:>22.15e}",
-            x.metric, x.median_ns, x.min_ns, ratio, x.checksum
+            "{:<16} {:>9.2} {:>9.2} {:>15} {:>8} {:>9} {:>23.15e}",
+            x.metric,
+            x.median_ns,
+            x.min_ns,
+            ratio(x, &generic),
+            format!("({})", generic.trim_start_matches("generic_")),
+            single,
+            x.checksum
         );
     }
-    s.trim_end().to_owned()
+    let _ = write!(
+        s,
+        "/generic_same: median / the generic chain's (fk, jac or fkjac); /single: a batch's \
+         median / the generated single call's"
+    );
+    s
 }
 
 #[cfg(test)]
@@ -454,7 +496,7 @@ mod tests {
         Cli::try_parse_from(std::iter::once("bench").chain(argv.iter().copied())).map(|c| c.args)
     }
 
-    const REQUIRED: [&str; 12] = [
+    const REQUIRED: [&str; 13] = [
         "fk",
         "jac",
         "fkjac",
@@ -467,13 +509,18 @@ mod tests {
         "det_jjt",
         "batch_det_jjt",
         "batch_fk",
+        "batch_fkjac_soa",
     ];
 
     #[test]
     fn parses_the_harness_command_line() {
-        let a = parse(&["--input", "data/q.csv", "--reps", "7", "--json"]).unwrap_or_else(|e| panic!("{e}"));
+        let a = parse(&["--input", "data/q.csv", "--reps", "7", "--json"])
+            .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(a.input, Some(PathBuf::from("data/q.csv")));
-        assert_eq!((a.reps, a.json, a.quick, a.arm), (7, true, false, ArmName::Jaco2));
+        assert_eq!(
+            (a.reps, a.json, a.quick, a.arm),
+            (7, true, false, ArmName::Jaco2)
+        );
         let d = parse(&[]).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!((d.input, d.reps, d.json, d.quick), (None, 21, false, false));
         let q = parse(&["--quick", "--arm", "panda"]).unwrap_or_else(|e| panic!("{e}"));
@@ -529,15 +576,26 @@ mod tests {
                 assert!(v.is_some_and(f64::is_finite), "{key} of {r}");
             }
             assert_eq!(r.get("reps").and_then(serde_json::Value::as_u64), Some(3));
-            let name = r.get("metric").and_then(serde_json::Value::as_str).unwrap_or("");
-            if name.ends_with("fkjac") {
-                fkjac.push(r.get("checksum").and_then(serde_json::Value::as_f64).unwrap_or(0.0));
+            let name = r
+                .get("metric")
+                .and_then(serde_json::Value::as_str)
+                .unwrap_or("");
+            if name.contains("fkjac") {
+                fkjac.push(
+                    r.get("checksum")
+                        .and_then(serde_json::Value::as_f64)
+                        .unwrap_or(0.0),
+                );
             }
         }
-        // Single, generic, batch and rayon fk_jacobian: the same outputs, so the same checksum.
-        assert_eq!(fkjac.len(), 4);
+        // Single, generic, batch, rayon and SoA fk_jacobian: the same outputs, so the same
+        // checksum.
+        assert_eq!(fkjac.len(), 5);
         for c in &fkjac {
-            assert!((c - fkjac[0]).abs() <= 1e-9 * (1.0 + fkjac[0].abs()), "{fkjac:?}");
+            assert!(
+                (c - fkjac[0]).abs() <= 1e-9 * (1.0 + fkjac[0].abs()),
+                "{fkjac:?}"
+            );
         }
     }
 
@@ -556,7 +614,11 @@ mod tests {
         let mut out = Vec::new();
         run(&args, &mut out).unwrap_or_else(|e| panic!("{e}"));
         let text = String::from_utf8(out).unwrap_or_default();
-        assert!(text.contains("x generic_fkjac"), "{text}");
+        assert!(text.contains("/generic_same"), "{text}");
+        assert!(
+            text.lines().any(|l| l.starts_with("batch_fkjac ")),
+            "{text}"
+        );
         assert!(text.starts_with("Jaco2: 200 configurations"), "{text}");
     }
 
@@ -565,7 +627,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("dhkin-bench-bad-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
         let cases = [
-            ("short.csv", "0,0,0,0,0,0,0\n1,2,3\n", "line 2: expected 7 joint values, got 3"),
+            (
+                "short.csv",
+                "0,0,0,0,0,0,0\n1,2,3\n",
+                "line 2: expected 7 joint values, got 3",
+            ),
             ("empty.csv", "# nothing\n", "no configurations to measure"),
             ("nan.csv", "0,0,0,NaN,0,0,0\n", "line 1: field 4"),
         ];
@@ -579,7 +645,9 @@ mod tests {
                 quick: true,
                 arm: ArmName::Jaco2,
             };
-            let e = run(&args, &mut Vec::new()).err().unwrap_or_else(|| panic!("{name}"));
+            let e = run(&args, &mut Vec::new())
+                .err()
+                .unwrap_or_else(|| panic!("{name}"));
             assert_eq!(e.exit_code(), 2, "{name}");
             assert!(e.to_string().starts_with(expect), "{name}: {e}");
         }

@@ -179,10 +179,8 @@ where
 }
 
 #[inline(never)]
-fn jacobian_block<A, V, const N: usize, const L: usize>(
-    q: &[[f64; N]; L],
-    jac: &mut Jacobian<V, N>,
-) where
+fn jacobian_block<A, V, const N: usize, const L: usize>(q: &[[f64; N]; L], jac: &mut Jacobian<V, N>)
+where
     A: GeneratedArm<N>,
     V: Lanes<L>,
 {

@@ -84,11 +84,11 @@ mod tests {
         let (a, b) = (f64x4::new([1.5, -0.25, 3.0, 7.0]), f64x4::splat(0.125));
         let fma = Scalar::mul_add(v, a, b);
         let root = Scalar::sqrt(f64x4::new([4.0, 2.0, 0.0, 1e-300]));
-        for k in 0..4 {
-            let (sk, ck) = <f64 as Scalar>::sin_cos_array([x[k]]);
+        for (k, &xk) in x.iter().enumerate() {
+            let (sk, ck) = <f64 as Scalar>::sin_cos_array([xk]);
             assert_eq!(lanes4(s)[k].to_bits(), sk[0].to_bits(), "sin lane {k}");
             assert_eq!(lanes4(c)[k].to_bits(), ck[0].to_bits(), "cos lane {k}");
-            let f = Scalar::mul_add(x[k], a.to_array()[k], 0.125);
+            let f = Scalar::mul_add(xk, a.to_array()[k], 0.125);
             assert_eq!(lanes4(fma)[k].to_bits(), f.to_bits(), "mul_add lane {k}");
         }
         assert_eq!(lanes4(root)[0], 2.0);

@@ -128,13 +128,21 @@ fn check_arm<A: GeneratedArm<N> + Default, const N: usize>(seed: u64) {
             assert_eq!(last.pose(batch::SOA_LANES), None);
             assert_eq!(last.jacobian(batch::SOA_LANES), None);
         }
-        assert!(diff.max <= TOL, "{} soa n = {n}: {:e}", arm.name(), diff.max);
+        assert!(
+            diff.max <= TOL,
+            "{} soa n = {n}: {:e}",
+            arm.name(),
+            diff.max
+        );
 
         #[cfg(feature = "parallel")]
         {
             let (mut pp, mut pj) = (vec![Pose::identity(); n], vec![[[0.0; N]; 6]; n]);
-            let (mut pf, mut pjac, mut pd) =
-                (vec![Pose::identity(); n], vec![[[0.0; N]; 6]; n], vec![0.0; n]);
+            let (mut pf, mut pjac, mut pd) = (
+                vec![Pose::identity(); n],
+                vec![[[0.0; N]; 6]; n],
+                vec![0.0; n],
+            );
             batch::par_fk_jacobian_batch::<A, N>(&qs, &mut pp, &mut pj).unwrap();
             batch::par_fk_batch::<A, N>(&qs, &mut pf).unwrap();
             batch::par_jacobian_batch::<A, N>(&qs, &mut pjac).unwrap();
@@ -227,23 +235,42 @@ fn length_mismatches_are_errors() {
 
     assert!(matches!(
         batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses, &mut jacs),
-        Err(BatchError::LengthMismatch { output: "poses", expected: 5, len: 4 })
+        Err(BatchError::LengthMismatch {
+            output: "poses",
+            expected: 5,
+            len: 4
+        })
     ));
     let mut poses5 = vec![Pose::identity(); 5];
     let mut jacs3 = vec![[[0.0; 7]; 6]; 3];
     assert!(matches!(
         batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses5, &mut jacs3),
-        Err(BatchError::LengthMismatch { output: "jacobians", expected: 5, len: 3 })
+        Err(BatchError::LengthMismatch {
+            output: "jacobians",
+            expected: 5,
+            len: 3
+        })
     ));
     assert!(matches!(
         batch::jacobian_batch::<Jaco2, 7>(&qs, &mut jacs3),
-        Err(BatchError::LengthMismatch { output: "out", expected: 5, len: 3 })
+        Err(BatchError::LengthMismatch {
+            output: "out",
+            expected: 5,
+            len: 3
+        })
     ));
     assert!(matches!(
         batch::det_jjt_batch::<Jaco2, 7>(&qs, &mut dets),
-        Err(BatchError::LengthMismatch { output: "out", expected: 5, len: 6 })
+        Err(BatchError::LengthMismatch {
+            output: "out",
+            expected: 5,
+            len: 6
+        })
     ));
-    assert!(batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x4, 7, 4>(&qs, &mut poses, &mut jacs).is_err());
+    assert!(
+        batch::fk_jacobian_batch_lanes::<Jaco2, wide::f64x4, 7, 4>(&qs, &mut poses, &mut jacs)
+            .is_err()
+    );
     #[cfg(feature = "parallel")]
     {
         assert!(batch::par_fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses5, &mut jacs3).is_err());
@@ -255,7 +282,11 @@ fn length_mismatches_are_errors() {
     let mut blocks = vec![batch::FkJacobianLanes::<7>::default(); need + 1];
     assert_eq!(
         batch::fk_jacobian_batch_soa::<Jaco2, 7>(&qs, &mut blocks),
-        Err(BatchError::LengthMismatch { output: "blocks", expected: need, len: need + 1 })
+        Err(BatchError::LengthMismatch {
+            output: "blocks",
+            expected: need,
+            len: need + 1
+        })
     );
     assert!(batch::fk_jacobian_batch_soa::<Jaco2, 7>(&qs, &mut blocks[..need]).is_ok());
     // Empty is fine.
@@ -299,7 +330,10 @@ fn timing() {
     let mut jacs: Vec<Jacobian<f64, 7>> = vec![[[0.0; 7]; 6]; n];
     let mut dets = vec![0.0; n];
     let mut blocks = vec![batch::FkJacobianLanes::<7>::default(); n.div_ceil(batch::SOA_LANES)];
-    eprintln!("JACO2 fk_jacobian, ns per configuration, median (fastest) of 31, lanes = {}", batch::LANES);
+    eprintln!(
+        "JACO2 fk_jacobian, ns per configuration, median (fastest) of 31, lanes = {}",
+        batch::LANES
+    );
     for _ in 0..2 {
         let single = time(n, || {
             for q in black_box(&qs) {
@@ -336,7 +370,12 @@ fn timing() {
                 })
             }};
         }
-        let (w8, w4, b8, b4) = (whole!(Lanes8, 8), whole!(Lanes4, 4), blocks!(Lanes8, 8), blocks!(Lanes4, 4));
+        let (w8, w4, b8, b4) = (
+            whole!(Lanes8, 8),
+            whole!(Lanes4, 4),
+            blocks!(Lanes8, 8),
+            blocks!(Lanes4, 4),
+        );
         let soa = time(n, || {
             batch::fk_jacobian_batch_soa::<Jaco2, 7>(black_box(&qs), &mut blocks).unwrap();
             black_box(&blocks);

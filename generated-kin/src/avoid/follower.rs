@@ -106,6 +106,18 @@ pub enum FollowerError {
     },
     /// A strategy parameter out of range (non-finite or negative gain, eps or dq_max).
     BadParameter(&'static str),
+    /// With joint limits enforced, a start value outside its joint's limits: the first
+    /// cycle would jump into the limits at any speed.
+    StartOutsideLimits {
+        /// Joint index.
+        joint: usize,
+        /// The start value.
+        value: f64,
+        /// The joint's limits.
+        lower: f64,
+        /// The joint's limits.
+        upper: f64,
+    },
 }
 
 impl core::fmt::Display for FollowerError {
@@ -124,6 +136,10 @@ impl core::fmt::Display for FollowerError {
                 write!(f, "start value of joint {joint} is not finite")
             }
             FollowerError::BadParameter(p) => write!(f, "parameter {p} is out of range"),
+            FollowerError::StartOutsideLimits { joint, value, lower, upper } => write!(
+                f,
+                "start value {value} of joint {joint} is outside its limits [{lower}, {upper}]"
+            ),
         }
     }
 }
@@ -350,6 +366,16 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         if let Some(joint) = q0.iter().position(|x| !x.is_finite()) {
             return Err(FollowerError::BadStart { joint });
         }
+        let limits = arm.limits();
+        if config.joint_limits {
+            for (joint, (l, &value)) in limits.iter().zip(&q0).enumerate() {
+                if let Some(l) = l
+                    && !l.contains(value)
+                {
+                    return Err(FollowerError::StartOutsideLimits { joint, value, lower: l.lower, upper: l.upper });
+                }
+            }
+        }
         check_parameters(&strategy, &config)?;
         let turn_times = (0..path.segments().len())
             .filter_map(|k| path.segment_range(k).map(|r| r.1))
@@ -363,7 +389,7 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
             arm,
             strategy,
             config,
-            limits: arm.limits(),
+            limits,
             path,
             turn_times,
             budget,
