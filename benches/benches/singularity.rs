@@ -71,6 +71,9 @@ fn main() {
     criterion.final_summary();
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
-        println!("{}", benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start));
+        println!(
+            "{}",
+            benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start)
+        );
     }
 }

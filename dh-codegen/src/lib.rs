@@ -17,7 +17,7 @@ pub mod sym;
 use proc_macro2::TokenStream;
 use quote::quote;
 
-pub use derive::{derive, Derived};
+pub use derive::{Derived, derive};
 pub use emit::ArmPrograms;
 pub use lower::{OpCounts, Program};
 pub use model::DhTable;

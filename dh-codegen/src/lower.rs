@@ -153,23 +153,39 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
     counts.sin_cos = angles.len() as u32;
 
     let shared: Vec<bool> = (0..n).map(|i| live[i] && uses[i] >= 2).collect();
-    let mut lowering = Lowering { g, shared, var_of: vec![None; n], names: Vec::new(), stmts: Vec::new() };
+    let mut lowering = Lowering {
+        g,
+        shared,
+        var_of: vec![None; n],
+        names: Vec::new(),
+        stmts: Vec::new(),
+    };
     let mut temps = 0usize;
     let mut emitted = std::collections::BTreeSet::new();
     // Angles that depend on the inputs alone (a joint variable plus a constant, as D-H angles
     // are) are computed together at the top, in one batched call.
-    let batch: Vec<ExprId> = angles.keys().copied().filter(|&a| angle_suffix(g, a).is_some()).collect();
+    let batch: Vec<ExprId> = angles
+        .keys()
+        .copied()
+        .filter(|&a| angle_suffix(g, a).is_some())
+        .collect();
     if !batch.is_empty() {
         let mut stmt = (Vec::new(), Vec::new(), Vec::new());
         for &a in &batch {
             emitted.insert(a);
             let (sin, cos) = angles.get(&a).copied().unwrap_or_default();
             let suffix = angle_suffix(g, a).unwrap_or_default();
-            stmt.0.push(sin.map(|s| lowering.define(s, format!("s{suffix}"))));
-            stmt.1.push(cos.map(|c| lowering.define(c, format!("c{suffix}"))));
+            stmt.0
+                .push(sin.map(|s| lowering.define(s, format!("s{suffix}"))));
+            stmt.1
+                .push(cos.map(|c| lowering.define(c, format!("c{suffix}"))));
             stmt.2.push(lowering.expr(a));
         }
-        lowering.stmts.push(Stmt::SinCos { sin: stmt.0, cos: stmt.1, args: stmt.2 });
+        lowering.stmts.push(Stmt::SinCos {
+            sin: stmt.0,
+            cos: stmt.1,
+            args: stmt.2,
+        });
     }
     for (i, node) in g.nodes().iter().enumerate() {
         if !live[i] {
@@ -187,7 +203,11 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
                 let sin = sin.map(|s| lowering.define(s, format!("s{suffix}")));
                 let cos = cos.map(|c| lowering.define(c, format!("c{suffix}")));
                 let arg = lowering.expr(a);
-                lowering.stmts.push(Stmt::SinCos { sin: vec![sin], cos: vec![cos], args: vec![arg] });
+                lowering.stmts.push(Stmt::SinCos {
+                    sin: vec![sin],
+                    cos: vec![cos],
+                    args: vec![arg],
+                });
             }
             Node::Const(_) | Node::Input(_) => {}
             _ if uses[i] >= 2 => {
@@ -202,7 +222,12 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
     let outputs: Vec<Expr> = outputs.iter().map(|&o| lowering.expr(o)).collect();
     counts.fma = lowering.stmts.iter().map(Stmt::fma_count).sum::<u32>()
         + outputs.iter().map(Expr::fma_count).sum::<u32>();
-    Program { names: lowering.names, stmts: lowering.stmts, outputs, counts }
+    Program {
+        names: lowering.names,
+        stmts: lowering.stmts,
+        outputs,
+        counts,
+    }
 }
 
 /// `"3"` for the angle of joint 3 (`q[2]`, or `q[2]` plus a constant offset).
@@ -235,7 +260,9 @@ impl Lowering<'_> {
     /// so its user can fuse it into a `mul_add`.
     fn inlined_mul(&self, id: ExprId) -> Option<(ExprId, ExprId)> {
         match self.g.node(id) {
-            Node::Mul(p, q) if self.var_of[id.index()].is_none() && !self.shared[id.index()] => Some((p, q)),
+            Node::Mul(p, q) if self.var_of[id.index()].is_none() && !self.shared[id.index()] => {
+                Some((p, q))
+            }
             _ => None,
         }
     }
@@ -325,7 +352,10 @@ impl Program {
                 }
             }
         }
-        self.outputs.iter().map(|e| eval_expr(e, &vars, inputs)).collect()
+        self.outputs
+            .iter()
+            .map(|e| eval_expr(e, &vars, inputs))
+            .collect()
     }
 }
 
@@ -337,7 +367,9 @@ fn eval_expr(e: &Expr, vars: &[f64], inputs: &[f64]) -> f64 {
         Expr::Neg(x) => -eval_expr(x, vars, inputs),
         Expr::Sqrt(x) => eval_expr(x, vars, inputs).sqrt(),
         // Unfused, as `Scalar::mul_add` is without a hardware FMA.
-        Expr::MulAdd(a, b, c) => eval_expr(a, vars, inputs) * eval_expr(b, vars, inputs) + eval_expr(c, vars, inputs),
+        Expr::MulAdd(a, b, c) => {
+            eval_expr(a, vars, inputs) * eval_expr(b, vars, inputs) + eval_expr(c, vars, inputs)
+        }
         Expr::Bin(op, x, y) => {
             let (x, y) = (eval_expr(x, vars, inputs), eval_expr(y, vars, inputs));
             match op {

@@ -15,11 +15,21 @@ pub struct Value {
 
 impl Value {
     /// An exact zero.
-    pub const ZERO: Value = Value { value: 0.0, pi_multiple: Some((0, 1)) };
+    pub const ZERO: Value = Value {
+        value: 0.0,
+        pi_multiple: Some((0, 1)),
+    };
 
     /// A plain number, with no exact form (unless it is zero).
     pub fn number(value: f64) -> Value {
-        if value == 0.0 { Value::ZERO } else { Value { value, pi_multiple: None } }
+        if value == 0.0 {
+            Value::ZERO
+        } else {
+            Value {
+                value,
+                pi_multiple: None,
+            }
+        }
     }
 
     /// Exactly `p/q * pi`.
@@ -30,7 +40,10 @@ impl Value {
             p = -p;
             q = -q;
         }
-        Value { value: p as f64 * core::f64::consts::PI / q as f64, pi_multiple: Some((p, q)) }
+        Value {
+            value: p as f64 * core::f64::consts::PI / q as f64,
+            pi_multiple: Some((p, q)),
+        }
     }
 
     /// Whether the value is exactly zero.

@@ -4,7 +4,9 @@
 
 use crate::error::Error;
 use crate::figures::{Chart, Series, draw};
-use generated_kin::avoid::{Experiment42, Experiment42Config, Feedback, Sample, StrategyRun, run_experiment_4_2};
+use generated_kin::avoid::{
+    Experiment42, Experiment42Config, Feedback, Sample, StrategyRun, run_experiment_4_2,
+};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::io::Write;
@@ -24,7 +26,8 @@ pub struct ReproduceArgs {
 
 /// Runs both experiments, writes the figures and summaries, prints the summary tables.
 pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
-    std::fs::create_dir_all(&args.out).map_err(|e| Error::io(format!("cannot create {}", args.out.display()), e))?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| Error::io(format!("cannot create {}", args.out.display()), e))?;
     let mut md = String::from("# dhkin reproduce: the paper's experiments\n\n");
     let mut summary = serde_json::Map::new();
     let mut figures = Vec::new();
@@ -39,11 +42,14 @@ pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
     let mut config = Experiment42Config::default();
     if let Some(gain) = args.closed_loop {
         if !(gain.is_finite() && gain > 0.0) {
-            return Err(Error::input(format!("--closed-loop: the gain must be positive and finite, got {gain}")));
+            return Err(Error::input(format!(
+                "--closed-loop: the gain must be positive and finite, got {gain}"
+            )));
         }
         config.feedback = Feedback::ClosedLoop { gain };
     }
-    let exp = run_experiment_4_2(&config).map_err(|e| Error::Failure(format!("experiment 4.2: {e}")))?;
+    let exp =
+        run_experiment_4_2(&config).map_err(|e| Error::Failure(format!("experiment 4.2: {e}")))?;
     progress("experiment 4.2: figures");
     figures.append(&mut figures_4_2(&exp, &args.out)?);
     md.push_str(&summary_4_2_md(&exp));
@@ -51,18 +57,28 @@ pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
 
     md.push_str("\n## Figures\n\n");
     for f in &figures {
-        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let _ = writeln!(md, "- ![{name}]({name})");
     }
     let write = |name: &str, text: &str| {
         let path = args.out.join(name);
-        std::fs::write(&path, text).map_err(|e| Error::io(format!("cannot write {}", path.display()), e))
+        std::fs::write(&path, text)
+            .map_err(|e| Error::io(format!("cannot write {}", path.display()), e))
     };
     write("summary.md", &md)?;
-    let json = serde_json::to_string_pretty(&Value::Object(summary)).map_err(|e| Error::Failure(e.to_string()))?;
+    let json = serde_json::to_string_pretty(&Value::Object(summary))
+        .map_err(|e| Error::Failure(e.to_string()))?;
     write("summary.json", &format!("{json}\n"))?;
-    progress(&format!("wrote {} figures, summary.md and summary.json to {}", figures.len(), args.out.display()));
-    out.write_all(md.split("\n## Figures").next().unwrap_or("").as_bytes()).map_err(Error::stdout)?;
+    progress(&format!(
+        "wrote {} figures, summary.md and summary.json to {}",
+        figures.len(),
+        args.out.display()
+    ));
+    out.write_all(md.split("\n## Figures").next().unwrap_or("").as_bytes())
+        .map_err(Error::stdout)?;
     Ok(())
 }
 
@@ -71,7 +87,14 @@ pub(crate) fn progress(msg: &str) {
 }
 
 fn joint_series(samples: &[&Sample<7>], value: impl Fn(&Sample<7>, usize) -> f64) -> Vec<Series> {
-    (0..7).map(|j| Series::new(format!("joint {}", j + 1), samples.iter().map(|s| (s.t, value(s, j))).collect())).collect()
+    (0..7)
+        .map(|j| {
+            Series::new(
+                format!("joint {}", j + 1),
+                samples.iter().map(|s| (s.t, value(s, j))).collect(),
+            )
+        })
+        .collect()
 }
 
 pub(crate) fn figure(dir: &Path, file: &str, chart: &Chart<'_>) -> Result<PathBuf, Error> {
@@ -86,44 +109,85 @@ fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
         let name = r.summary.strategy;
         // Logged at 0.1 s as the paper plots, and at every cycle for the zoom.
         let coarse: Vec<&Sample<7>> = r.run.every(0.1).collect();
-        let fine: Vec<&Sample<7>> = r.run.samples.iter().filter(|s| (4.5..=4.9).contains(&s.t)).collect();
+        let fine: Vec<&Sample<7>> = r
+            .run
+            .samples
+            .iter()
+            .filter(|s| (4.5..=4.9).contains(&s.t))
+            .collect();
         let label = strategy_label(name);
-        out.push(figure(dir, &format!("exp42_{name}_joint_positions.png"), &Chart {
-            title: &format!("Experiment 4.2, {label}: joint positions"),
-            x_label: "time (s)",
-            y_label: "joint angle (rad)",
-            series: &joint_series(&coarse, |s, j| s.q[j]),
-            x_range: None,
-        })?);
-        out.push(figure(dir, &format!("exp42_{name}_joint_speeds.png"), &Chart {
-            title: &format!("Experiment 4.2, {label}: joint speeds"),
-            x_label: "time (s)",
-            y_label: "joint speed (rad/s)",
-            series: &joint_series(&coarse, |s, j| s.dq[j]),
-            x_range: None,
-        })?);
-        out.push(figure(dir, &format!("exp42_{name}_joint_speeds_zoom.png"), &Chart {
-            title: &format!("Experiment 4.2, {label}: joint speeds, 4.5-4.9 s (every 0.01 s cycle)"),
-            x_label: "time (s)",
-            y_label: "joint speed (rad/s)",
-            series: &joint_series(&fine, |s, j| s.dq[j]),
-            x_range: Some((4.5, 4.9)),
-        })?);
+        out.push(figure(
+            dir,
+            &format!("exp42_{name}_joint_positions.png"),
+            &Chart {
+                title: &format!("Experiment 4.2, {label}: joint positions"),
+                x_label: "time (s)",
+                y_label: "joint angle (rad)",
+                series: &joint_series(&coarse, |s, j| s.q[j]),
+                x_range: None,
+            },
+        )?);
+        out.push(figure(
+            dir,
+            &format!("exp42_{name}_joint_speeds.png"),
+            &Chart {
+                title: &format!("Experiment 4.2, {label}: joint speeds"),
+                x_label: "time (s)",
+                y_label: "joint speed (rad/s)",
+                series: &joint_series(&coarse, |s, j| s.dq[j]),
+                x_range: None,
+            },
+        )?);
+        out.push(figure(
+            dir,
+            &format!("exp42_{name}_joint_speeds_zoom.png"),
+            &Chart {
+                title: &format!(
+                    "Experiment 4.2, {label}: joint speeds, 4.5-4.9 s (every 0.01 s cycle)"
+                ),
+                x_label: "time (s)",
+                y_label: "joint speed (rad/s)",
+                series: &joint_series(&fine, |s, j| s.dq[j]),
+                x_range: Some((4.5, 4.9)),
+            },
+        )?);
         let errors = [
-            Series::new("position error (m)", coarse.iter().map(|s| (s.t, s.position_error_norm())).collect()),
-            Series::new("orientation error (rad)", coarse.iter().map(|s| (s.t, s.orientation_error_norm())).collect()),
+            Series::new(
+                "position error (m)",
+                coarse
+                    .iter()
+                    .map(|s| (s.t, s.position_error_norm()))
+                    .collect(),
+            ),
+            Series::new(
+                "orientation error (rad)",
+                coarse
+                    .iter()
+                    .map(|s| (s.t, s.orientation_error_norm()))
+                    .collect(),
+            ),
         ];
-        out.push(figure(dir, &format!("exp42_{name}_tracking_errors.png"), &Chart {
-            title: &format!("Experiment 4.2, {label}: tracking errors against the path point"),
-            x_label: "time (s)",
-            y_label: "error (m, rad)",
-            series: &errors,
-            x_range: None,
-        })?);
+        out.push(figure(
+            dir,
+            &format!("exp42_{name}_tracking_errors.png"),
+            &Chart {
+                title: &format!("Experiment 4.2, {label}: tracking errors against the path point"),
+                x_label: "time (s)",
+                y_label: "error (m, rad)",
+                series: &errors,
+                x_range: None,
+            },
+        )?);
         if name == "consistent" {
             let speeds = [
-                Series::new("end speed (m/s)", coarse.iter().map(|s| (s.t, s.end_speed)).collect()),
-                Series::new("path rate ds/dt (1 = nominal speed)", coarse.iter().map(|s| (s.t, s.path_rate)).collect()),
+                Series::new(
+                    "end speed (m/s)",
+                    coarse.iter().map(|s| (s.t, s.end_speed)).collect(),
+                ),
+                Series::new(
+                    "path rate ds/dt (1 = nominal speed)",
+                    coarse.iter().map(|s| (s.t, s.path_rate)).collect(),
+                ),
             ];
             out.push(figure(dir, "exp42_consistent_end_speed.png", &Chart {
                 title: "Experiment 4.2, singularity-consistent: the end slows down near the singularity",
@@ -132,7 +196,13 @@ fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
                 series: &speeds,
                 x_range: None,
             })?);
-            let b = [Series::new("b", coarse.iter().map(|s| (s.t, s.b.unwrap_or(f64::NAN))).collect())];
+            let b = [Series::new(
+                "b",
+                coarse
+                    .iter()
+                    .map(|s| (s.t, s.b.unwrap_or(f64::NAN)))
+                    .collect(),
+            )];
             out.push(figure(dir, "exp42_consistent_b.png", &Chart {
                 title: "Experiment 4.2, singularity-consistent: the scalar b of dq = b f(q), ds = b det(J J^T)",
                 x_label: "time (s)",
@@ -145,15 +215,24 @@ fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
     let sigma: Vec<Series> = exp
         .runs
         .iter()
-        .map(|r| Series::new(strategy_label(r.summary.strategy), r.run.every(0.1).map(|s| (s.t, s.sigma_min)).collect()))
+        .map(|r| {
+            Series::new(
+                strategy_label(r.summary.strategy),
+                r.run.every(0.1).map(|s| (s.t, s.sigma_min)).collect(),
+            )
+        })
         .collect();
-    out.push(figure(dir, "exp42_sigma_min.png", &Chart {
-        title: "Experiment 4.2: smallest singular value of J (singular region: below 0.1)",
-        x_label: "time (s)",
-        y_label: "sigma_min",
-        series: &sigma,
-        x_range: None,
-    })?);
+    out.push(figure(
+        dir,
+        "exp42_sigma_min.png",
+        &Chart {
+            title: "Experiment 4.2: smallest singular value of J (singular region: below 0.1)",
+            x_label: "time (s)",
+            y_label: "sigma_min",
+            series: &sigma,
+            x_range: None,
+        },
+    )?);
     Ok(out)
 }
 
@@ -183,11 +262,20 @@ fn summary_4_2_md(exp: &Experiment42) -> String {
         c.leg_duration,
         c.dt,
         match c.feedback {
-            Feedback::OpenLoop => "open-loop rates from the desired end velocity (the paper's equations)".to_string(),
+            Feedback::OpenLoop =>
+                "open-loop rates from the desired end velocity (the paper's equations)".to_string(),
             Feedback::ClosedLoop { gain } => format!("closed-loop error feedback, gain {gain} 1/s"),
         },
-        if c.speed_limits.is_some() { "Kinova's" } else { "none (as the paper)" },
-        if c.joint_limits { "enforced" } else { "not enforced" },
+        if c.speed_limits.is_some() {
+            "Kinova's"
+        } else {
+            "none (as the paper)"
+        },
+        if c.joint_limits {
+            "enforced"
+        } else {
+            "not enforced"
+        },
         c.eps,
     );
     s.push_str("| strategy | enters singular region (s) | class | first joint speed over 10 rad/s (s) | peak joint speed (rad/s) | max position error (m) | max orientation error (rad) | completed | duration (s) |\n|---|---|---|---|---|---|---|---|---|\n");

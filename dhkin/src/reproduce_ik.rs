@@ -5,7 +5,9 @@
 use crate::error::Error;
 use crate::figures::{Chart, Series};
 use crate::reproduce::{figure, finite, progress};
-use generated_kin::ik::experiment::{Experiment41, Experiment41Config, Method41, experiment_4_1 as run_41};
+use generated_kin::ik::experiment::{
+    Experiment41, Experiment41Config, Method41, experiment_4_1 as run_41,
+};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,34 +21,50 @@ pub fn experiment_4_1(dir: &Path) -> Result<(String, Value, Vec<PathBuf>), Error
     let exp200 = run_41(&Experiment41Config::paper_200());
     let mut figures = Vec::new();
     for method in Method41::ALL {
-        let series: Vec<Series> =
-            (0..7).map(|j| Series::new(format!("joint {}", j + 1), exp.joint_trajectory(method, j))).collect();
+        let series: Vec<Series> = (0..7)
+            .map(|j| Series::new(format!("joint {}", j + 1), exp.joint_trajectory(method, j)))
+            .collect();
         let name = method.name();
-        figures.push(figure(dir, &format!("exp41_{name}_joints.png"), &Chart {
-            title: &format!("Experiment 4.1, {name} IK: joint trajectories"),
-            x_label: "time (s)",
-            y_label: "joint angle (rad)",
-            series: &series,
-            x_range: None,
-        })?);
+        figures.push(figure(
+            dir,
+            &format!("exp41_{name}_joints.png"),
+            &Chart {
+                title: &format!("Experiment 4.1, {name} IK: joint trajectories"),
+                x_label: "time (s)",
+                y_label: "joint angle (rad)",
+                series: &series,
+                x_range: None,
+            },
+        )?);
     }
     let both = |f: fn(&Experiment41, Method41) -> Vec<(f64, f64)>| -> Vec<Series> {
-        Method41::ALL.iter().map(|&m| Series::new(m.name(), f(&exp, m))).collect()
+        Method41::ALL
+            .iter()
+            .map(|&m| Series::new(m.name(), f(&exp, m)))
+            .collect()
     };
-    figures.push(figure(dir, "exp41_position_errors.png", &Chart {
-        title: "Experiment 4.1: position error of each solution",
-        x_label: "time (s)",
-        y_label: "position error (m)",
-        series: &both(Experiment41::position_errors),
-        x_range: None,
-    })?);
-    figures.push(figure(dir, "exp41_orientation_errors.png", &Chart {
-        title: "Experiment 4.1: orientation error of each solution",
-        x_label: "time (s)",
-        y_label: "orientation error (rad)",
-        series: &both(Experiment41::orientation_errors),
-        x_range: None,
-    })?);
+    figures.push(figure(
+        dir,
+        "exp41_position_errors.png",
+        &Chart {
+            title: "Experiment 4.1: position error of each solution",
+            x_label: "time (s)",
+            y_label: "position error (m)",
+            series: &both(Experiment41::position_errors),
+            x_range: None,
+        },
+    )?);
+    figures.push(figure(
+        dir,
+        "exp41_orientation_errors.png",
+        &Chart {
+            title: "Experiment 4.1: orientation error of each solution",
+            x_label: "time (s)",
+            y_label: "orientation error (rad)",
+            series: &both(Experiment41::orientation_errors),
+            x_range: None,
+        },
+    )?);
 
     let mut md = String::from("## Experiment 4.1: inverse kinematics along a line\n\n");
     let c = &exp.config;

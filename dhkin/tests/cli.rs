@@ -573,7 +573,10 @@ fn singularity_at_home_is_far_from_every_class() {
     assert!(output.status.success(), "{}", stderr(&output));
     let value = json_value(&stdout(&output));
     // Home is about 0.95 rad of joint motion from the boundary and 1.0 from the internal class.
-    assert_eq!(class_names(&value), vec!["boundary".to_owned(), "internal".to_owned()]);
+    assert_eq!(
+        class_names(&value),
+        vec!["boundary".to_owned(), "internal".to_owned()]
+    );
     let output = dhkin(&[
         "singularity",
         "--arm",
@@ -997,18 +1000,34 @@ fn reproduce_writes_figures_and_summaries() {
     let dir = std::env::temp_dir().join(format!("dhkin-reproduce-{}", std::process::id()));
     let output = dhkin(&["reproduce", "--out", dir.to_str().expect("utf-8 temp dir")]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary.json")).expect("JSON");
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("summary.json")).expect("summary.json"),
+    )
+    .expect("JSON");
     for method in ["analytic", "numeric"] {
         let m = &json["experiment_4_1"][method];
-        for key in ["mean_position_error_m", "max_position_error_m", "mean_orientation_error_rad", "max_orientation_error_rad", "mean_solve_us"] {
+        for key in [
+            "mean_position_error_m",
+            "max_position_error_m",
+            "mean_orientation_error_rad",
+            "max_orientation_error_rad",
+            "mean_solve_us",
+        ] {
             assert!(m[key].is_number(), "experiment_4_1.{method}.{key}");
         }
         assert!(m["max_position_error_m"].as_f64().unwrap_or(1.0) < 1e-9);
     }
     for strategy in ["none", "dls", "redundancy", "consistent"] {
         let s = &json["experiment_4_2"][strategy];
-        for key in ["singular_entry_s", "singular_class", "peak_joint_speed_rad_s", "max_position_error_m", "max_orientation_error_rad", "completed", "duration_s"] {
+        for key in [
+            "singular_entry_s",
+            "singular_class",
+            "peak_joint_speed_rad_s",
+            "max_position_error_m",
+            "max_orientation_error_rad",
+            "completed",
+            "duration_s",
+        ] {
             assert!(s.get(key).is_some(), "experiment_4_2.{strategy}.{key}");
         }
     }
@@ -1020,7 +1039,8 @@ fn reproduce_writes_figures_and_summaries() {
     let md = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md");
     assert!(md.contains("| consistent |"));
     let pngs = std::fs::read_dir(&dir).expect("out dir").filter(|e| {
-        e.as_ref().is_ok_and(|e| e.path().extension().is_some_and(|x| x == "png"))
+        e.as_ref()
+            .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "png"))
     });
     assert!(pngs.count() >= 20);
     let _ = std::fs::remove_dir_all(&dir);

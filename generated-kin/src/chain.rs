@@ -60,7 +60,12 @@ pub fn link_matrix(convention: Convention, link: &Link, q: f64) -> Matrix4<f64> 
 
 /// [`link_matrix`] with the twist's `(sin, cos)` computed beforehand: chains compute them once
 /// when they are built, so a call costs one `sin_cos`, of the joint angle.
-fn link_matrix_with_twist(convention: Convention, link: &Link, (sa, ca): (f64, f64), q: f64) -> Matrix4<f64> {
+fn link_matrix_with_twist(
+    convention: Convention,
+    link: &Link,
+    (sa, ca): (f64, f64),
+    q: f64,
+) -> Matrix4<f64> {
     let (theta, d) = match link.kind {
         JointKind::Revolute => (q + link.theta, link.d),
         JointKind::Prismatic => (link.theta, q + link.d),

@@ -41,7 +41,9 @@ pub use kinematics::{GeneratedArm, Kinematics};
 pub use ops::OpCounts;
 pub use pose::{Jacobian, Pose};
 pub use scalar::Scalar;
-pub use singularity::{SingularClass, Singularities, SingularityInfo, SingularityReport, SingularityValues};
+pub use singularity::{
+    SingularClass, Singularities, SingularityInfo, SingularityReport, SingularityValues,
+};
 pub use table::{ArmTable, Convention, JointKind, JointLimits, Link};
 
 #[cfg(feature = "std")]

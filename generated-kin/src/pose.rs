@@ -42,7 +42,10 @@ impl<T: Scalar> Pose<T> {
                 + a[r][2] * other.translation[2]
                 + self.translation[r];
         }
-        Pose { rotation, translation }
+        Pose {
+            rotation,
+            translation,
+        }
     }
 
     /// The 12 numbers of the CLI's batch format: `R` row-major, then `p`.

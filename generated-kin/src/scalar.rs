@@ -69,5 +69,15 @@ macro_rules! impl_float {
     };
 }
 
-impl_float!(f64, crate::trig::sin_cos_array, crate::math::sin_cos, crate::math::sqrt);
-impl_float!(f32, crate::trig::sin_cos_array_f32, crate::math::sin_cos_f32, crate::math::sqrt_f32);
+impl_float!(
+    f64,
+    crate::trig::sin_cos_array,
+    crate::math::sin_cos,
+    crate::math::sqrt
+);
+impl_float!(
+    f32,
+    crate::trig::sin_cos_array_f32,
+    crate::math::sin_cos_f32,
+    crate::math::sqrt_f32
+);

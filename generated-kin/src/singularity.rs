@@ -20,7 +20,11 @@ pub enum SingularClass {
 
 impl SingularClass {
     /// All classes, in the order of [`SingularityReport::distance`].
-    pub const ALL: [SingularClass; 3] = [SingularClass::Boundary, SingularClass::Internal, SingularClass::Wrist];
+    pub const ALL: [SingularClass; 3] = [
+        SingularClass::Boundary,
+        SingularClass::Internal,
+        SingularClass::Wrist,
+    ];
 
     /// `"boundary"`, `"internal"` or `"wrist"`.
     pub const fn name(self) -> &'static str {
@@ -119,7 +123,11 @@ pub const DEFAULT_CLASS_THRESHOLD: f64 = 0.1;
 impl SingularityReport {
     /// The report from the factor values and their gradients (`factors[i].eps` is the
     /// gradient of factor `i` with respect to the joints), for an arm described by `info`.
-    pub fn from_factors<const N: usize>(info: &SingularityInfo, factors: &[Dual<N>], det_jjt: f64) -> SingularityReport {
+    pub fn from_factors<const N: usize>(
+        info: &SingularityInfo,
+        factors: &[Dual<N>],
+        det_jjt: f64,
+    ) -> SingularityReport {
         let mut distance = [f64::INFINITY; 3];
         let mut codimension = [usize::MAX; 3];
         for c in info.conditions {
@@ -129,14 +137,20 @@ impl SingularityReport {
                 (distance[k], codimension[k]) = (d, c.factors.len());
             }
         }
-        SingularityReport { distance, codimension, det_jjt }
+        SingularityReport {
+            distance,
+            codimension,
+            det_jjt,
+        }
     }
 
     /// The classes within `threshold`, nearest first.
     pub fn near(&self, threshold: f64) -> impl Iterator<Item = SingularClass> + '_ {
         let mut order = SingularClass::ALL;
         order.sort_by(|a, b| self.distance[*a as usize].total_cmp(&self.distance[*b as usize]));
-        order.into_iter().filter(move |c| self.distance[*c as usize] < threshold)
+        order
+            .into_iter()
+            .filter(move |c| self.distance[*c as usize] < threshold)
     }
 
     /// The nearest class and its distance, if the arm has any conditions. Distances within 2%
@@ -191,7 +205,11 @@ fn step_length<const N: usize>(which: &[usize], factors: &[Dual<N>]) -> f64 {
     for r in 0..m {
         for c in 0..=r {
             let s: f64 = a[r][c] - (0..c).map(|k| l[r][k] * l[c][k]).sum::<f64>();
-            l[r][c] = if r == c { crate::scalar::Scalar::sqrt(s.max(mu)) } else { s / l[c][c] };
+            l[r][c] = if r == c {
+                crate::scalar::Scalar::sqrt(s.max(mu))
+            } else {
+                s / l[c][c]
+            };
         }
     }
     // |L^-1 b|^2 = b^T A^-1 b.

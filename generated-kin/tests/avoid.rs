@@ -961,13 +961,22 @@ fn variants_of_experiment_4_2() {
 /// error value.
 #[test]
 fn start_outside_the_joint_limits_is_an_error() {
-    use generated_kin::avoid::{Follower, FollowerConfig, FollowerError, LinePath, Strategy};
     use generated_kin::Kinematics as _;
+    use generated_kin::avoid::{Follower, FollowerConfig, FollowerError, LinePath, Strategy};
     let q0 = [0.0; 7]; // joint 2 = 0 is outside [49, 311] deg
     let path = LinePath::line(&Jaco2.fk(&q0), [0.0; 3], 0.01).expect("path");
     for strategy in Strategy::all_default() {
-        let config = FollowerConfig { speed_limits: Some([0.6; 7]), ..FollowerConfig::default() };
+        let config = FollowerConfig {
+            speed_limits: Some([0.6; 7]),
+            ..FollowerConfig::default()
+        };
         let err = Follower::new(&Jaco2, path.clone(), q0, strategy, config).err();
-        assert!(matches!(err, Some(FollowerError::StartOutsideLimits { joint: 1, .. })), "{err:?}");
+        assert!(
+            matches!(
+                err,
+                Some(FollowerError::StartOutsideLimits { joint: 1, .. })
+            ),
+            "{err:?}"
+        );
     }
 }

@@ -5,7 +5,10 @@ use proptest::prelude::*;
 
 /// How many cases each property runs: `PROPTEST_CASES` if set (for long runs), else `default`.
 pub fn cases(default: u32) -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
 }
 
 /// Configurations anywhere, well beyond `+-pi` (`|q| <= 4 pi`), for total functions like `fk`.
@@ -16,7 +19,9 @@ pub fn any_config<const N: usize>() -> impl Strategy<Value = [f64; N]> {
 
 /// Configurations within the joint limits (joints without limits over `[-2 pi, 2 pi]`), with
 /// about one joint in four pushed to within `1e-6` of one of its limits.
-pub fn config_in_limits<const N: usize>(limits: [Option<JointLimits>; N]) -> impl Strategy<Value = [f64; N]> {
+pub fn config_in_limits<const N: usize>(
+    limits: [Option<JointLimits>; N],
+) -> impl Strategy<Value = [f64; N]> {
     let per_joint: Vec<BoxedStrategy<f64>> = limits
         .iter()
         .map(|l| {

@@ -4,12 +4,18 @@
 use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::{Chain, Kinematics};
 use proptest::prelude::*;
+use verify::Dual;
 use verify::numeric::{central_jacobian, orthonormality_error};
 use verify::strategies::{any_config, cases, config_in_limits};
-use verify::Dual;
 
-fn max_abs_diff<'a>(a: impl IntoIterator<Item = &'a f64>, b: impl IntoIterator<Item = &'a f64>) -> f64 {
-    a.into_iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+fn max_abs_diff<'a>(
+    a: impl IntoIterator<Item = &'a f64>,
+    b: impl IntoIterator<Item = &'a f64>,
+) -> f64 {
+    a.into_iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Stamps out the same properties for each bundled arm.

@@ -23,7 +23,11 @@ generated_kin::arm! {
 fn planar_arm_has_its_closed_form() {
     let q = [0.4, -1.1];
     let p = Planar2::fk(&q).translation;
-    let want = [0.4f64.cos() + 0.5 * (0.4f64 - 1.1).cos(), 0.4f64.sin() + 0.5 * (0.4f64 - 1.1).sin(), 0.0];
+    let want = [
+        0.4f64.cos() + 0.5 * (0.4f64 - 1.1).cos(),
+        0.4f64.sin() + 0.5 * (0.4f64 - 1.1).sin(),
+        0.0,
+    ];
     for k in 0..3 {
         assert!((p[k] - want[k]).abs() < 1e-15);
     }
@@ -33,7 +37,10 @@ fn planar_arm_has_its_closed_form() {
 
 #[test]
 fn scara_table_is_read_from_its_file() {
-    assert_eq!(Scara::TABLE.joint_names, ["shoulder", "elbow", "quill", "wrist"]);
+    assert_eq!(
+        Scara::TABLE.joint_names,
+        ["shoulder", "elbow", "quill", "wrist"]
+    );
     let quill = Scara::TABLE.limits[2].map(|l| (l.lower, l.upper));
     assert_eq!(quill, Some((0.0, 0.2)));
 }

@@ -7,8 +7,8 @@ use generated_kin::singularity::DEFAULT_CLASS_THRESHOLD;
 use generated_kin::{Chain, Kinematics, SingularClass, Singularities};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use proptest::prelude::*;
-use verify::strategies::{any_config, cases};
 use verify::Dual;
+use verify::strategies::{any_config, cases};
 
 fn sigma_min(j: &[[f64; 7]; 6]) -> f64 {
     let m = DMatrix::from_fn(6, 7, |r, c| j[r][c]);
@@ -20,8 +20,14 @@ fn sigma_min(j: &[[f64; 7]; 6]) -> f64 {
 fn jaco2_j11(q: &[f64; 7]) -> [Vector3<f64>; 4] {
     let chain = Chain::new(&Jaco2::TABLE);
     let frames = chain.frames(q);
-    let centre = Jaco2::SINGULARITY.wrist_centre_frame.expect("JACO2 has a spherical wrist");
-    let w = frames.frame(centre).expect("frame").fixed_view::<3, 1>(0, 3).into_owned();
+    let centre = Jaco2::SINGULARITY
+        .wrist_centre_frame
+        .expect("JACO2 has a spherical wrist");
+    let w = frames
+        .frame(centre)
+        .expect("frame")
+        .fixed_view::<3, 1>(0, 3)
+        .into_owned();
     core::array::from_fn(|j| {
         let (o, z) = frames.joint_axis(j).expect("axis");
         z.cross(&(w - o))
@@ -141,8 +147,15 @@ fn wrist_detection() {
     assert!(Jaco2::SINGULARITY.spherical_wrist);
     assert_eq!(Jaco2::SINGULARITY.minors.len(), 4);
     assert!(Puma560::SINGULARITY.spherical_wrist);
-    assert_eq!(Puma560::SINGULARITY.minors.len(), 1, "PUMA's J11 is 3x3: a single minor");
-    assert!(!Panda::SINGULARITY.spherical_wrist, "the Panda's last axes do not meet");
+    assert_eq!(
+        Puma560::SINGULARITY.minors.len(),
+        1,
+        "PUMA's J11 is 3x3: a single minor"
+    );
+    assert!(
+        !Panda::SINGULARITY.spherical_wrist,
+        "the Panda's last axes do not meet"
+    );
     assert!(Panda::SINGULARITY.conditions.is_empty() && Panda::SINGULARITY.factors.is_empty());
 }
 
@@ -153,24 +166,51 @@ fn jaco2_classes_are_the_papers() {
         c.factors.iter().map(|&i| info.factors[i].text).collect()
     };
     // The elbow stretched, s4 = 0, alone: the boundary (external) singularity.
-    let boundary: Vec<_> = info.conditions.iter().filter(|c| c.class == SingularClass::Boundary).collect();
+    let boundary: Vec<_> = info
+        .conditions
+        .iter()
+        .filter(|c| c.class == SingularClass::Boundary)
+        .collect();
     assert_eq!(boundary.len(), 1);
     assert_eq!(text(boundary[0]), ["s4"]);
     // The wrist factor is s6; every wrist condition involves it, and s6 alone is not singular
     // for the redundant arm.
     assert_eq!(info.det_j22, "s6");
-    for c in info.conditions.iter().filter(|c| c.class == SingularClass::Wrist) {
-        assert!(text(c).contains(&"s6") && c.factors.len() > 1, "{:?}", text(c));
+    for c in info
+        .conditions
+        .iter()
+        .filter(|c| c.class == SingularClass::Wrist)
+    {
+        assert!(
+            text(c).contains(&"s6") && c.factors.len() > 1,
+            "{:?}",
+            text(c)
+        );
     }
-    assert!(info.conditions.iter().any(|c| c.class == SingularClass::Internal));
-    let s6 = info.factors.iter().position(|f| f.text == "s6").expect("s6 is a factor");
+    assert!(
+        info.conditions
+            .iter()
+            .any(|c| c.class == SingularClass::Internal)
+    );
+    let s6 = info
+        .factors
+        .iter()
+        .position(|f| f.text == "s6")
+        .expect("s6 is a factor");
     let q = [0.3, 1.2, -0.7, 2.0, 0.4, 0.0, 0.9]; // s6 = 0 only
     let v = Jaco2::singularity(&q);
     assert_eq!(v.factors[s6], 0.0);
-    assert!(sigma_min(&Jaco2::jacobian(&q)) > 1e-3, "s6 = 0 alone keeps full rank");
+    assert!(
+        sigma_min(&Jaco2::jacobian(&q)) > 1e-3,
+        "s6 = 0 alone keeps full rank"
+    );
     let mut factors = vec![0.0; info.factors.len()];
     let report = Jaco2.singularity_report(&q, &mut factors);
-    assert!(report.near(DEFAULT_CLASS_THRESHOLD).all(|c| c != SingularClass::Wrist));
+    assert!(
+        report
+            .near(DEFAULT_CLASS_THRESHOLD)
+            .all(|c| c != SingularClass::Wrist)
+    );
     let _ = Jaco2.name();
 }
 
@@ -213,7 +253,10 @@ fn calibrate_the_class_threshold() {
     for _ in 0..200_000 {
         let q: [f64; 7] = core::array::from_fn(|_| next());
         let s = sigma_min(&Jaco2::jacobian(&q));
-        let d = Jaco2.singularity_report(&q, &mut [0.0; 16]).nearest().map_or(f64::INFINITY, |x| x.1);
+        let d = Jaco2
+            .singularity_report(&q, &mut [0.0; 16])
+            .nearest()
+            .map_or(f64::INFINITY, |x| x.1);
         if s >= 0.1 {
             min_outside = min_outside.min(d);
         } else {
@@ -222,5 +265,7 @@ fn calibrate_the_class_threshold() {
         }
     }
     eprintln!("smallest class distance with sigma_min >= 0.1: {min_outside}");
-    eprintln!("sigma_min < 0.1: {inside} configurations, {flagged_inside} near a class at {DEFAULT_CLASS_THRESHOLD}");
+    eprintln!(
+        "sigma_min < 0.1: {inside} configurations, {flagged_inside} near a class at {DEFAULT_CLASS_THRESHOLD}"
+    );
 }

@@ -13,7 +13,10 @@ pub(super) struct Frame {
 impl Frame {
     /// A frame with a constant rotation and no increments.
     pub(super) fn constant(g: &mut Graph, r: [[f64; 3]; 3]) -> Frame {
-        Frame { r: r.map(|row| row.map(|v| g.constant(v))), increments: Vec::new() }
+        Frame {
+            r: r.map(|row| row.map(|v| g.constant(v))),
+            increments: Vec::new(),
+        }
     }
 
     pub(super) fn rotation(&self) -> [[ExprId; 3]; 3] {
@@ -100,7 +103,11 @@ impl Frame {
         let mut sums = vec![[zero; 3]; self.increments.len() + 1];
         for k in (0..self.increments.len()).rev() {
             let (inc, next) = (self.increments[k], sums[k + 1]);
-            sums[k] = [g.add(inc[0], next[0]), g.add(inc[1], next[1]), g.add(inc[2], next[2])];
+            sums[k] = [
+                g.add(inc[0], next[0]),
+                g.add(inc[1], next[1]),
+                g.add(inc[2], next[2]),
+            ];
         }
         sums
     }

@@ -66,7 +66,9 @@ impl Derived {
 
     /// The outputs of `jacobian`: 6 rows of `dof` entries, row-major.
     pub fn jacobian_outputs(&self) -> Vec<ExprId> {
-        (0..6).flat_map(|row| self.jacobian.iter().map(move |col| col[row])).collect()
+        (0..6)
+            .flat_map(|row| self.jacobian.iter().map(move |col| col[row]))
+            .collect()
     }
 }
 
@@ -83,8 +85,17 @@ pub fn derive(table: &DhTable) -> Derived {
     for (i, joint) in table.joints.iter().enumerate() {
         let q = g.input(i as u32);
         let (theta, d) = match joint.kind {
-            JointKind::Revolute => (Angle::Variable { q, offset: joint.theta }, Length::Fixed(joint.d)),
-            JointKind::Prismatic => (Angle::Fixed(joint.theta), Length::Variable { q, offset: joint.d }),
+            JointKind::Revolute => (
+                Angle::Variable {
+                    q,
+                    offset: joint.theta,
+                },
+                Length::Fixed(joint.d),
+            ),
+            JointKind::Prismatic => (
+                Angle::Fixed(joint.theta),
+                Length::Variable { q, offset: joint.d },
+            ),
         };
         match table.convention {
             Convention::Standard => {
@@ -137,7 +148,15 @@ pub fn derive(table: &DhTable) -> Derived {
         jacobian.push(col);
         axes.push(JointAxis { z, lever });
     }
-    Derived { rotation: frame.rotation(), translation, jacobian, axes, joint_terms, dof: table.dof(), graph: g }
+    Derived {
+        rotation: frame.rotation(),
+        translation,
+        jacobian,
+        axes,
+        joint_terms,
+        dof: table.dof(),
+        graph: g,
+    }
 }
 
 fn joint_term(kind: JointKind, s: ExprId, c: ExprId, d: ExprId) -> JointTerm {

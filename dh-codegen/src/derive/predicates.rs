@@ -40,7 +40,12 @@ pub fn build(d: &mut Derived, analysis: Option<&Analysis>) -> Predicates {
         None => {
             let det_jjt = gram_determinant(&mut d.graph, &d.jacobian);
             let one = d.graph.constant(1.0);
-            Predicates { factors: Vec::new(), minors: Vec::new(), det_j22: one, det_jjt }
+            Predicates {
+                factors: Vec::new(),
+                minors: Vec::new(),
+                det_j22: one,
+                det_jjt,
+            }
         }
     }
 }
@@ -50,8 +55,11 @@ pub fn build(d: &mut Derived, analysis: Option<&Analysis>) -> Predicates {
 fn wrist_predicates(d: &mut Derived, a: &Analysis, w: &Wrist) -> Option<Predicates> {
     let values = var_values(d, a);
     let g = &mut d.graph;
-    let factors: Vec<ExprId> =
-        a.factors.iter().map(|f| poly_expr(g, &f.poly, &values)).collect::<Option<_>>()?;
+    let factors: Vec<ExprId> = a
+        .factors
+        .iter()
+        .map(|f| poly_expr(g, &f.poly, &values))
+        .collect::<Option<_>>()?;
     let factored = |g: &mut Graph, f: &Factored| {
         let mut acc = g.constant(f.constant.to_f64());
         for &(i, e) in &f.factors {
@@ -70,7 +78,12 @@ fn wrist_predicates(d: &mut Derived, a: &Analysis, w: &Wrist) -> Option<Predicat
         let sq = g.mul(v, v);
         det_jjt = g.add(det_jjt, sq);
     }
-    Some(Predicates { factors, minors, det_j22, det_jjt })
+    Some(Predicates {
+        factors,
+        minors,
+        det_j22,
+        det_jjt,
+    })
 }
 
 /// The expression of every variable of the analysis: joint sines/cosines and prismatic
@@ -154,7 +167,11 @@ fn minor(
                 let others: Vec<usize> = cols.iter().copied().filter(|&x| x != c).collect();
                 let sub = minor(g, columns, rest, &others, memo);
                 let t = g.mul(entry, sub);
-                acc = if pos % 2 == 0 { g.add(acc, t) } else { g.sub(acc, t) };
+                acc = if pos % 2 == 0 {
+                    g.add(acc, t)
+                } else {
+                    g.sub(acc, t)
+                };
             }
             acc
         }

@@ -32,8 +32,12 @@ fn jaco2() -> DhTable {
         name_span: Span::call_site(),
         convention: Convention::Standard,
         joints,
-        base: Transform { factors: vec![Elementary::RotY(Value::pi_fraction(1, 1))] },
-        tool: Transform { factors: vec![Elementary::RotZ(Value::pi_fraction(1, 2))] },
+        base: Transform {
+            factors: vec![Elementary::RotY(Value::pi_fraction(1, 1))],
+        },
+        tool: Transform {
+            factors: vec![Elementary::RotZ(Value::pi_fraction(1, 2))],
+        },
     }
 }
 
@@ -42,9 +46,21 @@ fn jaco2() -> DhTable {
 fn mixed(convention: Convention) -> DhTable {
     let mut j = vec![
         joint(JointKind::Revolute, Value::number(0.3), 0.1, 0.2, 0.25),
-        joint(JointKind::Prismatic, Value::pi_fraction(-1, 2), 0.05, 0.1, 0.4),
+        joint(
+            JointKind::Prismatic,
+            Value::pi_fraction(-1, 2),
+            0.05,
+            0.1,
+            0.4,
+        ),
         joint(JointKind::Revolute, Value::number(1.1), -0.2, 0.0, 0.0),
-        joint(JointKind::Revolute, Value::pi_fraction(1, 2), 0.0, 0.15, 0.0),
+        joint(
+            JointKind::Revolute,
+            Value::pi_fraction(1, 2),
+            0.0,
+            0.15,
+            0.0,
+        ),
     ];
     j[3].theta = Value::pi_fraction(1, 2);
     DhTable {
@@ -81,14 +97,29 @@ fn mul4(a: &M4, b: &M4) -> M4 {
 
 fn rx(t: f64) -> M4 {
     let (s, c) = t.sin_cos();
-    [[1.0, 0.0, 0.0, 0.0], [0.0, c, -s, 0.0], [0.0, s, c, 0.0], [0.0, 0.0, 0.0, 1.0]]
+    [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, c, -s, 0.0],
+        [0.0, s, c, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 fn rz(t: f64) -> M4 {
     let (s, c) = t.sin_cos();
-    [[c, -s, 0.0, 0.0], [s, c, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+    [
+        [c, -s, 0.0, 0.0],
+        [s, c, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 fn tr(x: f64, y: f64, z: f64) -> M4 {
-    [[1.0, 0.0, 0.0, x], [0.0, 1.0, 0.0, y], [0.0, 0.0, 1.0, z], [0.0, 0.0, 0.0, 1.0]]
+    [
+        [1.0, 0.0, 0.0, x],
+        [0.0, 1.0, 0.0, y],
+        [0.0, 0.0, 1.0, z],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
 }
 fn from_transform(t: &Transform) -> M4 {
     let (r, p) = t.matrix();
@@ -110,12 +141,14 @@ fn reference_fk(table: &DhTable, q: &[f64]) -> M4 {
             JointKind::Prismatic => (j.theta.value, j.d.value + qi),
         };
         let link = match table.convention {
-            Convention::Standard => {
-                mul4(&mul4(&rz(theta), &tr(0.0, 0.0, d)), &mul4(&tr(j.a.value, 0.0, 0.0), &rx(j.alpha.value)))
-            }
-            Convention::Modified => {
-                mul4(&mul4(&rx(j.alpha.value), &tr(j.a.value, 0.0, 0.0)), &mul4(&rz(theta), &tr(0.0, 0.0, d)))
-            }
+            Convention::Standard => mul4(
+                &mul4(&rz(theta), &tr(0.0, 0.0, d)),
+                &mul4(&tr(j.a.value, 0.0, 0.0), &rx(j.alpha.value)),
+            ),
+            Convention::Modified => mul4(
+                &mul4(&rx(j.alpha.value), &tr(j.a.value, 0.0, 0.0)),
+                &mul4(&rz(theta), &tr(0.0, 0.0, d)),
+            ),
         };
         m = mul4(&m, &link);
     }
@@ -150,7 +183,10 @@ fn check_fk(table: &DhTable) {
         let want = reference_fk(table, &q);
         for r in 0..3 {
             for c in 0..3 {
-                assert!((got[3 * r + c] - want[r][c]).abs() < 1e-12, "R[{r}][{c}] at {q:?}");
+                assert!(
+                    (got[3 * r + c] - want[r][c]).abs() < 1e-12,
+                    "R[{r}][{c}] at {q:?}"
+                );
             }
             assert!((got[9 + r] - want[r][3]).abs() < 1e-12, "p[{r}] at {q:?}");
         }
@@ -168,13 +204,22 @@ fn check_jacobian(table: &DhTable) {
             qp[i] += h;
             qm[i] -= h;
             let (fp, fm) = (fk_values(&d, &qp), fk_values(&d, &qm));
-            let dfk: Vec<f64> = fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+            let dfk: Vec<f64> = fp
+                .iter()
+                .zip(&fm)
+                .map(|(a, b)| (a - b) / (2.0 * h))
+                .collect();
             // Linear velocity: dp/dq. Angular: the axial vector of dR R^T.
-            let w = |a: usize, b: usize| (0..3).map(|k| dfk[3 * a + k] * r0[3 * b + k]).sum::<f64>();
+            let w =
+                |a: usize, b: usize| (0..3).map(|k| dfk[3 * a + k] * r0[3 * b + k]).sum::<f64>();
             let numeric = [dfk[9], dfk[10], dfk[11], w(2, 1), w(0, 2), w(1, 0)];
             for row in 0..6 {
                 let got = v[col[row].index()];
-                assert!((got - numeric[row]).abs() < 1e-6, "J[{row}][{i}] = {got}, numeric {}", numeric[row]);
+                assert!(
+                    (got - numeric[row]).abs() < 1e-6,
+                    "J[{row}][{i}] = {got}, numeric {}",
+                    numeric[row]
+                );
             }
         }
     }
@@ -225,9 +270,17 @@ fn structure_is_exploited() {
 
 #[test]
 fn programs_evaluate_like_the_graph() {
-    for table in [jaco2(), mixed(Convention::Standard), mixed(Convention::Modified)] {
+    for table in [
+        jaco2(),
+        mixed(Convention::Standard),
+        mixed(Convention::Modified),
+    ] {
         let d = derive(&table);
-        let outs: Vec<_> = d.fk_outputs().into_iter().chain(d.jacobian_outputs()).collect();
+        let outs: Vec<_> = d
+            .fk_outputs()
+            .into_iter()
+            .chain(d.jacobian_outputs())
+            .collect();
         let p = lower(&d.graph, &outs);
         for q in configs(table.dof(), 20) {
             let v = eval(&d.graph, &q);
@@ -244,11 +297,23 @@ fn operation_counts() {
     let d = derive(&jaco2());
     let fk = lower(&d.graph, &d.fk_outputs());
     let jac = lower(&d.graph, &d.jacobian_outputs());
-    let outs: Vec<_> = d.fk_outputs().into_iter().chain(d.jacobian_outputs()).collect();
+    let outs: Vec<_> = d
+        .fk_outputs()
+        .into_iter()
+        .chain(d.jacobian_outputs())
+        .collect();
     let both = lower(&d.graph, &outs);
     eprintln!("jaco2 fk {:?} = {}", fk.counts, fk.counts.arithmetic());
-    eprintln!("jaco2 jacobian {:?} = {}", jac.counts, jac.counts.arithmetic());
-    eprintln!("jaco2 fk_jacobian {:?} = {}", both.counts, both.counts.arithmetic());
+    eprintln!(
+        "jaco2 jacobian {:?} = {}",
+        jac.counts,
+        jac.counts.arithmetic()
+    );
+    eprintln!(
+        "jaco2 fk_jacobian {:?} = {}",
+        both.counts,
+        both.counts.arithmetic()
+    );
     // CasADi's generated code for the same arm: 305 arithmetic operations plus 7 sin/cos pairs.
     assert!(both.counts.arithmetic() <= 305);
     assert!(both.counts.arithmetic() <= fk.counts.arithmetic() + jac.counts.arithmetic());

@@ -6,7 +6,10 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 /// `{ lets...; assemble(outputs) }` as tokens.
-pub(super) fn body(p: &Program, assemble: impl FnOnce(&[TokenStream]) -> TokenStream) -> TokenStream {
+pub(super) fn body(
+    p: &Program,
+    assemble: impl FnOnce(&[TokenStream]) -> TokenStream,
+) -> TokenStream {
     let stmts = p.stmts.iter().map(|s| stmt(p, s));
     let outs: Vec<TokenStream> = p.outputs.iter().map(|e| expr(p, e, 0)).collect();
     let result = assemble(&outs);
@@ -31,10 +34,13 @@ fn stmt(p: &Program, s: &Stmt) -> TokenStream {
                 }
                 None => quote! { _ },
             };
-            let (s, c): (Vec<_>, Vec<_>) = (sin.iter().map(pat).collect(), cos.iter().map(pat).collect());
+            let (s, c): (Vec<_>, Vec<_>) =
+                (sin.iter().map(pat).collect(), cos.iter().map(pat).collect());
             let args: Vec<_> = args.iter().map(|a| expr(p, a, 0)).collect();
             match (s.as_slice(), c.as_slice(), args.as_slice()) {
-                ([s], [c], [arg]) => quote! { let (#s, #c) = ::generated_kin::Scalar::sin_cos(#arg); },
+                ([s], [c], [arg]) => {
+                    quote! { let (#s, #c) = ::generated_kin::Scalar::sin_cos(#arg); }
+                }
                 _ => quote! {
                     let ([#(#s),*], [#(#c),*]) = ::generated_kin::Scalar::sin_cos_array([#(#args),*]);
                 },
@@ -76,7 +82,11 @@ fn expr(p: &Program, e: &Expr, ctx: u8) -> TokenStream {
             (prec, t)
         }
     };
-    if prec < ctx { quote! { (#tokens) } } else { tokens }
+    if prec < ctx {
+        quote! { (#tokens) }
+    } else {
+        tokens
+    }
 }
 
 fn operand(p: &Program, o: &Operand) -> TokenStream {

@@ -3,10 +3,10 @@
 
 mod expr;
 
+use crate::derive::Derived;
 use crate::derive::predicates::Predicates;
 use crate::derive::singular::Analysis;
-use crate::derive::Derived;
-use crate::lower::{lower, OpCounts, Program};
+use crate::lower::{OpCounts, Program, lower};
 use crate::model::{Convention, DhTable, JointKind, Transform};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -46,7 +46,11 @@ impl ArmPrograms {
 
 /// The items `arm!` generates for `table`: the arm type, its inherent functions and
 /// constants, and its `Kinematics` implementation.
-pub fn arm_items(table: &DhTable, programs: &ArmPrograms, analysis: Option<&Analysis>) -> TokenStream {
+pub fn arm_items(
+    table: &DhTable,
+    programs: &ArmPrograms,
+    analysis: Option<&Analysis>,
+) -> TokenStream {
     let name = Ident::new(&table.name, table.name_span);
     let n = table.dof();
     let n_lit = Literal::usize_unsuffixed(n);
@@ -224,9 +228,16 @@ fn singularity_doc(analysis: Option<&Analysis>) -> String {
     doc.push_str("\n Minors of `J11` (columns are joints, 1-based):\n\n");
     for (i, m) in w.minors.iter().enumerate() {
         let cols: Vec<String> = m.columns.iter().map(|c| (c + 1).to_string()).collect();
-        doc.push_str(&format!(" - `minors[{i}]` (columns {}) = `{}`\n", cols.join(", "), a.factored_text(&m.value)));
+        doc.push_str(&format!(
+            " - `minors[{i}]` (columns {}) = `{}`\n",
+            cols.join(", "),
+            a.factored_text(&m.value)
+        ));
     }
-    doc.push_str(&format!("\n `det_j22` = `{}`\n", a.factored_text(&w.det_j22)));
+    doc.push_str(&format!(
+        "\n `det_j22` = `{}`\n",
+        a.factored_text(&w.det_j22)
+    ));
     doc
 }
 
@@ -323,8 +334,12 @@ fn table_tokens(table: &DhTable) -> TokenStream {
             JointKind::Revolute => quote! { ::generated_kin::JointKind::Revolute },
             JointKind::Prismatic => quote! { ::generated_kin::JointKind::Prismatic },
         };
-        let (alpha, a, d, theta) =
-            (f64_lit(j.alpha.value), f64_lit(j.a.value), f64_lit(j.d.value), f64_lit(j.theta.value));
+        let (alpha, a, d, theta) = (
+            f64_lit(j.alpha.value),
+            f64_lit(j.a.value),
+            f64_lit(j.d.value),
+            f64_lit(j.theta.value),
+        );
         quote! { ::generated_kin::Link { kind: #kind, alpha: #alpha, a: #a, d: #d, theta: #theta } }
     });
     let limits = table.joints.iter().map(|j| match &j.limits {
@@ -350,8 +365,15 @@ fn table_tokens(table: &DhTable) -> TokenStream {
 
 fn ops_tokens(c: &OpCounts) -> TokenStream {
     let f = |v: u32| Literal::u32_unsuffixed(v);
-    let (add, mul, div, neg, sin_cos, sqrt, fma) =
-        (f(c.add), f(c.mul), f(c.div), f(c.neg), f(c.sin_cos), f(c.sqrt), f(c.fma));
+    let (add, mul, div, neg, sin_cos, sqrt, fma) = (
+        f(c.add),
+        f(c.mul),
+        f(c.div),
+        f(c.neg),
+        f(c.sin_cos),
+        f(c.sqrt),
+        f(c.fma),
+    );
     quote! {
         ::generated_kin::OpCounts {
             add: #add, mul: #mul, div: #div, neg: #neg, sin_cos: #sin_cos, sqrt: #sqrt, fma: #fma,

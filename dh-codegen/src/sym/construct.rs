@@ -75,7 +75,11 @@ impl Graph {
     /// `x * y`.
     pub fn mul(&mut self, x: ExprId, y: ExprId) -> ExprId {
         // Constants first, so the cases below see `c * e`.
-        let (x, y) = if self.as_const(y).is_some() && self.as_const(x).is_none() { (y, x) } else { (x, y) };
+        let (x, y) = if self.as_const(y).is_some() && self.as_const(x).is_none() {
+            (y, x)
+        } else {
+            (x, y)
+        };
         match (self.node(x), self.node(y)) {
             (Node::Const(_), Node::Const(_)) => {
                 let v = self.as_const(x).unwrap_or(0.0) * self.as_const(y).unwrap_or(0.0);

@@ -31,7 +31,10 @@ pub fn jaco2_home() -> [f64; 7] {
 pub fn singular_class(q: &[f64; 7]) -> Option<SingularClass> {
     use crate::Singularities;
     let mut factors = [0.0; 16];
-    Jaco2.singularity_report(q, &mut factors).nearest().map(|(c, _)| c)
+    Jaco2
+        .singularity_report(q, &mut factors)
+        .nearest()
+        .map(|(c, _)| c)
 }
 
 /// Settings of experiment 4.2 (defaults: the paper's).

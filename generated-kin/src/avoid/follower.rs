@@ -136,7 +136,12 @@ impl core::fmt::Display for FollowerError {
                 write!(f, "start value of joint {joint} is not finite")
             }
             FollowerError::BadParameter(p) => write!(f, "parameter {p} is out of range"),
-            FollowerError::StartOutsideLimits { joint, value, lower, upper } => write!(
+            FollowerError::StartOutsideLimits {
+                joint,
+                value,
+                lower,
+                upper,
+            } => write!(
                 f,
                 "start value {value} of joint {joint} is outside its limits [{lower}, {upper}]"
             ),
@@ -372,7 +377,12 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
                 if let Some(l) = l
                     && !l.contains(value)
                 {
-                    return Err(FollowerError::StartOutsideLimits { joint, value, lower: l.lower, upper: l.upper });
+                    return Err(FollowerError::StartOutsideLimits {
+                        joint,
+                        value,
+                        lower: l.lower,
+                        upper: l.upper,
+                    });
                 }
             }
         }

@@ -15,7 +15,11 @@ impl PFrame {
     pub fn identity() -> PFrame {
         let (o, l) = (Poly::zero(), Poly::one());
         PFrame {
-            r: [[l.clone(), o.clone(), o.clone()], [o.clone(), l.clone(), o.clone()], [o.clone(), o.clone(), l]],
+            r: [
+                [l.clone(), o.clone(), o.clone()],
+                [o.clone(), l.clone(), o.clone()],
+                [o.clone(), o.clone(), l],
+            ],
             p: [Poly::zero(), Poly::zero(), Poly::zero()],
         }
     }
@@ -60,7 +64,11 @@ impl PFrame {
 
     /// Column `c` of the rotation.
     pub fn axis(&self, c: usize) -> [Poly; 3] {
-        [self.r[0][c].clone(), self.r[1][c].clone(), self.r[2][c].clone()]
+        [
+            self.r[0][c].clone(),
+            self.r[1][c].clone(),
+            self.r[2][c].clone(),
+        ]
     }
 }
 
@@ -77,7 +85,10 @@ pub(crate) struct Symbols {
 impl Symbols {
     /// The value of a constant symbol, if it is one.
     pub fn constant_value(&self, v: VarId) -> Option<f64> {
-        self.constants.iter().find(|(c, _)| *c == v).map(|&(_, x)| x)
+        self.constants
+            .iter()
+            .find(|(c, _)| *c == v)
+            .map(|&(_, x)| x)
     }
 
     /// The joint (0-based) whose motion a variable belongs to, if any.
@@ -88,7 +99,11 @@ impl Symbols {
 
 /// The link transforms `A_1 .. A_N` of `table` as polynomial frames.
 pub(crate) fn links(table: &DhTable) -> PolyResult<(Symbols, Vec<PFrame>)> {
-    let mut syms = Symbols { vars: VarSet::new(), constants: Vec::new(), joint_vars: Vec::new() };
+    let mut syms = Symbols {
+        vars: VarSet::new(),
+        constants: Vec::new(),
+        joint_vars: Vec::new(),
+    };
     let mut out = Vec::with_capacity(table.dof());
     for (k, joint) in table.joints.iter().enumerate() {
         let i = k + 1;
@@ -104,7 +119,11 @@ pub(crate) fn links(table: &DhTable) -> PolyResult<(Symbols, Vec<PFrame>)> {
                 // The D-H angle theta_i = q_i + offset: s_i, c_i are its sine and cosine.
                 let (s, c) = syms.vars.sin_cos(i)?;
                 syms.joint_vars.push(vec![s, c]);
-                (Poly::var(s), Poly::var(c), length(&mut syms, joint.d, &format!("d{i}"))?)
+                (
+                    Poly::var(s),
+                    Poly::var(c),
+                    length(&mut syms, joint.d, &format!("d{i}"))?,
+                )
             }
             JointKind::Prismatic => {
                 let d = syms.vars.other(&format!("dq{i}"))?;

@@ -44,7 +44,14 @@ fn zero_set(m: &Minor, factors: &[Factor]) -> Option<BTreeSet<usize>> {
     if m.value.constant.is_zero() {
         return None;
     }
-    Some(m.value.factors.iter().map(|&(i, _)| i).filter(|&i| !factors[i].is_constant()).collect())
+    Some(
+        m.value
+            .factors
+            .iter()
+            .map(|&(i, _)| i)
+            .filter(|&i| !factors[i].is_constant())
+            .collect(),
+    )
 }
 
 /// Whether the factors can vanish together: not both the sine and the cosine of one angle.
@@ -57,7 +64,11 @@ fn feasible(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
         })
         .flatten()
         .collect();
-    !single.iter().any(|&a| single.iter().any(|&b| symbols.vars.sin_of_cos(b) == Some(a)))
+    !single.iter().any(|&a| {
+        single
+            .iter()
+            .any(|&b| symbols.vars.sin_of_cos(b) == Some(a))
+    })
 }
 
 /// Whether the factors have a common zero: Gauss-Newton on the joint angles from fixed
@@ -67,14 +78,23 @@ fn feasible(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
 fn solvable(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
     use crate::poly::VarKind;
     let polys: Vec<&Poly> = set.iter().map(|&i| &factors[i].poly).collect();
-    let joints: Vec<usize> = set.iter().flat_map(|&i| factors[i].joints.iter().copied()).collect::<BTreeSet<_>>().into_iter().collect();
+    let joints: Vec<usize> = set
+        .iter()
+        .flat_map(|&i| factors[i].joints.iter().copied())
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
     // d f / d (joint variable): for an angle, c * df/ds - s * df/dc; for a length, df/dd.
     let mut partials: Vec<Vec<(Poly, Poly)>> = Vec::new();
     for p in &polys {
         let mut row = Vec::new();
         for &j in &joints {
             let vars = &symbols.joint_vars[j];
-            let d = |k: usize| vars.get(k).and_then(|&v| p.derivative(v).ok()).unwrap_or_else(Poly::zero);
+            let d = |k: usize| {
+                vars.get(k)
+                    .and_then(|&v| p.derivative(v).ok())
+                    .unwrap_or_else(Poly::zero)
+            };
             row.push((d(0), d(1)));
         }
         partials.push(row);
@@ -84,9 +104,18 @@ fn solvable(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
             return c;
         }
         match symbols.vars.kind(v) {
-            Some(VarKind::Sin(j)) => joints.iter().position(|&k| k + 1 == *j).map_or(0.0, |k| x[k].sin()),
-            Some(VarKind::Cos(j)) => joints.iter().position(|&k| k + 1 == *j).map_or(1.0, |k| x[k].cos()),
-            _ => joints.iter().position(|&k| symbols.joint_vars[k].contains(&v)).map_or(0.0, |k| x[k]),
+            Some(VarKind::Sin(j)) => joints
+                .iter()
+                .position(|&k| k + 1 == *j)
+                .map_or(0.0, |k| x[k].sin()),
+            Some(VarKind::Cos(j)) => joints
+                .iter()
+                .position(|&k| k + 1 == *j)
+                .map_or(1.0, |k| x[k].cos()),
+            _ => joints
+                .iter()
+                .position(|&k| symbols.joint_vars[k].contains(&v))
+                .map_or(0.0, |k| x[k]),
         }
     };
     let is_angle = |k: usize| symbols.joint_vars[joints[k]].len() == 2;
@@ -100,8 +129,14 @@ fn solvable(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
     for _start in 0..24 {
         let mut x: Vec<f64> = joints.iter().map(|_| next()).collect();
         for _iter in 0..60 {
-            let f: Vec<f64> = polys.iter().map(|p| p.eval_with(|v| value(&x, v))).collect();
-            if f.iter().zip(set).all(|(fi, &i)| fi.abs() <= 1e-10 * factors[i].bound.max(1e-300)) {
+            let f: Vec<f64> = polys
+                .iter()
+                .map(|p| p.eval_with(|v| value(&x, v)))
+                .collect();
+            if f.iter()
+                .zip(set)
+                .all(|(fi, &i)| fi.abs() <= 1e-10 * factors[i].bound.max(1e-300))
+            {
                 return true;
             }
             // Rows of the Jacobian of f with respect to x.
@@ -111,13 +146,22 @@ fn solvable(set: &[usize], factors: &[Factor], symbols: &Symbols) -> bool {
                     row.iter()
                         .enumerate()
                         .map(|(k, (ds, dc))| {
-                            let (a, b) = (ds.eval_with(|v| value(&x, v)), dc.eval_with(|v| value(&x, v)));
-                            if is_angle(k) { a * x[k].cos() - b * x[k].sin() } else { a }
+                            let (a, b) = (
+                                ds.eval_with(|v| value(&x, v)),
+                                dc.eval_with(|v| value(&x, v)),
+                            );
+                            if is_angle(k) {
+                                a * x[k].cos() - b * x[k].sin()
+                            } else {
+                                a
+                            }
                         })
                         .collect()
                 })
                 .collect();
-            let Some(step) = min_norm_step(&jac, &f) else { break };
+            let Some(step) = min_norm_step(&jac, &f) else {
+                break;
+            };
             for (xi, si) in x.iter_mut().zip(step) {
                 *xi -= si;
             }
@@ -134,7 +178,8 @@ fn min_norm_step(jac: &[Vec<f64>], f: &[f64]) -> Option<Vec<f64>> {
     let mut a = vec![vec![0.0; m + 1]; m];
     for r in 0..m {
         for c in 0..m {
-            a[r][c] = (0..k).map(|i| jac[r][i] * jac[c][i]).sum::<f64>() + if r == c { 1e-14 } else { 0.0 };
+            a[r][c] = (0..k).map(|i| jac[r][i] * jac[c][i]).sum::<f64>()
+                + if r == c { 1e-14 } else { 0.0 };
         }
         a[r][m] = f[r];
     }
@@ -155,7 +200,9 @@ fn min_norm_step(jac: &[Vec<f64>], f: &[f64]) -> Option<Vec<f64>> {
         }
     }
     let delta: Vec<f64> = (0..m).map(|r| a[r][m] / a[r][r]).collect();
-    let step: Vec<f64> = (0..k).map(|i| (0..m).map(|r| jac[r][i] * delta[r]).sum()).collect();
+    let step: Vec<f64> = (0..k)
+        .map(|i| (0..m).map(|r| jac[r][i] * delta[r]).sum())
+        .collect();
     step.iter().all(|s| s.is_finite()).then_some(step)
 }
 
@@ -167,7 +214,13 @@ fn minimal_hitting_sets(
     symbols: &Symbols,
     max: usize,
 ) -> Vec<Vec<usize>> {
-    let candidates: Vec<usize> = sets.iter().flatten().copied().collect::<BTreeSet<_>>().into_iter().collect();
+    let candidates: Vec<usize> = sets
+        .iter()
+        .flatten()
+        .copied()
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect();
     let mut found: Vec<Vec<usize>> = Vec::new();
     for size in 1..=max.min(candidates.len()) {
         for combo in super::wrist::subsets(candidates.len(), size) {
@@ -188,31 +241,53 @@ fn minimal_hitting_sets(
 
 /// The conditions of a wrist arm: the position conditions (`J11` rank loss) and every
 /// condition for the end Jacobian, classified.
-pub(super) fn derive(symbols: &Symbols, factors: &[Factor], w: &Wrist) -> (Vec<Condition>, Vec<Vec<usize>>) {
-    let position_sets: Vec<_> = w.minors.iter().filter_map(|m| zero_set(m, factors)).collect();
+pub(super) fn derive(
+    symbols: &Symbols,
+    factors: &[Factor],
+    w: &Wrist,
+) -> (Vec<Condition>, Vec<Vec<usize>>) {
+    let position_sets: Vec<_> = w
+        .minors
+        .iter()
+        .filter_map(|m| zero_set(m, factors))
+        .collect();
     let position = minimal_hitting_sets(&position_sets, factors, symbols, 3);
-    let full_sets: Vec<_> = w.full_minors.iter().filter_map(|m| zero_set(m, factors)).collect();
+    let full_sets: Vec<_> = w
+        .full_minors
+        .iter()
+        .filter_map(|m| zero_set(m, factors))
+        .collect();
     let wrist_factors: BTreeSet<usize> = w.det_j22.factors.iter().map(|&(i, _)| i).collect();
     let position = simplify_all(position, factors, symbols);
-    let conditions = simplify_all(minimal_hitting_sets(&full_sets, factors, symbols, 3), factors, symbols)
-        .into_iter()
-        .map(|set| {
-            let class = if set.iter().any(|i| wrist_factors.contains(i)) {
-                Class::Wrist
-            } else if set.len() == 1 && factors[set[0]].joints.len() == 1 {
-                Class::Boundary
-            } else {
-                Class::Internal
-            };
-            Condition { factors: set, class }
-        })
-        .collect();
+    let conditions = simplify_all(
+        minimal_hitting_sets(&full_sets, factors, symbols, 3),
+        factors,
+        symbols,
+    )
+    .into_iter()
+    .map(|set| {
+        let class = if set.iter().any(|i| wrist_factors.contains(i)) {
+            Class::Wrist
+        } else if set.len() == 1 && factors[set[0]].joints.len() == 1 {
+            Class::Boundary
+        } else {
+            Class::Internal
+        };
+        Condition {
+            factors: set,
+            class,
+        }
+    })
+    .collect();
     (conditions, position)
 }
 
 /// Simplifies every condition and keeps the minimal distinct ones, in order.
 fn simplify_all(sets: Vec<Vec<usize>>, factors: &[Factor], symbols: &Symbols) -> Vec<Vec<usize>> {
-    let sets: Vec<Vec<usize>> = sets.into_iter().map(|s| simplify(s, factors, symbols)).collect();
+    let sets: Vec<Vec<usize>> = sets
+        .into_iter()
+        .map(|s| simplify(s, factors, symbols))
+        .collect();
     let mut out: Vec<Vec<usize>> = Vec::new();
     for (i, s) in sets.iter().enumerate() {
         let dominated = sets.iter().enumerate().any(|(j, t)| {
@@ -247,7 +322,10 @@ fn simplify(mut set: Vec<usize>, factors: &[Factor], symbols: &Symbols) -> Vec<u
         [1i64, -1].iter().all(|&sign| {
             let mut p = factors[f].poly.clone();
             for &(s, c) in &sines {
-                let Ok(q) = p.substitute(s, &Poly::zero()).and_then(|q| q.substitute(c, &Poly::int(sign))) else {
+                let Ok(q) = p
+                    .substitute(s, &Poly::zero())
+                    .and_then(|q| q.substitute(c, &Poly::int(sign)))
+                else {
                     return false;
                 };
                 p = q;
@@ -275,7 +353,11 @@ fn simplify(mut set: Vec<usize>, factors: &[Factor], symbols: &Symbols) -> Vec<u
 }
 
 fn cos_of(symbols: &Symbols, s: crate::poly::VarId) -> Option<crate::poly::VarId> {
-    symbols.joint_vars.iter().find(|v| v.first() == Some(&s)).and_then(|v| v.get(1).copied())
+    symbols
+        .joint_vars
+        .iter()
+        .find(|v| v.first() == Some(&s))
+        .and_then(|v| v.get(1).copied())
 }
 
 /// `constant * f1 * f2^2 ...` as text, factors in parentheses where they are sums.
@@ -292,7 +374,11 @@ pub(super) fn factored_text(a: &Analysis, f: &Factored) -> String {
     }
     for &(i, e) in &f.factors {
         let t = &a.factors[i].text;
-        let t = if a.factors[i].poly.len() > 1 { format!("({t})") } else { t.clone() };
+        let t = if a.factors[i].poly.len() > 1 {
+            format!("({t})")
+        } else {
+            t.clone()
+        };
         parts.push(if e > 1 { format!("{t}^{e}") } else { t });
     }
     if parts.is_empty() {

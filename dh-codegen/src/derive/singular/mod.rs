@@ -16,7 +16,7 @@ pub(crate) use chain::Symbols;
 pub use conditions::{Class, Condition};
 
 use crate::model::DhTable;
-use crate::poly::{factor, Factorization, Poly, PolyResult, Rational, VarId};
+use crate::poly::{Factorization, Poly, PolyResult, Rational, VarId, factor};
 use std::collections::BTreeSet;
 
 /// One irreducible factor of the derived determinants.
@@ -121,36 +121,62 @@ pub fn analyse(table: &DhTable) -> PolyResult<Analysis> {
         Some(w) => conditions::derive(&symbols, &factors, w),
         None => (Vec::new(), Vec::new()),
     };
-    Ok(Analysis { symbols, factors, wrist, conditions, position_conditions })
+    Ok(Analysis {
+        symbols,
+        factors,
+        wrist,
+        conditions,
+        position_conditions,
+    })
 }
 
 /// Factors `p` and files its factors into `factors` (deduplicated), returning the indices.
-pub(crate) fn file_factors(p: &Poly, symbols: &Symbols, factors: &mut Vec<Factor>) -> PolyResult<Factored> {
+pub(crate) fn file_factors(
+    p: &Poly,
+    symbols: &Symbols,
+    factors: &mut Vec<Factor>,
+) -> PolyResult<Factored> {
     let f: Factorization = factor(p, &symbols.vars)?;
     let mut out = Vec::with_capacity(f.factors.len());
     for (poly, mult) in f.factors {
         let idx = match factors.iter().position(|x| x.poly == poly) {
             Some(i) => i,
             None => {
-                let joints = poly.variables().iter().filter_map(|&v| symbols.joint_of(v)).collect();
+                let joints = poly
+                    .variables()
+                    .iter()
+                    .filter_map(|&v| symbols.joint_of(v))
+                    .collect();
                 let bound = poly
                     .terms()
                     .map(|(m, c)| {
                         m.exponents()
-                            .map(|(v, e)| symbols.constant_value(v).map_or(1.0, |x| x.abs().powi(e as i32)))
+                            .map(|(v, e)| {
+                                symbols
+                                    .constant_value(v)
+                                    .map_or(1.0, |x| x.abs().powi(e as i32))
+                            })
                             .product::<f64>()
                             * c.to_f64().abs()
                     })
                     .sum();
                 let text = poly.display(&symbols.vars).to_string();
-                factors.push(Factor { poly, text, joints, bound });
+                factors.push(Factor {
+                    poly,
+                    text,
+                    joints,
+                    bound,
+                });
                 factors.len() - 1
             }
         };
         out.push((idx, mult));
     }
     // An identically zero determinant has constant 0 and no factors: a structural rank loss.
-    Ok(Factored { constant: f.constant, factors: out })
+    Ok(Factored {
+        constant: f.constant,
+        factors: out,
+    })
 }
 
 #[cfg(test)]

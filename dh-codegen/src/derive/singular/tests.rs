@@ -9,10 +9,16 @@ fn table(name: &str) -> DhTable {
 
 fn print(a: &Analysis) {
     for (i, f) in a.factors.iter().enumerate() {
-        eprintln!("F{i}: {} (joints {:?}, bound {})", f.text, f.joints, f.bound);
+        eprintln!(
+            "F{i}: {} (joints {:?}, bound {})",
+            f.text, f.joints, f.bound
+        );
     }
     if let Some(w) = &a.wrist {
-        eprintln!("centre frame {}, expressed in frame {}", w.centre_frame, w.frame);
+        eprintln!(
+            "centre frame {}, expressed in frame {}",
+            w.centre_frame, w.frame
+        );
         for m in &w.minors {
             eprintln!("minor {:?} = {}", m.columns, a.factored_text(&m.value));
         }
@@ -22,7 +28,11 @@ fn print(a: &Analysis) {
         }
     }
     for c in &a.conditions {
-        let names: Vec<_> = c.factors.iter().map(|&i| a.factors[i].text.clone()).collect();
+        let names: Vec<_> = c
+            .factors
+            .iter()
+            .map(|&i| a.factors[i].text.clone())
+            .collect();
         eprintln!("{:?}: {}", c.class, names.join(" = 0, "));
     }
 }

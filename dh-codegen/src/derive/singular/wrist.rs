@@ -1,9 +1,9 @@
 //! Spherical-wrist detection and the blocks of the wrist-centre Jacobian.
 
-use super::chain::{frames_in, PFrame, Symbols};
-use super::{file_factors, Factor, Minor, Wrist};
+use super::chain::{PFrame, Symbols, frames_in};
+use super::{Factor, Minor, Wrist, file_factors};
 use crate::model::{Convention, DhTable, JointKind};
-use crate::poly::{determinant, Poly, PolyResult, VarSet};
+use crate::poly::{Poly, PolyResult, VarSet, determinant};
 
 /// The axis of joint `j` (0-based) in the given frames: `(direction, a point on it)`.
 /// Standard D-H: joint `j+1` turns about `z_j` through `o_j`; modified: about `z_{j+1}`.
@@ -16,12 +16,18 @@ fn axis(frames: &[PFrame], convention: Convention, j: usize) -> ([Poly; 3], [Pol
 }
 
 fn sub3(a: &[Poly; 3], b: &[Poly; 3]) -> PolyResult<[Poly; 3]> {
-    Ok([a[0].checked_sub(&b[0])?, a[1].checked_sub(&b[1])?, a[2].checked_sub(&b[2])?])
+    Ok([
+        a[0].checked_sub(&b[0])?,
+        a[1].checked_sub(&b[1])?,
+        a[2].checked_sub(&b[2])?,
+    ])
 }
 
 fn cross(a: &[Poly; 3], b: &[Poly; 3], vars: &VarSet) -> PolyResult<[Poly; 3]> {
     let c = |i: usize, j: usize| -> PolyResult<Poly> {
-        a[i].checked_mul(&b[j])?.checked_sub(&a[j].checked_mul(&b[i])?)?.trig_reduce(vars)
+        a[i].checked_mul(&b[j])?
+            .checked_sub(&a[j].checked_mul(&b[i])?)?
+            .trig_reduce(vars)
     };
     Ok([c(1, 2)?, c(2, 0)?, c(0, 1)?])
 }
@@ -43,13 +49,19 @@ pub(super) fn analyse(
 ) -> PolyResult<Option<Wrist>> {
     let n = links.len();
     // A spherical wrist is three revolute joints.
-    if n < 6 || table.joints[n - 3..].iter().any(|j| j.kind != JointKind::Revolute) {
+    if n < 6
+        || table.joints[n - 3..]
+            .iter()
+            .any(|j| j.kind != JointKind::Revolute)
+    {
         // J11 needs three arm columns for its 3x3 minors.
         return Ok(None);
     }
     let vars = &symbols.vars;
     let base_frames = frames_in(links, 0, vars)?;
-    let wrist_axes: Vec<_> = (n - 3..n).map(|j| axis(&base_frames, table.convention, j)).collect();
+    let wrist_axes: Vec<_> = (n - 3..n)
+        .map(|j| axis(&base_frames, table.convention, j))
+        .collect();
     // The candidate centres: the frame origins around the wrist.
     let mut centre = None;
     for c in n.saturating_sub(4)..=n {
@@ -63,7 +75,9 @@ pub(super) fn analyse(
             break;
         }
     }
-    let Some(centre) = centre else { return Ok(None) };
+    let Some(centre) = centre else {
+        return Ok(None);
+    };
 
     // Express the blocks in the frame that makes J11 simplest; minors do not depend on it.
     let mut best: Option<(usize, usize, Vec<PFrame>)> = None;
@@ -73,13 +87,18 @@ pub(super) fn analyse(
         let mut size = 0;
         for j in 0..n - 3 {
             let (z, o) = axis(&frames, table.convention, j);
-            size += cross(&z, &sub3(&w, &o)?, vars)?.iter().map(Poly::len).sum::<usize>();
+            size += cross(&z, &sub3(&w, &o)?, vars)?
+                .iter()
+                .map(Poly::len)
+                .sum::<usize>();
         }
         if best.as_ref().is_none_or(|b| size < b.1) {
             best = Some((k, size, frames));
         }
     }
-    let Some((frame, _, frames)) = best else { return Ok(None) };
+    let Some((frame, _, frames)) = best else {
+        return Ok(None);
+    };
     let w = frames[centre].p.clone();
     let mut j11 = Vec::with_capacity(n - 3);
     let mut j21 = Vec::with_capacity(n - 3);
@@ -110,7 +129,10 @@ pub(super) fn analyse(
     for cols in subsets(n - 3, 3) {
         let m: Vec<[Poly; 3]> = cols.iter().map(|&c| j11[c].clone()).collect();
         let d = determinant(&columns_to_rows(&m), vars)?;
-        minors.push(Minor { columns: cols, value: file_factors(&d, symbols, factors)? });
+        minors.push(Minor {
+            columns: cols,
+            value: file_factors(&d, symbols, factors)?,
+        });
     }
 
     // Maximal minors of Jw = [[J11, 0], [J21, J22]] (6 x N).
@@ -119,21 +141,40 @@ pub(super) fn analyse(
             j11[j].iter().chain(&j21[j]).cloned().collect()
         } else {
             let z = &j22[j - (n - 3)];
-            [Poly::zero(), Poly::zero(), Poly::zero()].iter().chain(z).cloned().collect()
+            [Poly::zero(), Poly::zero(), Poly::zero()]
+                .iter()
+                .chain(z)
+                .cloned()
+                .collect()
         }
     };
     let mut full_minors = Vec::new();
     for cols in subsets(n, 6) {
-        let rows: Vec<Vec<Poly>> =
-            (0..6).map(|r| cols.iter().map(|&c| column(c)[r].clone()).collect()).collect();
+        let rows: Vec<Vec<Poly>> = (0..6)
+            .map(|r| cols.iter().map(|&c| column(c)[r].clone()).collect())
+            .collect();
         let d = determinant(&rows, vars)?;
-        full_minors.push(Minor { columns: cols, value: file_factors(&d, symbols, factors)? });
+        full_minors.push(Minor {
+            columns: cols,
+            value: file_factors(&d, symbols, factors)?,
+        });
     }
-    Ok(Some(Wrist { centre_frame: centre, frame, j11, j21, j22, minors, det_j22, full_minors }))
+    Ok(Some(Wrist {
+        centre_frame: centre,
+        frame,
+        j11,
+        j21,
+        j22,
+        minors,
+        det_j22,
+        full_minors,
+    }))
 }
 
 fn columns_to_rows(cols: &[[Poly; 3]]) -> Vec<Vec<Poly>> {
-    (0..3).map(|r| cols.iter().map(|c| c[r].clone()).collect()).collect()
+    (0..3)
+        .map(|r| cols.iter().map(|c| c[r].clone()).collect())
+        .collect()
 }
 
 /// The `k`-subsets of `0..n` in lexicographic order.
