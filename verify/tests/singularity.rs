@@ -1,6 +1,7 @@
 //! The derived singularity predicates against independent numerics: minors and determinants
 //! of blocks built from the generic chain's frames, SVD rank at configurations constructed to
 //! satisfy each derived condition, and the class threshold against the smallest singular value.
+#![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::singularity::DEFAULT_CLASS_THRESHOLD;
@@ -75,13 +76,10 @@ proptest! {
 
     #[test]
     fn det_jjt_matches_for_every_arm(q in any_config::<7>()) {
-        for (det, jac) in [
-            (Panda::singularity(&q).det_jjt, Panda::jacobian(&q)),
-        ] {
-            let jm = DMatrix::from_fn(6, 7, |r, c| jac[r][c]);
-            let want = (&jm * jm.transpose()).determinant();
-            prop_assert!((det - want).abs() <= 1e-9 * want.abs() + 1e-13, "{det} vs {want}");
-        }
+        let (det, jac) = (Panda::singularity(&q).det_jjt, Panda::jacobian(&q));
+        let jm = DMatrix::from_fn(6, 7, |r, c| jac[r][c]);
+        let want = (&jm * jm.transpose()).determinant();
+        prop_assert!((det - want).abs() <= 1e-9 * want.abs() + 1e-13, "{det} vs {want}");
         let q6 = [q[0], q[1], q[2], q[3], q[4], q[5]];
         let v = Puma560::singularity(&q6);
         let j = Puma560::jacobian(&q6);
@@ -144,19 +142,19 @@ fn solve_condition(mut q: [f64; 7], factors: &[usize]) -> Option<[f64; 7]> {
 
 #[test]
 fn wrist_detection() {
-    assert!(Jaco2::SINGULARITY.spherical_wrist);
-    assert_eq!(Jaco2::SINGULARITY.minors.len(), 4);
-    assert!(Puma560::SINGULARITY.spherical_wrist);
-    assert_eq!(
-        Puma560::SINGULARITY.minors.len(),
-        1,
-        "PUMA's J11 is 3x3: a single minor"
-    );
-    assert!(
-        !Panda::SINGULARITY.spherical_wrist,
-        "the Panda's last axes do not meet"
-    );
-    assert!(Panda::SINGULARITY.conditions.is_empty() && Panda::SINGULARITY.factors.is_empty());
+    // The analysis is a compile-time constant; read through black_box so the checks stay
+    // ordinary runtime assertions.
+    let (jaco2, puma, panda) = std::hint::black_box((
+        &Jaco2::SINGULARITY,
+        &Puma560::SINGULARITY,
+        &Panda::SINGULARITY,
+    ));
+    assert!(jaco2.spherical_wrist);
+    assert_eq!(jaco2.minors.len(), 4);
+    assert!(puma.spherical_wrist);
+    assert_eq!(puma.minors.len(), 1, "PUMA's J11 is 3x3: a single minor");
+    assert!(!panda.spherical_wrist, "the Panda's last axes do not meet");
+    assert!(panda.conditions.is_empty() && panda.factors.is_empty());
 }
 
 #[test]

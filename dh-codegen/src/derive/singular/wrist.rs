@@ -118,7 +118,7 @@ pub(super) fn analyse(
     }
     let j22 = [0, 1, 2].map(|i| axis(&frames, table.convention, n - 3 + i).0);
 
-    let det_j22 = determinant(&columns_to_rows(&j22.to_vec()), vars)?;
+    let det_j22 = determinant(&columns_to_rows(&j22), vars)?;
     if det_j22.is_zero() {
         // Parallel wrist axes: not a spherical wrist in the useful sense.
         return Ok(None);
