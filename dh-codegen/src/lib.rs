@@ -1,7 +1,7 @@
 //! dh-codegen: the dhkin kinematics compiler as a library.
 //!
 //! Pipeline: [`parse`] (one grammar, from macro tokens or from text) → [`model`] (the validated
-//! table) → [`derive`] (kinematics as expressions in the [`sym`] engine) → [`lower`]
+//! table) → [`derive`](mod@derive) (kinematics as expressions in the [`sym`] engine) → [`lower`]
 //! (a scheduled straight-line program with operation counts) → [`emit`] (Rust tokens).
 //! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run time.
 

@@ -1,8 +1,8 @@
 //! Kinematics of many configurations at once: SIMD lanes on one core, and rayon across cores.
 //!
 //! Slice in, slice out, no allocation: the caller owns the output slices, which must be exactly
-//! as long as the input (else [`BatchError`]). Generic over any generated arm
-//! ([`GeneratedArm`]); the arm is a type parameter:
+//! as long as the input (else [`BatchError`], and nothing is written). Generic over any
+//! generated arm ([`GeneratedArm`]); the arm is a type parameter:
 //!
 //! ```
 //! use generated_kin::arms::Jaco2;
@@ -16,18 +16,48 @@
 //! # Ok::<(), generated_kin::BatchError>(())
 //! ```
 //!
-//! How: [`LANES`] configurations at a time are transposed into structure-of-arrays lane vectors
-//! (`[f64x8; N]`: lane `k` of joint `j` is `qs[i + k][j]`), the arm's straight-line code runs
-//! once on them through the [`Scalar`](crate::Scalar) impl of [`crate::simd`], and the lane
-//! vectors of the results are transposed back into the output structs. The remaining
-//! `len % LANES` configurations take the single `f64` call. Every lane computes exactly what the
-//! `f64` code computes (same sin/cos kernel, `mul_add` fused under the same `cfg`), so the batch
-//! results are bitwise the single-call results (tests/batch.rs checks to `1e-14`).
+//! - [`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]: one output struct per
+//!   configuration. [`LANES`] configurations at a time are transposed into structure-of-arrays
+//!   lane vectors (`[f64x4; N]`: lane `k` of joint `j` is `qs[i + k][j]`), the arm's straight-line
+//!   code runs once on them through the [`Scalar`] impl of [`crate::simd`], and the lanes of the
+//!   results are written back into the output structs. The last `len % LANES` configurations
+//!   take the single `f64` call.
+//! - [`fk_jacobian_batch_soa`]: the results left in structure-of-arrays blocks
+//!   ([`FkJacobianLanes`], 8 lanes), for consumers that can read lanes: no transposition back.
+//! - [`det_jjt_batch`]: `det(J J^T)`, the cheapest of the derived singularity predicates (the
+//!   full per-arm `singularity` struct has arm-specific sizes, outside [`GeneratedArm`]).
+//! - `par_*` (feature `parallel`, on by default): the same across cores, in chunks of
+//!   [`PAR_CHUNK`] configurations as rayon tasks; below two chunks they are the one-core
+//!   functions.
 //!
-//! The `par_*` functions split the batch into chunks of [`PAR_CHUNK`] configurations and run
-//! the SIMD batch on each in rayon's thread pool (feature `parallel`, on by default). A chunk is
-//! a multiple of [`LANES`], so the results are identical to the one-core functions'. Below
-//! two chunks they run the one-core function directly.
+//! Every lane computes exactly what the `f64` code computes (the same sin/cos kernel, `mul_add`
+//! fused under the same `cfg`), and the chunks are multiples of the lanes, so all these results
+//! are bitwise the single-call results (tests/batch.rs: checked to `1e-14`, 0 entries differ).
+//!
+//! # Measured (JACO2 `fk_jacobian`, 10,000 configurations, 2-core Zen 4, ns per configuration)
+//!
+//! `cargo test --release -p generated-kin --test batch -- --ignored --nocapture` (the quietest
+//! of several runs on the shared machine; medians, within 2 % of the fastest repetition):
+//!
+//! | build | single call | `fk_jacobian_batch` (4 lanes) | 8 lanes | `_soa` (8 lanes) | `det_jjt` single / batch |
+//! |---|---|---|---|---|---|
+//! | `-C target-cpu=native` (AVX-512, FMA) | 35.6 | 30.8 (0.87x) | 34.4 | 18.9 (0.53x) | 21.0 / 8.3 (0.40x) |
+//! | portable x86-64 (SSE2) | 62 | 63 (1.0x) | 63 | 49 (0.79x) | 36 / 23 (0.63x) |
+//!
+//! Why not less: the single call already evaluates its 7 sines and cosines in SIMD lanes
+//! (across the joints), so a batch saves nothing on the trigonometry, about half the work; it
+//! only amortises the algebra. With the results left in lanes (`_soa`) that is the 0.53x above,
+//! the arithmetic floor of this code here (8-lane AVX-512 runs at the rate of 4-lane AVX2 on Zen
+//! 4). Writing the lanes back into one struct per configuration (54 numbers each) costs another
+//! ~12 ns per configuration in scalar stores, which is why 4 lanes beat 8 there. And an output of
+//! 432 bytes per configuration no longer fits in cache beyond a few thousand configurations.
+//!
+//! Across cores: the two cores of this machine are shared with other work, so rayon rarely
+//! found the second one free; when it did, 100,000 configurations took 0.4x the one-core time.
+//! Below [`PAR_CHUNK`]` * 2` (2,048) configurations the `par_*` functions do not split; between
+//! that and about 10,000 rayon's overhead and the output's memory traffic ate most of the gain.
+//! So rayon pays for batches of tens of thousands of configurations on an otherwise idle
+//! machine.
 
 use core::fmt;
 
@@ -36,28 +66,19 @@ use crate::pose::{Jacobian, Pose};
 use crate::scalar::Scalar;
 use crate::simd::Lanes;
 
-/// The lane vector of the batch functions that write one output per configuration:
-/// [`wide::f64x4`] where the target has AVX (one register), else [`wide::f64x8`] (the portable
-/// x86-64 build: four SSE2 registers, more independent work per call). Measured on Zen 4 (see
-/// the module doc): with `-C target-cpu=native` (AVX-512) 4 lanes are faster than 8 here, since
-/// transposing 8-lane results back costs more than the wider arithmetic saves (Zen 4 executes
-/// 512-bit operations as two 256-bit halves); in the portable build 8 lanes are faster.
-#[cfg(target_feature = "avx")]
+/// The lane vector of the batch functions that write one output struct per configuration
+/// ([`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]). Measured on Zen 4 (module doc):
+/// 4 lanes are faster than 8 there, with AVX-512 and in the portable build, since writing 8-lane
+/// results back into 8 structs at once costs more than the wider arithmetic saves (Zen 4 executes
+/// 512-bit operations as two 256-bit halves). [`fk_jacobian_batch_lanes`] takes either.
 pub type BatchLanes = wide::f64x4;
-/// The lane vector of the batch functions that write one output per configuration:
-/// [`wide::f64x4`] where the target has AVX (one register), else [`wide::f64x8`] (the portable
-/// x86-64 build: four SSE2 registers, more independent work per call). Measured on Zen 4 (see
-/// the module doc): with `-C target-cpu=native` (AVX-512) 4 lanes are faster than 8 here, since
-/// transposing 8-lane results back costs more than the wider arithmetic saves (Zen 4 executes
-/// 512-bit operations as two 256-bit halves); in the portable build 8 lanes are faster.
-#[cfg(not(target_feature = "avx"))]
-pub type BatchLanes = wide::f64x8;
 
 /// Lanes of [`BatchLanes`]: configurations per SIMD call.
-pub const LANES: usize = if cfg!(target_feature = "avx") { 4 } else { 8 };
+pub const LANES: usize = 4;
 
 /// The lane vector where nothing but a scalar is transposed back ([`fk_jacobian_batch_soa`]'s
-/// [`FkJacobianLanes`], [`det_jjt_batch`]): the widest, [`wide::f64x8`], is the fastest there.
+/// [`FkJacobianLanes`], [`det_jjt_batch`]): the widest, [`wide::f64x8`], is the fastest there
+/// (one AVX-512 register; four SSE2 ones in the portable build).
 pub type SoaLanes = wide::f64x8;
 
 /// Lanes of [`SoaLanes`].
