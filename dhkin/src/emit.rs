@@ -43,13 +43,13 @@ fn counts_table(table: &DhTable, programs: &ArmPrograms) -> String {
         dh_codegen::model::Convention::Modified => "modified",
     };
     let mut s = format!(
-        "{} ({} joints, {convention} D-H): operation counts, each distinct operation once\n",
+        "{} ({} joints, {convention} D-H): operation counts, each distinct operation once;\n`fma`: multiply-adds emitted as one `mul_add`, `fused`: instructions where the target has FMA\n",
         table.name,
         table.dof()
     );
     s.push_str(&format!(
-        "{:<12}{:>6}{:>6}{:>6}{:>6}{:>12}{:>9}{:>6}\n",
-        "function", "add", "mul", "div", "neg", "arithmetic", "sin_cos", "sqrt"
+        "{:<12}{:>6}{:>6}{:>6}{:>6}{:>12}{:>6}{:>8}{:>9}{:>6}\n",
+        "function", "add", "mul", "div", "neg", "arithmetic", "fma", "fused", "sin_cos", "sqrt"
     ));
     let rows: [(&str, &OpCounts); 3] = [
         ("fk", &programs.fk.counts),
@@ -58,12 +58,14 @@ fn counts_table(table: &DhTable, programs: &ArmPrograms) -> String {
     ];
     for (name, c) in rows {
         s.push_str(&format!(
-            "{name:<12}{:>6}{:>6}{:>6}{:>6}{:>12}{:>9}{:>6}\n",
+            "{name:<12}{:>6}{:>6}{:>6}{:>6}{:>12}{:>6}{:>8}{:>9}{:>6}\n",
             c.add,
             c.mul,
             c.div,
             c.neg,
             c.arithmetic(),
+            c.fma,
+            c.fused(),
             c.sin_cos,
             c.sqrt
         ));

@@ -321,6 +321,8 @@ fn emit_prints_rust_with_counts() {
         ops.div,
         ops.neg,
         ops.arithmetic(),
+        ops.fma,
+        ops.fused(),
         ops.sin_cos,
         ops.sqrt,
     ];

@@ -11,7 +11,8 @@
 //! (`v` the vee of the skew part), accurate near 0 and near pi; below pi/2 the axis is
 //! `v / |v|` (with `theta / sin theta` expanded near 0), above pi/2 it comes from the symmetric
 //! part `(R + R^T)/2 - cos(theta) I = (1 - cos theta) n n^T`, whose largest column is well
-//! conditioned, with the sign of `v`.
+//! conditioned, with the sign of `v`. Its inverse, the exp map ([`rotation_exp`], Rodrigues),
+//! moves orientations along the avoidance paths.
 
 use crate::pose::Pose;
 
@@ -118,6 +119,44 @@ pub fn rotation_log(r: &Mat3) -> [f64; 3] {
     [n[0] * theta, n[1] * theta, n[2] * theta]
 }
 
+/// The rotation `exp([w]_x)` (Rodrigues) of a rotation vector `w` (axis times angle, radians):
+/// the inverse of [`rotation_log`] for `|w|` in `[0, pi]`. `sin t / t` and `(1 - cos t) / t^2`
+/// are taken by their series below `t = 1e-4`.
+pub fn rotation_exp(w: &[f64; 3]) -> Mat3 {
+    let t2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+    let t = t2.sqrt();
+    let (a, b) = if t < 1e-4 {
+        (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
+    } else {
+        let (s, c) = t.sin_cos();
+        (s / t, (1.0 - c) / t2)
+    };
+    let [x, y, z] = *w;
+    [
+        [
+            1.0 - b * (y * y + z * z),
+            b * x * y - a * z,
+            b * x * z + a * y,
+        ],
+        [
+            b * x * y + a * z,
+            1.0 - b * (x * x + z * z),
+            b * y * z - a * x,
+        ],
+        [
+            b * x * z - a * y,
+            b * y * z + a * x,
+            1.0 - b * (x * x + y * y),
+        ],
+    ]
+}
+
+/// The Euclidean norm of a 3-vector.
+#[inline]
+pub(crate) fn norm3(v: &[f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
 /// The pose error `[p_t - p_c; log(R_t R_c^T)]` in world coordinates (metres, radians).
 #[inline]
 pub fn pose_error(target: &Pose<f64>, current: &Pose<f64>) -> [f64; 6] {
@@ -136,10 +175,7 @@ pub fn pose_error(target: &Pose<f64>, current: &Pose<f64>) -> [f64; 6] {
 /// The two residuals of a pose error: `(|e[0..3]|` metres, `|e[3..6]|` radians`)`.
 #[inline]
 pub fn error_norms(e: &[f64; 6]) -> (f64, f64) {
-    (
-        (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt(),
-        (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]).sqrt(),
-    )
+    (norm3(&[e[0], e[1], e[2]]), norm3(&[e[3], e[4], e[5]]))
 }
 
 /// `(position error m, orientation error rad)` of `current` against `target`.
@@ -246,6 +282,36 @@ mod tests {
                 let expect = axis[k] / n * angle;
                 assert!((w[k] - expect).abs() < 1e-9, "angle {angle}: {w:?}");
             }
+        }
+    }
+
+    #[test]
+    fn log_inverts_exp_over_the_whole_range() {
+        let mut x: u64 = 0x1234_5678_9abc_def1;
+        for i in 0..2000 {
+            let mut next = || {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+            };
+            let axis = [next(), next(), next()];
+            let n = norm3(&axis);
+            let angle = match i % 4 {
+                0 => core::f64::consts::PI * (1.0 - 1e-9 * next().abs()),
+                1 => 1e-7 * next().abs(),
+                _ => core::f64::consts::PI * next().abs(),
+            };
+            let w = axis.map(|a| a / n * angle);
+            let back = rotation_log(&rotation_exp(&w));
+            let r1 = rotation_exp(&w);
+            let r2 = rotation_exp(&back);
+            for a in 0..3 {
+                for b in 0..3 {
+                    assert!((r1[a][b] - r2[a][b]).abs() < 1e-9, "{w:?} {back:?}");
+                }
+            }
+            assert!((norm3(&back) - angle).abs() < 1e-7);
         }
     }
 

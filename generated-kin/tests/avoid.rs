@@ -14,51 +14,36 @@ use generated_kin::avoid::*;
 use generated_kin::{Chain, Jacobian, SingularClass};
 use nalgebra::{DMatrix, Matrix6, SMatrix, Vector6};
 
+mod common;
+use common::Rng;
+
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
 
-/// A tiny deterministic xorshift64* generator.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-
-    fn unit3(&mut self) -> [f64; 3] {
-        loop {
-            let v = [
-                self.uniform(-1.0, 1.0),
-                self.uniform(-1.0, 1.0),
-                self.uniform(-1.0, 1.0),
-            ];
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            if n > 0.1 && n <= 1.0 {
-                return v.map(|x| x / n);
-            }
+/// A random unit 3-vector (rejection sampling in the unit ball, away from the origin).
+fn unit3(rng: &mut Rng) -> [f64; 3] {
+    loop {
+        let v = [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ];
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        if n > 0.1 && n <= 1.0 {
+            return v.map(|x| x / n);
         }
     }
+}
 
-    /// A JACO2 configuration inside its joint limits with a margin of 10 degrees.
-    fn jaco2_q(&mut self) -> [f64; 7] {
-        let m = 10f64.to_radians();
-        let lim = Jaco2::TABLE.limits;
-        std::array::from_fn(|i| match lim[i] {
-            Some(l) => self.uniform(l.lower + m, l.upper - m),
-            None => self.uniform(-PI, PI),
-        })
-    }
+/// A JACO2 configuration inside its joint limits with a margin of 10 degrees.
+fn jaco2_q(rng: &mut Rng) -> [f64; 7] {
+    let m = 10f64.to_radians();
+    let lim = Jaco2::TABLE.limits;
+    std::array::from_fn(|i| match lim[i] {
+        Some(l) => rng.uniform(l.lower + m, l.upper - m),
+        None => rng.uniform(-PI, PI),
+    })
 }
 
 fn svd_sigmas(j: &Jacobian<f64, 7>) -> (f64, f64) {
@@ -97,7 +82,7 @@ fn sigma_min_matches_svd_on_random_configurations() {
     let mut worst = 0.0f64;
     let mut iterations = 0;
     for _ in 0..2000 {
-        let q = rng.jaco2_q();
+        let q = jaco2_q(&mut rng);
         let j = Jaco2::jacobian(&q);
         let (smin, smax) = svd_sigmas(&j);
         let lq = Lq::new(&j);
@@ -137,7 +122,7 @@ fn sigma_min_matches_svd_on_random_configurations() {
 fn sigma_min_is_accurate_near_and_at_singular_configurations() {
     let mut rng = Rng(0x5EED_0002);
     for k in 0..600 {
-        let mut q = rng.jaco2_q();
+        let mut q = jaco2_q(&mut rng);
         // Close to the elbow-stretched boundary (q4 = pi), down to exactly on it.
         let offset = [0.0, 1e-12, 1e-9, 1e-6, 1e-3, 1e-2][k % 6];
         q[3] = PI + offset;
@@ -163,7 +148,7 @@ fn sigma_min_is_accurate_near_and_at_singular_configurations() {
 fn lq_pseudo_inverse_null_space_and_adjugate() {
     let mut rng = Rng(0x5EED_0003);
     for _ in 0..300 {
-        let q = rng.jaco2_q();
+        let q = jaco2_q(&mut rng);
         let j = Jaco2::jacobian(&q);
         let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
         let lq = Lq::new(&j);
@@ -209,7 +194,7 @@ fn lq_pseudo_inverse_null_space_and_adjugate() {
 fn adjugate_is_finite_and_right_at_exact_singularities() {
     let mut rng = Rng(0x5EED_0004);
     for k in 0..200 {
-        let mut q = rng.jaco2_q();
+        let mut q = jaco2_q(&mut rng);
         q[3] = PI;
         if k % 2 == 1 {
             q[1] = PI;
@@ -247,7 +232,7 @@ fn dual_jacobian_derivatives_match_closed_form_and_differences() {
     let chain = Chain::new(&Jaco2::TABLE);
     let panda = Chain::new(&Panda::TABLE);
     for _ in 0..100 {
-        let q = rng.jaco2_q();
+        let q = jaco2_q(&mut rng);
         let (j, dj) = Jaco2.jacobian_derivatives(&q);
         let (jc, djc) = chain.jacobian_derivatives(&q);
         assert!(max_abs_diff(&j, &jc) < 1e-12);
@@ -291,7 +276,7 @@ fn cost_gradients_match_central_differences() {
     ] {
         let mut checked = 0;
         while checked < 50 {
-            let q = rng.jaco2_q();
+            let q = jaco2_q(&mut rng);
             let j = Jaco2::jacobian(&q);
             // Keep away from near-repeated singular values (the smallest must be simple).
             let m = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
@@ -459,7 +444,7 @@ enum Kind {
 /// A random configuration with `s4 = 0`, `s6 = 0` or both (and `q2` snapped to pi in a third
 /// of the wrist cases, which makes `s6 = 0` singular on the JACO2).
 fn singular_q(rng: &mut Rng, kind: Kind) -> [f64; 7] {
-    let mut q = rng.jaco2_q();
+    let mut q = jaco2_q(rng);
     match kind {
         Kind::Elbow => q[3] = PI,
         Kind::Wrist => {
@@ -486,11 +471,11 @@ fn segment(v: [f64; 3], w: [f64; 3], duration: f64) -> Segment {
 
 /// Velocity and angular velocity of a random straight path (half of them turning).
 fn random_twist(rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
-    let v = rng.unit3().map(|x| x * rng.uniform(0.03, 0.1));
+    let v = unit3(rng).map(|x| x * rng.uniform(0.03, 0.1));
     let w = if rng.uniform(0.0, 1.0) < 0.5 {
         [0.0; 3]
     } else {
-        rng.unit3().map(|x| x * rng.uniform(0.0, 0.2))
+        unit3(rng).map(|x| x * rng.uniform(0.0, 0.2))
     };
     (v, w)
 }
@@ -749,11 +734,11 @@ fn closed_loop_feedback_removes_the_open_loop_drift() {
 fn singular_class_rule() {
     let mut rng = Rng(0x5EED_0009);
     for _ in 0..20 {
-        let mut q = rng.jaco2_q();
+        let mut q = jaco2_q(&mut rng);
         q[3] = PI - 0.05;
         q[5] = 2.0;
         assert_eq!(singular_class(&q), Some(SingularClass::Boundary));
-        let mut w = rng.jaco2_q();
+        let mut w = jaco2_q(&mut rng);
         w[3] = 2.0;
         w[1] = PI - 0.01;
         w[5] = PI + 0.02;

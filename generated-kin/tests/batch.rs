@@ -13,24 +13,21 @@ use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::batch::{self, BatchError};
 use generated_kin::{GeneratedArm, Jacobian, Pose};
 
+mod common;
+use common::Rng;
+
 const TOL: f64 = 1e-14;
 
 /// Fixed-seed configurations uniform in `[-pi, pi]` (xorshift64*), a few beyond `1e5` rad (the
 /// sin/cos fallback lanes) and exact zeros mixed in.
 fn configs<const N: usize>(n: usize, seed: u64) -> Vec<[f64; N]> {
-    let mut x = seed | 1;
-    let mut next = move || {
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Rng(seed | 1);
     (0..n)
         .map(|i| {
             std::array::from_fn(|j| match (i * 7 + j) % 23 {
                 0 => 0.0,
-                1 => 2.0e5 * (next() - 0.5) + 1.1e5,
-                _ => PI * (2.0 * next() - 1.0),
+                1 => 2.0e5 * (rng.unit() - 0.5) + 1.1e5,
+                _ => PI * (2.0 * rng.unit() - 1.0),
             })
         })
         .collect()

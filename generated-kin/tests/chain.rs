@@ -13,33 +13,12 @@ use generated_kin::{
 };
 use nalgebra::Matrix4;
 
+mod common;
+use common::Rng;
+
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
-
-/// A tiny deterministic xorshift64* generator (no dependencies).
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-
-    fn array<const N: usize>(&mut self, lo: f64, hi: f64) -> [f64; N] {
-        std::array::from_fn(|_| self.uniform(lo, hi))
-    }
-}
 
 fn rev(alpha: f64, a: f64, d: f64, theta: f64) -> Link {
     Link {

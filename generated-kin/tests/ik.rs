@@ -16,37 +16,20 @@ use generated_kin::ik::{
 use generated_kin::pose_error::{pose_residuals, rotation_log};
 use generated_kin::{Chain, JointLimits, Kinematics, Pose};
 
+mod common;
+use common::Rng;
+
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
 
-/// A tiny deterministic xorshift64* generator (no dependencies).
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        let u = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-
-    /// A configuration within the JACO2's limits (free joints in [-pi, pi)).
-    fn config(&mut self) -> [f64; 7] {
-        let limits = Jaco2::TABLE.limits;
-        std::array::from_fn(|i| match limits[i] {
-            Some(l) => self.uniform(l.lower, l.upper),
-            None => self.uniform(-PI, PI),
-        })
-    }
+/// A configuration within the JACO2's limits (free joints in [-pi, pi)).
+fn config(rng: &mut Rng) -> [f64; 7] {
+    let limits = Jaco2::TABLE.limits;
+    std::array::from_fn(|i| match limits[i] {
+        Some(l) => rng.uniform(l.lower, l.upper),
+        None => rng.uniform(-PI, PI),
+    })
 }
 
 const HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
@@ -88,7 +71,7 @@ fn median(v: &mut [f64]) -> f64 {
 fn pose_error_is_zero_at_the_target_and_the_rotation_angle_elsewhere() {
     let mut rng = Rng(7);
     for _ in 0..100 {
-        let q = rng.config();
+        let q = config(&mut rng);
         let p = Jaco2::fk(&q);
         let (ep, eo) = pose_residuals(&p, &p);
         assert!(ep == 0.0 && eo < 1e-15);
@@ -146,7 +129,7 @@ fn analytic_ik_recovers_random_configurations_and_every_branch_reaches_the_targe
     let mut branches_total = 0;
     let n = 500;
     for _ in 0..n {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         let sols = ik
             .solve_all(&target, q[2], None)
@@ -245,7 +228,7 @@ fn analytic_ik_with_other_theta3_values_reaches_the_target() {
     let mut rng = Rng(99);
     let (mut ok, mut unreachable, mut limits) = (0, 0, 0);
     for _ in 0..300 {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         let theta3 = rng.uniform(-PI, PI);
         match ik.solve_all(&target, theta3, Some(&q)) {
@@ -311,7 +294,7 @@ fn analytic_ik_at_a_singular_wrist_still_reaches() {
     let ik = AnalyticIk::jaco2();
     let mut rng = Rng(5);
     for _ in 0..50 {
-        let mut q = rng.config();
+        let mut q = config(&mut rng);
         q[5] = PI;
         let target = Jaco2::fk(&q);
         let sols = ik.solve_all(&target, q[2], Some(&q)).unwrap();
@@ -340,7 +323,7 @@ fn search_finds_solutions_within_tolerance_for_every_cost() {
         Cost::InverseConditionNumber,
     ];
     for k in 0..200 {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         let cost = costs[k % costs.len()];
         let previous = (k % 2 == 0).then_some(q);
@@ -362,7 +345,7 @@ fn search_with_motion_cost_from_the_true_configuration_returns_it() {
     let options = SearchOptions::default();
     let mut samples = Vec::new();
     for _ in 0..200 {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         let s = ik
             .search(&target, Some(&q), &Cost::default(), &options)
@@ -389,7 +372,7 @@ fn search_minimises_the_singularity_costs_against_a_fine_scan() {
     ] {
         let mut worse = 0;
         for _ in 0..20 {
-            let q = rng.config();
+            let q = config(&mut rng);
             let target = Jaco2::fk(&q);
             let s = ik.search(&target, None, &cost, &options).unwrap();
             let ctx = CostContext {
@@ -521,7 +504,7 @@ fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
     let n = 300;
     let mut ok = 0;
     for _ in 0..n {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
         let a = solve_numeric(&Jaco2, &target, &seed, &options);
@@ -590,7 +573,7 @@ fn algorithm2_null_space_objectives_keep_the_task() {
         };
         let (mut ok, mut improved) = (0, 0);
         for _ in 0..50 {
-            let q = rng.config();
+            let q = config(&mut rng);
             let target = Jaco2::fk(&q);
             let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.05, 0.05));
             let plain = solve_numeric(&Jaco2, &target, &seed, &NumericOptions::default());
@@ -621,9 +604,9 @@ fn levenberg_marquardt_from_random_seeds_succeeds_on_reachable_poses() {
     let n = 500;
     let (mut ok, mut restarts, mut iterations) = (0, 0, Vec::new());
     for _ in 0..n {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
-        let seed = rng.config();
+        let seed = config(&mut rng);
         match solve_lm(&Jaco2, &target, &seed, &options) {
             Ok(s) => {
                 let (p, o) = residuals(&s.q, &target);
@@ -654,9 +637,9 @@ fn levenberg_marquardt_works_on_the_generic_chain_and_other_arms() {
     let mut rng = Rng(77);
     let mut ok = 0;
     for _ in 0..50 {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = chain.fk(&q);
-        if solve_lm(&chain, &target, &rng.config(), &LmOptions::default()).is_ok() {
+        if solve_lm(&chain, &target, &config(&mut rng), &LmOptions::default()).is_ok() {
             ok += 1;
         }
     }
@@ -903,7 +886,7 @@ fn timings() {
     let n = 300;
     let (mut t_search, mut t_num, mut t_lm, mut t_analytic) = (vec![], vec![], vec![], vec![]);
     for _ in 0..n {
-        let q = rng.config();
+        let q = config(&mut rng);
         let target = Jaco2::fk(&q);
         // "From the previous point of a path": a configuration 1 cm / a few mrad away.
         let prev: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.01, 0.01));
@@ -927,7 +910,7 @@ fn timings() {
         let r = solve_numeric(&Jaco2, &target, &prev, &NumericOptions::default());
         t_num.push(t.elapsed().as_secs_f64() * 1e6);
         let _ = r;
-        let seed = rng.config();
+        let seed = config(&mut rng);
         let t = Instant::now();
         let r = solve_lm(&Jaco2, &target, &seed, &LmOptions::default());
         t_lm.push(t.elapsed().as_secs_f64() * 1e6);

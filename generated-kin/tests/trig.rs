@@ -33,6 +33,9 @@ use generated_kin::trig::{
     REDUCTION_LIMIT, sin_cos_array, sin_cos_array_f32, sin_cos_f64x4, sin_cos_f64x8, sin_cos_slice,
 };
 
+mod common;
+use common::Rng;
+
 // ---------------------------------------------------------------------------------------------
 // Measure and generators
 // ---------------------------------------------------------------------------------------------
@@ -84,27 +87,6 @@ fn step(x: f64, d: i64) -> f64 {
         f64::from_bits(mag | (1u64 << 63))
     } else {
         f64::from_bits(mag)
-    }
-}
-
-/// xorshift64* (Vigna): tiny and deterministic.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    /// Uniform in `[0, 1)`.
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
     }
 }
 

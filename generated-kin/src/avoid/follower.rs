@@ -20,10 +20,10 @@
 
 use super::JacobianDerivatives;
 use super::path::{LinePath, PathPoint};
-use super::rotation::{self, Mat3};
 use super::sigma::{Lq, SigmaMin};
 use super::strategy::{self, RateError, Strategy};
 use crate::pose::Pose;
+use crate::pose_error::{Mat3, norm3, pose_error};
 use crate::table::JointLimits;
 
 /// Error feedback of the reference twist.
@@ -206,12 +206,12 @@ pub struct Sample<const N: usize> {
 impl<const N: usize> Sample<N> {
     /// `|p_d - p|`, metres.
     pub fn position_error_norm(&self) -> f64 {
-        rotation::norm3(&self.position_error)
+        norm3(&self.position_error)
     }
 
     /// `|log(R_d R^T)|`, radians.
     pub fn orientation_error_norm(&self) -> f64 {
-        rotation::norm3(&self.orientation_error)
+        norm3(&self.orientation_error)
     }
 
     /// `max_i |dq_i|`, rad/s, and the joint.
@@ -341,6 +341,17 @@ struct State<const N: usize> {
     eo: [f64; 3],
 }
 
+/// The pose error `(p_d - p, log(R_d R^T))` of `pose` against the path point, world frame:
+/// [`pose_error`] with the point as the target, split into position and orientation.
+fn point_error(point: &PathPoint, pose: &Pose<f64>) -> ([f64; 3], [f64; 3]) {
+    let target = Pose {
+        rotation: point.rotation,
+        translation: point.position,
+    };
+    let e = pose_error(&target, pose);
+    ([e[0], e[1], e[2]], [e[3], e[4], e[5]])
+}
+
 fn euler_of(r: &Mat3) -> [f64; 3] {
     Pose {
         rotation: *r,
@@ -456,12 +467,7 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         let sigma = lq.sigma_min(self.u_prev.as_ref());
         self.u_prev = Some(sigma.u);
         let point = self.path.sample(self.s);
-        let (ep, eo) = rotation::pose_error(
-            &point.position,
-            &point.rotation,
-            &pose.translation,
-            &pose.rotation,
-        );
+        let (ep, eo) = point_error(&point, &pose);
         State {
             t,
             pose,
@@ -663,12 +669,10 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
         }
         let control = params.step_control;
         let scale = control.map_or(0.0, |c| c.length_scale);
-        let measure =
-            |ep: &[f64; 3], eo: &[f64; 3]| rotation::norm3(ep) + scale * rotation::norm3(eo);
+        let measure = |ep: &[f64; 3], eo: &[f64; 3]| norm3(ep) + scale * norm3(eo);
         let e0 = measure(&st.ep, &st.eo);
         let tw = st.point.twist();
-        let speed = rotation::norm3(&[tw[0], tw[1], tw[2]])
-            + scale * rotation::norm3(&[tw[3], tw[4], tw[5]]);
+        let speed = norm3(&[tw[0], tw[1], tw[2]]) + scale * norm3(&[tw[3], tw[4], tw[5]]);
         let gain = match self.config.feedback {
             Feedback::OpenLoop => 0.0,
             Feedback::ClosedLoop { gain } => gain,
@@ -690,12 +694,7 @@ impl<'a, A: JacobianDerivatives<N>, const N: usize> Follower<'a, A, N> {
             }
             let pose = self.arm.fk(&q_new);
             let point = self.path.sample(s_new);
-            let (ep, eo) = rotation::pose_error(
-                &point.position,
-                &point.rotation,
-                &pose.translation,
-                &pose.rotation,
-            );
+            let (ep, eo) = point_error(&point, &pose);
             let predicted = e0 * (1.0 - gain * ds_step).max(0.0);
             let allowed = c.tolerance.max(predicted + c.growth * speed * ds_step);
             if measure(&ep, &eo) <= allowed {

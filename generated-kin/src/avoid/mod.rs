@@ -22,7 +22,6 @@ pub use crate::dual;
 pub mod experiment;
 pub mod follower;
 pub mod path;
-mod rotation;
 pub mod sigma;
 pub mod strategy;
 

@@ -9,8 +9,7 @@
 //! velocity (zero: orientation held).
 
 use crate::pose::Pose;
-
-use super::rotation::{self, Mat3};
+use crate::pose_error::{Mat3, mat_mul, mat_mul_transpose, norm3, rotation_exp, rotation_log};
 
 /// One straight piece of a [`LinePath`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,7 +153,7 @@ impl LinePath {
         let mut from = start.translation;
         for (index, p) in points.iter().enumerate() {
             let d = [p[0] - from[0], p[1] - from[1], p[2] - from[2]];
-            let len = rotation::norm3(&d);
+            let len = norm3(&d);
             if !len.is_finite() {
                 return Err(PathError::BadSegment { index });
             }
@@ -223,7 +222,7 @@ impl LinePath {
         let rotation = if seg.angular_velocity == [0.0; 3] {
             r0
         } else {
-            rotation::mul(&rotation::exp(&seg.angular_velocity.map(|w| w * tau)), &r0)
+            mat_mul(&rotation_exp(&seg.angular_velocity.map(|w| w * tau)), &r0)
         };
         let (velocity, angular_velocity) = if past_end {
             ([0.0; 3], [0.0; 3])
@@ -263,8 +262,8 @@ impl LinePath {
         if let (Some((p_end, r_end)), Some(&(_, p_c, r_c))) = (next_end, self.starts.get(k + 1)) {
             if let Some(seg) = self.segments.get_mut(k + 1) {
                 let d = [p_end[0] - p_c[0], p_end[1] - p_c[1], p_end[2] - p_c[2]];
-                let len = rotation::norm3(&d);
-                let speed = rotation::norm3(&seg.velocity);
+                let len = norm3(&d);
+                let speed = norm3(&seg.velocity);
                 if speed > 0.0 && len > 0.0 {
                     seg.duration = len / speed;
                     seg.velocity = d.map(|x| x / seg.duration);
@@ -272,7 +271,7 @@ impl LinePath {
                     // Already at the end point (or no linear motion): rest, same duration.
                     seg.velocity = [0.0; 3];
                 }
-                let w = rotation::log(&rotation::mul_transpose(&r_end, &r_c));
+                let w = rotation_log(&mat_mul_transpose(&r_end, &r_c));
                 seg.angular_velocity = w.map(|x| x / seg.duration);
             }
             self.recompute_starts(k + 1);
@@ -289,7 +288,7 @@ impl LinePath {
             };
             let t = seg.duration;
             let p = core::array::from_fn(|i| p0[i] + seg.velocity[i] * t);
-            let r = rotation::mul(&rotation::exp(&seg.angular_velocity.map(|w| w * t)), &r0);
+            let r = mat_mul(&rotation_exp(&seg.angular_velocity.map(|w| w * t)), &r0);
             if let Some(slot) = self.starts.get_mut(k) {
                 *slot = (s0 + t, p, r);
             }
