@@ -42,22 +42,25 @@
 //! | build | single call | `fk_jacobian_batch` (4 lanes) | 8 lanes | `_soa` (8 lanes) | `det_jjt` single / batch |
 //! |---|---|---|---|---|---|
 //! | `-C target-cpu=native` (AVX-512, FMA) | 35.6 | 30.8 (0.87x) | 34.4 | 18.9 (0.53x) | 21.0 / 8.3 (0.40x) |
-//! | portable x86-64 (SSE2) | 62 | 63 (1.0x) | 63 | 49 (0.79x) | 36 / 23 (0.63x) |
+//! | portable x86-64 (SSE2) | 63 | 63 (1.0x) | 64 | 49 (0.78x) | 36 / 23 (0.63x) |
 //!
 //! Why not less: the single call already evaluates its 7 sines and cosines in SIMD lanes
-//! (across the joints), so a batch saves nothing on the trigonometry, about half the work; it
-//! only amortises the algebra. With the results left in lanes (`_soa`) that is the 0.53x above,
-//! the arithmetic floor of this code here (8-lane AVX-512 runs at the rate of 4-lane AVX2 on Zen
-//! 4). Writing the lanes back into one struct per configuration (54 numbers each) costs another
-//! ~12 ns per configuration in scalar stores, which is why 4 lanes beat 8 there. And an output of
-//! 432 bytes per configuration no longer fits in cache beyond a few thousand configurations.
+//! (across the joints), so in a batch the trigonometry (about half of the batch's arithmetic:
+//! 8.4 of the 16 ns per configuration with AVX-512) costs per configuration what it costs in the
+//! single call; only the algebra is amortised. With the results left in lanes (`_soa`) that is
+//! the 0.53x above, about the arithmetic floor of this code here (Zen 4 runs 8-lane AVX-512 at
+//! the rate of 4-lane AVX2). Writing the lanes back into one struct per configuration (54 numbers
+//! each, as scalar stores) costs another 10-15 ns per configuration, the more the wider the
+//! lanes. And 432 bytes of output per configuration leave the cache beyond a few thousand
+//! configurations (100,000: `fk_jacobian_batch` 46 ns, `_soa` 21 ns per configuration).
 //!
-//! Across cores: the two cores of this machine are shared with other work, so rayon rarely
-//! found the second one free; when it did, 100,000 configurations took 0.4x the one-core time.
-//! Below [`PAR_CHUNK`]` * 2` (2,048) configurations the `par_*` functions do not split; between
-//! that and about 10,000 rayon's overhead and the output's memory traffic ate most of the gain.
-//! So rayon pays for batches of tens of thousands of configurations on an otherwise idle
-//! machine.
+//! Across cores: rayon pays only with an idle core and a large batch. On this machine the two
+//! cores are shared with other work (load average 3-5 during these measurements): there the
+//! `par_*` functions ran at 1.0-1.2x the one-core time for 2,048 to 100,000 configurations; in
+//! the one run with a core free, 100,000 configurations took 0.4x and 10,000 0.6x. Below
+//! `2 * PAR_CHUNK` (2,048) configurations they do not split at all (a chunk is 30-60 us of
+//! work, far above rayon's per-task cost, so the chunk size is not what limits them).
+//! The harness pins each peer to one core (`taskset -c 1`), where rayon has one thread.
 
 use core::fmt;
 
@@ -68,9 +71,10 @@ use crate::simd::Lanes;
 
 /// The lane vector of the batch functions that write one output struct per configuration
 /// ([`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]). Measured on Zen 4 (module doc):
-/// 4 lanes are faster than 8 there, with AVX-512 and in the portable build, since writing 8-lane
-/// results back into 8 structs at once costs more than the wider arithmetic saves (Zen 4 executes
-/// 512-bit operations as two 256-bit halves). [`fk_jacobian_batch_lanes`] takes either.
+/// 4 lanes are faster than 8 with AVX-512 (30.8 against 34.4 ns per configuration) and as fast
+/// in the portable build, since writing 8-lane results back into 8 structs at once costs more
+/// than the wider arithmetic saves (Zen 4 executes 512-bit operations as two 256-bit halves).
+/// [`fk_jacobian_batch_lanes`] takes either.
 pub type BatchLanes = wide::f64x4;
 
 /// Lanes of [`BatchLanes`]: configurations per SIMD call.

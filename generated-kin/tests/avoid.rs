@@ -965,3 +965,73 @@ fn start_outside_the_joint_limits_is_an_error() {
         );
     }
 }
+
+/// `Dls::step` (Gram matrix and Cholesky only, no SVD) gives the rates of the textbook DLS step
+/// (nalgebra's SVD for `sigma_min`, then `J^T (J J^T + lambda^2 I)^-1 x`), warm-started along
+/// a random walk as in a control loop, and cold from random configurations.
+#[test]
+fn dls_step_matches_the_svd_step() {
+    use generated_kin::avoid::{Dls, DlsState};
+    use nalgebra::{SMatrix, SVector};
+    let dls = Dls::default();
+    let x = [0.01, -0.02, 0.1, 0.05, 0.0, -0.03];
+    let mut rng = Rng(0x5eed_d15);
+    let mut state = DlsState::default();
+    let mut q = [0.3, 2.8, 0.1, 2.9, 0.2, 2.0, 0.4];
+    let mut inside = 0;
+    for k in 0..3000 {
+        if k % 1000 == 0 {
+            state = DlsState::default();
+        }
+        // A random walk (warm starts) with occasional jumps (cold-ish starts).
+        for qi in q.iter_mut() {
+            *qi += if k % 97 == 0 {
+                rng.uniform(-3.0, 3.0)
+            } else {
+                rng.uniform(-0.02, 0.02)
+            };
+        }
+        if k % 500 == 0 {
+            q[3] = std::f64::consts::PI; // exactly singular: s4 = 0
+        }
+        let j = Jaco2::jacobian(&q);
+        let step = dls
+            .step(&j, &x, &mut state)
+            .expect("damped Gram is positive definite");
+        let jm = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
+        let sigma = jm.singular_values().min();
+        if let Some(s) = step.sigma_min {
+            inside += 1;
+            assert!(
+                sigma < dls.eps * (1.0 + 1e-9),
+                "step says inside, SVD says {sigma}"
+            );
+            assert!(
+                (s - sigma).abs() <= 1e-6 * dls.eps,
+                "sigma_min {s} vs SVD {sigma}"
+            );
+        } else {
+            assert!(
+                sigma >= dls.eps * (1.0 - 1e-9),
+                "step says outside, SVD says {sigma}"
+            );
+        }
+        let lambda2 = dls.damping(sigma);
+        let a = jm * jm.transpose() + SMatrix::<f64, 6, 6>::identity() * lambda2;
+        let Some(ch) = a.cholesky() else { continue };
+        let want = jm.transpose() * ch.solve(&SVector::<f64, 6>::from(x));
+        let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for c in 0..7 {
+            assert!(
+                (step.dq[c] - want[c]).abs() <= 1e-6 * scale,
+                "dq[{c}] {} vs {}",
+                step.dq[c],
+                want[c]
+            );
+        }
+    }
+    assert!(
+        inside > 100,
+        "the walk should spend time in the singular region: {inside}"
+    );
+}

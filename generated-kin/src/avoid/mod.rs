@@ -19,6 +19,7 @@
 //! `docs/avoidance.md`.
 
 pub use crate::dual;
+mod dls;
 pub mod experiment;
 pub mod follower;
 pub mod path;
@@ -26,6 +27,7 @@ pub mod sigma;
 pub mod strategy;
 
 pub use crate::dual::Dual;
+pub use dls::{DlsState, DlsStep};
 pub use experiment::{
     Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS,
     StrategyRun, Summary, experiment_path, jaco2_home, run_experiment_4_2, singular_class,

@@ -197,6 +197,60 @@ const EMPTY_SOLUTION: IkSolution<7> = IkSolution {
     branch: None,
 };
 
+/// `atan2(y, x)` for finite arguments, within about 1 ulp of `pi` of the correctly rounded
+/// value (far inside any verification tolerance; the returned solution is checked by `fk`).
+///
+/// Why not `f64::atan2`: the closed form takes five of them a branch, and the platform's
+/// (glibc's) was about a third of Algorithm 1's time. This is fdlibm's
+/// `atan` (its reduction and polynomial, error < 1 ulp) on `min(|x|, |y|) / max(|x|, |y|)`
+/// in `[0, 1]`, with the octant folded back; the reduction is written on `y` and `x`
+/// directly so that it costs a single division (`2n - d` and `n - d` are exact by Sterbenz).
+#[inline]
+fn atan2(y: f64, x: f64) -> f64 {
+    const ATAN_HALF: (f64, f64) = (4.63647609000806093515e-01, 2.26987774529616870924e-17);
+    const ATAN_ONE: (f64, f64) = (7.85398163397448278999e-01, 3.06161699786838301793e-17);
+    const AT: [f64; 11] = [
+        3.33333333333329318027e-01,
+        -1.99999999998764832476e-01,
+        1.42857142725034663711e-01,
+        -1.11111104054623557880e-01,
+        9.09088713343650656196e-02,
+        -7.69187620504482999495e-02,
+        6.66107313738753120669e-02,
+        -5.83357013379057348645e-02,
+        4.97687799461593236017e-02,
+        -3.65315727442169155270e-02,
+        1.62858201153657823623e-02,
+    ];
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (n, d) = if swap { (ax, ay) } else { (ay, ax) };
+    if !(d > 0.0) {
+        // Both zero (the signs pick 0 or pi, as `f64::atan2`), or NaN.
+        return if d == 0.0 { f64::atan2(y, x) } else { f64::NAN };
+    }
+    // r = atan(n / d) in [0, pi/4]: fdlibm's intervals [0, 7/16), [7/16, 11/16), [11/16, 1]
+    // (the last two about atan(1/2) and atan(1)).
+    let (t, base) = if n < 0.4375 * d {
+        (n / d, None)
+    } else if n < 0.6875 * d {
+        ((2.0 * n - d) / (2.0 * d + n), Some(ATAN_HALF))
+    } else {
+        ((n - d) / (n + d), Some(ATAN_ONE))
+    };
+    let z = t * t;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let r = match base {
+        None => t - t * (s1 + s2),
+        Some((hi, lo)) => hi - ((t * (s1 + s2) - lo) - t),
+    };
+    let r = if swap { FRAC_PI_2 - r } else { r };
+    let r = if x.is_sign_negative() { PI - r } else { r };
+    r.copysign(y)
+}
+
 /// `R_i^T v` for `R_i = Rz(theta_i) Rx(pi/2)`, `(s, c)` of `theta_i`.
 #[inline(always)]
 fn rt(s: f64, c: f64, v: [f64; 3]) -> [f64; 3] {
@@ -348,7 +402,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             w,
             c4,
             s4,
-            th4: s4.atan2(c4),
+            th4: atan2(s4, c4),
             elbow_reaches: c4_raw.abs() <= 1.0,
         })
     }
@@ -415,7 +469,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 } else {
                     reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
                 };
-                let th2 = s2.atan2(c2);
+                let th2 = atan2(s2, c2);
                 if prune && !self.joint_fits(1, th2) {
                     continue;
                 }
@@ -424,7 +478,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let cx = a * w[0] - u[1] * w[1];
                 let (s1, c1, th1) = if sy * sy + cx * cx > DEGENERATE * DEGENERATE {
                     let h = (sy * sy + cx * cx).sqrt();
-                    (sy / h, cx / h, sy.atan2(cx))
+                    (sy / h, cx / h, atan2(sy, cx))
                 } else {
                     let t = reference_theta.map_or(0.0, |r| r[0]);
                     let (s, c) = t.sin_cos();
@@ -448,12 +502,12 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                         (t, s, c)
                     } else {
                         let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
-                        (s.atan2(c), s, c)
+                        (atan2(s, c), s, c)
                     };
                     let s6 = sg * s6_abs;
                     let s7 = s5 * m0[0] - c5 * m0[1];
                     let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
-                    [th5, s6.atan2(c6), s7.atan2(c7)]
+                    [th5, atan2(s6, c6), atan2(s7, c7)]
                 };
                 let flip = |t: f64| if t > 0.0 { t - PI } else { t + PI };
                 let mut plus: Option<[f64; 3]> = None;
@@ -700,5 +754,38 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         }
         best.map(|(_, s)| *s)
             .ok_or(IkError::Unreachable { closest: None })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::atan2;
+
+    /// The fast `atan2` against the platform's on every octant, the octant boundaries,
+    /// fdlibm's interval ends and signed zeros.
+    #[test]
+    fn atan2_matches_std() {
+        let mut v = vec![
+            0.0, -0.0, 1.0, -1.0, 0.4375, 0.6875, 1e-300, 1e300, 3.7, -2.2,
+        ];
+        let mut seed = 0x2545f4914f6cdd1du64;
+        for _ in 0..20_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            v.push((u - 0.5) * 4.0);
+        }
+        for (i, &y) in v.iter().enumerate() {
+            for &x in v.iter().skip(i % 7).step_by(97).take(40) {
+                let (a, b) = (atan2(y, x), y.atan2(x));
+                assert!((a - b).abs() <= 4.5e-16, "atan2({y}, {x}) = {a}, std {b}");
+                assert_eq!(
+                    a.is_sign_negative(),
+                    b.is_sign_negative(),
+                    "atan2({y}, {x})"
+                );
+            }
+        }
     }
 }
