@@ -267,3 +267,32 @@ fn calibrate_the_class_threshold() {
         "sigma_min < 0.1: {inside} configurations, {flagged_inside} near a class at {DEFAULT_CLASS_THRESHOLD}"
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(64)))]
+
+    /// The paper's eq. 9: `Je = [[I, U], [0, I]] Jw` with `U = -[p_tool - w]x`, and the upper
+    /// right block of `Jw` (the wrist joints' effect on the wrist centre) is zero.
+    #[test]
+    fn end_jacobian_from_the_wrist_centre_jacobian(q in any_config::<7>()) {
+        let frames = Chain::new(&Jaco2::TABLE).frames(&q);
+        let centre = Jaco2::SINGULARITY.wrist_centre_frame.expect("wrist");
+        let w = frames.frame(centre).expect("frame").fixed_view::<3, 1>(0, 3).into_owned();
+        let p = Jaco2::fk(&q).translation;
+        let r = Vector3::new(p[0], p[1], p[2]) - w;
+        let je = Jaco2::jacobian(&q);
+        for j in 0..7 {
+            let (o, z) = frames.joint_axis(j).expect("axis");
+            let v_w = z.cross(&(w - o));
+            if j >= 4 {
+                prop_assert!(v_w.norm() < 1e-12, "J12 column {j} = {v_w}");
+            }
+            // v_tool = v_w + U w with U = -[r]x: -(r x z) = z x r.
+            let v = v_w + z.cross(&r);
+            for k in 0..3 {
+                prop_assert!((je[k][j] - v[k]).abs() < 1e-12);
+                prop_assert!((je[3 + k][j] - z[k]).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -56,7 +56,7 @@
 //! ([`angle_in_limits`]); a branch with a joint outside its limits is dropped, and every
 //! returned branch is verified by the arm's forward kinematics against the tolerance.
 
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use super::error::IkError;
 use super::options::Tolerance;
@@ -460,16 +460,22 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 }
                 let a = shoulder.value() * root;
                 // theta2 from [a, w_z] = [[ux, uz], [-uz, ux]] [c2, s2].
-                let (s2, c2) = if rho2 > DEGENERATE {
-                    let s = (u[2] * a + u[0] * w[2]) / rho2;
-                    let c = (u[0] * a - u[2] * w[2]) / rho2;
-                    // Renormalise (exact in theory; guards the clamped case).
-                    let h = (s * s + c * c).sqrt();
-                    if h > 0.0 { (s / h, c / h) } else { (0.0, 1.0) }
+                // The common factor 1 / rho^2 is dropped: the pair is normalised anyway
+                // (exact in theory; guards the clamped case), and atan2 ignores the scale.
+                let (s2, c2, th2) = if rho2 > DEGENERATE {
+                    let s = u[2] * a + u[0] * w[2];
+                    let c = u[0] * a - u[2] * w[2];
+                    let h2 = s * s + c * c;
+                    if h2 > 0.0 {
+                        let inv = 1.0 / h2.sqrt();
+                        (s * inv, c * inv, atan2(s, c))
+                    } else {
+                        (0.0, 1.0, 0.0)
+                    }
                 } else {
-                    reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
+                    let (s, c) = reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos());
+                    (s, c, atan2(s, c))
                 };
-                let th2 = atan2(s2, c2);
                 if prune && !self.joint_fits(1, th2) {
                     continue;
                 }
@@ -477,8 +483,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let sy = a * w[1] + u[1] * w[0];
                 let cx = a * w[0] - u[1] * w[1];
                 let (s1, c1, th1) = if sy * sy + cx * cx > DEGENERATE * DEGENERATE {
-                    let h = (sy * sy + cx * cx).sqrt();
-                    (sy / h, cx / h, atan2(sy, cx))
+                    let inv = 1.0 / (sy * sy + cx * cx).sqrt();
+                    (sy * inv, cx * inv, atan2(sy, cx))
                 } else {
                     let t = reference_theta.map_or(0.0, |r| r[0]);
                     let (s, c) = t.sin_cos();
@@ -501,7 +507,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                         let (s, c) = t.sin_cos();
                         (t, s, c)
                     } else {
-                        let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
+                        let k = sg / s6_abs;
+                        let (s, c) = (k * m2[1], k * m2[0]);
                         (atan2(s, c), s, c)
                     };
                     let s6 = sg * s6_abs;
@@ -557,11 +564,18 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let mut q = [0.0; 7];
         // The JACO2's limited joints (2, 4, 6) first, so that a branch outside fails fast.
         for i in [1, 3, 5, 0, 2, 4, 6] {
-            q[i] = angle_in_limits(
-                c.theta[i] - self.geom.offsets[i],
-                self.limits[i],
-                reference.map(|r| r[i]),
-            )?;
+            let x = c.theta[i] - self.geom.offsets[i];
+            let r = reference.map(|r| r[i]);
+            // The two common cases of `angle_in_limits` inline (the same values), the call
+            // for the rest: this runs for every candidate of the search.
+            q[i] = match self.limits[i] {
+                None => match r {
+                    Some(r) => r + wrap_angle(x - r),
+                    None => wrap_angle(x),
+                },
+                Some(l) if l.upper - l.lower < TAU && l.contains(x) => x,
+                lim => angle_in_limits(x, lim, r)?,
+            };
         }
         Some(q)
     }
