@@ -1047,3 +1047,55 @@ fn reproduce_writes_figures_and_summaries() {
     assert!(pngs.count() >= 20);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A 100 MB batch streamed through standard input: every line answered, and the process's
+/// resident memory stays far below the input's size (the CLI reads line by line). Long: run with
+/// `cargo test --release -p dhkin --test cli streams -- --ignored`.
+#[test]
+#[ignore = "100 MB of input; run in release"]
+fn streams_a_100_mb_input() {
+    use std::io::{BufRead, BufReader, Write};
+    use std::process::Stdio;
+    let line =
+        "0.4969051371,2.840021593,0.0000000001,0.7606186375,4.629173438,4.494529111,5.028969284\n";
+    let lines = 100_000_000 / line.len() + 1;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_dhkin"))
+        .args(["fk", "--arm", "jaco2", "--input", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("dhkin starts");
+    let pid = child.id();
+    let mut stdin = child.stdin.take().expect("stdin");
+    let writer = std::thread::spawn(move || {
+        let mut peak_kb = 0u64;
+        for k in 0..lines {
+            stdin.write_all(line.as_bytes()).expect("write");
+            if k % 100_000 == 0 {
+                let status =
+                    std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+                let rss = status
+                    .lines()
+                    .find_map(|l| l.strip_prefix("VmRSS:"))
+                    .and_then(|v| v.trim().split(' ').next()?.parse().ok());
+                peak_kb = peak_kb.max(rss.unwrap_or(0));
+            }
+        }
+        peak_kb
+    });
+    let out = BufReader::new(child.stdout.take().expect("stdout"));
+    let mut count = 0usize;
+    for l in out.lines() {
+        let l = l.expect("utf-8 output");
+        assert_eq!(l.split(',').count(), 12);
+        count += 1;
+    }
+    let peak_kb = writer.join().expect("writer");
+    assert!(child.wait().expect("exit").success());
+    assert_eq!(count, lines);
+    assert!(
+        peak_kb < 64 * 1024,
+        "resident memory reached {peak_kb} kB for a 100 MB input"
+    );
+    eprintln!("{count} lines streamed, peak resident memory {peak_kb} kB");
+}
