@@ -56,7 +56,7 @@
 //! ([`angle_in_limits`]); a branch with a joint outside its limits is dropped, and every
 //! returned branch is verified by the arm's forward kinematics against the tolerance.
 
-use core::f64::consts::{FRAC_PI_2, PI, TAU};
+use core::f64::consts::{FRAC_PI_2, PI};
 
 use super::error::IkError;
 use super::options::Tolerance;
@@ -196,60 +196,6 @@ const EMPTY_SOLUTION: IkSolution<7> = IkSolution {
     singular_steps: 0,
     branch: None,
 };
-
-/// `atan2(y, x)` for finite arguments, within about 1 ulp of `pi` of the correctly rounded
-/// value (far inside any verification tolerance; the returned solution is checked by `fk`).
-///
-/// Why not `f64::atan2`: the closed form takes five of them a branch, and the platform's
-/// (glibc's) was about a third of Algorithm 1's time. This is fdlibm's
-/// `atan` (its reduction and polynomial, error < 1 ulp) on `min(|x|, |y|) / max(|x|, |y|)`
-/// in `[0, 1]`, with the octant folded back; the reduction is written on `y` and `x`
-/// directly so that it costs a single division (`2n - d` and `n - d` are exact by Sterbenz).
-#[inline]
-fn atan2(y: f64, x: f64) -> f64 {
-    const ATAN_HALF: (f64, f64) = (4.63647609000806093515e-01, 2.26987774529616870924e-17);
-    const ATAN_ONE: (f64, f64) = (7.85398163397448278999e-01, 3.06161699786838301793e-17);
-    const AT: [f64; 11] = [
-        3.33333333333329318027e-01,
-        -1.99999999998764832476e-01,
-        1.42857142725034663711e-01,
-        -1.11111104054623557880e-01,
-        9.09088713343650656196e-02,
-        -7.69187620504482999495e-02,
-        6.66107313738753120669e-02,
-        -5.83357013379057348645e-02,
-        4.97687799461593236017e-02,
-        -3.65315727442169155270e-02,
-        1.62858201153657823623e-02,
-    ];
-    let (ax, ay) = (x.abs(), y.abs());
-    let swap = ay > ax;
-    let (n, d) = if swap { (ax, ay) } else { (ay, ax) };
-    if !(d > 0.0) {
-        // Both zero (the signs pick 0 or pi, as `f64::atan2`), or NaN.
-        return if d == 0.0 { f64::atan2(y, x) } else { f64::NAN };
-    }
-    // r = atan(n / d) in [0, pi/4]: fdlibm's intervals [0, 7/16), [7/16, 11/16), [11/16, 1]
-    // (the last two about atan(1/2) and atan(1)).
-    let (t, base) = if n < 0.4375 * d {
-        (n / d, None)
-    } else if n < 0.6875 * d {
-        ((2.0 * n - d) / (2.0 * d + n), Some(ATAN_HALF))
-    } else {
-        ((n - d) / (n + d), Some(ATAN_ONE))
-    };
-    let z = t * t;
-    let w = z * z;
-    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
-    let r = match base {
-        None => t - t * (s1 + s2),
-        Some((hi, lo)) => hi - ((t * (s1 + s2) - lo) - t),
-    };
-    let r = if swap { FRAC_PI_2 - r } else { r };
-    let r = if x.is_sign_negative() { PI - r } else { r };
-    r.copysign(y)
-}
 
 /// `R_i^T v` for `R_i = Rz(theta_i) Rx(pi/2)`, `(s, c)` of `theta_i`.
 #[inline(always)]
@@ -402,7 +348,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             w,
             c4,
             s4,
-            th4: atan2(s4, c4),
+            th4: s4.atan2(c4),
             elbow_reaches: c4_raw.abs() <= 1.0,
         })
     }
@@ -460,22 +406,16 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 }
                 let a = shoulder.value() * root;
                 // theta2 from [a, w_z] = [[ux, uz], [-uz, ux]] [c2, s2].
-                // The common factor 1 / rho^2 is dropped: the pair is normalised anyway
-                // (exact in theory; guards the clamped case), and atan2 ignores the scale.
-                let (s2, c2, th2) = if rho2 > DEGENERATE {
-                    let s = u[2] * a + u[0] * w[2];
-                    let c = u[0] * a - u[2] * w[2];
-                    let h2 = s * s + c * c;
-                    if h2 > 0.0 {
-                        let inv = 1.0 / h2.sqrt();
-                        (s * inv, c * inv, atan2(s, c))
-                    } else {
-                        (0.0, 1.0, 0.0)
-                    }
+                let (s2, c2) = if rho2 > DEGENERATE {
+                    let s = (u[2] * a + u[0] * w[2]) / rho2;
+                    let c = (u[0] * a - u[2] * w[2]) / rho2;
+                    // Renormalise (exact in theory; guards the clamped case).
+                    let h = (s * s + c * c).sqrt();
+                    if h > 0.0 { (s / h, c / h) } else { (0.0, 1.0) }
                 } else {
-                    let (s, c) = reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos());
-                    (s, c, atan2(s, c))
+                    reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
                 };
+                let th2 = s2.atan2(c2);
                 if prune && !self.joint_fits(1, th2) {
                     continue;
                 }
@@ -483,8 +423,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let sy = a * w[1] + u[1] * w[0];
                 let cx = a * w[0] - u[1] * w[1];
                 let (s1, c1, th1) = if sy * sy + cx * cx > DEGENERATE * DEGENERATE {
-                    let inv = 1.0 / (sy * sy + cx * cx).sqrt();
-                    (sy * inv, cx * inv, atan2(sy, cx))
+                    let h = (sy * sy + cx * cx).sqrt();
+                    (sy / h, cx / h, sy.atan2(cx))
                 } else {
                     let t = reference_theta.map_or(0.0, |r| r[0]);
                     let (s, c) = t.sin_cos();
@@ -507,14 +447,13 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                         let (s, c) = t.sin_cos();
                         (t, s, c)
                     } else {
-                        let k = sg / s6_abs;
-                        let (s, c) = (k * m2[1], k * m2[0]);
-                        (atan2(s, c), s, c)
+                        let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
+                        (s.atan2(c), s, c)
                     };
                     let s6 = sg * s6_abs;
                     let s7 = s5 * m0[0] - c5 * m0[1];
                     let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
-                    [th5, atan2(s6, c6), atan2(s7, c7)]
+                    [th5, s6.atan2(c6), s7.atan2(c7)]
                 };
                 let flip = |t: f64| if t > 0.0 { t - PI } else { t + PI };
                 let mut plus: Option<[f64; 3]> = None;
@@ -564,18 +503,11 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let mut q = [0.0; 7];
         // The JACO2's limited joints (2, 4, 6) first, so that a branch outside fails fast.
         for i in [1, 3, 5, 0, 2, 4, 6] {
-            let x = c.theta[i] - self.geom.offsets[i];
-            let r = reference.map(|r| r[i]);
-            // The two common cases of `angle_in_limits` inline (the same values), the call
-            // for the rest: this runs for every candidate of the search.
-            q[i] = match self.limits[i] {
-                None => match r {
-                    Some(r) => r + wrap_angle(x - r),
-                    None => wrap_angle(x),
-                },
-                Some(l) if l.upper - l.lower < TAU && l.contains(x) => x,
-                lim => angle_in_limits(x, lim, r)?,
-            };
+            q[i] = angle_in_limits(
+                c.theta[i] - self.geom.offsets[i],
+                self.limits[i],
+                reference.map(|r| r[i]),
+            )?;
         }
         Some(q)
     }
@@ -768,38 +700,5 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         }
         best.map(|(_, s)| *s)
             .ok_or(IkError::Unreachable { closest: None })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::atan2;
-
-    /// The fast `atan2` against the platform's on every octant, the octant boundaries,
-    /// fdlibm's interval ends and signed zeros.
-    #[test]
-    fn atan2_matches_std() {
-        let mut v = vec![
-            0.0, -0.0, 1.0, -1.0, 0.4375, 0.6875, 1e-300, 1e300, 3.7, -2.2,
-        ];
-        let mut seed = 0x2545f4914f6cdd1du64;
-        for _ in 0..20_000 {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
-            v.push((u - 0.5) * 4.0);
-        }
-        for (i, &y) in v.iter().enumerate() {
-            for &x in v.iter().skip(i % 7).step_by(97).take(40) {
-                let (a, b) = (atan2(y, x), y.atan2(x));
-                assert!((a - b).abs() <= 4.5e-16, "atan2({y}, {x}) = {a}, std {b}");
-                assert_eq!(
-                    a.is_sign_negative(),
-                    b.is_sign_negative(),
-                    "atan2({y}, {x})"
-                );
-            }
-        }
     }
 }
