@@ -88,7 +88,7 @@ fn cholesky(g: &[[f64; 6]; 6], shift: f64) -> Option<[[f64; 6]; 6]> {
             let s = g[i][k] + if i == k { shift } else { 0.0 }
                 - (0..k).map(|m| l[i][m] * l[k][m]).sum::<f64>();
             if i == k {
-                if !(s > 0.0) {
+                if s.is_nan() || s <= 0.0 {
                     return None;
                 }
                 l[i][i] = crate::math::sqrt(s);
@@ -115,8 +115,8 @@ fn solve(l: &[[f64; 6]; 6], b: &[f64; 6]) -> [f64; 6] {
 
 /// The smallest eigenvalue of the symmetric positive semi-definite `g`, by inverse iteration on
 /// `g + delta I` (a tiny shift so an exactly singular `g` still factors), from `u` (updated to
-/// the eigenvector). Stops when the Rayleigh quotient settles to `1e-10` relative (`sigma_min` to
-/// about `5e-11`, far below what the damping needs), at most 100
+/// the eigenvector). Stops when the Rayleigh quotient settles to `1e-8` relative (`sigma_min` to
+/// about `5e-9`, far below what the damping needs), at most 100
 /// iterations.
 fn smallest_eigenvalue(g: &[[f64; 6]; 6], u: &mut [f64; 6]) -> f64 {
     let trace: f64 = (0..6).map(|i| g[i][i]).sum();
@@ -140,7 +140,7 @@ fn smallest_eigenvalue(g: &[[f64; 6]; 6], u: &mut [f64; 6]) -> f64 {
         }
         *u = v;
         let now = rayleigh(u);
-        if (now - last).abs() <= 1e-10 * now.abs().max(trace * 1e-16) {
+        if (now - last).abs() <= 1e-8 * now.abs().max(trace * 1e-16) {
             return now;
         }
         last = now;
