@@ -975,7 +975,7 @@ fn dls_step_matches_the_svd_step() {
     use nalgebra::{SMatrix, SVector};
     let dls = Dls::default();
     let x = [0.01, -0.02, 0.1, 0.05, 0.0, -0.03];
-    let mut rng = Rng(0x5eed_d15);
+    let mut rng = Rng(0x05ee_dd15);
     let mut state = DlsState::default();
     let mut q = [0.3, 2.8, 0.1, 2.9, 0.2, 2.0, 0.4];
     let mut inside = 0;
