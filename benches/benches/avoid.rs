@@ -7,6 +7,10 @@
 //! singular region).
 //!
 //!     cargo bench -p benches --bench avoid
+#![allow(
+    clippy::expect_used,
+    reason = "a benchmark without its inputs has nothing to measure"
+)]
 
 use std::hint::black_box;
 use std::time::{Duration, SystemTime};
