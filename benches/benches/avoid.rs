@@ -13,9 +13,8 @@
 )]
 
 use std::hint::black_box;
-use std::time::{Duration, SystemTime};
 
-use benches::{N, criterion_home};
+use benches::N;
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use generated_kin::avoid::{Dls, DlsState, Experiment42Config, run_experiment_4_2};
@@ -99,29 +98,12 @@ fn bench_dls_step(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_millis(2500))
-        .sample_size(50)
-}
-
 criterion_group! {
     name = avoid;
-    config = config();
+    config = benches::criterion_config(50);
     targets = bench_dls_step
 }
 
 fn main() {
-    let start = SystemTime::now() - Duration::from_secs(1);
-    avoid();
-    let criterion = Criterion::default().configure_from_args();
-    criterion.final_summary();
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
-        println!(
-            "{}",
-            benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, INPUTS, start)
-        );
-    }
+    benches::run_and_report(avoid, &GROUPS, &FUNCTIONS, INPUTS);
 }

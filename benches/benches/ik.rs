@@ -20,9 +20,9 @@
 
 use std::f64::consts::PI;
 use std::hint::black_box;
-use std::time::{Duration, Instant, SystemTime};
+use std::time::Instant;
 
-use benches::{N, N_INPUTS, SEED, XorShift, criterion_home};
+use benches::{N, N_INPUTS, SEED, XorShift};
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use generated_kin::ik::{
@@ -226,29 +226,12 @@ fn bench_ik(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_millis(2500))
-        .sample_size(20)
-}
-
 criterion_group! {
     name = ik;
-    config = config();
+    config = benches::criterion_config(20);
     targets = bench_ik
 }
 
 fn main() {
-    let start = SystemTime::now() - Duration::from_secs(1);
-    ik();
-    let criterion = Criterion::default().configure_from_args();
-    criterion.final_summary();
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
-        println!(
-            "{}",
-            benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start)
-        );
-    }
+    benches::run_and_report(ik, &GROUPS, &FUNCTIONS, N_INPUTS);
 }

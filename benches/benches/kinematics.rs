@@ -10,9 +10,8 @@
 
 use std::hint::black_box;
 use std::sync::OnceLock;
-use std::time::{Duration, SystemTime};
 
-use benches::{KChain, N, N_INPUTS, check_jaco2_agreement, criterion_home, jaco2_inputs};
+use benches::{KChain, N, N_INPUTS, check_jaco2_agreement, jaco2_inputs};
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use generated_kin::{Chain, Kinematics};
@@ -133,31 +132,12 @@ fn bench_fk_jacobian(c: &mut Criterion) {
     g.finish();
 }
 
-/// Modest times: two shared, noisy cores, and the whole suite should stay well under 2 min.
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_millis(2500))
-        .sample_size(50)
-}
-
 criterion_group! {
     name = kinematics;
-    config = config();
+    config = benches::criterion_config(50);
     targets = bench_fk, bench_jacobian, bench_fk_jacobian
 }
 
 fn main() {
-    // Estimates older than this are from another run and are not used for the ratios.
-    let start = SystemTime::now() - Duration::from_secs(1);
-    kinematics();
-    let criterion = Criterion::default().configure_from_args();
-    criterion.final_summary();
-    let args: Vec<String> = std::env::args().collect();
-    let benchmarking =
-        args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test");
-    if benchmarking {
-        let table = benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start);
-        println!("{table}");
-    }
+    benches::run_and_report(kinematics, &GROUPS, &FUNCTIONS, N_INPUTS);
 }

@@ -4,9 +4,8 @@
 //!     cargo bench -p benches --bench singularity
 
 use std::hint::black_box;
-use std::time::{Duration, SystemTime};
 
-use benches::{N, N_INPUTS, criterion_home, jaco2_inputs};
+use benches::{N, N_INPUTS, jaco2_inputs};
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use nalgebra::SMatrix;
@@ -51,29 +50,12 @@ fn bench_singularity(c: &mut Criterion) {
     g.finish();
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_millis(2500))
-        .sample_size(50)
-}
-
 criterion_group! {
     name = singularity;
-    config = config();
+    config = benches::criterion_config(50);
     targets = bench_singularity
 }
 
 fn main() {
-    let start = SystemTime::now() - Duration::from_secs(1);
-    singularity();
-    let criterion = Criterion::default().configure_from_args();
-    criterion.final_summary();
-    let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test") {
-        println!(
-            "{}",
-            benches::ratio_table(&criterion_home(), &GROUPS, &FUNCTIONS, N_INPUTS, start)
-        );
-    }
+    benches::run_and_report(singularity, &GROUPS, &FUNCTIONS, N_INPUTS);
 }

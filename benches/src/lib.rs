@@ -535,6 +535,41 @@ pub fn ratio_table(
     s
 }
 
+/// Criterion settings for two shared, noisy cores: one second of warm-up, 2.5 s of
+/// measurement, `samples` samples, so every bench file stays well under a minute or two.
+pub fn criterion_config(samples: usize) -> criterion::Criterion {
+    criterion::Criterion::default()
+        .warm_up_time(std::time::Duration::from_secs(1))
+        .measurement_time(std::time::Duration::from_millis(2500))
+        .sample_size(samples)
+}
+
+/// The `main` of a bench file: runs its criterion `groups`, prints criterion's summary, then the
+/// ratios of this run's measurements (the first function of `functions` is the reference), unless
+/// criterion was only listing or testing the benchmarks. `elements` is the number of inputs per
+/// iteration.
+pub fn run_and_report(
+    groups: impl FnOnce(),
+    group_names: &[&str],
+    functions: &[&str],
+    elements: usize,
+) {
+    // Estimates older than this are from another run and are not used for the ratios.
+    let start = SystemTime::now() - std::time::Duration::from_secs(1);
+    groups();
+    let criterion = criterion::Criterion::default().configure_from_args();
+    criterion.final_summary();
+    let args: Vec<String> = std::env::args().collect();
+    let benchmarking =
+        args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test");
+    if benchmarking {
+        println!(
+            "{}",
+            ratio_table(&criterion_home(), group_names, functions, elements, start)
+        );
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
