@@ -489,6 +489,18 @@ mod par {
 
     use super::*;
 
+    /// Runs `f` on matching chunks of `qs` and `out` as rayon tasks (on the whole of both
+    /// below two chunks, where splitting does not pay).
+    fn in_chunks<Q: Sync, O: Send>(qs: &[Q], out: &mut [O], f: impl Fn(&[Q], &mut [O]) + Sync) {
+        if qs.len() < 2 * PAR_CHUNK {
+            f(qs, out);
+        } else {
+            qs.par_chunks(PAR_CHUNK)
+                .zip(out.par_chunks_mut(PAR_CHUNK))
+                .for_each(|(q, o)| f(q, o));
+        }
+    }
+
     /// [`fk_batch`] on all cores: chunks of [`PAR_CHUNK`] configurations as rayon tasks.
     ///
     /// # Errors
@@ -498,13 +510,7 @@ mod par {
         out: &mut [Pose<f64>],
     ) -> Result<(), BatchError> {
         check("out", qs.len(), out.len())?;
-        if qs.len() < 2 * PAR_CHUNK {
-            fk_lanes::<A, BatchLanes, N, LANES>(qs, out);
-        } else {
-            qs.par_chunks(PAR_CHUNK)
-                .zip(out.par_chunks_mut(PAR_CHUNK))
-                .for_each(|(q, o)| fk_lanes::<A, BatchLanes, N, LANES>(q, o));
-        }
+        in_chunks(qs, out, |q, o| fk_lanes::<A, BatchLanes, N, LANES>(q, o));
         Ok(())
     }
 
@@ -517,13 +523,9 @@ mod par {
         out: &mut [Jacobian<f64, N>],
     ) -> Result<(), BatchError> {
         check("out", qs.len(), out.len())?;
-        if qs.len() < 2 * PAR_CHUNK {
-            jacobian_lanes::<A, BatchLanes, N, LANES>(qs, out);
-        } else {
-            qs.par_chunks(PAR_CHUNK)
-                .zip(out.par_chunks_mut(PAR_CHUNK))
-                .for_each(|(q, o)| jacobian_lanes::<A, BatchLanes, N, LANES>(q, o));
-        }
+        in_chunks(qs, out, |q, o| {
+            jacobian_lanes::<A, BatchLanes, N, LANES>(q, o)
+        });
         Ok(())
     }
 
@@ -559,13 +561,9 @@ mod par {
         out: &mut [f64],
     ) -> Result<(), BatchError> {
         check("out", qs.len(), out.len())?;
-        if qs.len() < 2 * PAR_CHUNK {
-            det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(qs, out);
-        } else {
-            qs.par_chunks(PAR_CHUNK)
-                .zip(out.par_chunks_mut(PAR_CHUNK))
-                .for_each(|(q, o)| det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(q, o));
-        }
+        in_chunks(qs, out, |q, o| {
+            det_jjt_lanes::<A, SoaLanes, N, SOA_LANES>(q, o)
+        });
         Ok(())
     }
 }
