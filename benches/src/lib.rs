@@ -271,6 +271,30 @@ impl fmt::Display for Agreement {
     }
 }
 
+/// Checks `pairs` of `(what, difference, slot)` against `tol`, and records each difference in
+/// `worst[slot]` (`None`: checked, not recorded).
+fn record(
+    pairs: &[(&str, f64, Option<usize>)],
+    against: &str,
+    tol: f64,
+    input: usize,
+    q: &[f64; N],
+    mut worst: [&mut f64; 2],
+) -> Result<(), String> {
+    for &(what, d, slot) in pairs {
+        if d > tol {
+            return Err(format!(
+                "JACO2 baseline disagrees: {what} differs from generated {against} by {d:.3e} \
+                 (tol {tol:.0e}) at input {input}, q = {q:?}"
+            ));
+        }
+        if let Some(w) = slot.and_then(|k| worst.get_mut(k)) {
+            **w = w.max(d);
+        }
+    }
+    Ok(())
+}
+
 /// Checks that the generated JACO2 (`fk`, `jacobian`, `fk_jacobian`), the generic chain and the
 /// `k` chain agree on every input: poses to [`FK_TOL`], Jacobians to [`JAC_TOL`]. The `k`
 /// Jacobian is the world-frame geometric Jacobian of the end node's origin, rows `[v; w]`, the
@@ -309,19 +333,6 @@ pub fn check_jaco2_agreement(
             ("k_crate fk", pose_diff(&k_fk, &g_pose), Some(1)),
             ("k_crate fk_jacobian", pose_diff(&kb_pose, &g_pose), Some(1)),
         ];
-        for (what, d, slot) in fk_pairs {
-            if d > FK_TOL {
-                return Err(format!(
-                    "JACO2 baseline disagrees: {what} differs from generated fk by {d:.3e} \
-                     (tol {FK_TOL:.0e}) at input {i}, q = {q:?}"
-                ));
-            }
-            match slot {
-                Some(0) => a.fk_chain = a.fk_chain.max(d),
-                Some(_) => a.fk_k = a.fk_k.max(d),
-                None => {}
-            }
-        }
         let jac_pairs = [
             (
                 "generated fk_jacobian vs generated jacobian",
@@ -345,19 +356,10 @@ pub fn check_jaco2_agreement(
                 Some(1),
             ),
         ];
-        for (what, d, slot) in jac_pairs {
-            if d > JAC_TOL {
-                return Err(format!(
-                    "JACO2 baseline disagrees: {what} differs from generated jacobian by {d:.3e} \
-                     (tol {JAC_TOL:.0e}) at input {i}, q = {q:?}"
-                ));
-            }
-            match slot {
-                Some(0) => a.jac_chain = a.jac_chain.max(d),
-                Some(_) => a.jac_k = a.jac_k.max(d),
-                None => {}
-            }
-        }
+        let (fk_chain, fk_k) = (&mut a.fk_chain, &mut a.fk_k);
+        record(&fk_pairs, "fk", FK_TOL, i, q, [fk_chain, fk_k])?;
+        let (jac_chain, jac_k) = (&mut a.jac_chain, &mut a.jac_k);
+        record(&jac_pairs, "jacobian", JAC_TOL, i, q, [jac_chain, jac_k])?;
     }
     Ok(a)
 }

@@ -59,6 +59,21 @@ pub struct WristReport {
     pub full_minors: Vec<MinorEntry>,
 }
 
+impl WristReport {
+    /// Every minor of `J11` identically zero: the position block is rank-deficient everywhere.
+    pub fn position_structurally_singular(&self) -> bool {
+        self.minors.iter().all(|m| m.identically_zero.is_some())
+    }
+
+    /// Every maximal minor of `Jw` identically zero: the end Jacobian is rank-deficient in
+    /// every configuration.
+    pub fn structurally_singular(&self) -> bool {
+        self.full_minors
+            .iter()
+            .all(|m| m.identically_zero.is_some())
+    }
+}
+
 /// One irreducible factor.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FactorEntry {
@@ -510,7 +525,12 @@ impl fmt::Display for Report {
             f,
             "Position singularities (J11 loses rank: every minor of J11 zero; Table 3):"
         )?;
-        if self.position_conditions.is_empty() {
+        if w.position_structurally_singular() {
+            writeln!(
+                f,
+                "  every configuration: all minors of J11 are identically zero"
+            )?;
+        } else if self.position_conditions.is_empty() {
             writeln!(f, "  none")?;
         }
         for c in &self.position_conditions {
@@ -521,7 +541,12 @@ impl fmt::Display for Report {
             f,
             "Singular conditions (the end Jacobian loses rank: every maximal minor of Jw zero; Table 4):"
         )?;
-        if self.conditions.is_empty() {
+        if w.structurally_singular() {
+            writeln!(
+                f,
+                "  every configuration: all maximal minors of Jw are identically zero (the arm is\n  structurally singular)"
+            )?;
+        } else if self.conditions.is_empty() {
             writeln!(f, "  none")?;
         }
         for c in &self.conditions {

@@ -95,6 +95,7 @@ pub fn to_json(r: &Report) -> Value {
         "convention": r.convention,
         "analysed": r.analysed,
         "spherical_wrist": w.is_some(),
+        "structurally_singular": w.is_some_and(|w| w.structurally_singular()),
         "wrist_centre_frame": w.map(|w| w.centre_frame),
         "frame": w.map(|w| w.frame),
         "factors": factors,

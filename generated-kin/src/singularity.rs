@@ -71,6 +71,10 @@ pub struct SingularityInfo {
     /// Whether the last three axes meet in one point (a spherical wrist); without one, only
     /// `det(J J^T)` is derived.
     pub spherical_wrist: bool,
+    /// Whether every maximal minor of the wrist-centre Jacobian is identically zero (decided on
+    /// the exact polynomials, for wrist arms): the end Jacobian is rank-deficient in every
+    /// configuration, so no condition is needed to name it (a degenerate table).
+    pub structurally_singular: bool,
     /// The frame whose origin is the wrist centre, for wrist arms.
     pub wrist_centre_frame: Option<usize>,
     /// The distinct factors of the minors and determinants.

@@ -67,13 +67,19 @@ proptest! {
 }
 
 #[test]
-fn degenerate_arms_get_no_wrist_predicates() {
-    // AllZero: every axis meets at the origin, but axes 5 and 6 of the last three coincide
-    // in direction often enough that det(J22) is not a useful predicate; whatever the analysis
-    // decides, it must be consistent with det(J J^T) = 0 everywhere.
-    let info = &AllZero::SINGULARITY;
-    if info.spherical_wrist {
-        assert!(info.conditions.iter().all(|c| !c.factors.is_empty()));
-    }
-    assert_eq!(RepeatedAxis::DOF, 6);
+fn the_analysis_says_the_zero_length_arm_is_singular_everywhere() {
+    // Every axis passes through the origin, which is therefore a wrist centre; every maximal
+    // minor of the wrist-centre Jacobian is identically zero, and the analysis says so instead
+    // of listing conditions.
+    let (zero, jaco2) = std::hint::black_box((
+        &AllZero::SINGULARITY,
+        &generated_kin::arms::Jaco2::SINGULARITY,
+    ));
+    assert!(zero.spherical_wrist);
+    assert!(zero.structurally_singular);
+    assert!(zero.conditions.is_empty());
+    assert!(
+        !jaco2.structurally_singular,
+        "a real arm is singular only on its conditions"
+    );
 }

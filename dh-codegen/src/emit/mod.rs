@@ -246,6 +246,7 @@ fn singularity_info(analysis: Option<&Analysis>) -> TokenStream {
         return quote! {
             ::generated_kin::SingularityInfo {
                 spherical_wrist: false,
+                structurally_singular: false,
                 wrist_centre_frame: ::core::option::Option::None,
                 factors: &[],
                 minors: &[],
@@ -278,10 +279,12 @@ fn singularity_info(analysis: Option<&Analysis>) -> TokenStream {
         }
     });
     let centre = Literal::usize_unsuffixed(w.centre_frame);
+    let structural = w.structurally_singular();
     let det_j22 = a.factored_text(&w.det_j22);
     quote! {
         ::generated_kin::SingularityInfo {
             spherical_wrist: true,
+            structurally_singular: #structural,
             wrist_centre_frame: ::core::option::Option::Some(#centre),
             factors: &[#(#factors),*],
             minors: &[#(#minors),*],

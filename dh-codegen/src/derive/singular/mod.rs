@@ -80,6 +80,20 @@ pub struct Wrist {
     pub full_minors: Vec<Minor>,
 }
 
+impl Wrist {
+    /// Whether every minor of `J11` is identically zero: the wrist centre cannot move in
+    /// three directions in any configuration.
+    pub fn position_structurally_singular(&self) -> bool {
+        self.minors.iter().all(|m| m.value.constant.is_zero())
+    }
+
+    /// Whether every maximal minor of `Jw` is identically zero: the end Jacobian is
+    /// rank-deficient in every configuration (a degenerate table, e.g. all lengths zero).
+    pub fn structurally_singular(&self) -> bool {
+        self.full_minors.iter().all(|m| m.value.constant.is_zero())
+    }
+}
+
 /// Everything the singularity analysis derives for one table.
 #[derive(Debug, Clone)]
 pub struct Analysis {
