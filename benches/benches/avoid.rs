@@ -1,8 +1,8 @@
 //! One damped-least-squares control step of the JACO2 (the paper's eq. 22-23): kinematics,
 //! `sigma_min`, the variable damping and the damped solve `dq = J^T (J J^T + lambda^2 I)^-1 x'`.
-//! The generated kinematics with `Dls::step` (no SVD: a Cholesky test decides whether
-//! `sigma_min < eps`, warm-started inverse iteration gives it inside) against the same step with
-//! the generic chain and nalgebra's SVD and Cholesky. The inputs are the 1,501 configurations of
+//! The generated kinematics with `Dls::step` (no SVD: the trace of `(J J^T)^-1` decides whether
+//! `sigma_min < eps`, warm-started power iteration on that inverse gives it inside) against the
+//! same step with the generic chain and nalgebra's SVD and Cholesky. The inputs are the 1,501 configurations of
 //! experiment 4.2's `dls` run, in order, as a controller meets them (45% of them in the
 //! singular region).
 //!

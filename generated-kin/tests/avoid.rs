@@ -1000,12 +1000,12 @@ fn dls_step_matches_the_svd_step() {
             .expect("damped Gram is positive definite");
         let jm = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
         let sigma = jm.singular_values().min();
+        // `sigma_min` is computed inside the region and near its edge; where it is not, the
+        // step must have proved it outside.
         if let Some(s) = step.sigma_min {
-            inside += 1;
-            assert!(
-                sigma < dls.eps * (1.0 + 1e-9),
-                "step says inside, SVD says {sigma}"
-            );
+            if sigma < dls.eps {
+                inside += 1;
+            }
             assert!(
                 (s - sigma).abs() <= 1e-6 * dls.eps,
                 "sigma_min {s} vs SVD {sigma}"
@@ -1017,6 +1017,11 @@ fn dls_step_matches_the_svd_step() {
             );
         }
         let lambda2 = dls.damping(sigma);
+        assert!(
+            (step.damping - lambda2).abs() <= 1e-6 * dls.lambda_max_sq,
+            "damping {} vs {lambda2} from the SVD",
+            step.damping
+        );
         let a = jm * jm.transpose() + SMatrix::<f64, 6, 6>::identity() * lambda2;
         let Some(ch) = a.cholesky() else { continue };
         let want = jm.transpose() * ch.solve(&SVector::<f64, 6>::from(x));

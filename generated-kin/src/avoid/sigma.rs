@@ -477,7 +477,7 @@ fn norm2(x: &[f64; 6]) -> f64 {
 
 /// Scales `x` to unit length; `false` (and `x` untouched) if its norm is zero or not finite.
 #[inline]
-fn normalize(x: &mut [f64; 6]) -> bool {
+pub(super) fn normalize(x: &mut [f64; 6]) -> bool {
     let n = norm2(x).sqrt();
     if !(n > 0.0) || !n.is_finite() {
         return false;
