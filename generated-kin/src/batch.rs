@@ -17,11 +17,12 @@
 //! ```
 //!
 //! - [`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]: one output struct per
-//!   configuration. [`LANES`] configurations at a time are transposed into structure-of-arrays
-//!   lane vectors (`[f64x4; N]`: lane `k` of joint `j` is `qs[i + k][j]`), the arm's straight-line
-//!   code runs once on them through the [`Scalar`] impl of [`crate::simd`], and the lanes of the
-//!   results are written back into the output structs. The last `len % LANES` configurations
-//!   take the single `f64` call.
+//!   configuration. [`LANES`] configurations at a time (8 with AVX-512, else 4) are transposed
+//!   into structure-of-arrays lane vectors (`[V; N]`: lane `k` of joint `j` is `qs[i + k][j]`),
+//!   the arm's straight-line code runs once on them through the [`Scalar`] impl of
+//!   [`crate::simd`], and the lanes of the results are written back into the output structs
+//!   ([`Lanes::scatter`]: in-register 8x8 transposes with AVX-512, lane by lane otherwise). The
+//!   last `len % LANES` configurations take the single `f64` call.
 //! - [`fk_jacobian_batch_soa`]: the results left in structure-of-arrays blocks
 //!   ([`FkJacobianLanes`], 8 lanes), for consumers that can read lanes: no transposition back.
 //! - [`det_jjt_batch`]: `det(J J^T)`, the cheapest of the derived singularity predicates (the
@@ -36,23 +37,37 @@
 //!
 //! # Measured (JACO2 `fk_jacobian`, 10,000 configurations, 2-core Zen 4, ns per configuration)
 //!
-//! `cargo test --release -p generated-kin --test batch -- --ignored --nocapture` (the quietest
-//! of several runs on the shared machine; medians, within 2 % of the fastest repetition):
+//! `cargo test --release -p generated-kin --test batch -- --ignored --nocapture` (medians of
+//! 31 repetitions, four runs agreeing to 0.2 ns; load average 2-3.5 from other work on the
+//! shared machine, which shows as whole runs about 1.3x slower, not as spread within a run):
 //!
-//! | build | single call | `fk_jacobian_batch` (4 lanes) | 8 lanes | `_soa` (8 lanes) | `det_jjt` single / batch |
-//! |---|---|---|---|---|---|
-//! | `-C target-cpu=native` (AVX-512, FMA) | 35.6 | 30.8 (0.87x) | 34.4 | 18.9 (0.53x) | 21.0 / 8.3 (0.40x) |
-//! | portable x86-64 (SSE2) | 63 | 63 (1.0x) | 64 | 49 (0.78x) | 36 / 23 (0.63x) |
+//! | build | single call | `fk_jacobian_batch` | 4 lanes | 8 lanes | `_soa` (8 lanes) | `det_jjt` single / batch |
+//! |---|---|---|---|---|---|---|
+//! | `-C target-cpu=native` (AVX-512, FMA) | 35.5 | 24.0 (0.68x, 8 lanes) | 24.8 | 24.0 | 16.9 (0.48x) | 20.8 / 7.7 (0.37x) |
+//! | portable x86-64 (SSE2) | 63 | 58 (0.92x, 4 lanes) | 58 | 57 | 48 (0.77x) | 34.5 / 22.6 (0.66x) |
 //!
-//! Why not less: the single call already evaluates its 7 sines and cosines in SIMD lanes
-//! (across the joints), so in a batch the trigonometry (about half of the batch's arithmetic:
-//! 8.4 of the 16 ns per configuration with AVX-512) costs per configuration what it costs in the
-//! single call; only the algebra is amortised. With the results left in lanes (`_soa`) that is
-//! the 0.53x above, about the arithmetic floor of this code here (Zen 4 runs 8-lane AVX-512 at
-//! the rate of 4-lane AVX2). Writing the lanes back into one struct per configuration (54 numbers
-//! each, as scalar stores) costs another 10-15 ns per configuration, the more the wider the
-//! lanes. And 432 bytes of output per configuration leave the cache beyond a few thousand
-//! configurations (100,000: `fk_jacobian_batch` 46 ns, `_soa` 21 ns per configuration).
+//! (Before this version, same machine and test: native 35.6 / 30.4 (4 lanes) / 34.6 (8) / 18.8
+//! / 21.0 and 8.3; portable 63 / 63 / 64 / 49 / 36 and 23.)
+//!
+//! Why not 1/3 of the single call: the batch is bound by the floating-point multiplier. Zen 4
+//! runs one 8-lane multiply or FMA per cycle (measured: 0.275 ns each with twelve independent
+//! chains, at 3.6 GHz), and a block of 8 configurations needs about 270 of them: 7 sin/cos
+//! kernels of 23-24 each (the reduction's 5, the two degree-5 polynomials in `r^2`, the
+//! correction terms; see [`crate::trig`]) and 102 in the algebra (47 `mul_add`, 55 products).
+//! That is 9.3 ns per configuration at full occupancy, against a target of 11.8; measured, the
+//! trig kernel alone runs at 9.8 ns per 8-lane vector (about 36 cycles for 23 multiplies; 27
+//! cycles even with the range check, the quadrant logic and the `lo` correction removed), the
+//! algebra alone at 7.0 ns per configuration, and `_soa` at 16.9 ns is the sum of the two. The
+//! adds, logic and shuffles run beside the multiplies (a mixed FMA + add + XOR loop sustains
+//! all three per cycle), so only fewer multiplies or better occupancy would help. What helped:
+//! writing the 7 kernels as interleaved chains (`trig::sin_cos_f64x8_array`; the compiler kept
+//! one kernel in a loop before), and for the output structs, 8x8 transposes in AVX-512
+//! registers instead of 54 scalar stores per configuration (8 lanes went from 34.6 to 24.0).
+//! Tried and not better: the trig out of line or in pairs of kernels, the sin/cos of each joint
+//! computed just before its first use, two passes (all trig of 16 blocks, then all algebra);
+//! all within 5 % of each other. Spills do not decide it: the interleaved version has the most
+//! (130 stack stores per block) and is the fastest. With the results out of cache the write-back
+//! costs more (100,000 configurations: `fk_jacobian_batch` 31.7 ns per configuration, was 45).
 //!
 //! Across cores: rayon pays only with an idle core and a large batch. On this machine the two
 //! cores are shared with other work (load average 3-5 during these measurements): there the
@@ -70,15 +85,26 @@ use crate::scalar::Scalar;
 use crate::simd::Lanes;
 
 /// The lane vector of the batch functions that write one output struct per configuration
-/// ([`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]). Measured on Zen 4 (module doc):
-/// 4 lanes are faster than 8 with AVX-512 (30.8 against 34.4 ns per configuration) and as fast
-/// in the portable build, since writing 8-lane results back into 8 structs at once costs more
-/// than the wider arithmetic saves (Zen 4 executes 512-bit operations as two 256-bit halves).
+/// ([`fk_batch`], [`jacobian_batch`], [`fk_jacobian_batch`]): [`wide::f64x4`], or
+/// [`wide::f64x8`] with AVX-512, where the results go back through in-register 8x8 transposes
+/// ([`Lanes::scatter`]). Measured on Zen 4 (module doc): with AVX-512, 8 lanes 24.0 against 4
+/// lanes 24.8 ns per configuration (8 lanes were 34.6 with scalar stores); in the portable build
+/// 4 and 8 lanes are within noise, and 4 keep the code smaller.
 /// [`fk_jacobian_batch_lanes`] takes either.
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 pub type BatchLanes = wide::f64x4;
 
+/// See the other definition (for targets without AVX-512).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub type BatchLanes = wide::f64x8;
+
 /// Lanes of [`BatchLanes`]: configurations per SIMD call.
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx512f")))]
 pub const LANES: usize = 4;
+
+/// Lanes of [`BatchLanes`]: configurations per SIMD call.
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+pub const LANES: usize = 8;
 
 /// The lane vector where nothing but a scalar is transposed back ([`fk_jacobian_batch_soa`]'s
 /// [`FkJacobianLanes`], [`det_jjt_batch`]): the widest, [`wide::f64x8`], is the fastest there
@@ -101,7 +127,7 @@ pub enum BatchError {
         /// Which output (`"out"`, `"poses"`, `"jacobians"`, `"blocks"`).
         output: &'static str,
         /// The length it must have: the number of configurations (for `"blocks"`, of blocks
-        /// of [`LANES`] configurations).
+        /// of [`SOA_LANES`] configurations).
         expected: usize,
         /// Its length.
         len: usize,
@@ -147,24 +173,21 @@ fn gather<V: Lanes<L>, const N: usize, const L: usize>(qs: &[[f64; N]; L]) -> [V
     core::array::from_fn(|j| V::from_lanes(core::array::from_fn(|k| qs[k][j])))
 }
 
-// Element by element: each lane vector is stored once, its lanes written to the `L` outputs.
-// (Measured against building each output struct from the lanes, and against 4x4 transposes in
-// registers: this is the fastest of the three, and the compiler keeps it to plain loads and
-// stores.)
+// Through `Lanes::scatter`, on the flattened arrays of each output (rotation 9, translation 3,
+// Jacobian 6 N): element by element for `f64x4` (each lane vector stored once, its lanes
+// written to the `L` outputs; measured against building each output struct from the lanes, and
+// against 4x4 transposes in registers, this was the fastest of the three), 8x8 transposes in
+// registers for `f64x8` with AVX-512.
 #[inline(always)]
 fn scatter_pose<V: Lanes<L>, const L: usize>(p: &Pose<V>, out: &mut [Pose<f64>; L]) {
-    for a in 0..3 {
-        for b in 0..3 {
-            let v = p.rotation[a][b].to_lanes();
-            for (o, x) in out.iter_mut().zip(v) {
-                o.rotation[a][b] = x;
-            }
-        }
-        let v = p.translation[a].to_lanes();
-        for (o, x) in out.iter_mut().zip(v) {
-            o.translation[a] = x;
-        }
-    }
+    V::scatter(
+        p.rotation.as_flattened(),
+        out.each_mut().map(|o| o.rotation.as_flattened_mut()),
+    );
+    V::scatter(
+        &p.translation,
+        out.each_mut().map(|o| &mut o.translation[..]),
+    );
 }
 
 #[inline(always)]
@@ -172,14 +195,10 @@ fn scatter_jacobian<V: Lanes<L>, const N: usize, const L: usize>(
     j: &Jacobian<V, N>,
     out: &mut [Jacobian<f64, N>; L],
 ) {
-    for r in 0..6 {
-        for c in 0..N {
-            let v = j[r][c].to_lanes();
-            for (o, x) in out.iter_mut().zip(v) {
-                o[r][c] = x;
-            }
-        }
-    }
+    V::scatter(
+        j.as_flattened(),
+        out.each_mut().map(|o| o.as_flattened_mut()),
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -13,8 +13,15 @@
 //! So the batched results ([`crate::batch`]) are bitwise those of the single `f64` call on this
 //! target (tests/batch.rs checks them to `1e-14` and reports how many differ at all).
 //!
-//! [`Scalar::sin_cos_array`] keeps its per-element default: for an array of lane vectors (one
-//! per joint) each element is one full SIMD kernel call, which is what batching wants.
+//! [`Scalar::sin_cos_array`] (one lane vector per joint) is, with AVX-512, the interleaved
+//! [`trig::sin_cos_f64x8_array`] / [`trig::sin_cos_f64x4_array`] (bitwise the per-vector kernel;
+//! faster with 32 vector registers), and elsewhere the per-element default: with 16 registers
+//! the interleaved form spilled so much that the portable 8-lane batch went from 49 to 65 ns per
+//! configuration.
+//!
+//! [`Lanes::scatter`] writes lane vectors back to one array per configuration: lane by lane by
+//! default, through in-register 8x8 transposes for [`f64x8`] with AVX-512 (via `safe_arch`'s
+//! safe wrappers of the shuffle intrinsics).
 
 use wide::{f64x4, f64x8};
 
@@ -27,10 +34,83 @@ pub trait Lanes<const L: usize>: Scalar {
     fn from_lanes(lanes: [f64; L]) -> Self;
     /// The lanes, lane `k` at index `k`.
     fn to_lanes(self) -> [f64; L];
+
+    /// Writes lane `k` of `rows[e]` to `outs[k][e]` for every `e < rows.len()` and `k < L`
+    /// (structure of arrays back to one array per configuration).
+    ///
+    /// # Panics
+    /// If an `outs[k]` is shorter than `rows`.
+    #[inline(always)]
+    fn scatter(rows: &[Self], outs: [&mut [f64]; L]) {
+        let mut outs = outs;
+        for (e, r) in rows.iter().enumerate() {
+            for (o, x) in outs.iter_mut().zip(r.to_lanes()) {
+                o[e] = x;
+            }
+        }
+    }
+}
+
+/// 8x8 transposes in AVX-512 registers, for [`Lanes::scatter`] of [`f64x8`]: three rounds of
+/// eight two-register shuffles turn 8 rows of 8 lanes into 8 columns, each then stored as one
+/// run of consecutive `f64` (against 64 scalar stores; measured in `crate::batch`).
+#[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+mod transpose {
+    use safe_arch::{
+        cast_to_m512d_from_m512i, cast_to_m512i_from_m512d, m512d, m512i,
+        shuffle_abv_i64_all_m512i, shuffle_m512d,
+    };
+    use wide::f64x8;
+
+    /// `out[k]` lane `e` = `r[e]` lane `k`.
+    #[inline(always)]
+    pub(super) fn t8(r: [f64x8; 8]) -> [[f64; 8]; 8] {
+        let r = r.map(|v| m512d::from(v.to_array()));
+        // Round 1, within 128-bit blocks: t[2p] = (r[2p][0], r[2p+1][0], r[2p][2], ..),
+        // t[2p+1] = (r[2p][1], r[2p+1][1], ..).
+        let t: [m512i; 8] = core::array::from_fn(|i| {
+            let (a, b) = (r[i & !1], r[i | 1]);
+            cast_to_m512i_from_m512d(if i % 2 == 0 {
+                shuffle_m512d::<0x00>(a, b)
+            } else {
+                shuffle_m512d::<0xFF>(a, b)
+            })
+        });
+        let perm =
+            |a: m512i, idx: [i64; 8], b: m512i| shuffle_abv_i64_all_m512i(a, m512i::from(idx), b);
+        // Round 2, pairs of 128-bit blocks: v[j] holds rows 4h..4h+3 of columns j (mod 4) and
+        // j + 4 (h = j / 4).
+        const LO2: [i64; 8] = [0, 1, 8, 9, 4, 5, 12, 13];
+        const HI2: [i64; 8] = [2, 3, 10, 11, 6, 7, 14, 15];
+        let v = [
+            perm(t[0], LO2, t[2]),
+            perm(t[1], LO2, t[3]),
+            perm(t[0], HI2, t[2]),
+            perm(t[1], HI2, t[3]),
+            perm(t[4], LO2, t[6]),
+            perm(t[5], LO2, t[7]),
+            perm(t[4], HI2, t[6]),
+            perm(t[5], HI2, t[7]),
+        ];
+        // Round 3, 256-bit halves.
+        const LO3: [i64; 8] = [0, 1, 2, 3, 8, 9, 10, 11];
+        const HI3: [i64; 8] = [4, 5, 6, 7, 12, 13, 14, 15];
+        let c = [
+            perm(v[0], LO3, v[4]),
+            perm(v[1], LO3, v[5]),
+            perm(v[2], LO3, v[6]),
+            perm(v[3], LO3, v[7]),
+            perm(v[0], HI3, v[4]),
+            perm(v[1], HI3, v[5]),
+            perm(v[2], HI3, v[6]),
+            perm(v[3], HI3, v[7]),
+        ];
+        c.map(|x| cast_to_m512d_from_m512i(x).to_array())
+    }
 }
 
 macro_rules! impl_lanes {
-    ($V:ident, $L:literal, $kernel:path) => {
+    ($V:ident, $L:literal, $kernel:path, $array:path, { $($scatter:item)* }) => {
         impl Scalar for $V {
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -39,6 +119,14 @@ macro_rules! impl_lanes {
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
                 $kernel(self)
+            }
+            // The `N` kernels as interleaved chains where 32 vector registers hold them
+            // (AVX-512); elsewhere one kernel after the other (the default), which measured
+            // faster with 16 registers (module doc). Bitwise the same either way.
+            #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+            #[inline(always)]
+            fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+                $array(x)
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
@@ -61,12 +149,44 @@ macro_rules! impl_lanes {
             fn to_lanes(self) -> [f64; $L] {
                 self.to_array()
             }
+            $($scatter)*
         }
     };
 }
 
-impl_lanes!(f64x4, 4, trig::sin_cos_f64x4);
-impl_lanes!(f64x8, 8, trig::sin_cos_f64x8);
+impl_lanes!(f64x4, 4, trig::sin_cos_f64x4, trig::sin_cos_f64x4_array, {});
+impl_lanes!(f64x8, 8, trig::sin_cos_f64x8, trig::sin_cos_f64x8_array, {
+    // With AVX-512: 8 rows at a time through an in-register transpose, each configuration's 8
+    // values then one contiguous copy; a last group of 2 to 7 rows padded with zeros.
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx512f"))]
+    #[inline(always)]
+    fn scatter(rows: &[Self], outs: [&mut [f64]; 8]) {
+        let mut outs = outs;
+        let (full, rest) = rows.as_chunks::<8>();
+        for (g, r) in full.iter().enumerate() {
+            let cols = transpose::t8(*r);
+            for (o, c) in outs.iter_mut().zip(&cols) {
+                o[8 * g..8 * g + 8].copy_from_slice(c);
+            }
+        }
+        // The rest (its length a constant where the caller's is): one padded transpose, or for
+        // one row its lanes.
+        let e = 8 * full.len();
+        let m = rest.len();
+        if m == 1 {
+            for (o, x) in outs.iter_mut().zip(rest[0].to_array()) {
+                o[e] = x;
+            }
+        } else if m > 1 {
+            let cols = transpose::t8(core::array::from_fn(|i| {
+                rest.get(i).copied().unwrap_or(f64x8::ZERO)
+            }));
+            for (o, c) in outs.iter_mut().zip(&cols) {
+                o[e..e + m].copy_from_slice(&c[..m]);
+            }
+        }
+    }
+});
 
 #[cfg(test)]
 mod tests {
@@ -93,6 +213,31 @@ mod tests {
         }
         assert_eq!(lanes4(root)[0], 2.0);
         assert_eq!(lanes4(root)[1], 2f64.sqrt());
+        // `scatter` (the 8x8 transposes with AVX-512): every length, full groups and rests.
+        for e in 0..=20 {
+            let rows: [f64x8; 20] = core::array::from_fn(|r| {
+                f64x8::new(core::array::from_fn(|k| (100 * r + k) as f64))
+            });
+            let mut outs = [[-1.0; 21]; 8];
+            f64x8::scatter(&rows[..e], outs.each_mut().map(|o| &mut o[..]));
+            for (k, o) in outs.iter().enumerate() {
+                for (r, x) in o.iter().enumerate() {
+                    let want = if r < e { (100 * r + k) as f64 } else { -1.0 };
+                    assert_eq!(*x, want, "f64x8 scatter of {e} rows: config {k}, entry {r}");
+                }
+            }
+            let rows4: [f64x4; 20] = core::array::from_fn(|r| {
+                f64x4::new(core::array::from_fn(|k| (100 * r + k) as f64))
+            });
+            let mut outs4 = [[-1.0; 20]; 4];
+            f64x4::scatter(&rows4[..e], outs4.each_mut().map(|o| &mut o[..e]));
+            for (k, o) in outs4.iter().enumerate() {
+                for (r, x) in o.iter().enumerate() {
+                    let want = if r < e { (100 * r + k) as f64 } else { -1.0 };
+                    assert_eq!(*x, want, "f64x4 scatter of {e} rows: config {k}, entry {r}");
+                }
+            }
+        }
         let w = f64x8::from_f64(1.25).to_lanes();
         assert!(w.iter().all(|&e| e == 1.25));
         assert_eq!(f64x8::from_lanes([1.0; 8]).to_lanes(), [1.0; 8]);

@@ -31,6 +31,13 @@
 //!    and a multiply and an add otherwise.
 //! 3. **Quadrant** from `n mod 4`: swap `sin`/`cos` by a lane mask and flip signs with a bit XOR.
 //!
+//! For batches, where each of the `N` joints is a whole vector of configurations,
+//! [`sin_cos_f64x8_array`] and [`sin_cos_f64x4_array`] run `N` kernels with every step written
+//! once for all `N` vectors, so the compiler interleaves `N` independent chains (a loop over the
+//! one-vector kernel kept one kernel at a time: `batch::fk_jacobian_batch_soa` went from 18.8 to
+//! 16.9 ns per configuration with AVX-512). Lane by lane the operations are the same, so the
+//! results are bitwise those of [`sin_cos_f64x8`], which is the array kernel with `N = 1`.
+//!
 //! Lanes with `|x| > 1e5` ([`REDUCTION_LIMIT`]) or non-finite `x` are recomputed with libm's
 //! [`f64::sin_cos`] after the vector pass (one well-predicted branch per vector), so huge angles
 //! get libm's full reduction and `NaN`/`inf` give `NaN` exactly as libm does.
@@ -91,68 +98,99 @@ fn fix_lanes<const L: usize>(x: [f64; L], s: &mut [f64; L], c: &mut [f64; L]) {
 }
 
 macro_rules! lane_kernel {
-    ($(#[$doc:meta])* $name:ident, $V:ident, $U:ident, $L:literal) => {
+    ($(#[$doc:meta])* $name:ident, $(#[$adoc:meta])* $array:ident, $V:ident, $U:ident, $L:literal) => {
         $(#[$doc])*
         #[inline(always)]
         pub fn $name(x: $V) -> ($V, $V) {
+            let ([s], [c]) = $array([x]);
+            (s, c)
+        }
+
+        $(#[$adoc])*
+        #[inline(always)]
+        pub fn $array<const N: usize>(x: [$V; N]) -> ([$V; N], [$V; N]) {
+            // Every step is written once for all `N` vectors (`m!`), so that the compiler sees
+            // `N` independent chains it can interleave, instead of one kernel in a loop.
+            macro_rules! m {
+                ($i:ident => $e:expr) => {
+                    core::array::from_fn::<_, N, _>(|$i| $e)
+                };
+            }
             let k = $V::splat;
             // n = round(x * 2/pi); the low bits of t's pattern are n mod 2^k (two's complement).
-            let t = x.mul_add(k(FRAC_2_PI), k(ROUNDER));
-            let n = t - k(ROUNDER);
-            let q = t.to_bits();
+            let t: [$V; N] = m!(i => x[i].mul_add(k(FRAC_2_PI), k(ROUNDER)));
+            let n: [$V; N] = m!(i => t[i] - k(ROUNDER));
+            let q: [$U; N] = m!(i => t[i].to_bits());
 
             // r = x - n*pi/2 as s + lo. Every n*Pk is exact, so is x - n*P1 (fused or not).
             // The two Fast2Sums are exact: either |a| >= |w2| (|b| >= |w3|), or the difference
             // is itself representable.
-            let a = n.mul_neg_add(k(P1), x);
-            let w2 = n * k(P2);
-            let w3 = n * k(P3);
-            let w4 = n * k(P4);
-            let b = a - w2;
-            let e1 = (a - b) - w2;
-            let s = b - w3;
-            let e2 = (b - s) - w3;
-            let lo = e2 + (e1 - w4);
+            let a: [$V; N] = m!(i => n[i].mul_neg_add(k(P1), x[i]));
+            let w2: [$V; N] = m!(i => n[i] * k(P2));
+            let w3: [$V; N] = m!(i => n[i] * k(P3));
+            let w4: [$V; N] = m!(i => n[i] * k(P4));
+            let b: [$V; N] = m!(i => a[i] - w2[i]);
+            let e1: [$V; N] = m!(i => (a[i] - b[i]) - w2[i]);
+            let s: [$V; N] = m!(i => b[i] - w3[i]);
+            let e2: [$V; N] = m!(i => (b[i] - s[i]) - w3[i]);
+            let lo: [$V; N] = m!(i => e2[i] + (e1[i] - w4[i]));
 
-            let z = s * s;
-            let z2 = z * z;
-            let hz = k(0.5) * z;
+            let z: [$V; N] = m!(i => s[i] * s[i]);
+            let z2: [$V; N] = m!(i => z[i] * z[i]);
+            let hz: [$V; N] = m!(i => k(0.5) * z[i]);
 
             // sin(s + lo) ~ s + s*z*S(z) + lo*(1 - z/2). Written as s - (-...) so that
             // sin(-0) = -0: every term of the negated correction is +0 when x = +-0.
-            let s01 = z.mul_add(k(S[1]), k(S[0]));
-            let s23 = z.mul_add(k(S[3]), k(S[2]));
-            let s45 = z.mul_add(k(S[5]), k(S[4]));
-            let ps = z2.mul_add(z2.mul_add(s45, s23), s01);
-            let v = z * s;
-            let neg_lo_term = hz.mul_sub(lo, lo);
-            let sin_r = s - v.mul_neg_add(ps, neg_lo_term);
+            let sin_r: [$V; N] = m!(i => {
+                let z = z[i];
+                let s01 = z.mul_add(k(S[1]), k(S[0]));
+                let s23 = z.mul_add(k(S[3]), k(S[2]));
+                let s45 = z.mul_add(k(S[5]), k(S[4]));
+                let ps = z2[i].mul_add(z2[i].mul_add(s45, s23), s01);
+                let v = z * s[i];
+                let neg_lo_term = hz[i].mul_sub(lo[i], lo[i]);
+                s[i] - v.mul_neg_add(ps, neg_lo_term)
+            });
 
             // cos(s + lo) ~ (1 - z/2) + z^2*C(z) - s*lo, 1 - z/2 summed exactly as w + err.
-            let c01 = z.mul_add(k(C[1]), k(C[0]));
-            let c23 = z.mul_add(k(C[3]), k(C[2]));
-            let c45 = z.mul_add(k(C[5]), k(C[4]));
-            let pc = z2.mul_add(z2.mul_add(c45, c23), c01);
-            let w = k(1.0) - hz;
-            let cos_r = w + (((k(1.0) - w) - hz) + z2.mul_add(pc, -(s * lo)));
+            let cos_r: [$V; N] = m!(i => {
+                let z = z[i];
+                let c01 = z.mul_add(k(C[1]), k(C[0]));
+                let c23 = z.mul_add(k(C[3]), k(C[2]));
+                let c45 = z.mul_add(k(C[5]), k(C[4]));
+                let pc = z2[i].mul_add(z2[i].mul_add(c45, c23), c01);
+                let w = k(1.0) - hz[i];
+                w + (((k(1.0) - w) - hz[i]) + z2[i].mul_add(pc, -(s[i] * lo[i])))
+            });
 
             // Quadrant n mod 4: odd swaps sin and cos; sin flips sign for n mod 4 in {2, 3},
             // cos for n mod 4 in {1, 2}.
             let one = $U::splat(1);
-            let swap = $V::from_bits((q & one).simd_eq(one));
-            let sin_q = swap.select(cos_r, sin_r);
-            let cos_q = swap.select(sin_r, cos_r);
             let sign = $U::splat(SIGN);
-            let mut sin_x = $V::from_bits(sin_q.to_bits() ^ ((q << 62) & sign));
-            let mut cos_x = $V::from_bits(cos_q.to_bits() ^ (((q + one) << 62) & sign));
+            let swap: [$V; N] = m!(i => $V::from_bits((q[i] & one).simd_eq(one)));
+            let mut sin_x: [$V; N] = m!(i => {
+                let sin_q = swap[i].select(cos_r[i], sin_r[i]);
+                $V::from_bits(sin_q.to_bits() ^ ((q[i] << 62) & sign))
+            });
+            let mut cos_x: [$V; N] = m!(i => {
+                let cos_q = swap[i].select(sin_r[i], cos_r[i]);
+                $V::from_bits(cos_q.to_bits() ^ (((q[i] + one) << 62) & sign))
+            });
 
-            let in_range = x.abs().simd_le(k(REDUCTION_LIMIT));
-            if !in_range.all() {
-                let mut sa = sin_x.to_array();
-                let mut ca = cos_x.to_array();
-                fix_lanes::<$L>(x.to_array(), &mut sa, &mut ca);
-                sin_x = $V::new(sa);
-                cos_x = $V::new(ca);
+            // One branch for all N vectors: are all their lanes in the reduced range? (Else every
+            // vector goes through `fix_lanes`, which changes only the lanes out of range.)
+            let mut in_range = x.map(|x| x.abs().simd_le(k(REDUCTION_LIMIT)));
+            for i in 1..N {
+                in_range[0] &= in_range[i];
+            }
+            if N > 0 && !in_range[0].all() {
+                for i in 0..N {
+                    let mut sa = sin_x[i].to_array();
+                    let mut ca = cos_x[i].to_array();
+                    fix_lanes::<$L>(x[i].to_array(), &mut sa, &mut ca);
+                    sin_x[i] = $V::new(sa);
+                    cos_x[i] = $V::new(ca);
+                }
             }
             (sin_x, cos_x)
         }
@@ -163,6 +201,9 @@ lane_kernel!(
     /// `(sin x, cos x)` lane by lane for 8 angles: within 1 ulp of libm on `|x| <= 1e5`, libm's
     /// own result beyond (see the module doc).
     sin_cos_f64x8,
+    /// [`sin_cos_f64x8`] of each of `N` vectors, bitwise the same, with the `N` kernels written
+    /// as independent chains the compiler can interleave (for batches: one vector per joint).
+    sin_cos_f64x8_array,
     f64x8,
     u64x8,
     8
@@ -172,6 +213,8 @@ lane_kernel!(
     /// `(sin x, cos x)` lane by lane for 4 angles: within 1 ulp of libm on `|x| <= 1e5`, libm's
     /// own result beyond (see the module doc).
     sin_cos_f64x4,
+    /// [`sin_cos_f64x4`] of each of `N` vectors, bitwise the same (see [`sin_cos_f64x8_array`]).
+    sin_cos_f64x4_array,
     f64x4,
     u64x4,
     4
