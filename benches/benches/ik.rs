@@ -18,19 +18,19 @@
 //!
 //!     cargo bench -p benches --bench ik
 
-use std::f64::consts::PI;
 use std::hint::black_box;
 use std::time::Instant;
 
-use benches::{N, N_INPUTS, SEED, XorShift};
+use benches::ik_cases::{Case, PATH_STEP, cases};
+use benches::{N, N_INPUTS};
 use criterion::{Criterion, SamplingMode, Throughput, criterion_group};
+use generated_kin::Kinematics;
 use generated_kin::arms::Jaco2;
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
-    angle_in_limits, solve_lm, solve_numeric, wrap_angle,
+    solve_lm, solve_numeric, wrap_angle,
 };
 use generated_kin::pose_error::pose_residuals;
-use generated_kin::{Kinematics, Pose};
 
 const GROUPS: [&str; 1] = ["ik"];
 const FUNCTIONS: [&str; 5] = [
@@ -43,51 +43,6 @@ const FUNCTIONS: [&str; 5] = [
 
 /// Timed passes over the poses before criterion runs (per pose: the fastest).
 const TIMED_PASSES: usize = 5;
-
-/// How far the previous configuration of a path is from the true one, per joint, radians.
-const PATH_STEP: f64 = 0.01;
-
-/// One benchmark input.
-struct Case {
-    /// `Jaco2::fk(q)` of a random in-limit configuration `q`.
-    target: Pose<f64>,
-    /// The previous configuration of a path: `q` with each joint moved by up to 0.01 rad
-    /// (kept within the limits).
-    previous: [f64; N],
-    /// A random in-limit configuration.
-    random_seed: [f64; N],
-}
-
-/// A configuration uniform within the JACO2's limits (free joints in `[-pi, pi)`).
-fn in_limits(rng: &mut XorShift) -> [f64; N] {
-    let limits = Jaco2.limits();
-    std::array::from_fn(|i| match limits[i] {
-        Some(l) => rng.uniform(l.lower, l.upper),
-        None => rng.uniform(-PI, PI),
-    })
-}
-
-fn cases(n: usize) -> Vec<Case> {
-    let mut rng = XorShift::new(SEED ^ 0x1c);
-    let limits = Jaco2.limits();
-    (0..n)
-        .map(|_| {
-            let q = in_limits(&mut rng);
-            let previous = std::array::from_fn(|i| {
-                let d = rng.uniform(-PATH_STEP, PATH_STEP);
-                // Moved away from a limit if the step would cross it.
-                angle_in_limits(q[i] + d, limits[i], None)
-                    .or_else(|| angle_in_limits(q[i] - d, limits[i], None))
-                    .unwrap_or(q[i])
-            });
-            Case {
-                target: Jaco2.fk(&q),
-                previous,
-                random_seed: in_limits(&mut rng),
-            }
-        })
-        .collect()
-}
 
 type Solve<'a> = Box<dyn Fn(&Case) -> Result<IkSolution<N>, IkError<N>> + 'a>;
 

@@ -5,6 +5,7 @@
 //!   [`KChain::fk`], [`KChain::jacobian`] and [`KChain::fk_jacobian`] in this crate's types.
 //! - [`check_jaco2_agreement`]: the generated JACO2, the generic chain and the `k` chain agree
 //!   on a set of inputs (run before any timing, and by the unit tests).
+//! - [`ik_cases`]: the random reachable poses of the inverse-kinematics benchmark.
 //! - [`read_estimates`] and [`ratio_table`]: the per-element times criterion wrote in this run,
 //!   and the ratio table printed after it.
 
@@ -16,6 +17,8 @@ use std::time::SystemTime;
 use generated_kin::arms::Jaco2;
 use generated_kin::{ArmTable, Chain, Convention, Jacobian, JointKind, Kinematics, Pose};
 use k::nalgebra as kna;
+
+pub mod ik_cases;
 
 /// Number of JACO2 joints.
 pub const N: usize = 7;

@@ -162,6 +162,33 @@ pub(crate) struct Prepared {
     pub(crate) elbow_reaches: bool,
 }
 
+/// The free angles of a degenerate closed form (singular shoulder, wrist centre on axis 1,
+/// singular wrist): the reference's D-H `theta1`, `theta2`, `theta5` (or 0), each as
+/// `(angle, sin, cos)`. Computed once per target and reference, not per theta3 sample (the
+/// compiler evaluates such `sin_cos` calls speculatively, degenerate or not).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fallback {
+    theta1: (f64, f64, f64),
+    theta2: (f64, f64, f64),
+    theta5: (f64, f64, f64),
+}
+
+impl Fallback {
+    /// From the reference's D-H angles (offsets included).
+    pub(crate) fn new(reference_theta: Option<&[f64; 7]>) -> Fallback {
+        let at = |i: usize| {
+            let t = reference_theta.map_or(0.0, |r| r[i]);
+            let (s, c) = t.sin_cos();
+            (t, s, c)
+        };
+        Fallback {
+            theta1: at(0),
+            theta2: at(1),
+            theta5: at(4),
+        }
+    }
+}
+
 /// A closed-form candidate: D-H angles `theta` (offsets not yet removed), its branch, and
 /// whether it is exact (no square-root or arc-cosine argument had to be clamped).
 #[derive(Debug, Clone, Copy)]
@@ -355,8 +382,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
 
     /// The closed-form candidates at `theta3` (the joint value `q3`; `sc3` the sine and cosine
     /// of `theta3 + offset3`) for the branches whose bit (`1 << Branch::index`) is set in
-    /// `mask`, written to `out`; returns how many. `reference` (D-H angles `theta`, offsets
-    /// included) fills degenerate angles. With `prune`, candidates that cannot be feasible are
+    /// `mask`, written to `out`; returns how many. `fallback` fills degenerate angles. With `prune`, candidates that cannot be feasible are
     /// skipped early: inexact ones, and those with joint 2 or 4 outside its limits.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn candidates(
@@ -365,7 +391,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         theta3: f64,
         sc3: (f64, f64),
         mask: u8,
-        reference_theta: Option<&[f64; 7]>,
+        fallback: &Fallback,
         prune: bool,
         out: &mut [Candidate; 8],
     ) -> usize {
@@ -413,7 +439,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                     let h = (s * s + c * c).sqrt();
                     if h > 0.0 { (s / h, c / h) } else { (0.0, 1.0) }
                 } else {
-                    reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
+                    (fallback.theta2.1, fallback.theta2.2)
                 };
                 let th2 = s2.atan2(c2);
                 if prune && !self.joint_fits(1, th2) {
@@ -426,8 +452,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                     let h = (sy * sy + cx * cx).sqrt();
                     (sy / h, cx / h, sy.atan2(cx))
                 } else {
-                    let t = reference_theta.map_or(0.0, |r| r[0]);
-                    let (s, c) = t.sin_cos();
+                    let (t, s, c) = fallback.theta1;
                     (s, c, t)
                 };
                 // M[:, 0] and M[:, 2] with M = R_04^T R_07 Rx(alpha7)^T.
@@ -443,9 +468,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let singular_wrist = s6_abs <= DEGENERATE;
                 let wrist_angles = |sg: f64| -> [f64; 3] {
                     let (th5, s5, c5) = if singular_wrist {
-                        let t = reference_theta.map_or(0.0, |r| r[4]);
-                        let (s, c) = t.sin_cos();
-                        (t, s, c)
+                        fallback.theta5
                     } else {
                         let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
                         (s.atan2(c), s, c)
@@ -621,10 +644,10 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         }
         self.tolerance.check()?;
         let p = self.prepare(target)?;
-        let ref_theta = reference.map(|r| self.theta_of(r));
+        let fallback = Fallback::new(reference.map(|r| self.theta_of(r)).as_ref());
         let mut cands = [Candidate::EMPTY; 8];
         let sc3 = (theta3 + self.geom.offsets[2]).sin_cos();
-        let n = self.candidates(&p, theta3, sc3, 0xff, ref_theta.as_ref(), false, &mut cands);
+        let n = self.candidates(&p, theta3, sc3, 0xff, &fallback, false, &mut cands);
         let mut out = AnalyticSolutions {
             items: [EMPTY_SOLUTION; 8],
             len: 0,

@@ -41,7 +41,7 @@ use core::f64::consts::{PI, TAU};
 
 use nalgebra::{Cholesky, Matrix6, SMatrix, SymmetricEigen};
 
-use super::analytic::{AnalyticIk, Candidate};
+use super::analytic::{AnalyticIk, Candidate, Fallback};
 use super::error::IkError;
 use super::options::{BranchPolicy, SearchOptions, positive};
 use super::report::{Branch, IkSolution};
@@ -172,7 +172,7 @@ struct Search<'a, K, C> {
     prepared: super::analytic::Prepared,
     previous: Option<&'a [f64; 7]>,
     previous_mapped: Option<[f64; 7]>,
-    reference_theta: Option<[f64; 7]>,
+    fallback: Fallback,
     best: Option<Best>,
     closest: Option<Closest>,
     samples: usize,
@@ -218,7 +218,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 theta3,
                 (s3, c3),
                 mask,
-                self.reference_theta.as_ref(),
+                &self.fallback,
                 // Before anything is feasible the infeasible candidates are needed for the
                 // error's closest candidate; afterwards they are skipped early.
                 self.best.is_some(),
@@ -361,7 +361,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             prepared,
             previous,
             previous_mapped,
-            reference_theta: previous.map(|p| self.theta_of(p)),
+            fallback: Fallback::new(previous.map(|p| self.theta_of(p)).as_ref()),
             best: None,
             closest: None,
             samples: 0,
