@@ -526,13 +526,25 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let mut q = [0.0; 7];
         // The JACO2's limited joints (2, 4, 6) first, so that a branch outside fails fast.
         for i in [1, 3, 5, 0, 2, 4, 6] {
-            q[i] = angle_in_limits(
-                c.theta[i] - self.geom.offsets[i],
-                self.limits[i],
-                reference.map(|r| r[i]),
-            )?;
+            q[i] = self.joint_in_limits(i, c.theta[i], reference)?;
         }
         Some(q)
+    }
+
+    /// The value of joint `i` at D-H angle `theta`, mapped as by
+    /// [`joints_in_limits`](Self::joints_in_limits).
+    #[inline]
+    pub(crate) fn joint_in_limits(
+        &self,
+        i: usize,
+        theta: f64,
+        reference: Option<&[f64; 7]>,
+    ) -> Option<f64> {
+        angle_in_limits(
+            theta - self.geom.offsets[i],
+            self.limits[i],
+            reference.map(|r| r[i]),
+        )
     }
 
     /// Joint values of a candidate ignoring limits (free representatives), and the total

@@ -244,10 +244,10 @@ pub fn solve_numeric<K: Kinematics<N>, const N: usize>(
 
 /// A tiny deterministic xorshift64* generator for the restarts.
 #[derive(Debug, Clone, Copy)]
-struct XorShift(u64);
+pub(super) struct XorShift(u64);
 
 impl XorShift {
-    fn new(seed: u64) -> XorShift {
+    pub(super) fn new(seed: u64) -> XorShift {
         // Never zero (xorshift's fixed point).
         XorShift(seed ^ 0x2545_F491_4F6C_DD1D | 1)
     }
@@ -261,7 +261,7 @@ impl XorShift {
         (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+    pub(super) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next_f64()
     }
 }

@@ -11,7 +11,7 @@
 //!    ([`BranchPolicy`] says which are computed); a branch is *feasible* if it is geometrically
 //!    possible (no clamped square root) and every joint has a representative in its limits.
 //!    Each feasible branch is scored by the cost; the best (lowest cost, first on ties) over
-//!    every layer so far is kept.
+//!    every layer so far is kept (see the bound below for the order of the samples).
 //!    If no sample of layer 0 is feasible (the feasible theta3 set is narrower than the
 //!    grid), layer 0 is repeated with `2n, 4n, ...` samples, `options.densify` times at most;
 //!    with [`BranchPolicy::Previous`] the remaining branches are tried next. Still nothing:
@@ -29,14 +29,24 @@
 //! 5. The winner is verified by forward kinematics against `options.tolerance` (`Ok`), or
 //!    reported `Unreachable` with it as the closest candidate.
 //!
+//! Skipping by a bound (exact): a cost may give a lower bound from theta3 alone
+//! ([`SearchCost::lower_bound`]; the motion cost does, from joint 3's term). Each layer visits
+//! its samples outwards from the one with the least bound and skips a sample whose bound exceeds
+//! the best cost so far: none of its branches could have replaced the best, so the result is
+//! the one of evaluating every sample, visited in the same order. The samples nearest the
+//! previous theta3 come first, which skips most of layer 0 and of the first refinement layers.
+//! Ties (equal costs) go to the first sample visited.
+//!
 //! With `n = 10` and `epsilon = 1e-6` rad (the defaults) the whole circle takes 1 + 10
 //! refinement layers, at most 110 samples. When the best sample of a layer has both
 //! neighbours in that layer, those neighbours are the next layer's end points `t* +- d` and are
-//! not evaluated again (typically 92-108 samples in all).
+//! not evaluated again (typically 92-108 samples in all, counted in `iterations` whether the
+//! bound skipped them or not).
 //!
 //! Limitations (it is greedy): a minimum narrower than the coarse grid spacing, or in a feasible
 //! island the coarse layer misses, can be missed.
 
+use core::cmp::Ordering;
 use core::f64::consts::{PI, TAU};
 
 use nalgebra::{Cholesky, Matrix6, SMatrix, SymmetricEigen};
@@ -67,6 +77,19 @@ pub struct CostContext<'a, K> {
 pub trait SearchCost {
     /// The cost of the feasible configuration `q` (joints within their limits).
     fn cost<K: Kinematics<7>>(&self, context: &CostContext<'_, K>, q: &[f64; 7]) -> f64;
+
+    /// A lower bound of [`cost`](SearchCost::cost) over all configurations whose joints with
+    /// bit `i` set in `known` equal `q[i]` (the other entries of `q` are to be ignored). It must
+    /// never exceed the cost as computed in floating point: Algorithm 1 skips a sample whose
+    /// bound exceeds the best cost so far. The default, `-inf`, never skips.
+    fn lower_bound<K: Kinematics<7>>(
+        &self,
+        _context: &CostContext<'_, K>,
+        _q: &[f64; 7],
+        _known: u8,
+    ) -> f64 {
+        f64::NEG_INFINITY
+    }
 }
 
 /// The costs of the paper (Algorithm 1 and Section 3.1).
@@ -112,22 +135,46 @@ fn sigma2_range<K: Kinematics<7>>(kin: &K, q: &[f64; 7]) -> Option<(f64, f64)> {
     Some((v.min().max(0.0), v.max()))
 }
 
+/// The motion cost summed over the joints in `known` (bit `i`: joint `i`). With every joint
+/// it is the cost; with fewer it is a lower bound that holds in floating point too, provided
+/// the weights are not negative: each term is non-negative and computed as in the full sum, the
+/// terms are added in the same order, and rounded addition is monotone, so leaving terms out
+/// never increases the sum.
+fn motion<K>(weights: &[f64; 7], ctx: &CostContext<'_, K>, q: &[f64; 7], known: u8) -> f64 {
+    let Some(prev) = ctx.previous else { return 0.0 };
+    let mut sum = 0.0;
+    for i in 0..7 {
+        if known & (1 << i) == 0 {
+            continue;
+        }
+        let d = q[i] - prev[i];
+        let d = match ctx.limits[i] {
+            Some(l) if l.upper - l.lower < TAU => d,
+            _ => wrap_angle(d),
+        };
+        sum += weights[i] * d * d;
+    }
+    sum
+}
+
 impl SearchCost for Cost {
+    fn lower_bound<K: Kinematics<7>>(
+        &self,
+        ctx: &CostContext<'_, K>,
+        q: &[f64; 7],
+        known: u8,
+    ) -> f64 {
+        match self {
+            Cost::Motion { weights } if weights.iter().all(|w| *w >= 0.0) => {
+                motion(weights, ctx, q, known)
+            }
+            _ => f64::NEG_INFINITY,
+        }
+    }
+
     fn cost<K: Kinematics<7>>(&self, ctx: &CostContext<'_, K>, q: &[f64; 7]) -> f64 {
         match self {
-            Cost::Motion { weights } => {
-                let Some(prev) = ctx.previous else { return 0.0 };
-                let mut sum = 0.0;
-                for i in 0..7 {
-                    let d = q[i] - prev[i];
-                    let d = match ctx.limits[i] {
-                        Some(l) if l.upper - l.lower < TAU => d,
-                        _ => wrap_angle(d),
-                    };
-                    sum += weights[i] * d * d;
-                }
-                sum
-            }
+            Cost::Motion { weights } => motion(weights, ctx, q, 0x7f),
             Cost::InverseManipulability => match Cholesky::new(jjt(ctx.kinematics, q)) {
                 Some(ch) => {
                     let det = ch.determinant();
@@ -175,9 +222,15 @@ struct Search<'a, K, C> {
     fallback: Fallback,
     best: Option<Best>,
     closest: Option<Closest>,
+    /// Samples visited (the solution's `iterations`), skipped by the bound or not.
     samples: usize,
+    /// Samples whose closed form was computed.
+    evaluated: usize,
     /// Whether the last layer improved the best at a sample with both neighbours evaluated.
     interior_best: bool,
+    /// Whether samples are skipped by the cost's lower bound (off only to test that skipping
+    /// changes nothing).
+    use_bound: bool,
     buf: [Candidate; 8],
 }
 
@@ -186,6 +239,12 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
     /// With `skip_ends`, the two end points are not evaluated (they were in the previous
     /// layer). Sets `interior_best` to whether this layer improved the best at a sample whose
     /// two neighbours at `+-step` were evaluated too.
+    ///
+    /// The samples are visited outwards from the one with the least lower bound of the cost
+    /// given theta3 alone ([`SearchCost::lower_bound`]; for the motion cost, the sample nearest
+    /// the previous theta3), and a sample whose bound exceeds the best cost so far is skipped:
+    /// none of its branches could replace the best. Near-optimal samples come first, so with
+    /// the motion cost most of layer 0 and of the first refinement layers is skipped.
     fn layer(
         &mut self,
         start: f64,
@@ -201,18 +260,73 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             previous: self.previous_mapped.as_ref(),
             limits: self.ik.limits(),
         };
-        // sin/cos along the grid by rotation (one sin_cos a layer); the drift over a layer
-        // (~k ulp) is far below the verification tolerance of the final solution.
-        let (mut s3, mut c3) = (start + self.ik.offset3()).sin_cos();
-        let (sd, cd) = step.sin_cos();
-        for k in 0..count {
-            let theta3 = start + step * k as f64;
-            if k > 0 {
-                (s3, c3) = (s3 * cd + c3 * sd, c3 * cd - s3 * sd);
+        let offset3 = self.ik.offset3();
+        let theta3_at = |k: usize| start + step * k as f64;
+        let bound_at = |k: usize| {
+            let theta3 = theta3_at(k) + offset3;
+            // As `joints_in_limits` maps it, so that the bound's term is the cost's.
+            match self.ik.joint_in_limits(2, theta3, self.previous) {
+                Some(q3) => {
+                    let mut q = [0.0; 7];
+                    q[2] = q3;
+                    self.cost.lower_bound(&ctx, &q, 1 << 2)
+                }
+                None => f64::NEG_INFINITY,
             }
+        };
+        // The bounds of up to BOUNDS samples are kept (the defaults' layers have 10).
+        const BOUNDS: usize = 32;
+        let mut bounds = [f64::NEG_INFINITY; BOUNDS];
+        let mut first = (0, f64::INFINITY);
+        for k in 0..count {
+            let b = bound_at(k);
+            if let Some(slot) = bounds.get_mut(k) {
+                *slot = b;
+            }
+            if k == 0 || b < first.1 {
+                first = (k, b);
+            }
+        }
+        let first = first.0;
+        // sin/cos along the grid by rotation (one sin_cos a layer), upwards and downwards from
+        // `first`; the drift over a layer (~k ulp) is far below the verification tolerance of
+        // the final solution.
+        let (sd, cd) = step.sin_cos();
+        let mut up = (theta3_at(first) + offset3).sin_cos();
+        let mut down = up;
+        let (mut visited, mut offset) = (0, 0isize);
+        while visited < count {
+            // offset: 0, 1, -1, 2, -2, ...
+            let (s3, c3) = match offset.cmp(&0) {
+                Ordering::Equal => up,
+                Ordering::Greater => {
+                    up = (up.0 * cd + up.1 * sd, up.1 * cd - up.0 * sd);
+                    up
+                }
+                Ordering::Less => {
+                    down = (down.0 * cd - down.1 * sd, down.1 * cd + down.0 * sd);
+                    down
+                }
+            };
+            let index = first as isize + offset;
+            offset = if offset > 0 { -offset } else { 1 - offset };
+            let k = if periodic {
+                index.rem_euclid(count as isize) as usize
+            } else if (0..count as isize).contains(&index) {
+                index as usize
+            } else {
+                continue;
+            };
+            visited += 1;
             if skip_ends && (k == 0 || k + 1 == count) {
                 continue;
             }
+            let bound = || bounds.get(k).copied().unwrap_or_else(|| bound_at(k));
+            self.samples += 1;
+            if self.use_bound && self.best.as_ref().is_some_and(|b| bound() > b.cost) {
+                continue;
+            }
+            let theta3 = theta3_at(k);
             let n = self.ik.candidates(
                 &self.prepared,
                 theta3,
@@ -224,7 +338,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 self.best.is_some(),
                 &mut self.buf,
             );
-            self.samples += 1;
+            self.evaluated += 1;
             for c in self.buf.iter().take(n) {
                 let q = if c.exact {
                     self.ik.joints_in_limits(c, self.previous)
@@ -309,7 +423,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
     /// configuration `previous` (used by the motion cost, [`BranchPolicy::Previous`], the
     /// default theta3 interval, and to pick the representatives of joints without limits).
     ///
-    /// The solution's `iterations` is the number of theta3 samples evaluated, `branch` the
+    /// The solution's `iterations` is the number of theta3 samples visited (including those
+    /// the cost's lower bound skipped), `branch` the
     /// chosen branch.
     ///
     /// Errors: the target's ([`validate_target`](super::validate_target)); a non-finite
@@ -322,6 +437,20 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         previous: Option<&[f64; 7]>,
         cost: &C,
         options: &SearchOptions,
+    ) -> Result<IkSolution<7>, IkError<7>> {
+        self.search_with(target, previous, cost, options, true, &mut 0)
+    }
+
+    /// [`AnalyticIk::search`], skipping samples by the cost's lower bound or not; `evaluated`
+    /// is set to how many samples had their closed form computed.
+    fn search_with<C: SearchCost>(
+        &self,
+        target: &Pose<f64>,
+        previous: Option<&[f64; 7]>,
+        cost: &C,
+        options: &SearchOptions,
+        use_bound: bool,
+        evaluated: &mut usize,
     ) -> Result<IkSolution<7>, IkError<7>> {
         if options.samples < 4 {
             return Err(IkError::InvalidParameter {
@@ -365,30 +494,48 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             best: None,
             closest: None,
             samples: 0,
+            evaluated: 0,
             interior_best: false,
+            use_bound,
             buf: [Candidate::EMPTY; 8],
         };
 
-        if !prepared.elbow_reaches {
+        let result = s.run(lo, hi, periodic, options);
+        *evaluated = s.evaluated;
+        result
+    }
+}
+
+impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
+    /// Steps 3 to 5 of the module documentation, on `[lo, hi]`.
+    fn run(
+        &mut self,
+        lo: f64,
+        hi: f64,
+        periodic: bool,
+        options: &SearchOptions,
+    ) -> Result<IkSolution<7>, IkError<7>> {
+        let previous = self.previous;
+        if !self.prepared.elbow_reaches {
             // No theta4 for any theta3: report the clamped closed form at one theta3.
-            s.layer(previous.map_or(0.0, |p| p[2]), 0.0, 1, 0xff, false, false);
-            return Err(s.failure());
+            self.layer(previous.map_or(0.0, |p| p[2]), 0.0, 1, 0xff, false, false);
+            return Err(self.failure());
         }
 
         let all = 0xffu8;
         let mut mask = match options.branch {
             BranchPolicy::All | BranchPolicy::Refine => all,
-            BranchPolicy::Previous => previous.map_or(all, |p| 1 << self.branch_of(p).index()),
+            BranchPolicy::Previous => previous.map_or(all, |p| 1 << self.ik.branch_of(p).index()),
             BranchPolicy::Fixed(b) => 1 << b.index(),
         };
         let n = options.samples;
-        let mut spacing = s.coarse(lo, hi, periodic, n, options.densify, mask);
-        if s.best.is_none() && options.branch == BranchPolicy::Previous && mask != all {
+        let mut spacing = self.coarse(lo, hi, periodic, n, options.densify, mask);
+        if self.best.is_none() && options.branch == BranchPolicy::Previous && mask != all {
             mask = all;
-            spacing = s.coarse(lo, hi, periodic, n, options.densify, mask);
+            spacing = self.coarse(lo, hi, periodic, n, options.densify, mask);
         }
-        let Some(first) = s.best else {
-            return Err(s.failure());
+        let Some(first) = self.best else {
+            return Err(self.failure());
         };
         if options.branch != BranchPolicy::All {
             mask = 1 << first.branch.index();
@@ -397,7 +544,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         // Refinement layers around the best so far.
         let mut layers = 0;
         while 2.0 * spacing >= options.epsilon && layers < 200 {
-            let Some(best) = s.best else { break };
+            let Some(best) = self.best else { break };
             let (mut a, mut b) = (best.theta3 - spacing, best.theta3 + spacing);
             if !periodic {
                 a = a.max(lo);
@@ -406,26 +553,29 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             let step = (b - a) / (n - 1) as f64;
             // When the best sample is the previous layer's, with both neighbours in that layer,
             // the new end points t* +- d are those neighbours: not evaluated again.
-            let skip_ends = s.interior_best;
-            s.layer(a, step, n, mask, skip_ends, false);
+            let skip_ends = self.interior_best;
+            self.layer(a, step, n, mask, skip_ends, false);
             spacing = step;
             layers += 1;
         }
 
-        let Some(best) = s.best else {
-            return Err(s.failure());
+        let Some(best) = self.best else {
+            return Err(self.failure());
         };
-        let mut sol = self.evaluate(&s.prepared.target, best.q, Some(best.branch), s.samples);
+        let mut sol = self.ik.evaluate(
+            &self.prepared.target,
+            best.q,
+            Some(best.branch),
+            self.samples,
+        );
         if sol.within(&options.tolerance) {
             Ok(sol)
         } else {
-            sol.iterations = s.samples;
+            sol.iterations = self.samples;
             Err(IkError::Unreachable { closest: Some(sol) })
         }
     }
-}
 
-impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
     /// The error when no feasible sample was found.
     fn failure(&self) -> IkError<7> {
         let Some(c) = self.closest else {
@@ -443,5 +593,76 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         } else {
             IkError::Unreachable { closest: Some(sol) }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::numeric::XorShift;
+    use super::*;
+    use crate::arms::Jaco2;
+
+    /// Skipping samples by the motion cost's lower bound must not change the result: same
+    /// outcome, branch, theta3 and q as the search that evaluates every sample of the same
+    /// grids (visited in the same order), on random poses from near and far previous
+    /// configurations, with unit and uneven weights, the whole circle and an interval.
+    #[test]
+    fn bound_skips_nothing_that_matters() {
+        let ik = AnalyticIk::jaco2();
+        let limits = *ik.limits();
+        let mut rng = XorShift::new(7);
+        let random_q = |rng: &mut XorShift| -> [f64; 7] {
+            core::array::from_fn(|i| match limits[i] {
+                Some(l) => rng.uniform(l.lower, l.upper),
+                None => rng.uniform(-PI, PI),
+            })
+        };
+        let costs = [
+            Cost::default(),
+            Cost::Motion {
+                weights: [3.0, 2.0, 0.5, 1.0, 0.2, 0.1, 0.0],
+            },
+        ];
+        let (mut skipped, mut all) = (0, 0);
+        for trial in 0..300 {
+            let q = random_q(&mut rng);
+            let target = Jaco2.fk(&q);
+            let previous: [f64; 7] = match trial % 3 {
+                0 => core::array::from_fn(|i| q[i] + rng.uniform(-0.01, 0.01)),
+                1 => core::array::from_fn(|i| q[i] + rng.uniform(-0.5, 0.5)),
+                _ => random_q(&mut rng),
+            };
+            let options = SearchOptions {
+                theta3_interval: (trial % 5 == 4).then_some((-1.0, 2.5)),
+                ..SearchOptions::default()
+            };
+            let cost = &costs[trial % 2];
+            let (mut n_fast, mut n_slow) = (0, 0);
+            let fast = ik.search_with(&target, Some(&previous), cost, &options, true, &mut n_fast);
+            let slow = ik.search_with(&target, Some(&previous), cost, &options, false, &mut n_slow);
+            match (&fast, &slow) {
+                (Ok(f), Ok(s)) => {
+                    assert_eq!(f.branch, s.branch, "trial {trial}");
+                    for i in 0..7 {
+                        assert!(
+                            (f.q[i] - s.q[i]).abs() <= 1e-12,
+                            "trial {trial}: {f:?} {s:?}"
+                        );
+                    }
+                    assert_eq!(f.iterations, s.iterations);
+                    assert!(n_fast <= n_slow);
+                    skipped += n_slow - n_fast;
+                    all += n_slow;
+                }
+                (Err(f), Err(s)) => assert_eq!(
+                    core::mem::discriminant(f),
+                    core::mem::discriminant(s),
+                    "trial {trial}"
+                ),
+                _ => panic!("trial {trial}: {fast:?} against {slow:?}"),
+            }
+        }
+        // The bound does skip samples (13 % here, a third with the benchmark's inputs).
+        assert!(skipped * 20 > all, "{skipped} of {all} samples skipped");
     }
 }
