@@ -58,6 +58,7 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
+use super::atan2::atan2;
 use super::error::IkError;
 use super::options::Tolerance;
 use super::report::{Branch, IkSolution, Sign};
@@ -375,7 +376,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             w,
             c4,
             s4,
-            th4: s4.atan2(c4),
+            th4: atan2(s4, c4),
             elbow_reaches: c4_raw.abs() <= 1.0,
         })
     }
@@ -441,7 +442,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 } else {
                     (fallback.theta2.1, fallback.theta2.2)
                 };
-                let th2 = s2.atan2(c2);
+                let th2 = atan2(s2, c2);
                 if prune && !self.joint_fits(1, th2) {
                     continue;
                 }
@@ -450,7 +451,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let cx = a * w[0] - u[1] * w[1];
                 let (s1, c1, th1) = if sy * sy + cx * cx > DEGENERATE * DEGENERATE {
                     let h = (sy * sy + cx * cx).sqrt();
-                    (sy / h, cx / h, sy.atan2(cx))
+                    (sy / h, cx / h, atan2(sy, cx))
                 } else {
                     let (t, s, c) = fallback.theta1;
                     (s, c, t)
@@ -471,12 +472,12 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                         fallback.theta5
                     } else {
                         let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
-                        (s.atan2(c), s, c)
+                        (atan2(s, c), s, c)
                     };
                     let s6 = sg * s6_abs;
                     let s7 = s5 * m0[0] - c5 * m0[1];
                     let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
-                    [th5, s6.atan2(c6), s7.atan2(c7)]
+                    [th5, atan2(s6, c6), atan2(s7, c7)]
                 };
                 let flip = |t: f64| if t > 0.0 { t - PI } else { t + PI };
                 let mut plus: Option<[f64; 3]> = None;

@@ -21,6 +21,7 @@
 //! analytic solution and the algorithms are documented in `docs/ik.md`.
 
 pub mod analytic;
+mod atan2;
 pub mod error;
 pub mod experiment;
 pub mod numeric;

@@ -1,0 +1,168 @@
+//! `atan2` for the closed form's angles: about a third of libm's instructions (glibc's
+//! `atan2` is a correctly rounded multi-stage algorithm, ~140 instructions a call, and
+//! Algorithm 1 calls it five times a theta3 sample), within 2 ulp of it (unit tests below).
+//!
+//! Method: with `m = min(|x|, |y|)` and `M = max(|x|, |y|)`, `atan(m / M)` in `[0, pi/4]` is
+//! reduced to `|z| <= tan(pi/8)` by `atan(t) = pi/4 + atan((m - M) / (m + M))` when
+//! `t = m / M > tan(pi/8)` (one division either way), evaluated by fdlibm's `s_atan.c`
+//! polynomial (minimax on `|z| <= 7/16`, error below 1 ulp), then moved to the octant of
+//! `(x, y)` as `pi/2 - r`, `pi - r` or `pi/2 + r`, the constant's low part added first (as
+//! fdlibm's `e_atan2.c` does). Both arguments zero or infinite, or a NaN, go to the standard library.
+//!
+//! The constants are fdlibm's (`s_atan.c`, `e_atan2.c`), under this notice:
+//!
+//! > Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
+//! > Developed at SunPro, a Sun Microsystems, Inc. business. Permission to use, copy, modify,
+//! > and distribute this software is freely granted, provided that this notice is preserved.
+
+/// `atan(t) ~ t - t^3 (AT[0] + AT[1] t^2 + ... + AT[10] t^20)` on `|t| <= 7/16` (fdlibm's
+/// `aT`, by their bit patterns).
+const AT: [f64; 11] = [
+    f64::from_bits(0x3FD5_5555_5555_550D), // 3.33333333333329318027e-01
+    f64::from_bits(0xBFC9_9999_9998_EBC4), // -1.99999999998764832476e-01
+    f64::from_bits(0x3FC2_4924_9200_83FF), // 1.42857142725034663711e-01
+    f64::from_bits(0xBFBC_71C6_FE23_1671), // -1.11111104054623557880e-01
+    f64::from_bits(0x3FB7_45CD_C54C_206E), // 9.09088713343650656196e-02
+    f64::from_bits(0xBFB3_B0F2_AF74_9A6D), // -7.69187620504482999495e-02
+    f64::from_bits(0x3FB1_0D66_A0D0_3D51), // 6.66107313738753120669e-02
+    f64::from_bits(0xBFAD_DE2D_52DE_FD9A), // -5.83357013379057348645e-02
+    f64::from_bits(0x3FA9_7B4B_2476_0DEB), // 4.97687799461593236017e-02
+    f64::from_bits(0xBFA2_B444_2C6A_6C2F), // -3.65315727442169155270e-02
+    f64::from_bits(0x3F90_AD3A_E322_DA11), // 1.62858201153657823623e-02
+];
+/// `pi/4`, `pi/2` and `pi`, each as the nearest double and the rest.
+const PI_4: (f64, f64) = (
+    f64::from_bits(0x3FE9_21FB_5444_2D18),
+    f64::from_bits(0x3C81_A626_3314_5C07),
+);
+const PI_2: (f64, f64) = (
+    f64::from_bits(0x3FF9_21FB_5444_2D18),
+    f64::from_bits(0x3C91_A626_3314_5C07),
+);
+const PI: (f64, f64) = (
+    f64::from_bits(0x4009_21FB_5444_2D18),
+    f64::from_bits(0x3CA1_A626_3314_5C07),
+);
+/// `tan(pi/8)` (roughly; any nearby threshold keeps the reduced argument within 7/16).
+const TAN_PI_8: f64 = 0.414_213_562_373_095;
+
+/// `atan2(y, x)` within 2 ulp of the standard library's; identical for zeros, infinities and
+/// NaN.
+#[inline]
+pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay > ax;
+    let (m, big) = if swap { (ax, ay) } else { (ay, ax) };
+    let reduce = m > TAN_PI_8 * big;
+    let (num, den) = if reduce { (m - big, m + big) } else { (m, big) };
+    let z = num / den;
+    let z2 = z * z;
+    let w = z2 * z2;
+    // Odd and even coefficients separately (fdlibm's split: two shorter dependency chains).
+    let s1 = z2 * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let p = z * (s1 + s2);
+    // a = atan(m / big) in [0, pi/4].
+    let a = if reduce {
+        PI_4.0 - ((p - PI_4.1) - z)
+    } else {
+        z - p
+    };
+    // The octant: a, pi/2 - a, pi - a or pi/2 + a, the constant's low part added first.
+    let (hi, lo) = match (swap, x < 0.0) {
+        (false, false) => (0.0, 0.0),
+        (true, _) => PI_2,
+        (false, true) => PI,
+    };
+    let a = if swap != (x < 0.0) { -a } else { a };
+    let r = hi + (a + lo);
+    // NaN from 0/0 or inf/inf (or a NaN input): the standard library's value. One infinity
+    // alone gives z = 0 and the right multiple of pi/2.
+    if r.is_nan() {
+        return y.atan2(x);
+    }
+    r.copysign(y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::atan2;
+    use crate::ik::numeric::XorShift;
+
+    /// Distance in units in the last place (both finite, same sign or zero).
+    fn ulps(a: f64, b: f64) -> u64 {
+        let key = |v: f64| {
+            let bits = v.to_bits() as i64;
+            if bits < 0 { i64::MIN - bits } else { bits }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    #[test]
+    fn within_two_ulp_of_std() {
+        let mut rng = XorShift::new(11);
+        let mut worst = (0, 0.0, 0.0);
+        let mut check = |y: f64, x: f64| {
+            let (a, b) = (atan2(y, x), y.atan2(x));
+            let d = ulps(a, b);
+            if d > worst.0 {
+                worst = (d, y, x);
+            }
+        };
+        for _ in 0..1_000_000 {
+            // Uniform directions (the closed form's unit vectors) ...
+            let t = rng.uniform(-4.0, 4.0);
+            let r = rng.uniform(0.0, 2.0);
+            check(r * t.sin(), r * t.cos());
+            // ... and magnitudes over many decades, near the axes and the diagonals.
+            let (e1, e2) = (rng.uniform(-300.0, 300.0), rng.uniform(-20.0, 20.0));
+            let y = 10f64.powf(e1) * rng.uniform(-1.0, 1.0);
+            check(y, y * 10f64.powf(e2));
+            check(y, -y * (1.0 + rng.uniform(-1e-8, 1e-8)));
+            check(y, y * rng.uniform(0.41, 0.42));
+        }
+        assert!(
+            worst.0 <= 2,
+            "{} ulp at atan2({:e}, {:e})",
+            worst.0,
+            worst.1,
+            worst.2
+        );
+    }
+
+    #[test]
+    fn constants() {
+        use core::f64::consts;
+        assert_eq!(super::PI_4.0, consts::FRAC_PI_4);
+        assert_eq!(super::PI_2.0, consts::FRAC_PI_2);
+        assert_eq!(super::PI.0, consts::PI);
+        assert_eq!(super::PI.1, 2.0 * super::PI_2.1);
+        // Near the Taylor coefficients 1/3, -1/5, 1/7 (a typo in a bit pattern would show).
+        assert!((super::AT[0] - 1.0 / 3.0).abs() < 1e-14);
+        assert!((super::AT[1] + 0.2).abs() < 1e-11);
+        assert!((super::AT[2] - 1.0 / 7.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn special_values_as_std() {
+        let v = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-310,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for &y in &v {
+            for &x in &v {
+                let (a, b) = (atan2(y, x), y.atan2(x));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{y} {x}"
+                );
+            }
+        }
+    }
+}
