@@ -58,6 +58,7 @@
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
+use super::atan2::atan2;
 use super::error::IkError;
 use super::options::Tolerance;
 use super::report::{Branch, IkSolution, Sign};
@@ -160,6 +161,33 @@ pub(crate) struct Prepared {
     th4: f64,
     /// Whether `|cos theta4| <= 1` before clamping (the elbow reaches).
     pub(crate) elbow_reaches: bool,
+}
+
+/// The free angles of a degenerate closed form (singular shoulder, wrist centre on axis 1,
+/// singular wrist): the reference's D-H `theta1`, `theta2`, `theta5` (or 0), each as
+/// `(angle, sin, cos)`. Computed once per target and reference, not per theta3 sample (the
+/// compiler evaluates such `sin_cos` calls speculatively, degenerate or not).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fallback {
+    theta1: (f64, f64, f64),
+    theta2: (f64, f64, f64),
+    theta5: (f64, f64, f64),
+}
+
+impl Fallback {
+    /// From the reference's D-H angles (offsets included).
+    pub(crate) fn new(reference_theta: Option<&[f64; 7]>) -> Fallback {
+        let at = |i: usize| {
+            let t = reference_theta.map_or(0.0, |r| r[i]);
+            let (s, c) = t.sin_cos();
+            (t, s, c)
+        };
+        Fallback {
+            theta1: at(0),
+            theta2: at(1),
+            theta5: at(4),
+        }
+    }
 }
 
 /// A closed-form candidate: D-H angles `theta` (offsets not yet removed), its branch, and
@@ -348,15 +376,14 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             w,
             c4,
             s4,
-            th4: s4.atan2(c4),
+            th4: atan2(s4, c4),
             elbow_reaches: c4_raw.abs() <= 1.0,
         })
     }
 
     /// The closed-form candidates at `theta3` (the joint value `q3`; `sc3` the sine and cosine
     /// of `theta3 + offset3`) for the branches whose bit (`1 << Branch::index`) is set in
-    /// `mask`, written to `out`; returns how many. `reference` (D-H angles `theta`, offsets
-    /// included) fills degenerate angles. With `prune`, candidates that cannot be feasible are
+    /// `mask`, written to `out`; returns how many. `fallback` fills degenerate angles. With `prune`, candidates that cannot be feasible are
     /// skipped early: inexact ones, and those with joint 2 or 4 outside its limits.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn candidates(
@@ -365,7 +392,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         theta3: f64,
         sc3: (f64, f64),
         mask: u8,
-        reference_theta: Option<&[f64; 7]>,
+        fallback: &Fallback,
         prune: bool,
         out: &mut [Candidate; 8],
     ) -> usize {
@@ -413,9 +440,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                     let h = (s * s + c * c).sqrt();
                     if h > 0.0 { (s / h, c / h) } else { (0.0, 1.0) }
                 } else {
-                    reference_theta.map_or((0.0, 1.0), |r| r[1].sin_cos())
+                    (fallback.theta2.1, fallback.theta2.2)
                 };
-                let th2 = s2.atan2(c2);
+                let th2 = atan2(s2, c2);
                 if prune && !self.joint_fits(1, th2) {
                     continue;
                 }
@@ -424,10 +451,9 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let cx = a * w[0] - u[1] * w[1];
                 let (s1, c1, th1) = if sy * sy + cx * cx > DEGENERATE * DEGENERATE {
                     let h = (sy * sy + cx * cx).sqrt();
-                    (sy / h, cx / h, sy.atan2(cx))
+                    (sy / h, cx / h, atan2(sy, cx))
                 } else {
-                    let t = reference_theta.map_or(0.0, |r| r[0]);
-                    let (s, c) = t.sin_cos();
+                    let (t, s, c) = fallback.theta1;
                     (s, c, t)
                 };
                 // M[:, 0] and M[:, 2] with M = R_04^T R_07 Rx(alpha7)^T.
@@ -443,17 +469,15 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let singular_wrist = s6_abs <= DEGENERATE;
                 let wrist_angles = |sg: f64| -> [f64; 3] {
                     let (th5, s5, c5) = if singular_wrist {
-                        let t = reference_theta.map_or(0.0, |r| r[4]);
-                        let (s, c) = t.sin_cos();
-                        (t, s, c)
+                        fallback.theta5
                     } else {
                         let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
-                        (s.atan2(c), s, c)
+                        (atan2(s, c), s, c)
                     };
                     let s6 = sg * s6_abs;
                     let s7 = s5 * m0[0] - c5 * m0[1];
                     let c7 = c6 * (c5 * m0[0] + s5 * m0[1]) + s6 * m0[2];
-                    [th5, s6.atan2(c6), s7.atan2(c7)]
+                    [th5, atan2(s6, c6), atan2(s7, c7)]
                 };
                 let flip = |t: f64| if t > 0.0 { t - PI } else { t + PI };
                 let mut plus: Option<[f64; 3]> = None;
@@ -503,13 +527,25 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let mut q = [0.0; 7];
         // The JACO2's limited joints (2, 4, 6) first, so that a branch outside fails fast.
         for i in [1, 3, 5, 0, 2, 4, 6] {
-            q[i] = angle_in_limits(
-                c.theta[i] - self.geom.offsets[i],
-                self.limits[i],
-                reference.map(|r| r[i]),
-            )?;
+            q[i] = self.joint_in_limits(i, c.theta[i], reference)?;
         }
         Some(q)
+    }
+
+    /// The value of joint `i` at D-H angle `theta`, mapped as by
+    /// [`joints_in_limits`](Self::joints_in_limits).
+    #[inline]
+    pub(crate) fn joint_in_limits(
+        &self,
+        i: usize,
+        theta: f64,
+        reference: Option<&[f64; 7]>,
+    ) -> Option<f64> {
+        angle_in_limits(
+            theta - self.geom.offsets[i],
+            self.limits[i],
+            reference.map(|r| r[i]),
+        )
     }
 
     /// Joint values of a candidate ignoring limits (free representatives), and the total
@@ -621,10 +657,10 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         }
         self.tolerance.check()?;
         let p = self.prepare(target)?;
-        let ref_theta = reference.map(|r| self.theta_of(r));
+        let fallback = Fallback::new(reference.map(|r| self.theta_of(r)).as_ref());
         let mut cands = [Candidate::EMPTY; 8];
         let sc3 = (theta3 + self.geom.offsets[2]).sin_cos();
-        let n = self.candidates(&p, theta3, sc3, 0xff, ref_theta.as_ref(), false, &mut cands);
+        let n = self.candidates(&p, theta3, sc3, 0xff, &fallback, false, &mut cands);
         let mut out = AnalyticSolutions {
             items: [EMPTY_SOLUTION; 8],
             len: 0,
