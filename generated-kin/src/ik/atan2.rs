@@ -4,31 +4,31 @@
 //!
 //! Method: with `m = min(|x|, |y|)` and `M = max(|x|, |y|)`, `atan(m / M)` in `[0, pi/4]` is
 //! reduced to `|z| <= tan(pi/8)` by `atan(t) = pi/4 + atan((m - M) / (m + M))` when
-//! `t = m / M > tan(pi/8)` (one division either way), evaluated by fdlibm's `s_atan.c`
-//! polynomial (minimax on `|z| <= 7/16`, error below 1 ulp), then moved to the octant of
-//! `(x, y)` as `pi/2 - r`, `pi - r` or `pi/2 + r`, the constant's low part added first (as
-//! fdlibm's `e_atan2.c` does). Both arguments zero or infinite, or a NaN, go to the standard library.
+//! `t = m / M > tan(pi/8)` (one division either way), evaluated by a minimax polynomial
+//! `atan z ~ z - z^3 P(z^2)`, `P` of degree 10, then moved to the octant of `(x, y)` as
+//! `pi/2 - r`, `pi - r` or `pi/2 + r`, the constant's low part added first (the order fdlibm's
+//! `e_atan2.c` uses). Both arguments zero or infinite, or a NaN, go to the standard library.
 //!
-//! The constants are fdlibm's (`s_atan.c`, `e_atan2.c`), under this notice:
-//!
-//! > Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
-//! > Developed at SunPro, a Sun Microsystems, Inc. business. Permission to use, copy, modify,
-//! > and distribute this software is freely granted, provided that this notice is preserved.
+//! `P`'s coefficients were derived for this module, as those of [`crate::trig`]: the Remez
+//! exchange algorithm for the weighted minimax fit of the *relative* error of `atan` on
+//! `|z| <= 0.41422` (just above `tan(pi/8) = 0.414213...`), the leading coefficient rounded to
+//! `f64` and the rest refitted with it fixed, then rounded. Max relative error of the rounded
+//! polynomial (evaluated exactly): `2^-59.1`. The derivation is sketched at the end of this file.
 
-/// `atan(t) ~ t - t^3 (AT[0] + AT[1] t^2 + ... + AT[10] t^20)` on `|t| <= 7/16` (fdlibm's
-/// `aT`, by their bit patterns).
+/// `atan(t) ~ t - t^3 (AT[0] + AT[1] t^2 + ... + AT[10] t^20)` on `|t| <= 0.41422` (minimax,
+/// see the module doc), by their bit patterns.
 const AT: [f64; 11] = [
-    f64::from_bits(0x3FD5_5555_5555_550D), // 3.33333333333329318027e-01
-    f64::from_bits(0xBFC9_9999_9998_EBC4), // -1.99999999998764832476e-01
-    f64::from_bits(0x3FC2_4924_9200_83FF), // 1.42857142725034663711e-01
-    f64::from_bits(0xBFBC_71C6_FE23_1671), // -1.11111104054623557880e-01
-    f64::from_bits(0x3FB7_45CD_C54C_206E), // 9.09088713343650656196e-02
-    f64::from_bits(0xBFB3_B0F2_AF74_9A6D), // -7.69187620504482999495e-02
-    f64::from_bits(0x3FB1_0D66_A0D0_3D51), // 6.66107313738753120669e-02
-    f64::from_bits(0xBFAD_DE2D_52DE_FD9A), // -5.83357013379057348645e-02
-    f64::from_bits(0x3FA9_7B4B_2476_0DEB), // 4.97687799461593236017e-02
-    f64::from_bits(0xBFA2_B444_2C6A_6C2F), // -3.65315727442169155270e-02
-    f64::from_bits(0x3F90_AD3A_E322_DA11), // 1.62858201153657823623e-02
+    f64::from_bits(0x3FD5_5555_5555_553D), //  3.33333333333331982562e-01
+    f64::from_bits(0xBFC9_9999_9999_5867), // -1.99999999999536742790e-01
+    f64::from_bits(0x3FC2_4924_922A_D415), //  1.42857142802001263471e-01
+    f64::from_bits(0xBFBC_71C7_0E60_095C), // -1.11111107835346556438e-01
+    f64::from_bits(0x3FB7_45CF_8DA9_A64E), //  9.09089775901971985927e-02
+    f64::from_bits(0xBFB3_B111_8FBE_0EB0), // -7.69206024106618979630e-02
+    f64::from_bits(0x3FB1_0EBB_6E7A_4A8A), //  6.66310448380419695358e-02
+    f64::from_bits(0xBFAD_F0F3_8D07_A84E), // -5.84789380698827881977e-02
+    f64::from_bits(0x3FA9_CD27_2513_E1AE), //  5.03933174858873650370e-02
+    f64::from_bits(0xBFA3_7D4F_D22A_1988), // -3.80654281662372029338e-02
+    f64::from_bits(0x3F92_5691_AF56_9CAC), //  1.79083598392508064334e-02
 ];
 /// `pi/4`, `pi/2` and `pi`, each as the nearest double and the rest.
 const PI_4: (f64, f64) = (
@@ -43,7 +43,8 @@ const PI: (f64, f64) = (
     f64::from_bits(0x4009_21FB_5444_2D18),
     f64::from_bits(0x3CA1_A626_3314_5C07),
 );
-/// `tan(pi/8)` (roughly; any nearby threshold keeps the reduced argument within 7/16).
+/// `tan(pi/8)`, rounded down: either side of it the reduced argument is within the fit's
+/// `|z| <= 0.41422`.
 const TAN_PI_8: f64 = 0.414_213_562_373_095;
 
 /// `atan2(y, x)` within 2 ulp of the standard library's; identical for zeros, infinities and
@@ -58,7 +59,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     let z = num / den;
     let z2 = z * z;
     let w = z2 * z2;
-    // Odd and even coefficients separately (fdlibm's split: two shorter dependency chains).
+    // Odd and even coefficients separately (two shorter dependency chains).
     let s1 = z2 * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
     let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
     let p = z * (s1 + s2);
@@ -121,6 +122,10 @@ mod tests {
             check(y, -y * (1.0 + rng.uniform(-1e-8, 1e-8)));
             check(y, y * rng.uniform(0.41, 0.42));
         }
+        eprintln!(
+            "atan2: worst {} ulp at atan2({:e}, {:e})",
+            worst.0, worst.1, worst.2
+        );
         assert!(
             worst.0 <= 2,
             "{} ulp at atan2({:e}, {:e})",
@@ -166,3 +171,14 @@ mod tests {
         }
     }
 }
+
+// How `AT` was derived (Python with mpmath at 256 bits; run once, not at build time).
+//
+// With `w = z^2`, fit `p(w)` of degree 10 to `f(w) = (z - atan z) / z^3` (by its series
+// `1/3 - w/5 + w^2/7 - ...`, no cancellation near 0) on `w in [0, 0.41422^2]`, minimising
+// `max |r(w) (p(w) - f(w))|` with `r(w) = z^3 / atan z`, so that `r (p - f)` is the relative
+// error of `z - z^3 p(z^2)`. Remez exchange: solve the 12x12 system
+// `sum_j c_j w_i^j + (-1)^i E / r(w_i) = f(w_i)` at 12 reference points (Chebyshev to start),
+// move them to the alternating extrema of the error on a grid of 3000 points, 15 steps.
+// Then `c_0` is rounded to f64 and `c_1..c_10` refitted the same way to
+// `(f(w) - c_0) / w` with weight `r(w) w`, and rounded: 2^-59.1 on a grid of 4000 points.
