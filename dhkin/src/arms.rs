@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use clap::ValueEnum;
-use generated_kin::{DynChain, Kinematics, Pose, Singularities, SingularityInfo};
+use generated_kin::{
+    ArmTable, DynChain, JointKind, Kinematics, Pose, Singularities, SingularityInfo,
+};
 
 use crate::error::Error;
 use crate::table;
@@ -15,6 +17,8 @@ pub trait Model {
     fn name(&self) -> &str;
     /// The number of joints.
     fn dof(&self) -> usize;
+    /// Whether joint `i` (0-based) is prismatic (its values are metres, not angles).
+    fn prismatic(&self, i: usize) -> bool;
     /// The base-to-tool pose at `q` (radians / metres). Errors: wrong length of `q`.
     fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error>;
     /// Appends the 6xN Jacobian at `q`, row-major, to `out`. Errors: wrong length of `q`.
@@ -41,11 +45,14 @@ pub struct Predicates {
     pub report: Option<generated_kin::SingularityReport>,
 }
 
-/// A generated arm's inherent `singularity(q)`, behind a trait so the adapter stays generic:
+/// What the adapter needs of a generated arm beyond the traits: its inherent items (the
+/// emitted `singularity(q)`, the `TABLE`), behind a trait so the adapter stays generic;
 /// implemented for each bundled arm by `bundled_arms!`.
-pub trait EmittedPredicates<const N: usize> {
-    /// Writes the values at `q` into `out` (its vectors cleared first).
+pub trait BundledArm<const N: usize> {
+    /// Writes the values of `singularity(q)` into `out` (its vectors cleared first).
     fn predicates(q: &[f64; N], out: &mut Predicates);
+    /// The arm's table.
+    fn table() -> &'static ArmTable<N>;
 }
 
 /// A generated arm (any `K: Kinematics<N>`) as a [`Model`]: the per-arm code, written once.
@@ -60,7 +67,7 @@ fn joints<const N: usize>(q: &[f64]) -> Result<[f64; N], Error> {
 
 impl<K, const N: usize> Model for Generated<K, N>
 where
-    K: Kinematics<N> + Singularities<N> + EmittedPredicates<N>,
+    K: Kinematics<N> + Singularities<N> + BundledArm<N>,
 {
     fn name(&self) -> &str {
         self.0.name()
@@ -68,6 +75,13 @@ where
 
     fn dof(&self) -> usize {
         N
+    }
+
+    fn prismatic(&self, i: usize) -> bool {
+        K::table()
+            .links
+            .get(i)
+            .is_some_and(|l| l.kind == JointKind::Prismatic)
     }
 
     fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error> {
@@ -99,6 +113,12 @@ impl Model for DynChain {
 
     fn dof(&self) -> usize {
         DynChain::dof(self)
+    }
+
+    fn prismatic(&self, i: usize) -> bool {
+        self.links()
+            .get(i)
+            .is_some_and(|l| l.kind == JointKind::Prismatic)
     }
 
     fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error> {
@@ -135,7 +155,11 @@ impl Model for DynChain {
 macro_rules! bundled_arms {
     ($($arm:ident => $name:literal, $file:literal;)*) => {
         $(
-            impl EmittedPredicates<{ generated_kin::arms::$arm::DOF }> for generated_kin::arms::$arm {
+            impl BundledArm<{ generated_kin::arms::$arm::DOF }> for generated_kin::arms::$arm {
+                fn table() -> &'static ArmTable<{ generated_kin::arms::$arm::DOF }> {
+                    &generated_kin::arms::$arm::TABLE
+                }
+
                 fn predicates(q: &[f64; generated_kin::arms::$arm::DOF], out: &mut Predicates) {
                     let v = generated_kin::arms::$arm::singularity(q);
                     out.factors.clear();

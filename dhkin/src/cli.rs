@@ -51,7 +51,8 @@ pub enum Command {
     /// minimising the motion from the previous configuration), for arms with the JACO2's
     /// structure; `--method numeric` is Algorithm 2 (pseudo-inverse iteration) from the seed,
     /// falling back to damped Levenberg-Marquardt with random restarts when it does not
-    /// converge, for every bundled arm. A solution meets 1e-9 m and 1e-9 rad.
+    /// converge, for every bundled arm and any table file (on the generic chain). A solution
+    /// meets 1e-9 m and 1e-9 rad.
     #[command(after_long_help = IK_FORMATS)]
     Ik(IkArgs),
     /// The paper's experiments 4.1 (IK along a line) and 4.2 (singularity avoidance): PNG
@@ -89,6 +90,9 @@ Poses (--pose, and each line of --input), comma-separated, decided by the count:
                                  det +1 within 1e-6; projected onto the nearest rotation).
   The pose is world_T_tool, base and tool transforms included, as `fk` returns it (`fk --json`
   gives position and euler_xyz; note that `fk --input` lines put R first, then p).
+
+Arm: --arm NAME (the generated code) or --table FILE (any table, up to 12 joints, on the generic
+numeric chain; --method analytic needs a 7-joint table of the JACO2's structure).
 
 Seed: --seed-deg (one value per joint, degrees), else the JACO2's home configuration
 (283.24,162.71,0,43.58,265.23,257.52,288.14 deg), for other arms the middle of each joint's
@@ -272,9 +276,9 @@ pub struct PoseSource {
 /// Arguments of `ik`.
 #[derive(Debug, Args)]
 pub struct IkArgs {
-    /// A bundled arm.
-    #[arg(long, value_name = "NAME", value_enum)]
-    pub arm: ArmName,
+    /// The arm: a bundled one (its generated code) or a table file (the generic chain).
+    #[command(flatten)]
+    pub arm: ArmSource,
     /// The solver.
     #[arg(long, value_enum)]
     pub method: IkMethod,

@@ -28,7 +28,7 @@ pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<
         quantity,
         scratch: Vec::new(),
     };
-    if let Some((flag, q)) = single(&args.joints)? {
+    if let Some((flag, q)) = single(&args.joints, model.as_ref())? {
         let format = if args.json {
             Format::Json
         } else {
@@ -42,9 +42,12 @@ pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<
     Ok(())
 }
 
-/// The configuration given by `--deg` or `--rad`, in radians, with its flag; `None` for
-/// `--input`.
-pub fn single(joints: &JointSource) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
+/// The configuration given by `--deg` or `--rad`, in radians (prismatic joints of `model`:
+/// metres, as given), with its flag; `None` for `--input`.
+pub fn single(
+    joints: &JointSource,
+    model: &dyn Model,
+) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
     let (flag, list, degrees) = match (&joints.deg, &joints.rad) {
         (Some(deg), _) => ("--deg", deg, true),
         (None, Some(rad)) => ("--rad", rad, false),
@@ -52,7 +55,11 @@ pub fn single(joints: &JointSource) -> Result<Option<(&'static str, Vec<f64>)>, 
     };
     let mut q = batch::parse_list(flag, list)?;
     if degrees {
-        q.iter_mut().for_each(|v| *v = v.to_radians());
+        for (i, v) in q.iter_mut().enumerate() {
+            if !model.prismatic(i) {
+                *v = v.to_radians();
+            }
+        }
     }
     Ok(Some((flag, q)))
 }

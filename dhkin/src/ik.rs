@@ -1,4 +1,4 @@
-//! `dhkin ik`: inverse kinematics of a bundled arm for one pose (`--pose`) or a path of them
+//! `dhkin ik`: inverse kinematics of a bundled arm or a table file for one pose (`--pose`) or a path of them
 //! (`--input`, each line seeded by the previous solution).
 //!
 //! A pose is 6 numbers (`x,y,z,a,b,c`: metres and x-y-z Euler radians, `R = Rx(a) Ry(b) Rz(c)`)
@@ -11,18 +11,20 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::ValueEnum;
+use dh_codegen::DhTable;
 use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
     solve_numeric, validate_target,
 };
-use generated_kin::{ArmTable, Kinematics, Pose};
+use generated_kin::{ArmTable, Chain, JointKind, JointLimits, Kinematics, Pose};
 use serde_json::json;
 
 use crate::arms::ArmName;
 use crate::batch;
 use crate::cli::{IkArgs, IkMethod};
 use crate::error::Error;
+use crate::table;
 
 /// The JACO2's home configuration (DESIGN.md; the paper's), degrees: the default seed.
 pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
@@ -33,38 +35,133 @@ pub const EXIT_NOT_SOLVED: u8 = 3;
 /// Runs `ik` with `args`, writing to `out`: exit status 0 when every pose was solved,
 /// [`EXIT_NOT_SOLVED`] otherwise.
 pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
+    let Some(arm) = args.arm.arm else {
+        return match &args.arm.table {
+            Some(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
+            None => Err(Error::input("give an arm: --arm NAME or --table FILE")),
+        };
+    };
+    let name = arm_name(arm);
+    let home = Seed::Jaco2Home;
     // One line per bundled arm and method (the compiler flags a newly bundled arm here).
-    match (args.arm, args.method) {
-        (ArmName::Jaco2, IkMethod::Analytic) => run_with(&Analytic(AnalyticIk::jaco2()), args, out),
-        (ArmName::Jaco2, IkMethod::Numeric) => run_with(&Numeric(Jaco2), args, out),
+    match (arm, args.method) {
+        (ArmName::Jaco2, IkMethod::Analytic) => {
+            let solver = Analytic(AnalyticIk::jaco2());
+            run_with(&solver, &Jaco2::TABLE, home, args, out)
+        }
+        (ArmName::Jaco2, IkMethod::Numeric) => {
+            run_with(&Numeric(Jaco2), &Jaco2::TABLE, home, args, out)
+        }
         (ArmName::Puma560, IkMethod::Analytic) => Err(unsupported(
-            args.arm,
+            &name,
             "it has 6 joints (the solver is for 7-joint arms with theta3 as the redundancy)",
         )),
-        (ArmName::Puma560, IkMethod::Numeric) => run_with(&Numeric(Puma560), args, out),
-        (ArmName::Panda, IkMethod::Analytic) => run_with(
-            &Analytic(analytic(args.arm, Panda, &Panda::TABLE)?),
-            args,
-            out,
-        ),
-        (ArmName::Panda, IkMethod::Numeric) => run_with(&Numeric(Panda), args, out),
+        (ArmName::Puma560, IkMethod::Numeric) => {
+            run_with(&Numeric(Puma560), &Puma560::TABLE, Seed::Middle, args, out)
+        }
+        (ArmName::Panda, IkMethod::Analytic) => {
+            let solver = Analytic(analytic(&name, Panda, &Panda::TABLE)?);
+            run_with(&solver, &Panda::TABLE, Seed::Middle, args, out)
+        }
+        (ArmName::Panda, IkMethod::Numeric) => {
+            run_with(&Numeric(Panda), &Panda::TABLE, Seed::Middle, args, out)
+        }
+    }
+}
+
+/// `ik --table FILE`: the solvers on the generic chain of the table (`origin` names it).
+fn run_table(
+    table: &DhTable,
+    origin: &str,
+    args: &IkArgs,
+    out: &mut impl Write,
+) -> Result<ExitCode, Error> {
+    let dof = table.joints.len();
+    if args.method == IkMethod::Analytic {
+        if dof != 7 {
+            return Err(unsupported(
+                &table.name,
+                &format!(
+                    "it has {dof} joints (the solver is for 7-joint arms with theta3 as the \
+                     redundancy)"
+                ),
+            ));
+        }
+        let table = arm_table::<7>(table, origin)?;
+        let solver = Analytic(analytic(table.name, Chain::new(&table), &table)?);
+        return run_with(&solver, &table, Seed::Middle, args, out);
+    }
+    // Const generics: one monomorphisation per joint count, up to 12.
+    macro_rules! numeric {
+        ($($n:literal)*) => {
+            match dof {
+                $($n => {
+                    let table = arm_table::<$n>(table, origin)?;
+                    run_with(&Numeric(Chain::new(&table)), &table, Seed::Middle, args, out)
+                })*
+                _ => Err(Error::input(format!(
+                    "{origin}: `dhkin ik --table` takes arms of 1 to 12 joints; this one has \
+                     {dof} (in Rust code, `Chain<N>` takes any N)"
+                ))),
+            }
+        };
+    }
+    numeric!(1 2 3 4 5 6 7 8 9 10 11 12)
+}
+
+/// The runtime table of a parsed table with `N` joints (an input error for another count or a
+/// table the generic chain refuses, e.g. a non-finite entry).
+///
+/// [`ArmTable`] holds `&'static str` names, as the macro emits them; for a table read at run
+/// time the names are leaked: one table per run of the command, a few bytes.
+fn arm_table<const N: usize>(table: &DhTable, origin: &str) -> Result<ArmTable<N>, Error> {
+    let chain = table::to_chain(table).map_err(|e| Error::input(format!("{origin}: {e}")))?;
+    let leak = |s: &str| -> &'static str { Box::leak(s.to_owned().into_boxed_str()) };
+    let joints: &[generated_kin::Link] = chain.links();
+    let links: [generated_kin::Link; N] = joints.try_into().map_err(|_| {
+        Error::input(format!(
+            "{origin}: expected {N} joints, got {}",
+            joints.len()
+        ))
+    })?;
+    let limits: [Option<JointLimits>; N] = chain.limits().try_into().map_err(|_| {
+        Error::input(format!(
+            "{origin}: expected {N} joints, got {}",
+            joints.len()
+        ))
+    })?;
+    Ok(ArmTable {
+        name: leak(chain.name()),
+        convention: chain.convention(),
+        joint_names: std::array::from_fn(|i| leak(&table.joints[i].name)),
+        links,
+        limits,
+        base: pose_of(chain.base()),
+        tool: pose_of(chain.tool()),
+    })
+}
+
+/// A homogeneous transform as a pose.
+fn pose_of(m: &nalgebra::Matrix4<f64>) -> Pose<f64> {
+    Pose {
+        rotation: std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)])),
+        translation: std::array::from_fn(|r| m[(r, 3)]),
     }
 }
 
 /// The analytic solver of a 7-joint arm, or the input error saying why it does not apply.
 fn analytic<K: Kinematics<7>>(
-    arm: ArmName,
+    name: &str,
     kin: K,
     table: &ArmTable<7>,
 ) -> Result<AnalyticIk<K>, Error> {
     AnalyticIk::new(kin, table).map_err(|e| match e {
-        IkError::UnsupportedArm { reason } => unsupported(arm, reason),
-        other => unsupported(arm, &other.to_string()),
+        IkError::UnsupportedArm { reason } => unsupported(name, reason),
+        other => unsupported(name, &other.to_string()),
     })
 }
 
-fn unsupported(arm: ArmName, reason: &str) -> Error {
-    let name = arm_name(arm);
+fn unsupported(name: &str, reason: &str) -> Error {
     Error::input(format!(
         "--method analytic does not apply to {name}: {reason}; it needs a JACO2-type arm \
          (7 revolute joints, spherical shoulder, an elbow with an offset, spherical wrist). \
@@ -75,6 +172,28 @@ fn unsupported(arm: ArmName, reason: &str) -> Error {
 fn arm_name(arm: ArmName) -> String {
     arm.to_possible_value()
         .map_or_else(|| format!("{arm:?}"), |v| v.get_name().to_owned())
+}
+
+/// The start of the path without `--seed-deg`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Seed {
+    /// The JACO2's home configuration.
+    Jaco2Home,
+    /// The middle of each joint's limits (0 for a joint without).
+    Middle,
+}
+
+impl Seed {
+    fn config<const N: usize>(self, table: &ArmTable<N>) -> [f64; N] {
+        match self {
+            Seed::Jaco2Home if N == JACO2_HOME_DEG.len() => {
+                std::array::from_fn(|i| JACO2_HOME_DEG[i].to_radians())
+            }
+            _ => table
+                .limits
+                .map(|l| l.map_or(0.0, |l| 0.5 * (l.lower + l.upper))),
+        }
+    }
 }
 
 /// What one solve gives, as reported.
@@ -229,12 +348,14 @@ fn reason<const N: usize>(e: &IkError<N>) -> String {
 /// Solves every pose of `args` with `solver`, each from the previous solution.
 fn run_with<S: Solver<N>, const N: usize>(
     solver: &S,
+    table: &ArmTable<N>,
+    seed: Seed,
     args: &IkArgs,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
     let mut previous = match &args.seed_deg {
-        Some(text) => seed_from_degrees::<N>(text)?,
-        None => default_seed::<N>(args.arm),
+        Some(text) => seed_from_degrees(text, table)?,
+        None => seed.config(table),
     };
     let mut failed = 0u64;
     let mut one = |values: &[f64]| -> Result<(), Error> {
@@ -263,8 +384,8 @@ fn run_with<S: Solver<N>, const N: usize>(
     })
 }
 
-/// `--seed-deg`: `N` values in degrees, as radians.
-fn seed_from_degrees<const N: usize>(text: &str) -> Result<[f64; N], Error> {
+/// `--seed-deg`: `N` values in degrees (prismatic joints of `table`: metres), in radians.
+fn seed_from_degrees<const N: usize>(text: &str, table: &ArmTable<N>) -> Result<[f64; N], Error> {
     let values = batch::parse_list("--seed-deg", text)?;
     let seed: [f64; N] = values.as_slice().try_into().map_err(|_| {
         Error::input(format!(
@@ -272,27 +393,10 @@ fn seed_from_degrees<const N: usize>(text: &str) -> Result<[f64; N], Error> {
             values.len()
         ))
     })?;
-    Ok(seed.map(f64::to_radians))
-}
-
-/// The JACO2's home configuration; for other arms the middle of each joint's limits (0 for a
-/// joint without limits).
-fn default_seed<const N: usize>(arm: ArmName) -> [f64; N] {
-    if arm == ArmName::Jaco2 && N == JACO2_HOME_DEG.len() {
-        return std::array::from_fn(|i| JACO2_HOME_DEG[i].to_radians());
-    }
-    let limits: Vec<_> = match arm {
-        ArmName::Jaco2 => Jaco2.limits().to_vec(),
-        ArmName::Puma560 => Puma560.limits().to_vec(),
-        ArmName::Panda => Panda.limits().to_vec(),
-    };
-    std::array::from_fn(|i| {
-        limits
-            .get(i)
-            .copied()
-            .flatten()
-            .map_or(0.0, |l| 0.5 * (l.lower + l.upper))
-    })
+    Ok(std::array::from_fn(|i| match table.links[i].kind {
+        JointKind::Prismatic => seed[i],
+        JointKind::Revolute => seed[i].to_radians(),
+    }))
 }
 
 /// A pose from 6 numbers (`x,y,z,a,b,c`, x-y-z Euler) or 12 (`x,y,z,r00,..,r22`), checked:
@@ -406,12 +510,12 @@ mod tests {
 
     #[test]
     fn default_seeds() {
-        let home: [f64; 7] = default_seed(ArmName::Jaco2);
+        let home = Seed::Jaco2Home.config(&Jaco2::TABLE);
         assert!((home[0] - 283.24f64.to_radians()).abs() < 1e-15);
-        let panda: [f64; 7] = default_seed(ArmName::Panda);
+        let panda = Seed::Middle.config(&Panda::TABLE);
         assert!((panda[3] - 0.5 * (-3.0718 - 0.0698)).abs() < 1e-12);
         assert!(matches!(
-            seed_from_degrees::<6>("1,2,3"),
+            seed_from_degrees("1,2,3", &Puma560::TABLE),
             Err(Error::Input(_))
         ));
     }

@@ -32,7 +32,7 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
         jacobian: Vec::new(),
         predicates: Predicates::default(),
     };
-    if let Some((flag, q)) = eval::single(&args.joints)? {
+    if let Some((flag, q)) = eval::single(&args.joints, model.as_ref())? {
         let format = if args.json {
             Format::Json
         } else {

@@ -732,7 +732,14 @@ fn f64s(value: &serde_json::Value) -> Vec<f64> {
 
 /// `fk --json` of `q` (radians): position and rotation row-major.
 fn fk_json(arm: &str, q: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
-    let output = dhkin(&["fk", "--arm", arm, "--rad", &joined(q), "--json"]);
+    fk_json_of(&["--arm", arm], q)
+}
+
+/// `fk --json` of the arm named by `source` (`--arm NAME` or `--table FILE`): position,
+/// rotation row-major, x-y-z Euler angles.
+fn fk_json_of(source: &[&str], q: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q = joined(q);
+    let output = dhkin(&[&["fk"][..], source, &["--rad", &q, "--json"]].concat());
     assert!(output.status.success(), "{}", stderr(&output));
     let value = json_value(&stdout(&output));
     let rotation: Vec<f64> = match value["rotation"].as_array() {
@@ -995,6 +1002,100 @@ fn ik_numeric_works_for_the_other_arms() {
         assert_close(&p2, &p, 1e-9);
         assert_close(&r2, &r, 1e-9);
     }
+}
+
+const SCARA_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../verify/arms/scara.dh");
+
+#[test]
+fn ik_of_a_table_file_runs_on_the_generic_chain() {
+    // The JACO2's table, both methods; a 4-joint SCARA (a prismatic joint), numeric.
+    let jaco2 = ["--table", JACO2_TABLE];
+    let scara = ["--table", SCARA_TABLE];
+    for (source, method, config) in [
+        (jaco2, "analytic", IK_CONFIGS[1]),
+        (jaco2, "numeric", IK_CONFIGS[1]),
+        (scara, "numeric", "0.5,-0.7,0.05,0.35"),
+    ] {
+        let q = numbers(config);
+        let (p, r, euler) = fk_json_of(&source, &q);
+        let pose = joined(&[p.clone(), euler].concat());
+        let args = [
+            &["ik"][..],
+            &source,
+            &["--method", method, "--pose", &pose, "--json"],
+        ];
+        let output = dhkin(&args.concat());
+        assert!(output.status.success(), "{method}: {}", stderr(&output));
+        let solved = f64s(&json_value(&stdout(&output))["q"]);
+        assert_eq!(solved.len(), q.len());
+        let (p2, r2, _) = fk_json_of(&source, &solved);
+        assert_close(&p2, &p, 1e-9);
+        assert_close(&r2, &r, 1e-9);
+    }
+    // Analytic IK of a table without the JACO2's structure is bad input, said as such.
+    let output = dhkin(&[
+        "ik",
+        "--table",
+        SCARA_TABLE,
+        "--method",
+        "analytic",
+        "--pose",
+        "0.3,0.4,0.3,3.1,0,0",
+    ]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("it has 4 joints"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
+fn degrees_convert_revolute_joints_only() {
+    // --deg and --seed-deg: a prismatic joint's value is metres either way.
+    let deg = dhkin(&[
+        "fk",
+        "--table",
+        SCARA_TABLE,
+        "--deg",
+        "30,-40,0.05,20",
+        "--json",
+    ]);
+    let rad = dhkin(&[
+        "fk",
+        "--table",
+        SCARA_TABLE,
+        "--rad",
+        &joined(&[
+            30f64.to_radians(),
+            -40f64.to_radians(),
+            0.05,
+            20f64.to_radians(),
+        ]),
+        "--json",
+    ]);
+    assert!(deg.status.success() && rad.status.success());
+    let (a, b) = (json_value(&stdout(&deg)), json_value(&stdout(&rad)));
+    assert_close(&f64s(&a["position"]), &f64s(&b["position"]), 1e-15);
+    // Seeded exactly at the solution (in degrees and metres): no iteration needed.
+    let (p, euler) = (f64s(&a["position"]), f64s(&a["euler_xyz"]));
+    let pose = joined(&[p, euler].concat());
+    let output = dhkin(&[
+        "ik",
+        "--table",
+        SCARA_TABLE,
+        "--method",
+        "numeric",
+        "--pose",
+        &pose,
+        "--seed-deg",
+        "30,-40,0.05,20",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert_eq!(value["iterations"].as_u64(), Some(0), "{value}");
+    assert_eq!(f64s(&value["q"])[2], 0.05);
 }
 
 #[test]
