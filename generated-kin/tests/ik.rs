@@ -1,6 +1,10 @@
-//! Inverse kinematics of the JACO2: the closed form against the generated forward kinematics,
-//! Algorithm 1 (search over theta3), Algorithm 2 and Levenberg-Marquardt, bad targets, and a
-//! path. Run with `--nocapture` to see success rates and (in `--release`) timings.
+//! Inverse kinematics of the JACO2: scenario tests of the closed form (structure checks, the
+//! home pose, offsets, singular wrists, poses out of reach), Algorithm 1 (against a fine scan,
+//! policies, narrow intervals, user costs), Algorithm 2 and Levenberg-Marquardt (null-space
+//! objectives, other arms), bad targets and parameters, and a path. The random-input properties
+//! (recovery of random configurations, every branch reaching its target, Algorithms 1 and 2 and
+//! LM within tolerance, bad targets) are proptest properties in `verify/tests/ik.rs`. Run with
+//! `--nocapture` to see success rates and (in `--release`) timings.
 
 #![allow(clippy::needless_range_loop, clippy::expect_used, clippy::unwrap_used)]
 
@@ -123,50 +127,6 @@ fn jaco2_table_has_the_analytic_structure() {
 }
 
 #[test]
-fn analytic_ik_recovers_random_configurations_and_every_branch_reaches_the_target() {
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(0x1234_5678);
-    let mut branches_total = 0;
-    let n = 500;
-    for _ in 0..n {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let sols = ik
-            .solve_all(&target, q[2], None)
-            .unwrap_or_else(|e| panic!("q = {q:?}: {e}"));
-        assert!(!sols.is_empty() && sols.len() <= 8);
-        branches_total += sols.len();
-        let mut found = false;
-        for s in &sols {
-            assert!(in_limits(&s.q), "{s}");
-            // Residuals as reported and recomputed by the generated fk and the generic chain.
-            assert!(
-                s.position_error_m <= 1e-10 && s.orientation_error_rad <= 1e-10,
-                "{s}"
-            );
-            let (p, o) = residuals(&s.q, &target);
-            assert!(p <= 1e-10 && o <= 1e-10, "{p} {o}");
-            let (p, o) = pose_residuals(&target, &Chain::new(&Jaco2::TABLE).fk(&s.q));
-            assert!(p <= 1e-10 && o <= 1e-10, "chain: {p} {o}");
-            assert!((wrap_angle(s.q[2] - q[2])).abs() < 1e-15);
-            let branch = s.branch.expect("analytic solutions carry their branch");
-            assert_eq!(ik.branch_of(&s.q), branch, "{s}");
-            if angle_distance(&s.q, &q) < 1e-9 {
-                found = true;
-                assert_eq!(ik.branch_of(&q), branch);
-            }
-        }
-        assert!(found, "q = {q:?} not among {:?}", sols.as_slice());
-        // The branch of q is returned, under its own label.
-        assert!(sols.get(ik.branch_of(&q)).is_some());
-    }
-    println!(
-        "analytic: {n} random configurations recovered, {:.2} in-limit branches on average",
-        branches_total as f64 / n as f64
-    );
-}
-
-#[test]
 fn analytic_ik_handles_offsets_base_and_tool_transforms_in_general() {
     // A JACO2-like table with joint offsets, another alpha7, a translated and rotated base and
     // a tool with an offset: the closed form must follow, verified by the generic chain.
@@ -223,49 +183,6 @@ fn analytic_ik_reports_poses_too_near_and_too_far() {
 }
 
 #[test]
-fn analytic_ik_with_other_theta3_values_reaches_the_target() {
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(99);
-    let (mut ok, mut unreachable, mut limits) = (0, 0, 0);
-    for _ in 0..300 {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let theta3 = rng.uniform(-PI, PI);
-        match ik.solve_all(&target, theta3, Some(&q)) {
-            Ok(sols) => {
-                ok += 1;
-                for s in &sols {
-                    let (p, o) = residuals(&s.q, &target);
-                    assert!(p <= 1e-10 && o <= 1e-10 && in_limits(&s.q));
-                    assert!(wrap_angle(s.q[2] - theta3).abs() < 1e-12);
-                    // Free joints are reported near the reference.
-                    for i in [0, 2, 4, 6] {
-                        assert!((s.q[i] - q[i]).abs() <= PI + 1e-12);
-                    }
-                }
-            }
-            Err(IkError::Unreachable { closest }) => {
-                unreachable += 1;
-                let c = closest.expect("closest candidate");
-                assert!(c.position_error_m > 0.0 || c.orientation_error_rad > 0.0);
-            }
-            Err(IkError::NoSolutionInLimits { closest }) => {
-                limits += 1;
-                let c = closest.expect("closest candidate");
-                assert!(!in_limits(&c.q));
-                let (p, o) = residuals(&c.q, &target);
-                assert!(p < 1e-9 && o < 1e-9, "out-of-limit candidate still reaches");
-            }
-            Err(e) => panic!("{e}"),
-        }
-    }
-    println!(
-        "analytic at random theta3: {ok} ok, {unreachable} unreachable, {limits} only outside limits"
-    );
-    assert!(ok > 100);
-}
-
-#[test]
 fn analytic_ik_of_the_home_pose() {
     let ik = AnalyticIk::jaco2();
     let q = home();
@@ -310,52 +227,6 @@ fn analytic_ik_at_a_singular_wrist_still_reaches() {
 // ---------------------------------------------------------------------------------------------
 // Algorithm 1
 // ---------------------------------------------------------------------------------------------
-
-#[test]
-fn search_finds_solutions_within_tolerance_for_every_cost() {
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(0xfeed);
-    let options = SearchOptions::default();
-    let costs = [
-        Cost::default(),
-        Cost::InverseManipulability,
-        Cost::InverseSigmaMinSquared,
-        Cost::InverseConditionNumber,
-    ];
-    for k in 0..200 {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let cost = costs[k % costs.len()];
-        let previous = (k % 2 == 0).then_some(q);
-        let s = ik
-            .search(&target, previous.as_ref(), &cost, &options)
-            .unwrap_or_else(|e| panic!("{cost:?} q = {q:?}: {e}"));
-        assert!(s.within(&options.tolerance), "{s}");
-        let (p, o) = residuals(&s.q, &target);
-        assert!(p <= options.tolerance.position_m && o <= options.tolerance.orientation_rad);
-        assert!(in_limits(&s.q));
-        assert!(s.iterations >= 10 && s.branch.is_some());
-    }
-}
-
-#[test]
-fn search_with_motion_cost_from_the_true_configuration_returns_it() {
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(42);
-    let options = SearchOptions::default();
-    let mut samples = Vec::new();
-    for _ in 0..200 {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let s = ik
-            .search(&target, Some(&q), &Cost::default(), &options)
-            .unwrap();
-        samples.push(s.iterations as f64);
-        assert!(angle_distance(&s.q, &q) < 1e-4, "{s} vs {q:?}");
-        assert_eq!(s.branch, Some(ik.branch_of(&q)));
-    }
-    println!("search: median {} theta3 samples", median(&mut samples));
-}
 
 #[test]
 fn search_minimises_the_singularity_costs_against_a_fine_scan() {
@@ -495,50 +366,6 @@ fn search_accepts_user_costs() {
 // Algorithm 2 and Levenberg-Marquardt
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
-    let chain = Chain::new(&Jaco2::TABLE);
-    let mut rng = Rng(11);
-    let options = NumericOptions::default();
-    let mut iters = Vec::new();
-    let n = 300;
-    let mut ok = 0;
-    for _ in 0..n {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
-        let a = solve_numeric(&Jaco2, &target, &seed, &options);
-        let b = solve_numeric(&chain, &target, &seed, &options);
-        if let (Ok(a), Ok(b)) = (&a, &b) {
-            ok += 1;
-            for s in [a, b] {
-                assert!(s.within(&options.tolerance));
-                let (p, o) = residuals(&s.q, &target);
-                assert!(p <= 1e-9 && o <= 1e-9);
-                assert!(in_limits(&s.q));
-                // Free joints near the seed.
-                for i in [0, 2, 4, 6] {
-                    assert!((s.q[i] - seed[i]).abs() <= PI);
-                }
-            }
-            iters.push(a.iterations as f64);
-        } else {
-            // Seeds may start beyond a limit and get clamped: allowed, but must be reported.
-            for r in [a, b] {
-                if let Err(e) = r {
-                    assert!(matches!(e, IkError::NotConverged { .. }), "{e}");
-                    assert!(e.closest().is_some());
-                }
-            }
-        }
-    }
-    println!(
-        "algorithm 2 from seeds within 0.1 rad: {ok}/{n} converged, median {} iterations",
-        median(&mut iters)
-    );
-    assert!(ok as f64 >= 0.97 * n as f64);
-}
-
 fn limit_cost(q: &[f64; 7]) -> f64 {
     Jaco2::TABLE
         .limits
@@ -595,40 +422,6 @@ fn algorithm2_null_space_objectives_keep_the_task() {
         );
         assert!(ok >= 45, "{null_space:?}: {ok}");
     }
-}
-
-#[test]
-fn levenberg_marquardt_from_random_seeds_succeeds_on_reachable_poses() {
-    let mut rng = Rng(0xabcdef);
-    let options = LmOptions::default();
-    let n = 500;
-    let (mut ok, mut restarts, mut iterations) = (0, 0, Vec::new());
-    for _ in 0..n {
-        let q = config(&mut rng);
-        let target = Jaco2::fk(&q);
-        let seed = config(&mut rng);
-        match solve_lm(&Jaco2, &target, &seed, &options) {
-            Ok(s) => {
-                let (p, o) = residuals(&s.q, &target);
-                assert!(p <= 1e-9 && o <= 1e-9);
-                assert!(in_limits(&s.q));
-                ok += 1;
-                restarts += s.restarts;
-                iterations.push(s.iterations as f64);
-            }
-            Err(e) => {
-                assert!(matches!(e, IkError::NotConverged { .. }), "{e}");
-                println!("LM failed: {e}");
-            }
-        }
-    }
-    let rate = ok as f64 / n as f64;
-    println!(
-        "LM from random seeds: {ok}/{n} = {:.1}% ({restarts} restarts in all, median {} iterations)",
-        100.0 * rate,
-        median(&mut iterations)
-    );
-    assert!(rate >= 0.99, "{rate}");
 }
 
 #[test]
