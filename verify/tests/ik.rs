@@ -113,26 +113,8 @@ proptest! {
                 prop_assert_eq!(Some(ik.branch_of(&q)), branch);
             }
         }
-        if found {
-            prop_assert!(sols.get(ik.branch_of(&q)).is_some(), "q's branch is not returned");
-        } else {
-            // Known defect, left for the solver to fix: with a joint of q exactly on a limit the
-            // closed form can recompute it a few 1e-12 rad outside (near a double root of the
-            // shoulder), and the exact limit check drops q's branch. Only that is excused: q
-            // within 1e-9 of a limit, and found once the limits are widened by 1e-9.
-            prop_assert!(margin_to_limits(&q) < 1e-9, "q = {q:?} not among {:?}", sols.as_slice());
-            let mut table = Jaco2::TABLE;
-            for l in table.limits.iter_mut().flatten() {
-                l.lower -= 1e-9;
-                l.upper += 1e-9;
-            }
-            let widened = AnalyticIk::new(Jaco2, &table).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            let again = widened.solve_all(&target, q[2], None).map_err(|e| TestCaseError::fail(e.to_string()))?;
-            prop_assert!(
-                again.iter().any(|s| angle_distance(&s.q, &q) < recovery),
-                "q = {q:?} on a limit, not among {:?} with the limits widened by 1e-9", again.as_slice()
-            );
-        }
+        prop_assert!(found, "q = {q:?} not among {:?}", sols.as_slice());
+        prop_assert!(sols.get(ik.branch_of(&q)).is_some(), "q's branch is not returned");
     }
 
     /// Algorithm 1 with each of the four costs, from q or from nowhere: every `Ok` is within the

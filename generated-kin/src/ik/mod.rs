@@ -105,8 +105,12 @@ fn from_lower(x: f64, lower: f64) -> f64 {
 }
 
 /// Slack (radians) with which an angle just outside a joint limit through rounding is still
-/// accepted (and clamped onto the limit).
-pub const LIMIT_SLACK: f64 = 1e-12;
+/// accepted (and clamped onto the limit). Near a double root of the closed form (where the
+/// shoulder's two branches meet) a joint that is exactly on its limit comes back a few 1e-12
+/// rad outside; clamping moves the pose by at most the slack times the arm's reach, and every
+/// analytic solution is verified against the target afterwards, so a clamp that spoils it is
+/// dropped, not returned.
+pub const LIMIT_SLACK: f64 = 1e-11;
 
 /// The representative of the angle `x` (modulo 2 pi) for a joint with `limits`:
 ///
