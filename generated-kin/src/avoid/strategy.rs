@@ -118,7 +118,7 @@ pub enum TimeScaling {
 pub struct StepControl {
     /// Error always accepted, metres (default 0.2 mm).
     pub tolerance: f64,
-    /// Error growth accepted per unit of commanded end displacement (default 0.02).
+    /// Error growth accepted per unit of commanded end displacement (default 0.005).
     pub growth: f64,
     /// Metres per radian of orientation error in `E` (default 0.1).
     pub length_scale: f64,
@@ -130,7 +130,7 @@ impl Default for StepControl {
     fn default() -> Self {
         StepControl {
             tolerance: 2e-4,
-            growth: 0.02,
+            growth: 0.005,
             length_scale: 0.1,
             max_halvings: 10,
         }
