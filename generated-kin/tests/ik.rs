@@ -717,3 +717,74 @@ fn timings() {
         median(&mut t_lm)
     );
 }
+
+/// Poses whose feasible theta3 set is a sliver narrower than the densest coarse grid (joints
+/// within 1e-6 of their limits; found by the property in `verify/tests/ik.rs`): with no previous
+/// configuration the search finds them by shrinking around the least infeasible sample (before
+/// that step each of these was `NoSolutionInLimits`).
+#[test]
+fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
+    let cases: [(Cost, [f64; 7]); 4] = [
+        (
+            Cost::InverseManipulability,
+            [
+                -5.33176929673631,
+                5.427973365394561,
+                -5.048723871313271,
+                2.7686989695198414,
+                0.5582340263040693,
+                5.148720620082301,
+                5.48824828133292,
+            ],
+        ),
+        (
+            Cost::default(),
+            [
+                6.283184310984794,
+                0.8552115660751682,
+                -1.9448580561621818,
+                4.1859977743484755,
+                6.173666671833678,
+                1.1344646473026725,
+                0.23087403702967438,
+            ],
+        ),
+        (
+            Cost::InverseConditionNumber,
+            [
+                -3.369532737951779,
+                5.427973095008022,
+                -6.206715880050392,
+                2.6837396879879707,
+                4.469219311996872,
+                2.6029488850010236,
+                6.283185140191557,
+            ],
+        ),
+        (
+            Cost::InverseSigmaMinSquared,
+            [
+                -6.283185032393228,
+                0.8552116418078617,
+                -0.8566091483018328,
+                2.0441252014159494,
+                -6.06599631489864,
+                5.148720862553434,
+                2.7520187790736172,
+            ],
+        ),
+    ];
+    let ik = AnalyticIk::jaco2();
+    let options = SearchOptions::default();
+    for (cost, q) in cases {
+        let target = Jaco2::fk(&q);
+        match ik.search(&target, None, &cost, &options) {
+            Ok(s) => {
+                let (p, o) = residuals(&s.q, &target);
+                assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
+                assert!(in_limits(&s.q), "{cost:?}: {s}");
+            }
+            Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
+        }
+    }
+}

@@ -122,9 +122,10 @@ proptest! {
     /// failure is `NoSolutionInLimits` or `Unreachable` with a closest candidate. It must
     /// succeed from q, and from nowhere unless q has a joint within 1e-5 of a limit: there the
     /// feasible theta3 set can be far narrower than the grid (about 0.01 rad where a 10-sample
-    /// layer is 0.63 rad apart), and a sampled search may miss it (measured, release: 61 of
-    /// 40,000 cases from `config_in_limits`, all without a previous configuration and with a
-    /// joint within 1e-6 of a limit; none of 40,000 uniform configurations).
+    /// layer is 0.63 rad apart, down to a point with several joints exactly on their limits).
+    /// The search then shrinks around the least infeasible sample; measured, release, 40,000
+    /// cases of `config_in_limits` each: 1 and 3 misses in two runs (61 before that step), all
+    /// without a previous configuration and with a joint within 1e-6 of a limit.
     #[test]
     fn search_finds_solutions_within_tolerance_for_every_cost(
         q in jaco2_config(),

@@ -14,7 +14,11 @@
 //!    every layer so far is kept (see the bound below for the order of the samples).
 //!    If no sample of layer 0 is feasible (the feasible theta3 set is narrower than the
 //!    grid), layer 0 is repeated with `2n, 4n, ...` samples, `options.densify` times at most;
-//!    with [`BranchPolicy::Previous`] the remaining branches are tried next. Still nothing:
+//!    then layers of `n` samples shrink around the sample whose closest candidate is least
+//!    infeasible (joints outside their limits by the least, or the least clamping), as the
+//!    refinement of step 4 shrinks around the best, until a sample is feasible or the interval
+//!    is narrower than `epsilon` (a joint near a limit can leave a feasible sliver of theta3 of
+//!    0.01 rad); with [`BranchPolicy::Previous`] the remaining branches are tried next. Still nothing:
 //!    `NoSolutionInLimits` (some branch reached the pose outside the limits) or `Unreachable`,
 //!    each with the closest candidate.
 //! 4. Refinement: with spacing `d` of the last layer, the next interval is
@@ -207,6 +211,8 @@ struct Best {
 #[derive(Debug, Clone, Copy)]
 struct Closest {
     score: f64,
+    /// The theta3 sample it came from.
+    theta3: f64,
     candidate: Candidate,
     /// Reached the pose, but outside the limits.
     in_reach: bool,
@@ -347,7 +353,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 };
                 let Some(q) = q else {
                     if self.best.is_none() {
-                        track_closest(self.ik, &mut self.closest, c, self.previous);
+                        track_closest(self.ik, &mut self.closest, c, theta3, self.previous);
                     }
                     continue;
                 };
@@ -368,8 +374,12 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         }
     }
 
-    /// Layer 0 over `[lo, hi]`, densified while nothing is feasible. Returns the spacing of
-    /// the last grid.
+    /// Layer 0 over `[lo, hi]`, densified while nothing is feasible, then (still nothing)
+    /// refined around the least infeasible sample. Returns the spacing of the last grid.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "the search's parameters, as `run` has them"
+    )]
     fn coarse(
         &mut self,
         lo: f64,
@@ -377,6 +387,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         periodic: bool,
         n: usize,
         densify: u32,
+        epsilon: f64,
         mask: u8,
     ) -> f64 {
         let mut count = n;
@@ -389,9 +400,26 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             };
             self.layer(lo, spacing, count, mask, false, periodic);
             if self.best.is_some() {
-                break;
+                return spacing;
             }
             count = count.saturating_mul(2);
+        }
+        // The feasible set, if any, is narrower than the densest grid (a joint near a limit
+        // leaves a sliver of theta3). The closest candidate's score (how far its joints lie
+        // outside their limits, or how far the closed form had to clamp) is continuous in
+        // theta3 and zero on the feasible set: shrink around its least value as the refinement
+        // layers shrink around the best, until a sample is feasible.
+        while self.best.is_none() && 2.0 * spacing >= epsilon {
+            let Some(c) = self.closest.as_ref() else {
+                break;
+            };
+            let (mut a, mut b) = (c.theta3 - spacing, c.theta3 + spacing);
+            if !periodic {
+                a = a.max(lo);
+                b = b.min(hi);
+            }
+            spacing = (b - a) / (n - 1) as f64;
+            self.layer(a, spacing, n, mask, false, false);
         }
         spacing
     }
@@ -401,6 +429,7 @@ fn track_closest<K: Kinematics<7>>(
     ik: &AnalyticIk<K>,
     closest: &mut Option<Closest>,
     c: &Candidate,
+    theta3: f64,
     previous: Option<&[f64; 7]>,
 ) {
     let (score, in_reach) = if c.exact {
@@ -411,6 +440,7 @@ fn track_closest<K: Kinematics<7>>(
     if closest.as_ref().is_none_or(|b| score < b.score) {
         *closest = Some(Closest {
             score,
+            theta3,
             candidate: *c,
             in_reach,
         });
@@ -529,10 +559,10 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             BranchPolicy::Fixed(b) => 1 << b.index(),
         };
         let n = options.samples;
-        let mut spacing = self.coarse(lo, hi, periodic, n, options.densify, mask);
+        let mut spacing = self.coarse(lo, hi, periodic, n, options.densify, options.epsilon, mask);
         if self.best.is_none() && options.branch == BranchPolicy::Previous && mask != all {
             mask = all;
-            spacing = self.coarse(lo, hi, periodic, n, options.densify, mask);
+            spacing = self.coarse(lo, hi, periodic, n, options.densify, options.epsilon, mask);
         }
         let Some(first) = self.best else {
             return Err(self.failure());
