@@ -17,7 +17,7 @@ use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
     solve_numeric, validate_target,
 };
-use generated_kin::{ArmTable, Chain, JointKind, JointLimits, Kinematics, Pose};
+use generated_kin::{ArmTable, Chain, JointKind, Kinematics, Pose};
 use serde_json::json;
 
 use crate::arms::ArmName;
@@ -87,7 +87,7 @@ fn run_table(
                 ),
             ));
         }
-        let table = arm_table::<7>(table, origin)?;
+        let table = table::to_arm_table::<7>(table, origin)?;
         let solver = Analytic(analytic(table.name, Chain::new(&table), &table)?);
         return run_with(&solver, &table, Seed::Middle, args, out);
     }
@@ -96,7 +96,7 @@ fn run_table(
         ($($n:literal)*) => {
             match dof {
                 $($n => {
-                    let table = arm_table::<$n>(table, origin)?;
+                    let table = table::to_arm_table::<$n>(table, origin)?;
                     run_with(&Numeric(Chain::new(&table)), &table, Seed::Middle, args, out)
                 })*
                 _ => Err(Error::input(format!(
@@ -107,46 +107,6 @@ fn run_table(
         };
     }
     numeric!(1 2 3 4 5 6 7 8 9 10 11 12)
-}
-
-/// The runtime table of a parsed table with `N` joints (an input error for another count or a
-/// table the generic chain refuses, e.g. a non-finite entry).
-///
-/// [`ArmTable`] holds `&'static str` names, as the macro emits them; for a table read at run
-/// time the names are leaked: one table per run of the command, a few bytes.
-fn arm_table<const N: usize>(table: &DhTable, origin: &str) -> Result<ArmTable<N>, Error> {
-    let chain = table::to_chain(table).map_err(|e| Error::input(format!("{origin}: {e}")))?;
-    let leak = |s: &str| -> &'static str { Box::leak(s.to_owned().into_boxed_str()) };
-    let joints: &[generated_kin::Link] = chain.links();
-    let links: [generated_kin::Link; N] = joints.try_into().map_err(|_| {
-        Error::input(format!(
-            "{origin}: expected {N} joints, got {}",
-            joints.len()
-        ))
-    })?;
-    let limits: [Option<JointLimits>; N] = chain.limits().try_into().map_err(|_| {
-        Error::input(format!(
-            "{origin}: expected {N} joints, got {}",
-            joints.len()
-        ))
-    })?;
-    Ok(ArmTable {
-        name: leak(chain.name()),
-        convention: chain.convention(),
-        joint_names: std::array::from_fn(|i| leak(&table.joints[i].name)),
-        links,
-        limits,
-        base: pose_of(chain.base()),
-        tool: pose_of(chain.tool()),
-    })
-}
-
-/// A homogeneous transform as a pose.
-fn pose_of(m: &nalgebra::Matrix4<f64>) -> Pose<f64> {
-    Pose {
-        rotation: std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)])),
-        translation: std::array::from_fn(|r| m[(r, 3)]),
-    }
 }
 
 /// The analytic solver of a 7-joint arm, or the input error saying why it does not apply.

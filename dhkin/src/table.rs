@@ -6,7 +6,9 @@ use std::path::Path;
 
 use dh_codegen::DhTable;
 use dh_codegen::model::{self, Transform};
-use generated_kin::{ChainError, Convention, DynChain, JointKind, JointLimits, Link, Pose};
+use generated_kin::{
+    ArmTable, ChainError, Convention, DynChain, JointKind, JointLimits, Link, Pose,
+};
 
 use crate::cli::ArmSource;
 use crate::error::Error;
@@ -53,29 +55,53 @@ pub fn load_chain(path: &Path) -> Result<DynChain, Error> {
 
 /// The generic chain of a parsed table: the same rows, limits, base and tool transforms.
 pub fn to_chain(table: &DhTable) -> Result<DynChain, ChainError> {
-    let convention = match table.convention {
-        model::Convention::Standard => Convention::Standard,
-        model::Convention::Modified => Convention::Modified,
-    };
-    let links = table.joints.iter().map(link).collect();
-    let limits = table
-        .joints
-        .iter()
-        .map(|j| {
-            j.limits.map(|l| JointLimits {
-                lower: l.lower,
-                upper: l.upper,
-            })
-        })
-        .collect();
     DynChain::new(
         table.name.clone(),
-        convention,
-        links,
-        limits,
+        convention(table.convention),
+        table.joints.iter().map(link).collect(),
+        table.joints.iter().map(limits).collect(),
         pose(&table.base),
         pose(&table.tool),
     )
+}
+
+/// The runtime table of a parsed table with `N` joints, checked as the generic chain checks it
+/// (an input error naming `origin` for another joint count or a refused entry).
+///
+/// [`ArmTable`] holds `&'static str` names, as the macro emits them; for a table read at run
+/// time the names are leaked: one table per run of a command, a few bytes.
+pub fn to_arm_table<const N: usize>(table: &DhTable, origin: &str) -> Result<ArmTable<N>, Error> {
+    to_chain(table).map_err(|e| Error::input(format!("{origin}: {e}")))?;
+    let joints: &[model::Joint; N] = table.joints.as_slice().try_into().map_err(|_| {
+        Error::input(format!(
+            "{origin}: expected {N} joints, got {}",
+            table.joints.len()
+        ))
+    })?;
+    let leak = |s: &str| -> &'static str { Box::leak(s.to_owned().into_boxed_str()) };
+    Ok(ArmTable {
+        name: leak(&table.name),
+        convention: convention(table.convention),
+        joint_names: joints.each_ref().map(|j| leak(&j.name)),
+        links: joints.each_ref().map(link),
+        limits: joints.each_ref().map(limits),
+        base: pose(&table.base),
+        tool: pose(&table.tool),
+    })
+}
+
+fn convention(c: model::Convention) -> Convention {
+    match c {
+        model::Convention::Standard => Convention::Standard,
+        model::Convention::Modified => Convention::Modified,
+    }
+}
+
+fn limits(joint: &model::Joint) -> Option<JointLimits> {
+    joint.limits.map(|l| JointLimits {
+        lower: l.lower,
+        upper: l.upper,
+    })
 }
 
 /// One D-H row; the column of the joint variable holds its offset.
@@ -105,6 +131,25 @@ fn pose(transform: &Transform) -> Pose<f64> {
 mod tests {
     use super::*;
     use generated_kin::arms::Jaco2;
+
+    #[test]
+    fn jaco2_table_converts_to_the_bundled_arm_table() {
+        let text = include_str!("../../arms/jaco2.dh");
+        let table = parse("jaco2.dh", text).and_then(|t| to_arm_table::<7>(&t, "jaco2.dh"));
+        match table {
+            Ok(t) => {
+                let b = Jaco2::TABLE;
+                assert_eq!(
+                    (t.name, t.convention, t.joint_names, t.links, t.limits),
+                    (b.name, b.convention, b.joint_names, b.links, b.limits)
+                );
+                assert_eq!((t.base, t.tool), (b.base, b.tool));
+            }
+            Err(e) => panic!("{e}"),
+        }
+        let six = parse("jaco2.dh", text).and_then(|t| to_arm_table::<6>(&t, "jaco2.dh"));
+        assert!(matches!(six, Err(Error::Input(m)) if m.contains("expected 6 joints, got 7")));
+    }
 
     #[test]
     fn jaco2_table_converts_to_the_bundled_table() {
