@@ -200,30 +200,32 @@ pub fn solve_numeric<K: Kinematics<N>, const N: usize>(
         }
         iterations += 1;
 
-        let j = to_matrix(&jac);
-        let jjt: Matrix6<f64> = j * j.transpose();
-        let chol = match Cholesky::new(jjt) {
-            Some(ch)
-                if (0..6).all(|i| {
-                    let l = ch.l_dirty()[(i, i)];
-                    l * l >= options.singular_pivot
-                }) =>
-            {
-                Some(ch)
+        // A joint on its limit that the step would push further out is locked: its column is
+        // removed and the step recomputed, so the other joints take over (else the projection
+        // undoes that joint's share every iteration and the iteration stalls).
+        let mut j = to_matrix(&jac);
+        let mut dq = None;
+        // Each pass locks at least one more joint, so N + 1 passes end unlocked.
+        for _ in 0..=N {
+            let Some((step, singular)) =
+                pseudo_inverse_step(kin, &q, &j, &e, err2, &limits, options)
+            else {
+                break;
+            };
+            let mut locked = false;
+            for i in 0..N {
+                if pushes_out(q[i], step[i], limits[i]) && j.column(i).iter().any(|&v| v != 0.0) {
+                    j.column_mut(i).fill(0.0);
+                    locked = true;
+                }
             }
-            _ => {
-                singular_steps += 1;
-                Cholesky::new(jjt + Matrix6::identity() * options.singular_damping)
+            if !locked {
+                singular_steps += usize::from(singular);
+                dq = Some(step);
+                break;
             }
-        };
-        let Some(chol) = chol else { break };
-        let ev = Vector6::from(e);
-        let mut dq: SVector<f64, N> = j.transpose() * chol.solve(&ev);
-        if let Some(phi) = null_space_phi(kin, &q, &limits, &options.null_space) {
-            let phi = phi * (err2.sqrt() / options.null_space_fade).min(1.0);
-            // (I - J^+ J) phi = phi - J^T (J J^T)^-1 (J phi).
-            dq += phi - j.transpose() * chol.solve(&(j * phi));
         }
+        let Some(mut dq) = dq else { break };
         dq *= options.step;
         let largest = dq.amax();
         if !largest.is_finite() {
@@ -240,6 +242,59 @@ pub fn solve_numeric<K: Kinematics<N>, const N: usize>(
         closest: best.map(|(_, s)| s),
         iterations,
     })
+}
+
+/// One Algorithm 2 step `J^+ e + (I - J^+ J) phi` (not yet scaled), with `J J^T` damped by
+/// `singular_damping` when a pivot of its Cholesky factor falls below `singular_pivot` (then the
+/// flag is set); `None` if even the damped matrix does not factor.
+fn pseudo_inverse_step<K: Kinematics<N>, const N: usize>(
+    kin: &K,
+    q: &[f64; N],
+    j: &SMatrix<f64, 6, N>,
+    e: &[f64; 6],
+    err2: f64,
+    limits: &[Option<JointLimits>; N],
+    options: &NumericOptions,
+) -> Option<(SVector<f64, N>, bool)> {
+    let jjt: Matrix6<f64> = j * j.transpose();
+    let (chol, singular) = match Cholesky::new(jjt) {
+        Some(ch)
+            if (0..6).all(|i| {
+                let l = ch.l_dirty()[(i, i)];
+                l * l >= options.singular_pivot
+            }) =>
+        {
+            (ch, false)
+        }
+        _ => (
+            Cholesky::new(jjt + Matrix6::identity() * options.singular_damping)?,
+            true,
+        ),
+    };
+    let ev = Vector6::from(*e);
+    let mut dq: SVector<f64, N> = j.transpose() * chol.solve(&ev);
+    if let Some(mut phi) = null_space_phi(kin, q, limits, &options.null_space) {
+        // Locked joints (zero columns) stay out of the null-space motion too.
+        for i in 0..N {
+            if j.column(i).iter().all(|&v| v == 0.0) {
+                phi[i] = 0.0;
+            }
+        }
+        let phi = phi * (err2.sqrt() / options.null_space_fade).min(1.0);
+        // (I - J^+ J) phi = phi - J^T (J J^T)^-1 (J phi).
+        dq += phi - j.transpose() * chol.solve(&(j * phi));
+    }
+    Some((dq, singular))
+}
+
+/// Whether joint value `x`, on (within 1e-12 rad of) a limit of a joint with limits narrower
+/// than a turn, would be moved further out by `dx`.
+fn pushes_out(x: f64, dx: f64, limits: Option<JointLimits>) -> bool {
+    let Some(l) = limits else { return false };
+    if l.upper - l.lower >= core::f64::consts::TAU {
+        return false;
+    }
+    (x <= l.lower + 1e-12 && dx < 0.0) || (x >= l.upper - 1e-12 && dx > 0.0)
 }
 
 /// A tiny deterministic xorshift64* generator for the restarts.
@@ -398,4 +453,115 @@ pub fn solve_lm<K: Kinematics<N>, const N: usize>(
         }),
         iterations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arms::Jaco2;
+
+    /// Targets whose configuration has joint 4 on its lower limit (32 deg), from seeds up to
+    /// 0.05 rad away: without locking the joint the iteration stalled against the limit (each
+    /// of these was `NotConverged` before).
+    #[test]
+    fn algorithm2_locks_a_joint_that_pushes_against_its_limit() {
+        let cases: [([f64; 7], [f64; 7]); 3] = [
+            (
+                [
+                    1.8302423234361056,
+                    0.8552113470227672,
+                    5.466868698822709,
+                    0.5585054050933453,
+                    1.469258372520006,
+                    5.0576096105394726,
+                    -2.4113062040501956,
+                ],
+                [
+                    1.8783677795389873,
+                    0.8372141659571601,
+                    5.437502968671923,
+                    0.5662683334670956,
+                    1.4246374639233605,
+                    5.010014043363962,
+                    -2.4339669610201446,
+                ],
+            ),
+            (
+                [
+                    4.854715109412404,
+                    5.427973926630457,
+                    -1.7890194128651924,
+                    0.5585054495524043,
+                    -3.303188148858465,
+                    4.036908034900392,
+                    -5.505463413950495,
+                ],
+                [
+                    4.83827311311119,
+                    5.441090343723734,
+                    -1.7796470207660804,
+                    0.5993585709398147,
+                    -3.3014259186789414,
+                    4.082855972226441,
+                    -5.4962805265101995,
+                ],
+            ),
+            (
+                [
+                    1.2853989029463762,
+                    0.8552113399509489,
+                    -5.474516763300917,
+                    0.558505426763426,
+                    -0.012116617619627235,
+                    1.1344640640132395,
+                    3.2514579381082322,
+                ],
+                [
+                    1.243964648292634,
+                    0.8805672962358894,
+                    -5.472405276327854,
+                    0.5660573201917267,
+                    -0.008375629674419838,
+                    1.103767086911468,
+                    3.2787827881857035,
+                ],
+            ),
+        ];
+        let options = NumericOptions::default();
+        for (q, seed) in cases {
+            let target = Jaco2.fk(&q);
+            match solve_numeric(&Jaco2, &target, &seed, &options) {
+                Ok(s) => {
+                    let (p, o) = pose_residuals(&target, &Jaco2.fk(&s.q));
+                    assert!(p <= 1e-9 && o <= 1e-9, "{p:e} m {o:e} rad");
+                }
+                Err(e) => panic!("from {seed:?}: {e:?}"),
+            }
+        }
+        assert!(pushes_out(
+            0.5,
+            -1e-3,
+            Some(JointLimits {
+                lower: 0.5,
+                upper: 1.0
+            })
+        ));
+        assert!(!pushes_out(
+            0.5,
+            1e-3,
+            Some(JointLimits {
+                lower: 0.5,
+                upper: 1.0
+            })
+        ));
+        assert!(!pushes_out(
+            0.7,
+            -1e-3,
+            Some(JointLimits {
+                lower: 0.5,
+                upper: 1.0
+            })
+        ));
+        assert!(!pushes_out(0.5, -1e-3, None));
+    }
 }
