@@ -1,27 +1,36 @@
 //! Inverse kinematics of the JACO2: scenario tests of the closed form (structure checks, the
-//! home pose, offsets, singular wrists, poses out of reach), Algorithm 1 (against a fine scan,
-//! policies, narrow intervals, user costs), Algorithm 2 and Levenberg-Marquardt (null-space
-//! objectives, other arms), bad targets and parameters, and a path. The random-input properties
-//! (recovery of random configurations, every branch reaching its target, Algorithms 1 and 2 and
-//! LM within tolerance, bad targets) are proptest properties in `verify/tests/ik.rs`. Run with
-//! `--nocapture` to see success rates and (in `--release`) timings.
+//! home pose, poses out of reach), Algorithm 1 (policies, narrow intervals, user costs, slivers
+//! narrower than the grid), bad targets and parameters, and a path. The random-input properties
+//! (the pose error, recovery of random configurations, every branch reaching its target,
+//! offsets and other tables, the singular wrist, Algorithm 1 within tolerance and against a
+//! fine scan, Algorithm 2 with and without null-space objectives, LM on the generated arm, the
+//! generic chain and the Panda, bad targets) are proptest properties in `verify/tests/ik.rs`.
+//! Run with `--nocapture` (in `--release`) to see timings.
 
 #![allow(clippy::needless_range_loop, clippy::expect_used, clippy::unwrap_used)]
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI};
 use std::time::Instant;
 
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
-    AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NullSpace,
-    NumericOptions, SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
-    validate_target, wrap_angle,
+    AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NumericOptions,
+    SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
+    validate_target,
 };
-use generated_kin::pose_error::{pose_residuals, rotation_log};
-use generated_kin::{Chain, JointLimits, Kinematics, Pose};
+use generated_kin::{Chain, Kinematics};
 
 mod common;
 use common::Rng;
+
+// The same helpers as `verify::jaco2` (this crate's tests cannot depend on `verify`).
+#[allow(
+    dead_code,
+    reason = "shared with verify/tests/ik.rs; this file uses some of it"
+)]
+#[path = "../../verify/src/jaco2.rs"]
+mod jaco2;
+use jaco2::{angle_distance, in_limits, residuals};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -42,72 +51,9 @@ fn home() -> [f64; 7] {
     HOME_DEG.map(f64::to_radians)
 }
 
-/// Largest joint difference modulo 2 pi.
-fn angle_distance(a: &[f64; 7], b: &[f64; 7]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| wrap_angle(x - y).abs())
-        .fold(0.0, f64::max)
-}
-
-fn in_limits(q: &[f64; 7]) -> bool {
-    Jaco2::TABLE
-        .limits
-        .iter()
-        .zip(q)
-        .all(|(l, &x)| l.is_none_or(|l| l.contains(x)))
-}
-
-fn residuals(q: &[f64; 7], target: &Pose<f64>) -> (f64, f64) {
-    pose_residuals(target, &Jaco2::fk(q))
-}
-
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
-}
-
-// ---------------------------------------------------------------------------------------------
-// Pose error
-// ---------------------------------------------------------------------------------------------
-
-#[test]
-fn pose_error_is_zero_at_the_target_and_the_rotation_angle_elsewhere() {
-    let mut rng = Rng(7);
-    for _ in 0..100 {
-        let q = config(&mut rng);
-        let p = Jaco2::fk(&q);
-        let (ep, eo) = pose_residuals(&p, &p);
-        assert!(ep == 0.0 && eo < 1e-15);
-        // A rotation by a known angle about a random axis, applied in world coordinates.
-        let angle = rng.uniform(0.0, PI);
-        let a = [
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-        ];
-        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        let (x, y, z) = (a[0] / n, a[1] / n, a[2] / n);
-        let (s, c) = angle.sin_cos();
-        let t = 1.0 - c;
-        let r = [
-            [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-            [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-            [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
-        ];
-        let rotated = Pose {
-            rotation: std::array::from_fn(|i| {
-                std::array::from_fn(|j| (0..3).map(|k| r[i][k] * p.rotation[k][j]).sum())
-            }),
-            translation: p.translation,
-        };
-        let (_, eo) = pose_residuals(&rotated, &p);
-        assert!((eo - angle).abs() < 1e-9, "{eo} vs {angle}");
-        let w = rotation_log(&r);
-        for (k, axis) in [x, y, z].iter().enumerate() {
-            assert!((w[k] - axis * angle).abs() < 1e-8);
-        }
-    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -123,45 +69,6 @@ fn jaco2_table_has_the_analytic_structure() {
     match AnalyticIk::new(Panda, &Panda::TABLE) {
         Err(e @ IkError::UnsupportedArm { .. }) => assert!(!e.to_string().is_empty()),
         other => panic!("Panda accepted: {other:?}"),
-    }
-}
-
-#[test]
-fn analytic_ik_handles_offsets_base_and_tool_transforms_in_general() {
-    // A JACO2-like table with joint offsets, another alpha7, a translated and rotated base and
-    // a tool with an offset: the closed form must follow, verified by the generic chain.
-    let mut table = Jaco2::TABLE;
-    let offsets = [0.3, -0.7, 0.2, 1.1, -0.4, 0.9, 2.0];
-    for (l, o) in table.links.iter_mut().zip(offsets) {
-        l.theta = o;
-    }
-    table.links[6].alpha = 0.4;
-    table.links[3].d = 0.05;
-    table.limits = [None; 7];
-    let (s, c) = 0.5f64.sin_cos();
-    table.base = Pose {
-        rotation: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
-        translation: [0.1, -0.2, 0.3],
-    };
-    table.tool = Pose {
-        rotation: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
-        translation: [0.01, 0.02, 0.15],
-    };
-    let chain = Chain::new(&table);
-    let ik = AnalyticIk::new(chain.clone(), &table).expect("structure holds");
-    let mut rng = Rng(31);
-    for _ in 0..200 {
-        let q: [f64; 7] = std::array::from_fn(|_| rng.uniform(-PI, PI));
-        let target = chain.fk(&q);
-        let sols = ik.solve_all(&target, q[2], None).unwrap();
-        // No limits, but at a fixed theta3 the other elbow root changes |uy| and with it
-        // whether the shoulder reaches: 4 or 8 branches.
-        assert!(sols.len() == 4 || sols.len() == 8, "{}", sols.len());
-        assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-9));
-        for s in &sols {
-            let (p, o) = pose_residuals(&target, &chain.fk(&s.q));
-            assert!(p <= 1e-10 && o <= 1e-10, "{s}");
-        }
     }
 }
 
@@ -205,72 +112,9 @@ fn analytic_ik_of_the_home_pose() {
     }
 }
 
-#[test]
-fn analytic_ik_at_a_singular_wrist_still_reaches() {
-    // q6 = pi (allowed: limits [65, 295] deg): only q5 + q7 is defined.
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(5);
-    for _ in 0..50 {
-        let mut q = config(&mut rng);
-        q[5] = PI;
-        let target = Jaco2::fk(&q);
-        let sols = ik.solve_all(&target, q[2], Some(&q)).unwrap();
-        for s in &sols {
-            let (p, o) = residuals(&s.q, &target);
-            assert!(p <= 1e-10 && o <= 1e-10, "{s}");
-        }
-        // With q as reference, q itself (same q5) is found.
-        assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-7));
-    }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Algorithm 1
 // ---------------------------------------------------------------------------------------------
-
-#[test]
-fn search_minimises_the_singularity_costs_against_a_fine_scan() {
-    let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(3);
-    let options = SearchOptions {
-        branch: BranchPolicy::All,
-        ..SearchOptions::default()
-    };
-    for cost in [
-        Cost::InverseManipulability,
-        Cost::InverseSigmaMinSquared,
-        Cost::InverseConditionNumber,
-    ] {
-        let mut worse = 0;
-        for _ in 0..20 {
-            let q = config(&mut rng);
-            let target = Jaco2::fk(&q);
-            let s = ik.search(&target, None, &cost, &options).unwrap();
-            let ctx = CostContext {
-                kinematics: &Jaco2,
-                previous: None,
-                limits: &Jaco2::TABLE.limits,
-            };
-            let found = cost.cost(&ctx, &s.q);
-            // Scan 720 theta3 values, every branch.
-            let mut scan = f64::INFINITY;
-            for k in 0..720 {
-                let t = -PI + TAU * k as f64 / 720.0;
-                if let Ok(sols) = ik.solve_all(&target, t, None) {
-                    for x in &sols {
-                        scan = scan.min(cost.cost(&ctx, &x.q));
-                    }
-                }
-            }
-            if found > scan * (1.0 + 1e-6) {
-                worse += 1;
-            }
-        }
-        // Greedy: it may miss a narrow basin now and then, not often.
-        println!("{cost:?}: greedy worse than a 720-point scan on {worse}/20 poses");
-        assert!(worse <= 3, "{cost:?}: {worse}");
-    }
-}
 
 #[test]
 fn search_policies_and_narrow_intervals() {
@@ -360,108 +204,6 @@ fn search_accepts_user_costs() {
         .search(&target, None, &ElbowBent, &SearchOptions::default())
         .unwrap();
     assert!(s.within(&Tolerance::default()));
-}
-
-// ---------------------------------------------------------------------------------------------
-// Algorithm 2 and Levenberg-Marquardt
-// ---------------------------------------------------------------------------------------------
-
-fn limit_cost(q: &[f64; 7]) -> f64 {
-    Jaco2::TABLE
-        .limits
-        .iter()
-        .zip(q)
-        .filter_map(|(l, &x)| {
-            l.map(|l| ((x - 0.5 * (l.lower + l.upper)) / (l.upper - l.lower)).powi(2))
-        })
-        .sum()
-}
-
-fn manipulability(q: &[f64; 7]) -> f64 {
-    let j = Jaco2::jacobian(q);
-    let m = nalgebra::SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
-    (m * m.transpose()).determinant().max(0.0).sqrt()
-}
-
-#[test]
-fn algorithm2_null_space_objectives_keep_the_task() {
-    let mut rng = Rng(12);
-    for null_space in [
-        NullSpace::JointLimits { gain: 0.1 },
-        NullSpace::Manipulability {
-            gain: 0.1,
-            step: 1e-6,
-        },
-    ] {
-        let options = NumericOptions {
-            null_space,
-            max_iterations: 200,
-            ..NumericOptions::default()
-        };
-        let (mut ok, mut improved) = (0, 0);
-        for _ in 0..50 {
-            let q = config(&mut rng);
-            let target = Jaco2::fk(&q);
-            let seed: [f64; 7] = std::array::from_fn(|i| q[i] + rng.uniform(-0.05, 0.05));
-            let plain = solve_numeric(&Jaco2, &target, &seed, &NumericOptions::default());
-            if let Ok(s) = solve_numeric(&Jaco2, &target, &seed, &options) {
-                let (p, o) = residuals(&s.q, &target);
-                assert!(p <= 1e-9 && o <= 1e-9);
-                ok += 1;
-                if let Ok(plain) = plain {
-                    let better = match null_space {
-                        NullSpace::JointLimits { .. } => limit_cost(&s.q) <= limit_cost(&plain.q),
-                        _ => manipulability(&s.q) >= manipulability(&plain.q),
-                    };
-                    improved += usize::from(better);
-                }
-            }
-        }
-        println!(
-            "algorithm 2 with {null_space:?}: {ok}/50 converged, objective improved on {improved}"
-        );
-        assert!(ok >= 45, "{null_space:?}: {ok}");
-    }
-}
-
-#[test]
-fn levenberg_marquardt_works_on_the_generic_chain_and_other_arms() {
-    let chain = Chain::new(&Jaco2::TABLE);
-    let mut rng = Rng(77);
-    let mut ok = 0;
-    for _ in 0..50 {
-        let q = config(&mut rng);
-        let target = chain.fk(&q);
-        if solve_lm(&chain, &target, &config(&mut rng), &LmOptions::default()).is_ok() {
-            ok += 1;
-        }
-    }
-    assert!(ok >= 49, "{ok}");
-    // The Panda through the same trait.
-    let limits = Panda::TABLE.limits;
-    let mut ok = 0;
-    for _ in 0..50 {
-        let q: [f64; 7] = std::array::from_fn(|i| {
-            let l = limits[i].unwrap_or(JointLimits {
-                lower: -PI,
-                upper: PI,
-            });
-            rng.uniform(l.lower, l.upper)
-        });
-        let target = Panda::fk(&q);
-        if let Ok(s) = solve_lm(
-            &Panda,
-            &target,
-            &[0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0],
-            &LmOptions::default(),
-        ) {
-            let (p, o) = pose_residuals(&target, &Panda::fk(&s.q));
-            assert!(p <= 1e-9 && o <= 1e-9);
-            ok += 1;
-        }
-    }
-    println!("LM on the Panda: {ok}/50");
-    assert!(ok >= 48);
 }
 
 // ---------------------------------------------------------------------------------------------
