@@ -429,16 +429,16 @@ proptest! {
     /// At exact singularities (`q4 = pi`, half also `q2 = q6 = pi`) the pseudo-inverse refuses,
     /// as a value (`SingularJjt`), for any `x`.
     ///
-    /// Known defect, found by this property: `Lq::rcond` is the ratio of the extreme diagonal
+    /// Found by this property (fixed): `Lq::rcond` was the ratio of the extreme diagonal
     /// entries of `L`, which without pivoting does not reveal the rank. At
     /// `q = [0, 2.1930016359362963, 0.06335207959817951, pi, 0, 2.842500258116366, 0]`
     /// (`s4 = 0`; nalgebra's SVD: sigma_min 0 at sigma_max 2.04, the LQ's own sigma_min
     /// 9.5e-17) the diagonal of `L` is `[0.576, -0.844, 0.119, -1.48, 0.00152, 1.57e-13]`:
     /// the small `l_55` leaves `l_66` at 1.57e-13, so `rcond` = 1.06e-13 > `PINV_RCOND` = 1e-13
     /// and `pinv` returns `Ok`, amplifying rounding by about 6e12 (for `x = 0` too, the
-    /// shrunk case). With the seeded loop this replaced (200 draws) it never showed.
+    /// shrunk case). With the seeded loop this replaced (200 draws) it never showed. Now
+    /// `rcond` is `1 / (|L|_F |L^-1|_F)`, a lower bound of the ratio.
     #[test]
-    #[ignore = "known defect: Lq::pinv accepts some exactly singular J (pivot ratio rcond 1.06e-13 > PINV_RCOND at s4 = 0); see the comment"]
     fn pinv_refuses_at_exact_singularities(
         mut q in jaco2_q(),
         wrist in any::<bool>(),

@@ -28,14 +28,14 @@
 
 use crate::pose::Jacobian;
 
-/// `|l_kk| <= PINV_RCOND * max |l_ii|` makes [`Lq::pinv`] refuse: `J J^T` is numerically
-/// singular (the pseudo-inverse would amplify rounding by more than `1 / PINV_RCOND`).
+/// [`Lq::rcond`] `<= PINV_RCOND` makes [`Lq::pinv`] refuse: `J J^T` is numerically singular
+/// (the pseudo-inverse would amplify rounding by more than about `1 / PINV_RCOND`).
 pub const PINV_RCOND: f64 = 1e-13;
 
 /// The pseudo-inverse does not exist: `J J^T` is (numerically) singular.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingularJjt {
-    /// `min |l_kk| / max |l_kk|`: an estimate of `sigma_min / sigma_max` (0 when exact).
+    /// [`Lq::rcond`]: a lower bound of `sigma_min / sigma_max` (0 when exact).
     pub rcond: f64,
 }
 
@@ -122,15 +122,26 @@ impl<const N: usize> Lq<N> {
         d * d
     }
 
-    /// `min |l_kk| / max |l_kk|` (0 for a zero `J`).
+    /// A lower bound of `sigma_min / sigma_max` (within a factor 6 of it): `1 / (|L|_F |L^-1|_F)`,
+    /// 0 for a singular `L`. (The ratio of the extreme diagonal entries, the cheaper estimate,
+    /// does not reveal the rank of a triangular factor without pivoting: at an exact
+    /// singularity of the JACO2 it gave 1.06e-13 where the ratio is 5e-17.)
     pub fn rcond(&self) -> f64 {
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-        for k in 0..6 {
-            let d = self.l[k][k].abs();
-            lo = lo.min(d);
-            hi = hi.max(d);
+        let l = &self.l;
+        let norm2: f64 = l.iter().flatten().map(|v| v * v).sum();
+        // |L^-1|_F^2, column by column of L^-1 (forward substitution on the unit vectors).
+        let mut inv2 = 0.0;
+        for c in 0..6 {
+            let mut x = [0.0; 6];
+            for i in c..6 {
+                let rhs = if i == c { 1.0 } else { 0.0 };
+                let acc: f64 = (c..i).map(|k| l[i][k] * x[k]).sum();
+                x[i] = (rhs - acc) / l[i][i];
+                inv2 += x[i] * x[i];
+            }
         }
-        if hi > 0.0 { lo / hi } else { 0.0 }
+        let r = 1.0 / (norm2 * inv2).sqrt();
+        if r.is_finite() { r } else { 0.0 }
     }
 
     /// `H_k x` in place.
@@ -182,7 +193,7 @@ impl<const N: usize> Lq<N> {
         z
     }
 
-    /// `L^-1 x` (forward substitution), or `None` if a pivot is below `PINV_RCOND` relative.
+    /// `L^-1 x` (forward substitution), or `None` if [`Lq::rcond`] is not above `PINV_RCOND`.
     fn solve_l(&self, x: &[f64; 6]) -> Result<[f64; 6], SingularJjt> {
         let rcond = self.rcond();
         if !(rcond > PINV_RCOND) {
