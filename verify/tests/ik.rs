@@ -235,21 +235,20 @@ proptest! {
     /// reference's q5) is among the branches (1e-7 rad): the closed form takes theta5 from the
     /// reference at and near `s6 = 0`.
     ///
-    /// Known defect, found by this property: the closed form falls back to the reference's
-    /// theta5 only where the computed `|s6| <= DEGENERATE` (1e-12), but at an exact wrist
+    /// Known defect, found by this property, reduced but not gone: the closed form fell back
+    /// to the reference's theta5 only where the computed `|s6| <= 1e-12`, but at an exact wrist
     /// singularity joints 1-4 come back with errors of about 1e-12 rad (the theta3-fixed problem
-    /// is singular there), so the computed `|s6|` is often just above 1e-12 and theta5 comes
-    /// from `atan2` of rounding noise: every branch still reaches the target, but q5 and q7 are
-    /// arbitrary (1.5 rad from the reference's). Measured, release, 20,000 cases: 11 uniform
-    /// in-limit configurations (the seeded loop's distribution; 50 draws never showed it), 152
-    /// from `config_in_limits`. Minimal cases (q6 = pi):
-    /// `[-0.8407981716599023, 0.8552122670009568, 6.283185307179586, 5.724679403923741, 0, pi,
-    /// 3.656355999460681]` (shrunk; returned q6 = pi - 1.2e-12, q5 = 1.523 and -1.618 where
-    /// q5 = 0), and, with no joint near a limit, `[1.1471829572190007, 3.6521097967223923,
-    /// -0.004450091603190512, 4.346970392578498, 0.6314365662482007, pi, 3.0370290493281074]`
-    /// (returned q6 = pi -+ 1.5e-12, q5 = 1.545 and -1.597 where q5 = 0.631).
+    /// is singular there), so the computed `|s6|` was often just above it and theta5 came from
+    /// `atan2` of rounding noise: every branch still reached the target, but q5 and q7 were
+    /// arbitrary (1.5 rad from the reference's), e.g. at `[1.1471829572190007,
+    /// 3.6521097967223923, -0.004450091603190512, 4.346970392578498, 0.6314365662482007, pi,
+    /// 3.0370290493281074]`. With the wrist threshold at 1e-11 (`SINGULAR_WRIST`), release,
+    /// 20,000 cases: 7 misses (189 at 1e-12), all but one with a joint within 1e-6 of a limit;
+    /// the shrunk one, `[0, 5.427973973702365, 0, 0.8148028075832912, 0, pi, 0]` (q2 on its
+    /// limit, q3 = 0, q6 = pi at once), returns other shoulder angles (q1 = -0.028) and
+    /// q6 = pi - 0.028. Run with `--ignored` to see it.
     #[test]
-    #[ignore = "known defect: at q6 = pi the computed |s6| can exceed DEGENERATE (1e-12), so the reference's q5 is not kept; see the comment"]
+    #[ignore = "known defect: at q6 = pi with other joints on limits the reference's q5 is not always kept (7 of 20,000); see the comment"]
     fn analytic_ik_at_a_singular_wrist_keeps_the_reference_q5(mut q in jaco2_config()) {
         q[5] = PI;
         let ik = AnalyticIk::jaco2();

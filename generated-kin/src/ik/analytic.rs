@@ -69,9 +69,16 @@ use crate::pose::Pose;
 use crate::pose_error::{mat_mul, mat_mul_transpose, pose_residuals, rotation_defect, transpose};
 use crate::table::{ArmTable, Convention, JointKind, JointLimits};
 
-/// Below this, `rho^2`, `a^2 + uy^2` (m^2) or `|sin theta6|` count as zero: the shoulder,
-/// joint 1 or the wrist is singular and the free angle is taken from the reference.
+/// Below this, `rho^2` or `a^2 + uy^2` (m^2) count as zero: the shoulder or joint 1 is
+/// singular and the free angle is taken from the reference.
 const DEGENERATE: f64 = 1e-12;
+
+/// Below this, `|sin theta6|` counts as zero: the wrist is singular and theta5 is taken from the
+/// reference. At an exact wrist singularity joints 1-4 come back with errors of about 1e-12 rad
+/// (the theta3-fixed problem is singular there), so the computed `|sin theta6|` is rounding noise
+/// of that size and so would theta5 be; keeping the reference's theta5 instead moves the end's
+/// orientation by at most twice this, far inside the verification tolerance.
+const SINGULAR_WRIST: f64 = 1e-11;
 
 /// The geometry of a table the analytic solver applies to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -466,7 +473,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 // The Plus wrist: theta6 in [0, pi]. The Minus wrist is its flip
                 // (theta5 + pi, -theta6, theta7 + pi), except at a singular wrist, where both
                 // keep the reference's theta5.
-                let singular_wrist = s6_abs <= DEGENERATE;
+                let singular_wrist = s6_abs <= SINGULAR_WRIST;
                 let wrist_angles = |sg: f64| -> [f64; 3] {
                     let (th5, s5, c5) = if singular_wrist {
                         fallback.theta5
