@@ -398,11 +398,21 @@ proptest! {
     }
 
     /// At exact singularities (`q4 = pi`, half also `q2 = q6 = pi`): `adj(J J^T) x` is finite
-    /// and equals the cofactor adjugate at the scale of `A^5` (1e-10), and `J^T adj(J J^T) x`
-    /// vanishes (1e-9 at that scale). (That the pseudo-inverse refuses there is
-    /// `pinv_refuses_at_exact_singularities`.)
+    /// and equals the cofactor adjugate at the scale of `A^5` (1e-10), `J^T adj(J J^T) x`
+    /// vanishes (1e-9 at that scale), and the pseudo-inverse refuses, as a value
+    /// (`SingularJjt`), for any `x`.
+    ///
+    /// Found by this property (fixed): `Lq::rcond` was the ratio of the extreme diagonal
+    /// entries of `L`, which without pivoting does not reveal the rank. At
+    /// `q = [0, 2.1930016359362963, 0.06335207959817951, pi, 0, 2.842500258116366, 0]`
+    /// (`s4 = 0`; nalgebra's SVD: sigma_min 0 at sigma_max 2.04, the LQ's own sigma_min
+    /// 9.5e-17) the diagonal of `L` is `[0.576, -0.844, 0.119, -1.48, 0.00152, 1.57e-13]`:
+    /// the small `l_55` leaves `l_66` at 1.57e-13, so `rcond` = 1.06e-13 > `PINV_RCOND` = 1e-13
+    /// and `pinv` returned `Ok`, amplifying rounding by about 6e12. With the seeded loop this
+    /// replaced (200 draws) it never showed. Now `rcond` is `1 / (|L|_F |L^-1|_F)`, a lower
+    /// bound of the ratio.
     #[test]
-    fn adjugate_is_finite_and_right_at_exact_singularities(
+    fn adjugate_is_right_and_pinv_refuses_at_exact_singularities(
         mut q in jaco2_q(),
         wrist in any::<bool>(),
         x in proptest::array::uniform6(-0.5..=0.5f64),
@@ -424,32 +434,6 @@ proptest! {
         prop_assert!((adj_x - via_cofactors).norm() <= 1e-10 * scale, "{adj_x} vs {via_cofactors}");
         let f = m.transpose() * adj_x;
         prop_assert!(f.norm() <= 1e-9 * scale, "|J^T adj x| = {}", f.norm());
-    }
-
-    /// At exact singularities (`q4 = pi`, half also `q2 = q6 = pi`) the pseudo-inverse refuses,
-    /// as a value (`SingularJjt`), for any `x`.
-    ///
-    /// Found by this property (fixed): `Lq::rcond` was the ratio of the extreme diagonal
-    /// entries of `L`, which without pivoting does not reveal the rank. At
-    /// `q = [0, 2.1930016359362963, 0.06335207959817951, pi, 0, 2.842500258116366, 0]`
-    /// (`s4 = 0`; nalgebra's SVD: sigma_min 0 at sigma_max 2.04, the LQ's own sigma_min
-    /// 9.5e-17) the diagonal of `L` is `[0.576, -0.844, 0.119, -1.48, 0.00152, 1.57e-13]`:
-    /// the small `l_55` leaves `l_66` at 1.57e-13, so `rcond` = 1.06e-13 > `PINV_RCOND` = 1e-13
-    /// and `pinv` returns `Ok`, amplifying rounding by about 6e12 (for `x = 0` too, the
-    /// shrunk case). With the seeded loop this replaced (200 draws) it never showed. Now
-    /// `rcond` is `1 / (|L|_F |L^-1|_F)`, a lower bound of the ratio.
-    #[test]
-    fn pinv_refuses_at_exact_singularities(
-        mut q in jaco2_q(),
-        wrist in any::<bool>(),
-        x in proptest::array::uniform6(-0.5..=0.5f64),
-    ) {
-        q[3] = PI;
-        if wrist {
-            q[1] = PI;
-            q[5] = PI;
-        }
-        let lq = Lq::new(&Jaco2::jacobian(&q));
         let r = lq.pinv(&x);
         prop_assert!(matches!(r, Err(SingularJjt { .. })), "rcond {:e}: {r:?}", lq.rcond());
     }
