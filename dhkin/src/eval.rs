@@ -106,7 +106,8 @@ impl Evaluator<'_> {
         pose: Option<&Pose<f64>>,
     ) -> io::Result<()> {
         if format == Format::Text {
-            output::heading(out, self.model.name(), q)?;
+            let prismatic = (0..q.len()).any(|i| self.model.prismatic(i));
+            output::heading(out, self.model.name(), q, prismatic)?;
         }
         match pose {
             Some(pose) => output::fk(out, format, pose),

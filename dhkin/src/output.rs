@@ -23,10 +23,12 @@ pub enum Format {
 /// The names of the Jacobian's rows.
 const JACOBIAN_ROWS: [&str; 6] = ["v_x", "v_y", "v_z", "w_x", "w_y", "w_z"];
 
-/// Writes the heading of a text result: the arm and the joint values.
-pub fn heading(out: &mut impl Write, arm: &str, q: &[f64]) -> io::Result<()> {
+/// Writes the heading of a text result: the arm and the joint values (`prismatic`: the arm has
+/// prismatic joints, whose values are metres).
+pub fn heading(out: &mut impl Write, arm: &str, q: &[f64], prismatic: bool) -> io::Result<()> {
     writeln!(out, "{:<16}{arm} ({} joints)", "arm", q.len())?;
-    writeln!(out, "{:<16}{}", "q (rad)", fixed_row(q))
+    let label = if prismatic { "q (rad, m)" } else { "q (rad)" };
+    writeln!(out, "{label:<16}{}", fixed_row(q))
 }
 
 /// Writes a pose. CSV: `R` row-major, then `p` (12 numbers). JSON: `position`, `rotation`

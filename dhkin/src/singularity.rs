@@ -130,7 +130,8 @@ impl Evaluator<'_> {
     }
 
     fn text(&self, out: &mut impl Write, q: &[f64], v: &Values) -> io::Result<()> {
-        output::heading(out, self.model.name(), q)?;
+        let prismatic = (0..q.len()).any(|i| self.model.prismatic(i));
+        output::heading(out, self.model.name(), q, prismatic)?;
         let gram = if self.model.dof() >= 6 {
             "det(J J^T)"
         } else {

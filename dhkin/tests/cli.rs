@@ -1077,6 +1077,9 @@ fn degrees_convert_revolute_joints_only() {
     assert!(deg.status.success() && rad.status.success());
     let (a, b) = (json_value(&stdout(&deg)), json_value(&stdout(&rad)));
     assert_close(&f64s(&a["position"]), &f64s(&b["position"]), 1e-15);
+    // The text heading says which units the joint values are in.
+    let text = dhkin(&["fk", "--table", SCARA_TABLE, "--deg", "30,-40,0.05,20"]);
+    assert!(stdout(&text).contains("q (rad, m)"), "{}", stdout(&text));
     // Seeded exactly at the solution (in degrees and metres): no iteration needed.
     let (p, euler) = (f64s(&a["position"]), f64s(&a["euler_xyz"]));
     let pose = joined(&[p, euler].concat());
