@@ -187,6 +187,25 @@ fn closed_loop_feedback_removes_the_open_loop_drift() {
 // The paper's experiment 4.2
 // ---------------------------------------------------------------------------------------------
 
+/// One strategy's summary of experiment 4.2 as a line of the test output.
+fn summary_line(s: &Summary) -> String {
+    format!(
+        "{:<11} entry {:>6} class {:<9} peak {:>10.3} rad/s (joint {}, t {:.2}) max err {:.4} m {:.4} rad completed {} duration {:.2} s min sigma {:.2e} at {:.2} s",
+        s.strategy,
+        s.singular_entry_s.map_or("-".into(), |t| format!("{t:.2}")),
+        s.singular_class.map_or("-", |c| c.name()),
+        s.peak_joint_speed_rad_s,
+        s.peak_joint + 1,
+        s.peak_joint_speed_t_s,
+        s.max_position_error_m,
+        s.max_orientation_error_rad,
+        s.completed,
+        s.duration_s,
+        s.min_sigma_min,
+        s.min_sigma_t_s,
+    )
+}
+
 #[test]
 fn experiment_4_2_runs_and_its_summary_is_sane() {
     let t0 = std::time::Instant::now();
@@ -197,21 +216,7 @@ fn experiment_4_2_runs_and_its_summary_is_sane() {
     assert_eq!(names, ["none", "dls", "redundancy", "consistent"]);
     for r in &exp.runs {
         let s = &r.summary;
-        println!(
-            "{:<11} entry {:>6} class {:<9} peak {:>10.3} rad/s (joint {}, t {:.2}) max err {:.4} m {:.4} rad completed {} duration {:.2} s min sigma {:.2e} at {:.2} s",
-            s.strategy,
-            s.singular_entry_s.map_or("-".into(), |t| format!("{t:.2}")),
-            s.singular_class.map_or("-", |c| c.name()),
-            s.peak_joint_speed_rad_s,
-            s.peak_joint + 1,
-            s.peak_joint_speed_t_s,
-            s.max_position_error_m,
-            s.max_orientation_error_rad,
-            s.completed,
-            s.duration_s,
-            s.min_sigma_min,
-            s.min_sigma_t_s,
-        );
+        println!("{}", summary_line(s));
         assert!(s.peak_joint_speed_rad_s.is_finite() && s.peak_joint_speed_rad_s >= 0.0);
         assert!(s.max_position_error_m.is_finite() && s.max_orientation_error_rad.is_finite());
         assert!(s.duration_s > 0.0 && s.duration_s <= exp.config.time_budget + 1e-9);
@@ -287,21 +292,9 @@ fn variants_of_experiment_4_2() {
                 .map(|x| x.path_rate)
                 .fold(f64::INFINITY, f64::min);
             println!(
-                "{:<11} entry {:>5} class {:<8} blow-up {:>5} peak {:>9.3} (j{} t {:.2}) err {:.4} m {:.4} rad completed {} {:.2} s min-sigma {:.1e}@{:.2} slowest-rate {:.3} limits-hit {}",
-                s.strategy,
-                s.singular_entry_s.map_or("-".into(), |t| format!("{t:.2}")),
-                s.singular_class.map_or("-", |c| c.name()),
+                "{} blow-up {} slowest-rate {slowest:.3} limits-hit {}",
+                summary_line(s),
                 s.first_blow_up_s.map_or("-".into(), |t| format!("{t:.2}")),
-                s.peak_joint_speed_rad_s,
-                s.peak_joint + 1,
-                s.peak_joint_speed_t_s,
-                s.max_position_error_m,
-                s.max_orientation_error_rad,
-                s.completed,
-                s.duration_s,
-                s.min_sigma_min,
-                s.min_sigma_t_s,
-                slowest,
                 s.joint_limit_cycles,
             );
         }

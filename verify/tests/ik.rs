@@ -220,11 +220,9 @@ proptest! {
     #[test]
     fn analytic_ik_at_a_singular_wrist_still_reaches(mut q in jaco2_config()) {
         q[5] = PI;
-        let ik = AnalyticIk::jaco2();
         let target = Jaco2::fk(&q);
-        let sols = ik.solve_all(&target, q[2], Some(&q));
-        prop_assert!(sols.is_ok(), "{:?}", sols.err());
-        let Ok(sols) = sols else { unreachable!() };
+        let sols = AnalyticIk::jaco2().solve_all(&target, q[2], Some(&q));
+        let sols = sols.map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
         for s in &sols {
             let (p, o) = residuals(&s.q, &target);
             prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
@@ -251,11 +249,9 @@ proptest! {
     #[ignore = "known defect: at q6 = pi with other joints on limits the reference's q5 is not always kept (7 of 20,000); see the comment"]
     fn analytic_ik_at_a_singular_wrist_keeps_the_reference_q5(mut q in jaco2_config()) {
         q[5] = PI;
-        let ik = AnalyticIk::jaco2();
         let target = Jaco2::fk(&q);
-        let sols = ik.solve_all(&target, q[2], Some(&q));
-        prop_assert!(sols.is_ok(), "{:?}", sols.err());
-        let Ok(sols) = sols else { unreachable!() };
+        let sols = AnalyticIk::jaco2().solve_all(&target, q[2], Some(&q));
+        let sols = sols.map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
         prop_assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-7), "q = {q:?} not among {:?}", sols.as_slice());
     }
 
