@@ -390,23 +390,25 @@ fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
     );
 }
 
-/// Levenberg-Marquardt from a random in-limit seed, for the pose of a random in-limit
-/// configuration (both uniform over the limits), on the generated arm and on the generic chain.
-/// Every `Ok` is within tolerance (recomputed to 1e-9) and in the limits, every failure is
-/// `NotConverged` with a closest candidate; and on each arm at least 99 % of the cases succeed,
-/// the figure. A statistic, not a per-case assertion: single failures are legitimate
-/// for a local method from a random seed (measured, release: 3 in 50,000 cases), so asserting
-/// each case would make long runs fail by chance. Targets from `config_in_limits` (a joint
-/// within 1e-6 of a limit in 58 % of them) fail more often, 120 in 5,000, mostly those at a
-/// limit: so both are drawn uniformly here, as before.
+/// Levenberg-Marquardt from a random in-limit seed (uniform over the limits), for the pose of a
+/// random in-limit configuration (`config_in_limits`: a joint within 1e-6 of a limit in 58 % of
+/// them), on the generated arm and on the generic chain. Every `Ok` is within tolerance
+/// (recomputed to 1e-9) and in the limits, every failure is `NotConverged` with a closest
+/// candidate; and on each arm at least 99 % of the cases succeed, the figure. A
+/// statistic, not a per-case assertion: single failures are legitimate for a local method from
+/// a random seed (measured, release, generated arm: 2 in 50,000 of these targets, 0 in 50,000
+/// uniform ones), so asserting each case would make long runs fail by chance. Before LM locked
+/// joints pushing against a limit, 136 of 5,000 of these targets failed, so the targets were
+/// drawn uniformly.
 #[test]
 fn levenberg_marquardt_from_random_seeds_solves_reachable_poses() {
-    let uniform = || config_inside_limits::<7>(Jaco2::TABLE.limits, 0.0);
     let chain = Chain::new(&Jaco2::TABLE);
     let options = LmOptions::default();
     let failures = RefCell::new(Vec::new());
     let total = Cell::new(0u32);
-    check(128, (uniform(), uniform()), |(q, seed)| {
+    let targets = config_in_limits::<7>(Jaco2::TABLE.limits);
+    let seeds = config_inside_limits::<7>(Jaco2::TABLE.limits, 0.0);
+    check(128, (targets, seeds), |(q, seed)| {
         total.set(total.get() + 1);
         let target = Jaco2::fk(&q);
         for (arm, r) in [
@@ -451,8 +453,8 @@ fn levenberg_marquardt_from_random_seeds_solves_reachable_poses() {
 
 /// Levenberg-Marquardt on the Panda (a modified-D-H arm, through the same trait) from a fixed
 /// seed, for the pose of a random in-limit configuration: every `Ok` reaches the target (1e-9 m
-/// and rad, by the Panda's `fk`), every failure is `NotConverged`, and at least 96 % succeed
-/// (the 48 of 50 of the seeded loop this replaces).
+/// and rad, by the Panda's `fk`), every failure is `NotConverged`, and at least 98 % succeed
+/// (measured, release: 19,998 of 20,000; 1,993 of 2,000 before LM locked joints at limits).
 #[test]
 fn levenberg_marquardt_solves_the_panda() {
     let seed = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
@@ -476,7 +478,7 @@ fn levenberg_marquardt_solves_the_panda() {
     );
     let (ok, total) = (ok.get(), total.get());
     println!("LM on the Panda: {ok}/{total}");
-    assert!(100 * ok >= 96 * total, "LM on the Panda: {ok} of {total}");
+    assert!(100 * ok >= 98 * total, "LM on the Panda: {ok} of {total}");
 }
 
 /// A joint-limit objective: the squared distances of the limited joints from the middle of
