@@ -31,7 +31,7 @@ pub mod search;
 
 use core::f64::consts::{PI, TAU};
 
-pub use analytic::{AnalyticIk, AnalyticSolutions};
+pub use analytic::{AnalyticIk, AnalyticSolutions, SINGULAR_WRIST};
 pub use error::IkError;
 pub use numeric::{solve_lm, solve_numeric};
 pub use options::{BranchPolicy, LmOptions, NullSpace, NumericOptions, SearchOptions, Tolerance};
