@@ -530,3 +530,56 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
         }
     }
 }
+
+/// Poses whose feasible theta3 set is (nearly) a point: joints 2 and 6 within 1e-6 of their
+/// limits, found by a 100,000-configuration scan. No sample of any grid is feasible, so the
+/// search polishes each branch's least infeasible candidate with Algorithm 2 (before that step
+/// each of these was `NoSolutionInLimits`, for both costs).
+#[test]
+fn search_polishes_a_point_like_feasible_set() {
+    let cases: [[f64; 7]; 3] = [
+        [
+            6.283185044666458,
+            5.427973895917241,
+            -6.201109156869359,
+            1.490064770293888,
+            -1.8862519693769952,
+            1.1344640656648026,
+            -5.115989528387276,
+        ],
+        [
+            6.283185016623295,
+            0.8552123099151782,
+            -0.3601419772530514,
+            4.831130452569861,
+            2.112836671836895,
+            5.148721069054478,
+            -6.283184662247669,
+        ],
+        [
+            -6.283184801188938,
+            5.427972984757176,
+            0.7377454791800915,
+            1.3145108544627688,
+            -3.0220418459011293,
+            1.1344646348934588,
+            2.646403009483155,
+        ],
+    ];
+    let ik = AnalyticIk::jaco2();
+    let options = SearchOptions::default();
+    for q in cases {
+        let target = Jaco2::fk(&q);
+        for cost in [Cost::default(), Cost::InverseManipulability] {
+            match ik.search(&target, None, &cost, &options) {
+                Ok(s) => {
+                    let (p, o) = residuals(&s.q, &target);
+                    assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
+                    assert!(in_limits(&s.q), "{cost:?}: {s}");
+                    assert_eq!(s.branch, Some(ik.branch_of(&s.q)), "{s}");
+                }
+                Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
+            }
+        }
+    }
+}

@@ -259,12 +259,14 @@ proptest! {
     /// Algorithm 1 with each of the four costs, from q or from nowhere: every `Ok` is within the
     /// tolerance (reported and recomputed), in the limits, labelled with its branch; every
     /// failure is `NoSolutionInLimits` or `Unreachable` with a closest candidate. It must
-    /// succeed from q, and from nowhere unless q has a joint within 1e-5 of a limit: there the
-    /// feasible theta3 set can be far narrower than the grid (about 0.01 rad where a 10-sample
-    /// layer is 0.63 rad apart, down to a point with several joints exactly on their limits).
-    /// The search then shrinks around the least infeasible sample; measured, release, 40,000
-    /// cases of `config_in_limits` each: 1 and 3 misses in two runs (61 before that step), all
-    /// without a previous configuration and with a joint within 1e-6 of a limit.
+    /// succeed from q, and from nowhere unless q has two joints or more within 1e-5 of a limit:
+    /// the feasible theta3 set can be far narrower than the grid (about 0.01 rad where a
+    /// 10-sample layer is 0.63 rad apart), down to a point where several joints sit on their
+    /// limits. The search shrinks around the least infeasible sample, then polishes each
+    /// branch's closest candidate with Algorithm 2; measured, release, 400,000 cases of
+    /// `config_in_limits` (half from nowhere): 3 misses, each with joints 2, 4 and 6 within
+    /// 1e-6 of a limit (15 in another 400,000 without the polishing, 61 in 40,000 without the
+    /// shrinking).
     #[test]
     fn search_finds_solutions_within_tolerance_for_every_cost(
         q in jaco2_config(),
@@ -290,9 +292,9 @@ proptest! {
                 prop_assert!(s.iterations >= 10 && s.branch.is_some(), "{s}");
             }
             Err(e) => {
-                prop_assert!(!from_q && margin_to_limits(&q) < 1e-5, "{cost:?}: {e:?}");
+                prop_assert!(!from_q && joints_near_limits(&q, 1e-5) >= 2, "{cost:?}: {e:?}");
                 prop_assert!(
-                    matches!(e, IkError::NoSolutionInLimits { closest: Some(_) } | IkError::Unreachable { closest: Some(_) }),
+                    matches!(e, IkError::NoSolutionInLimits { closest: Some(_) }),
                     "{cost:?}: {e:?}"
                 );
             }
@@ -318,13 +320,13 @@ proptest! {
 const SEED_RADIUS: f64 = 0.1;
 
 /// The smallest distance of a limited joint from one of its limits.
-fn margin_to_limits(q: &[f64; 7]) -> f64 {
+fn joints_near_limits(q: &[f64; 7], within: f64) -> usize {
     Jaco2::TABLE
         .limits
         .iter()
         .zip(q)
-        .filter_map(|(l, &x)| l.map(|l| (x - l.lower).min(l.upper - x)))
-        .fold(f64::INFINITY, f64::min)
+        .filter(|(l, x)| l.is_some_and(|l| (**x - l.lower).min(l.upper - **x) < within))
+        .count()
 }
 
 /// Algorithm 2 from a seed within 0.1 rad of the solution, kept in the limits, on the generated

@@ -18,9 +18,13 @@
 //!    infeasible (joints outside their limits by the least, or the least clamping), as the
 //!    refinement of step 4 shrinks around the best, until a sample is feasible or the interval
 //!    is narrower than `epsilon` (a joint near a limit can leave a feasible sliver of theta3 of
-//!    0.01 rad); with [`BranchPolicy::Previous`] the remaining branches are tried next. Still nothing:
-//!    `NoSolutionInLimits` (some branch reached the pose outside the limits) or `Unreachable`,
-//!    each with the closest candidate.
+//!    0.01 rad); with [`BranchPolicy::Previous`] the remaining branches are tried next. Still
+//!    nothing, but some branch reached the pose just outside the limits (the feasible set is a
+//!    point, several joints on their limits): Algorithm 2 from each branch's least infeasible
+//!    candidate, at most 8 steps each, least infeasible first; the first result within the
+//!    tolerance, the limits and the interval is the solution. Else `NoSolutionInLimits` (some
+//!    branch reached the pose outside the limits) or `Unreachable`, each with the closest
+//!    candidate.
 //! 4. Refinement: with spacing `d` of the last layer, the next interval is
 //!    `[t* - d, t* + d]` around the best sample so far `t*` (clipped to `[a, b]` unless
 //!    periodic), sampled at `n` points (`d <- 2d / (n - 1)`), until the interval is narrower than
@@ -57,7 +61,8 @@ use nalgebra::{Cholesky, Matrix6, SMatrix, SymmetricEigen};
 
 use super::analytic::{AnalyticIk, Candidate, Fallback};
 use super::error::IkError;
-use super::options::{BranchPolicy, SearchOptions, positive};
+use super::numeric::solve_numeric;
+use super::options::{BranchPolicy, NumericOptions, SearchOptions, positive};
 use super::report::{Branch, IkSolution};
 use super::{angle_in_limits, check_seed, wrap_angle};
 use crate::kinematics::Kinematics;
@@ -227,7 +232,8 @@ struct Search<'a, K, C> {
     previous_mapped: Option<[f64; 7]>,
     fallback: Fallback,
     best: Option<Best>,
-    closest: Option<Closest>,
+    /// Per branch (by [`Branch::index`]).
+    closest: [Option<Closest>; 8],
     /// Samples visited (the solution's `iterations`), skipped by the bound or not.
     samples: usize,
     /// Samples whose closed form was computed.
@@ -353,7 +359,8 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 };
                 let Some(q) = q else {
                     if self.best.is_none() {
-                        track_closest(self.ik, &mut self.closest, c, theta3, self.previous);
+                        let slot = &mut self.closest[c.branch.index()];
+                        track_closest(self.ik, slot, c, theta3, self.previous);
                     }
                     continue;
                 };
@@ -410,7 +417,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         // theta3 and zero on the feasible set: shrink around its least value as the refinement
         // layers shrink around the best, until a sample is feasible.
         while self.best.is_none() && 2.0 * spacing >= epsilon {
-            let Some(c) = self.closest.as_ref() else {
+            let Some(c) = self.closest() else {
                 break;
             };
             let (mut a, mut b) = (c.theta3 - spacing, c.theta3 + spacing);
@@ -522,7 +529,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             previous_mapped,
             fallback: Fallback::new(previous.map(|p| self.theta_of(p)).as_ref()),
             best: None,
-            closest: None,
+            closest: [None; 8],
             samples: 0,
             evaluated: 0,
             interior_best: false,
@@ -565,7 +572,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             spacing = self.coarse(lo, hi, periodic, n, options.densify, options.epsilon, mask);
         }
         let Some(first) = self.best else {
-            return Err(self.failure());
+            return self
+                .polish_closest(lo, hi, periodic, options)
+                .ok_or_else(|| self.failure());
         };
         if options.branch != BranchPolicy::All {
             mask = 1 << first.branch.index();
@@ -606,9 +615,67 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         }
     }
 
+    /// No sample was feasible, but a branch reached the pose just outside the limits: the
+    /// feasible theta3 set is narrower than every grid tried, down to a point where several
+    /// joints sit on their limits. Algorithm 2 from a branch's closest candidate, moved into
+    /// the limits, finds a point of it (joints on a limit are locked, so it stays in the
+    /// limits); the branches are tried from the least infeasible on. A result is kept only if
+    /// it meets the tolerance (by `fk`), lies in the limits and its theta3 in the
+    /// interval, and on the branch a [`BranchPolicy::Fixed`] asks for; it is as good as any
+    /// other point of a set that narrow.
+    fn polish_closest(
+        &self,
+        lo: f64,
+        hi: f64,
+        periodic: bool,
+        options: &SearchOptions,
+    ) -> Option<IkSolution<7>> {
+        // Each branch's least infeasible candidate that reached the pose, least first.
+        let mut seeds: [Option<&Closest>; 8] =
+            core::array::from_fn(|i| self.closest[i].as_ref().filter(|c| c.in_reach));
+        seeds.sort_unstable_by(|a, b| match (a, b) {
+            (Some(a), Some(b)) => a.score.total_cmp(&b.score),
+            _ => a.is_none().cmp(&b.is_none()),
+        });
+        // From a seed this close Algorithm 2 converges in a few steps where it converges at
+        // all; the budget bounds what a pose out of reach in the limits costs: up to 8 x 8
+        // steps, measured 338 us per such pose against 310 us without the polishing (most of
+        // it the densified grids).
+        let numeric = NumericOptions {
+            tolerance: options.tolerance,
+            max_iterations: 8,
+            ..NumericOptions::default()
+        };
+        let target = &self.prepared.target;
+        let limits = self.ik.limits();
+        seeds.iter().flatten().find_map(|c| {
+            let (seed, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
+            let found = solve_numeric(self.ik.kinematics(), target, &seed, &numeric).ok()?;
+            let in_limits = (0..7).all(|i| limits[i].is_none_or(|l| l.contains(found.q[i])));
+            let in_interval = periodic || (lo <= found.q[2] && found.q[2] <= hi);
+            let branch = self.ik.branch_of(&found.q);
+            let allowed = match options.branch {
+                BranchPolicy::Fixed(b) => branch == b,
+                _ => true,
+            };
+            let sol = self
+                .ik
+                .evaluate(target, found.q, Some(branch), self.samples);
+            (in_limits && in_interval && allowed && sol.within(&options.tolerance)).then_some(sol)
+        })
+    }
+
+    /// The least infeasible candidate of any branch.
+    fn closest(&self) -> Option<&Closest> {
+        self.closest
+            .iter()
+            .flatten()
+            .min_by(|a, b| a.score.total_cmp(&b.score))
+    }
+
     /// The error when no feasible sample was found.
     fn failure(&self) -> IkError<7> {
-        let Some(c) = self.closest else {
+        let Some(c) = self.closest() else {
             return IkError::Unreachable { closest: None };
         };
         let (q, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
