@@ -28,10 +28,10 @@ use proptest::test_runner::{RngSeed, TestRunner};
 use verify::jaco2::{angle_distance, in_limits, residuals};
 use verify::strategies::{cases, config_in_limits, config_inside_limits, unit_vector};
 
-/// The smallest singular value of the JACO2's Jacobian without joint 3's column: the
+/// The smallest singular value of the arm's Jacobian without joint 3's column: the
 /// conditioning of the closed form at a fixed theta3.
-fn sigma_min_theta3_fixed(q: &[f64; 7]) -> f64 {
-    let j = Jaco2::jacobian(q);
+fn sigma_min_theta3_fixed(arm: &impl Kinematics<7>, q: &[f64; 7]) -> f64 {
+    let j = arm.jacobian(q);
     nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, c| j[r][if c < 2 { c } else { c + 1 }])
         .singular_values()
         .min()
@@ -139,7 +139,7 @@ proptest! {
         // where the 6x6 Jacobian without joint 3 has sigma_min < 1e-5 the closed form loses
         // digits like any solver (1e-14 / sigma_min; measured, release: every one of the 1e-5 of
         // configurations recovered only beyond 1e-9 had sigma_min < 2e-6, worst 5.7e-9 rad).
-        let recovery = 1e-9f64.max(1e-14 / sigma_min_theta3_fixed(&q));
+        let recovery = 1e-9f64.max(1e-14 / sigma_min_theta3_fixed(&Jaco2, &q));
         let mut found = false;
         for s in &sols {
             prop_assert!(in_limits(&s.q), "{s}");
@@ -191,7 +191,10 @@ proptest! {
     /// On a JACO2-like table with joint offsets, another alpha7, another d4, a translated and
     /// rotated base and a tool with an offset (no limits), the closed form follows: 4 or 8
     /// branches at q's theta3 (the other elbow root changes whether the shoulder reaches), q
-    /// among them (1e-9 rad), each reaching the target by the generic chain (1e-10 m and rad).
+    /// among them (1e-9 rad, or `1e-14 / sigma_min` where the theta3-fixed problem is
+    /// ill-conditioned, as for the JACO2: a 10,000-case run found q = `[0, 0.266, -2.239, -1.100,
+    /// 0, 0, 0]`, two elbow roots 6e-5 rad apart, recovered to 1.3e-9 rad), each reaching the
+    /// target by the generic chain (1e-10 m and rad).
     #[test]
     fn analytic_ik_handles_offsets_base_and_tool_transforms_in_general(
         q in proptest::array::uniform7(-PI..PI),
@@ -206,7 +209,8 @@ proptest! {
         prop_assert!(sols.is_ok(), "{:?}", sols.err());
         let Ok(sols) = sols else { unreachable!() };
         prop_assert!(sols.len() == 4 || sols.len() == 8, "{} branches", sols.len());
-        prop_assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < 1e-9), "q = {q:?} not among {:?}", sols.as_slice());
+        let recovery = 1e-9f64.max(1e-14 / sigma_min_theta3_fixed(&chain, &q));
+        prop_assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < recovery), "q = {q:?} not among {:?}", sols.as_slice());
         for s in &sols {
             let (p, o) = pose_residuals(&target, &chain.fk(&s.q));
             prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
@@ -233,15 +237,16 @@ proptest! {
     /// reference's q5) is among the branches (1e-7 rad) wherever the closed form can tell that
     /// the wrist is singular: the branch of q's joints 1-4 comes back with errors `e` (summed
     /// over joints 1-4, modulo 2 pi), which tilt the computed axis 7 by up to `e`, so the
-    /// computed `|s6| <= e`; where `e <= SINGULAR_WRIST / 2` the reference's theta5 always moves
-    /// axis 7 by at most `SINGULAR_WRIST` and must be kept. Where the theta3-fixed problem is
-    /// ill-conditioned (two shoulder roots nearly meet) `e` is larger (measured, release,
-    /// 20,000 cases: 7 of them, `e` up to 1.7e-11; the closed form keeps the reference there
-    /// too when that moves axis 7 by at most `SINGULAR_WRIST`, but it cannot always).
+    /// computed `|s6| <= e`; where `e <= SINGULAR_WRIST / 2` (half, for rounding) the wrist
+    /// counts as singular and the reference's theta5 must be kept. Where the theta3-fixed
+    /// problem is ill-conditioned (two shoulder roots nearly meet) `e` is larger (measured,
+    /// release: 10-17 of 20,000 cases in three runs, `e` from 1.1e-11 to 6e-9 rad), and the
+    /// closed form cannot tell the singular wrist from rounding noise.
     ///
-    /// Found by this property (then with the threshold on `|s6|` alone at 1e-12): theta5 taken
-    /// from `atan2` of rounding noise, every branch still reaching the target but q5 and q7
-    /// 1.5 rad from the reference's (189 of 20,000); see docs/ik.md.
+    /// Found by this property, with the threshold at 1e-12: theta5 taken from `atan2` of
+    /// rounding noise, every branch still reaching the target but q5 and q7 1.5 rad from the
+    /// reference's (189 of 20,000; 7 at 1e-11, none at 2e-11 where `e` allows the test); see
+    /// docs/ik.md.
     #[test]
     fn analytic_ik_at_a_singular_wrist_keeps_the_reference_q5(mut q in jaco2_config()) {
         q[5] = PI;
@@ -798,9 +803,8 @@ proptest! {
 }
 
 /// At `q6 = pi` with the two shoulder roots 0.028 rad apart, joints 1-4 come back with errors of
-/// 1.1e-11 rad and the computed `|s6|` is 1.06e-11: the closed form keeps the reference's q5
-/// because doing so moves axis 7 by only 1.5e-11 rad (`|s6|` times the chord between the two
-/// theta5). With the threshold on `|s6|` alone (1e-11) q5 came back 1.54 rad away.
+/// 1.1e-11 rad and the computed `|s6|` is 1.06e-11: below `SINGULAR_WRIST` (2e-11) the closed
+/// form keeps the reference's q5; with the threshold at 1e-11 q5 came back 1.54 rad away.
 #[test]
 fn singular_wrist_beside_a_near_double_shoulder_root_keeps_q5() {
     let q = [

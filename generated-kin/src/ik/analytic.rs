@@ -73,14 +73,12 @@ use crate::table::{ArmTable, Convention, JointKind, JointLimits};
 /// singular and the free angle is taken from the reference.
 const DEGENERATE: f64 = 1e-12;
 
-/// How far (rad) keeping the reference's theta5 may move the direction of axis 7 for the wrist
-/// to count as singular, theta5 then taken from the reference. At `theta6 = pi` that move is
-/// `|sin theta6|` times the chord between the computed and the reference's theta5, so it holds
-/// whenever the computed `|sin theta6| <= SINGULAR_WRIST / 2`, and further out where the two
-/// theta5 are close. Why it is not zero: at an exact wrist singularity joints 1-4 come back with
-/// errors of about 1e-12 rad (the theta3-fixed problem is singular there), more (1e-11) where
-/// the two shoulder roots nearly meet, so the computed `|sin theta6|` is rounding noise of that
-/// size and so would theta5 be. The move is far inside the verification tolerance.
+/// Below this, `|sin theta6|` counts as zero: the wrist is singular and theta5 is taken from the
+/// reference. At an exact wrist singularity joints 1-4 come back with errors of about 1e-12 rad
+/// (the theta3-fixed problem is singular there), up to 1.7e-11 where two shoulder roots nearly
+/// meet as well, so the computed `|sin theta6|` is rounding noise of that size and so would
+/// theta5 be. Keeping the reference's theta5 instead moves the end's orientation by at most
+/// twice this (4e-11 rad), inside the verification tolerance of 1e-10.
 pub const SINGULAR_WRIST: f64 = 2e-11;
 
 /// The geometry of a table the analytic solver applies to.
@@ -474,17 +472,11 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 let exact = p.elbow_reaches && shoulder_reaches;
                 let deficit = elbow_deficit + (-disc).max(0.0);
                 // The Plus wrist: theta6 in [0, pi]. The Minus wrist is its flip
-                // (theta5 + pi, -theta6, theta7 + pi), except at a singular wrist, where each
-                // keeps the reference's theta5: where that moves axis 7, whose direction is
-                // M[:, 2] = [c5 s6, s5 s6, -c6], by at most SINGULAR_WRIST.
-                let (_, sf, cf) = fallback.theta5;
-                let singular_wrist = |sg: f64| {
-                    let (dx, dy) = (sg * m2[0] - s6_abs * cf, sg * m2[1] - s6_abs * sf);
-                    dx * dx + dy * dy <= SINGULAR_WRIST * SINGULAR_WRIST
-                };
-                let singular = [singular_wrist(1.0), singular_wrist(-1.0)];
+                // (theta5 + pi, -theta6, theta7 + pi), except at a singular wrist, where both
+                // keep the reference's theta5.
+                let singular_wrist = s6_abs <= SINGULAR_WRIST;
                 let wrist_angles = |sg: f64| -> [f64; 3] {
-                    let (th5, s5, c5) = if singular[usize::from(sg < 0.0)] {
+                    let (th5, s5, c5) = if singular_wrist {
                         fallback.theta5
                     } else {
                         let (s, c) = (sg * m2[1] / s6_abs, sg * m2[0] / s6_abs);
@@ -508,7 +500,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                             plus = Some(a);
                             a
                         }
-                        (Sign::Minus, Some([t5, t6, t7])) if singular == [false; 2] => {
+                        (Sign::Minus, Some([t5, t6, t7])) if !singular_wrist => {
                             [flip(t5), -t6, flip(t7)]
                         }
                         (Sign::Minus, _) => wrist_angles(-1.0),
