@@ -49,12 +49,17 @@
 //! (Before this version, same machine and test: native 35.6 / 30.4 (4 lanes) / 34.6 (8) / 18.8
 //! / 21.0 and 8.3; portable 63 / 63 / 64 / 49 / 36 and 23.)
 //!
+//! With the fused sin/cos reduction of FMA targets ([`crate::trig`]), native, three runs
+//! alternating with the build before it (medians of 31): single 34.1 (35.5 before), batch 8
+//! lanes 23.0 (24.0), 4 lanes 22.6 (24.6), `_soa` 16.0 (16.9), `det_jjt` batch 6.8 (7.7).
+//!
 //! Why not 1/3 of the single call: the batch is bound by the floating-point multiplier. Zen 4
 //! runs one 8-lane multiply or FMA per cycle (measured: 0.275 ns each with twelve independent
 //! chains, at 3.6 GHz), and a block of 8 configurations needs about 270 of them: 7 sin/cos
 //! kernels of 23-24 each (the reduction's 5, the two degree-5 polynomials in `r^2`, the
-//! correction terms; see [`crate::trig`]) and 102 in the algebra (47 `mul_add`, 55 products).
-//! That is 9.3 ns per configuration at full occupancy, against a target of 11.8; measured, the
+//! correction terms; see [`crate::trig`]; 20 with the fused reduction) and 102 in the algebra
+//! (47 `mul_add`, 55 products). That is 9.3 ns per configuration at full occupancy (8.4 with
+//! the fused reduction), against a target of 11.8; measured, the
 //! trig kernel alone runs at 9.8 ns per 8-lane vector (about 36 cycles for 23 multiplies; 27
 //! cycles even with the range check, the quadrant logic and the `lo` correction removed), the
 //! algebra alone at 7.0 ns per configuration, and `_soa` at 16.9 ns is the sum of the two. The

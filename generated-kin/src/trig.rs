@@ -16,6 +16,18 @@
 //!    an unevaluated pair `hi + lo` good to about `2^-104` relative (better than `2^-135`
 //!    absolute where `r` is tiny); `lo` is carried into the
 //!    polynomials (`sin(hi + lo) ~ sin hi + lo cos hi`, as fdlibm's `__kernel_sin(x, y)` does).
+//!
+//!    **Where the target has FMA** (`cfg(target_feature = "fma")`, e.g. `-C target-cpu=native`)
+//!    the reduction is three fused steps instead, with `pi/2` in three 53-bit parts
+//!    `Q0 + Q1 + Q2` (159 bits): `a = x - n Q0` is exact (its exact value is a multiple of
+//!    `ulp(Q0) = 2^-52`, or of `ulp(x)` below 1, and smaller than 1 in size), `b = a - n Q1` and
+//!    `r = b - n Q2` are each rounded once. Where `r` is tiny, `a` and `n Q1` nearly cancel and
+//!    `b` is exact too, so `r` keeps its full relative precision at the worst case above; elsewhere
+//!    `r` is good to about an ulp, and no `lo` is carried. That is 5 fused operations and 1 add
+//!    where the unfused reduction takes 5 and 9 plus 4 more for `lo` in the polynomials; measured
+//!    (tests/trig.rs `timing`, native build, Zen 4): 7 angles in 12.1 ns instead of 14.3. Both
+//!    stay within 1 ulp of libm (below); the fused one is off by that ulp more often (10.7 % of
+//!    the results of the full grid against 1.6 %).
 //! 2. **Polynomials** on `[-pi/4, pi/4]`, in `z = r^2`: `sin r = r + r^3 S(z)` (odd, degree 13)
 //!    and `cos r = 1 - z/2 + z^2 C(z)` (even, degree 14), with `S` and `C` of degree 5. The
 //!    coefficients were derived for this module by the Remez exchange algorithm (E. Ya. Remez,
@@ -44,8 +56,8 @@
 //!
 //! Accuracy (tests/trig.rs, dense grids, every multiple of `pi/2` up to `1e5` and its
 //! neighbours, random samples): within 1 ulp of libm for both `sin` and `cos` on
-//! `|x| <= 1e5`; the claim asserted is 2 ulp. The reduction's products are exact, so FMA or not
-//! changes only the polynomial rounding.
+//! `|x| <= 1e5`, with either reduction; the claim asserted is 2 ulp. CI runs the tests both in
+//! the portable build and with `-C target-cpu=native` (README), so both reductions are checked.
 
 use wide::{f64x4, f64x8, u64x4, u64x8};
 
@@ -59,9 +71,13 @@ const FRAC_2_PI: f64 = f64::from_bits(0x3FE4_5F30_6DC9_C883);
 const ROUNDER: f64 = 6_755_399_441_055_744.0;
 /// `pi/2` in four parts: three of 33 significant bits (exact products with `|n| < 2^20`), and
 /// the 53-bit tail. `P1 + P2 + P3 + P4` differs from `pi/2` by `7.4e-49`.
+#[cfg(not(target_feature = "fma"))]
 const P1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000); // 0x1.921fb544p+0
+#[cfg(not(target_feature = "fma"))]
 const P2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000); // 0x1.0b4611a6p-34
+#[cfg(not(target_feature = "fma"))]
 const P3: f64 = f64::from_bits(0x3BA3_198A_2E00_0000); // 0x1.3198a2ep-69
+#[cfg(not(target_feature = "fma"))]
 const P4: f64 = f64::from_bits(0x397B_839A_2520_49C1); // 0x1.b839a252049c1p-104
 
 /// `S(z)`, `sin r ~ r + r^3 S(r^2)`: coefficients of `z^0 .. z^5` (minimax, see the module doc).
@@ -82,6 +98,16 @@ const C: [f64; 6] = [
     f64::from_bits(0xBE92_7E4F_7F19_4E11), // -0x1.27e4f7f194e11p-22
     f64::from_bits(0x3E21_EE9D_BD1E_61D2), //  0x1.1ee9dbd1e61d2p-29
     f64::from_bits(0xBDA8_FA68_63DC_94B0), // -0x1.8fa6863dc94b0p-37
+];
+
+/// `pi/2` in three 53-bit parts for the fused reduction: `Q0` rounded to nearest, `Q1`
+/// truncated (so that `Q2` is positive: `-(n Q2) + b` keeps the sign of `b = -0`), `Q2` rounded.
+/// `Q0 + Q1 + Q2` differs from `pi/2` by `6.3e-49`.
+#[cfg(target_feature = "fma")]
+const Q: [f64; 3] = [
+    f64::from_bits(0x3FF9_21FB_5444_2D18),
+    f64::from_bits(0x3C91_A626_3314_5C06),
+    f64::from_bits(0x394C_1CD1_2902_4E09),
 ];
 
 const SIGN: u64 = 1 << 63;
@@ -122,46 +148,63 @@ macro_rules! lane_kernel {
             let n: [$V; N] = m!(i => t[i] - k(ROUNDER));
             let q: [$U; N] = m!(i => t[i].to_bits());
 
-            // r = x - n*pi/2 as s + lo. Every n*Pk is exact, so is x - n*P1 (fused or not).
-            // The two Fast2Sums are exact: either |a| >= |w2| (|b| >= |w3|), or the difference
-            // is itself representable.
-            let a: [$V; N] = m!(i => n[i].mul_neg_add(k(P1), x[i]));
-            let w2: [$V; N] = m!(i => n[i] * k(P2));
-            let w3: [$V; N] = m!(i => n[i] * k(P3));
-            let w4: [$V; N] = m!(i => n[i] * k(P4));
-            let b: [$V; N] = m!(i => a[i] - w2[i]);
-            let e1: [$V; N] = m!(i => (a[i] - b[i]) - w2[i]);
-            let s: [$V; N] = m!(i => b[i] - w3[i]);
-            let e2: [$V; N] = m!(i => (b[i] - s[i]) - w3[i]);
-            let lo: [$V; N] = m!(i => e2[i] + (e1[i] - w4[i]));
+            // r = x - n*pi/2.
+            #[cfg(not(target_feature = "fma"))]
+            let (s, lo) = {
+                // As s + lo. Every n*Pk is exact, so is x - n*P1 (fused or not). The two
+                // Fast2Sums are exact: either |a| >= |w2| (|b| >= |w3|), or the difference is
+                // itself representable.
+                let a: [$V; N] = m!(i => n[i].mul_neg_add(k(P1), x[i]));
+                let w2: [$V; N] = m!(i => n[i] * k(P2));
+                let w3: [$V; N] = m!(i => n[i] * k(P3));
+                let w4: [$V; N] = m!(i => n[i] * k(P4));
+                let b: [$V; N] = m!(i => a[i] - w2[i]);
+                let e1: [$V; N] = m!(i => (a[i] - b[i]) - w2[i]);
+                let s: [$V; N] = m!(i => b[i] - w3[i]);
+                let e2: [$V; N] = m!(i => (b[i] - s[i]) - w3[i]);
+                let lo: [$V; N] = m!(i => e2[i] + (e1[i] - w4[i]));
+                (s, lo)
+            };
+            // Fused: x - n*Q0 is exact (module doc), then two more fused steps, each rounded
+            // once; no correction term.
+            #[cfg(target_feature = "fma")]
+            let s = {
+                let a: [$V; N] = m!(i => n[i].mul_neg_add(k(Q[0]), x[i]));
+                let b: [$V; N] = m!(i => n[i].mul_neg_add(k(Q[1]), a[i]));
+                let s: [$V; N] = m!(i => n[i].mul_neg_add(k(Q[2]), b[i]));
+                s
+            };
 
             let z: [$V; N] = m!(i => s[i] * s[i]);
             let z2: [$V; N] = m!(i => z[i] * z[i]);
             let hz: [$V; N] = m!(i => k(0.5) * z[i]);
-
-            // sin(s + lo) ~ s + s*z*S(z) + lo*(1 - z/2). Written as s - (-...) so that
-            // sin(-0) = -0: every term of the negated correction is +0 when x = +-0.
-            let sin_r: [$V; N] = m!(i => {
-                let z = z[i];
-                let s01 = z.mul_add(k(S[1]), k(S[0]));
-                let s23 = z.mul_add(k(S[3]), k(S[2]));
-                let s45 = z.mul_add(k(S[5]), k(S[4]));
-                let ps = z2[i].mul_add(z2[i].mul_add(s45, s23), s01);
-                let v = z * s[i];
-                let neg_lo_term = hz[i].mul_sub(lo[i], lo[i]);
-                s[i] - v.mul_neg_add(ps, neg_lo_term)
+            let ps: [$V; N] = m!(i => {
+                let s01 = z[i].mul_add(k(S[1]), k(S[0]));
+                let s23 = z[i].mul_add(k(S[3]), k(S[2]));
+                let s45 = z[i].mul_add(k(S[5]), k(S[4]));
+                z2[i].mul_add(z2[i].mul_add(s45, s23), s01)
             });
-
-            // cos(s + lo) ~ (1 - z/2) + z^2*C(z) - s*lo, 1 - z/2 summed exactly as w + err.
-            let cos_r: [$V; N] = m!(i => {
-                let z = z[i];
-                let c01 = z.mul_add(k(C[1]), k(C[0]));
-                let c23 = z.mul_add(k(C[3]), k(C[2]));
-                let c45 = z.mul_add(k(C[5]), k(C[4]));
-                let pc = z2[i].mul_add(z2[i].mul_add(c45, c23), c01);
-                let w = k(1.0) - hz[i];
-                w + (((k(1.0) - w) - hz[i]) + z2[i].mul_add(pc, -(s[i] * lo[i])))
+            let pc: [$V; N] = m!(i => {
+                let c01 = z[i].mul_add(k(C[1]), k(C[0]));
+                let c23 = z[i].mul_add(k(C[3]), k(C[2]));
+                let c45 = z[i].mul_add(k(C[5]), k(C[4]));
+                z2[i].mul_add(z2[i].mul_add(c45, c23), c01)
             });
+            // 1 - z/2 is summed exactly as w + ((1 - w) - z/2). sin is written as s - (-...)
+            // so that sin(-0) = -0: every term of the negated correction is +0 when x = +-0.
+            let w: [$V; N] = m!(i => k(1.0) - hz[i]);
+            let w_err: [$V; N] = m!(i => (k(1.0) - w[i]) - hz[i]);
+            // sin(s + lo) ~ s + s*z*S(z) + lo*(1 - z/2), cos(s + lo) ~ (1 - z/2) + z^2*C(z) - s*lo.
+            #[cfg(not(target_feature = "fma"))]
+            let (sin_r, cos_r) = (
+                m!(i => s[i] - (z[i] * s[i]).mul_neg_add(ps[i], hz[i].mul_sub(lo[i], lo[i]))),
+                m!(i => w[i] + (w_err[i] + z2[i].mul_add(pc[i], -(s[i] * lo[i])))),
+            );
+            #[cfg(target_feature = "fma")]
+            let (sin_r, cos_r) = (
+                m!(i => s[i] - (z[i] * s[i]).mul_neg_add(ps[i], k(0.0))),
+                m!(i => w[i] + z2[i].mul_add(pc[i], w_err[i])),
+            );
 
             // Quadrant n mod 4: odd swaps sin and cos; sin flips sign for n mod 4 in {2, 3},
             // cos for n mod 4 in {1, 2}.
@@ -255,9 +298,9 @@ fn fill(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
 /// Within 1 ulp of libm's [`f64::sin_cos`] for `|x[i]| <= 1e5` ([`REDUCTION_LIMIT`]); beyond that,
 /// and for `NaN`/`inf` (which give `NaN`), each such angle gets libm's own result.
 ///
-/// Measured for 7 angles (tests/trig.rs, `timing`; 2-core Zen 4): 13.7 ns against 124 ns for 7
-/// libm calls with `-C target-cpu=native` (one AVX-512 vector, FMA), 31 ns against 125 ns in the
-/// portable x86-64 build (SSE2).
+/// Measured for 7 angles (tests/trig.rs, `timing`; 2-core Zen 4): 12.1 ns against 124 ns for 7
+/// libm calls with `-C target-cpu=native` (one AVX-512 vector, the fused reduction), 31 ns
+/// against 125 ns in the portable x86-64 build (SSE2).
 ///
 /// ```
 /// let q = [0.1, -2.0, 3.0, 1e4, 0.0, -0.0, 7.5];

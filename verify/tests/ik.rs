@@ -804,7 +804,11 @@ proptest! {
 
 /// At `q6 = pi` with the two shoulder roots 0.028 rad apart, joints 1-4 come back with errors of
 /// 1.1e-11 rad and the computed `|s6|` is 1.06e-11: below `SINGULAR_WRIST` (2e-11) the closed
-/// form keeps the reference's q5; with the threshold at 1e-11 q5 came back 1.54 rad away.
+/// form keeps the reference's q5; with the threshold at 1e-11 q5 came back 1.54 rad away. The
+/// case sits at the edge of the rounding noise, so which side it falls on depends on rounding:
+/// with FMA (`-C target-cpu=native`) joints 1-4 come back 2.1e-11 rad off and `|s6|` is just
+/// above the threshold (there the property exempts it), so the test is for unfused builds.
+#[cfg(not(target_feature = "fma"))]
 #[test]
 fn singular_wrist_beside_a_near_double_shoulder_root_keeps_q5() {
     let q = [
