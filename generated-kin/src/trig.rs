@@ -23,8 +23,9 @@
 //!    `ulp(Q0) = 2^-52`, or of `ulp(x)` below 1, and smaller than 1 in size), `b = a - n Q1` and
 //!    `r = b - n Q2` are each rounded once. Where `r` is tiny, `a` and `n Q1` nearly cancel and
 //!    `b` is exact too, so `r` keeps its full relative precision at the worst case above; elsewhere
-//!    `r` is good to about an ulp, and no `lo` is carried. That is 5 fused operations and 1 add
-//!    where the unfused reduction takes 5 and 9 plus 4 more for `lo` in the polynomials; measured
+//!    `r` is good to about an ulp, and no `lo` is carried. That is 4 fused operations and 1 add
+//!    where the unfused reduction takes 5 multiplies and 9 adds, and about 4 more operations for
+//!    `lo` in the polynomials; measured
 //!    (tests/trig.rs `timing`, native build, Zen 4): 7 angles in 12.1 ns instead of 14.3. Both
 //!    stay within 1 ulp of libm (below); the fused one is off by that ulp more often (10.7 % of
 //!    the results of the full grid against 1.6 %).
