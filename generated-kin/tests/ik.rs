@@ -516,18 +516,24 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
             ],
         ),
     ];
-    let ik = AnalyticIk::jaco2();
-    let options = SearchOptions::default();
     for (cost, q) in cases {
-        let target = Jaco2::fk(&q);
-        match ik.search(&target, None, &cost, &options) {
-            Ok(s) => {
-                let (p, o) = residuals(&s.q, &target);
-                assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
-                assert!(in_limits(&s.q), "{cost:?}: {s}");
-            }
-            Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
+        assert_search_from_nowhere_solves(&cost, &q);
+    }
+}
+
+/// Algorithm 1 from no previous configuration on `fk(q)`: `Ok`, within 1e-9 m and rad by `fk`,
+/// in the limits, labelled with its own branch.
+fn assert_search_from_nowhere_solves(cost: &Cost, q: &[f64; 7]) {
+    let ik = AnalyticIk::jaco2();
+    let target = Jaco2::fk(q);
+    match ik.search(&target, None, cost, &SearchOptions::default()) {
+        Ok(s) => {
+            let (p, o) = residuals(&s.q, &target);
+            assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
+            assert!(in_limits(&s.q), "{cost:?}: {s}");
+            assert_eq!(s.branch, Some(ik.branch_of(&s.q)), "{s}");
         }
+        Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
     }
 }
 
@@ -566,20 +572,9 @@ fn search_polishes_a_point_like_feasible_set() {
             2.646403009483155,
         ],
     ];
-    let ik = AnalyticIk::jaco2();
-    let options = SearchOptions::default();
     for q in cases {
-        let target = Jaco2::fk(&q);
         for cost in [Cost::default(), Cost::InverseManipulability] {
-            match ik.search(&target, None, &cost, &options) {
-                Ok(s) => {
-                    let (p, o) = residuals(&s.q, &target);
-                    assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
-                    assert!(in_limits(&s.q), "{cost:?}: {s}");
-                    assert_eq!(s.branch, Some(ik.branch_of(&s.q)), "{s}");
-                }
-                Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
-            }
+            assert_search_from_nowhere_solves(&cost, &q);
         }
     }
 }
