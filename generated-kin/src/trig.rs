@@ -167,7 +167,9 @@ macro_rules! lane_kernel {
                 (s, lo)
             };
             // Fused: x - n*Q0 is exact (module doc), then two more fused steps, each rounded
-            // once; no correction term.
+            // once; no correction term. This relies on `wide` fusing `mul_neg_add` wherever
+            // `target_feature = "fma"` is set (it does for f64x2/x4/x8 in wide 1.7; the native
+            // test run of CI would fail on the accuracy grid if that changed).
             #[cfg(target_feature = "fma")]
             let s = {
                 let a: [$V; N] = m!(i => n[i].mul_neg_add(k(Q[0]), x[i]));
