@@ -218,23 +218,9 @@ proptest! {
     }
 
     /// With the wrist exactly singular (`q6 = pi`, within the limits [65, 295] deg: only
-    /// `q5 + q7` is defined), every branch of `solve_all` still reaches the target (1e-10 m and
-    /// rad). (That q itself is among them with q as the reference is
-    /// `analytic_ik_at_a_singular_wrist_keeps_the_reference_q5`.)
-    #[test]
-    fn analytic_ik_at_a_singular_wrist_still_reaches(mut q in jaco2_config()) {
-        q[5] = PI;
-        let target = Jaco2::fk(&q);
-        let sols = AnalyticIk::jaco2().solve_all(&target, q[2], Some(&q));
-        let sols = sols.map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
-        for s in &sols {
-            let (p, o) = residuals(&s.q, &target);
-            prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
-        }
-    }
-
-    /// With the wrist exactly singular (`q6 = pi`) and q as the reference, q itself (the
-    /// reference's q5) is among the branches (1e-7 rad) wherever the closed form can tell that
+    /// `q5 + q7` is defined) and q as the reference, every branch of `solve_all` still reaches
+    /// the target (1e-10 m and rad), and q itself (the reference's q5) is among the branches
+    /// (1e-7 rad) wherever the closed form can tell that
     /// the wrist is singular: the branch of q's joints 1-4 comes back with errors `e` (summed
     /// over joints 1-4, modulo 2 pi), which tilt the computed axis 7 by up to `e`, so the
     /// computed `|s6| <= e`; where `e <= SINGULAR_WRIST / 2` (half, for rounding) the wrist
@@ -248,11 +234,15 @@ proptest! {
     /// reference's (189 of 20,000; 7 at 1e-11, none at 2e-11 where `e` allows the test); see
     /// docs/ik.md.
     #[test]
-    fn analytic_ik_at_a_singular_wrist_keeps_the_reference_q5(mut q in jaco2_config()) {
+    fn analytic_ik_at_a_singular_wrist_reaches_and_keeps_the_reference_q5(mut q in jaco2_config()) {
         q[5] = PI;
         let target = Jaco2::fk(&q);
         let sols = AnalyticIk::jaco2().solve_all(&target, q[2], Some(&q));
         let sols = sols.map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
+        for s in &sols {
+            let (p, o) = residuals(&s.q, &target);
+            prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
+        }
         let arm_error = |s: &[f64; 7]| (0..4).map(|i| wrap_angle(s[i] - q[i]).abs()).sum::<f64>();
         let nearest = sols.iter().min_by(|a, b| arm_error(&a.q).total_cmp(&arm_error(&b.q)));
         let nearest = nearest.ok_or_else(|| TestCaseError::fail("no branch"))?;
