@@ -18,8 +18,8 @@ use std::f64::consts::PI;
 
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
-    AnalyticIk, BranchPolicy, Cost, CostContext, IkError, LmOptions, NullSpace, NumericOptions,
-    SINGULAR_WRIST, SearchCost, SearchOptions, solve_lm, solve_numeric, wrap_angle,
+    AnalyticIk, BranchPolicy, Cost, CostContext, IkError, IkSolution, LmOptions, NullSpace,
+    NumericOptions, SINGULAR_WRIST, SearchCost, SearchOptions, solve_lm, solve_numeric, wrap_angle,
 };
 use generated_kin::pose_error::{pose_residuals, rotation_log};
 use generated_kin::{ArmTable, Chain, Kinematics, Pose};
@@ -35,6 +35,24 @@ fn sigma_min_theta3_fixed(arm: &impl Kinematics<7>, q: &[f64; 7]) -> f64 {
     nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, c| j[r][if c < 2 { c } else { c + 1 }])
         .singular_values()
         .min()
+}
+
+/// `s` reaches `target` within `max_m` and `max_rad` (recomputed by the generated `fk`) and lies
+/// in the JACO2's limits; `label` starts the failure message.
+fn reaches_in_limits(
+    label: impl std::fmt::Display,
+    s: &IkSolution<7>,
+    target: &Pose<f64>,
+    max_m: f64,
+    max_rad: f64,
+) -> Result<(), TestCaseError> {
+    let (p, o) = residuals(&s.q, target);
+    prop_assert!(
+        p <= max_m && o <= max_rad,
+        "{label}: recomputed {p:e} m {o:e} rad for {s}"
+    );
+    prop_assert!(in_limits(&s.q), "{label}: {s}");
+    Ok(())
 }
 
 fn jaco2_config() -> impl Strategy<Value = [f64; 7]> {
@@ -280,10 +298,8 @@ proptest! {
         match ik.search(&target, previous.as_ref(), &cost, &options) {
             Ok(s) => {
                 prop_assert!(s.within(&options.tolerance), "{s}");
-                let (p, o) = residuals(&s.q, &target);
-                prop_assert!(p <= options.tolerance.position_m && o <= options.tolerance.orientation_rad,
-                    "recomputed {p:e} m {o:e} rad for {s}");
-                prop_assert!(in_limits(&s.q), "{s}");
+                let t = options.tolerance;
+                reaches_in_limits("", &s, &target, t.position_m, t.orientation_rad)?;
                 prop_assert!(s.iterations >= 10 && s.branch.is_some(), "{s}");
             }
             Err(e) => {
@@ -358,12 +374,7 @@ fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
             match r {
                 Ok(s) => {
                     prop_assert!(s.within(&options.tolerance), "{arm}: {s}");
-                    let (p, o) = residuals(&s.q, &target);
-                    prop_assert!(
-                        p <= 1e-9 && o <= 1e-9,
-                        "{arm}: recomputed {p:e} m {o:e} rad"
-                    );
-                    prop_assert!(in_limits(&s.q), "{arm}: {s}");
+                    reaches_in_limits(arm, &s, &target, 1e-9, 1e-9)?;
                     for i in [0, 2, 4, 6] {
                         prop_assert!((s.q[i] - seed[i]).abs() <= PI, "{arm}: joint {i} of {s}");
                     }
@@ -415,12 +426,7 @@ fn levenberg_marquardt_from_random_seeds_solves_reachable_poses() {
         ] {
             match r {
                 Ok(s) => {
-                    let (p, o) = residuals(&s.q, &target);
-                    prop_assert!(
-                        p <= 1e-9 && o <= 1e-9,
-                        "{arm}: recomputed {p:e} m {o:e} rad for {s}"
-                    );
-                    prop_assert!(in_limits(&s.q), "{arm}: {s}");
+                    reaches_in_limits(arm, &s, &target, 1e-9, 1e-9)?;
                 }
                 Err(e) => {
                     prop_assert!(
@@ -535,12 +541,7 @@ fn algorithm2_null_space_objectives_keep_the_task() {
             counts.borrow_mut()[which][0] += 1;
             match solve_numeric(&Jaco2, &target, &seed, &options) {
                 Ok(s) => {
-                    let (p, o) = residuals(&s.q, &target);
-                    prop_assert!(
-                        p <= 1e-9 && o <= 1e-9,
-                        "{null_space:?}: {p:e} m {o:e} rad for {s}"
-                    );
-                    prop_assert!(in_limits(&s.q), "{null_space:?}: {s}");
+                    reaches_in_limits(format!("{null_space:?}"), &s, &target, 1e-9, 1e-9)?;
                     counts.borrow_mut()[which][1] += 1;
                     let plain = solve_numeric(&Jaco2, &target, &seed, &NumericOptions::default());
                     if let Ok(plain) = plain {
@@ -643,9 +644,7 @@ fn analytic_ik_with_other_theta3_values_reaches_the_target_or_says_why_not() {
             Ok(sols) => {
                 ok.set(ok.get() + 1);
                 for s in &sols {
-                    let (p, o) = residuals(&s.q, &target);
-                    prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
-                    prop_assert!(in_limits(&s.q), "{s}");
+                    reaches_in_limits("", s, &target, 1e-10, 1e-10)?;
                     prop_assert!(wrap_angle(s.q[2] - theta3).abs() < 1e-12, "{s}");
                     for i in [0, 2, 4, 6] {
                         prop_assert!((s.q[i] - q[i]).abs() <= PI + 1e-12, "joint {i} of {s}");
