@@ -7,6 +7,7 @@
 
 pub mod derive;
 pub mod emit;
+pub mod geometry;
 pub mod lower;
 pub mod model;
 pub mod parse;

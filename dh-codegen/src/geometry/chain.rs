@@ -1,0 +1,228 @@
+//! The general joint model and its product-of-exponentials form at the zero configuration.
+//!
+//! An arm is `base · J_1(q_1) · J_2(q_2) ··· J_n(q_n) · tool` with `J_i(q) = fixed_i · M_i(q)`:
+//! an exact fixed transform, then a motion about (revolute) or along (prismatic) the exact unit
+//! `axis` of the joint's own frame. A reversed joint (`-q`) is the same joint with the axis
+//! negated. D-H tables lower into it here; a URDF joint is the same shape (`<origin xyz rpy>`
+//! is `fixed`, `<axis>` is `axis`).
+
+use super::exact::{self, QResult};
+use super::frame::{Frame, Vec3, scale3, to_f64_3, unit};
+use super::{Exact, GeometryError};
+use crate::model::{Convention, DhTable, Elementary, JointKind, Transform, Value};
+
+/// Whether a joint turns or slides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Motion {
+    /// Rotation by `q` about the axis.
+    Revolute,
+    /// Translation by `q` along the axis.
+    Prismatic,
+}
+
+/// One joint of the general model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainJoint {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub motion: Motion,
+    /// The previous joint's frame after its motion (or the base frame) to this joint's frame.
+    pub fixed: Frame,
+    /// The exact unit axis of the motion in this joint's frame (`-z` for a reversed joint).
+    pub axis: Vec3,
+    /// Position limits of `q` (radians or metres), if any.
+    pub limits: Option<(f64, f64)>,
+}
+
+/// The arm as a chain of exact joints between exact base and tool transforms.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointModel {
+    /// The arm's name.
+    pub name: String,
+    /// World frame to the first joint's `fixed` transform.
+    pub base: Frame,
+    /// The joints, base to tool.
+    pub joints: Vec<ChainJoint>,
+    /// The last joint's frame after its motion to the tool frame.
+    pub tool: Frame,
+}
+
+/// One joint of the product-of-exponentials form: its axis in the world frame at `q = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PoeAxis {
+    /// Revolute or prismatic.
+    pub motion: Motion,
+    /// The exact unit direction `h_i`.
+    pub h: Vec3,
+    /// An exact point `p_i` on the axis (the origin of the joint's frame).
+    pub p: Vec3,
+}
+
+/// The product-of-exponentials form at the zero configuration:
+/// `fk(q) = exp(ξ_1 q_1) ··· exp(ξ_n q_n) · tool`, with `ξ_i` from `(h_i, p_i)`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Poe {
+    /// The joint axes in the world frame at `q = 0`.
+    pub axes: Vec<PoeAxis>,
+    /// The tool frame in the world frame at `q = 0`.
+    pub tool: Frame,
+}
+
+impl JointModel {
+    /// Lowers a D-H table (standard or modified): exact where its angles are multiples of
+    /// pi/12, an [`GeometryError::InexactAngle`] naming the value otherwise.
+    ///
+    /// Standard: `T_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)` with the motion first, so joint `i`'s
+    /// fixed transform is the constant part of row `i - 1` (the identity for the first) and the
+    /// last row's constant part moves into the tool. Modified: `T_i = Rx(α) Tx(a) Rz(θ) Tz(d)`,
+    /// the motion last, so each row's constant part is its own joint's fixed transform.
+    pub fn from_dh(table: &DhTable) -> Result<JointModel, GeometryError> {
+        let base = transform(&table.base, "base")?;
+        let tool = transform(&table.tool, "tool")?;
+        let mut joints = Vec::with_capacity(table.joints.len());
+        let mut previous = Frame::identity();
+        for joint in &table.joints {
+            let what = |field: &str| format!("{field} of {}", joint.name);
+            let rz = Frame::rotation_twelfths(2, angle(joint.theta, &what("theta"))?)?;
+            let rx = Frame::rotation_twelfths(0, angle(joint.alpha, &what("alpha"))?)?;
+            let tz = Frame::translation([exact::ZERO, exact::ZERO, exact::length(joint.d)?]);
+            let tx = Frame::translation([exact::length(joint.a)?, exact::ZERO, exact::ZERO]);
+            let motion = match joint.kind {
+                JointKind::Revolute => Motion::Revolute,
+                JointKind::Prismatic => Motion::Prismatic,
+            };
+            // The motion is along or about z, and Rz, Tz commute: only its place moves.
+            let fixed = match table.convention {
+                Convention::Standard => {
+                    let constant = rz.compose(&tz)?.compose(&tx)?.compose(&rx)?;
+                    core::mem::replace(&mut previous, constant)
+                }
+                Convention::Modified => rx.compose(&tx)?.compose(&rz)?.compose(&tz)?,
+            };
+            joints.push(ChainJoint {
+                name: joint.name.clone(),
+                motion,
+                fixed,
+                axis: unit(2, false),
+                limits: joint.limits.map(|l| (l.lower, l.upper)),
+            });
+        }
+        let tool = match table.convention {
+            Convention::Standard => previous.compose(&tool)?,
+            Convention::Modified => tool,
+        };
+        Ok(JointModel {
+            name: table.name.clone(),
+            base,
+            joints,
+            tool,
+        })
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The exact axes and tool frame at `q = 0`.
+    pub fn poe(&self) -> QResult<Poe> {
+        let mut frame = self.base;
+        let mut axes = Vec::with_capacity(self.joints.len());
+        for joint in &self.joints {
+            frame = frame.compose(&joint.fixed)?;
+            axes.push(PoeAxis {
+                motion: joint.motion,
+                h: frame.rotate(&joint.axis)?,
+                p: frame.p,
+            });
+        }
+        Ok(Poe {
+            axes,
+            tool: frame.compose(&self.tool)?,
+        })
+    }
+
+    /// The forward kinematics at `q` in `f64` (`world_T_tool`: rotation row-major,
+    /// translation), `None` when `q` has the wrong length. A plain numeric evaluation of the
+    /// model, for checks and interpreted use.
+    pub fn fk_f64(&self, q: &[f64]) -> Option<([[f64; 3]; 3], [f64; 3])> {
+        if q.len() != self.joints.len() {
+            return None;
+        }
+        let mut t = self.base.to_f64();
+        for (joint, &qi) in self.joints.iter().zip(q) {
+            t = mul_f64(&t, &joint.fixed.to_f64());
+            let axis = to_f64_3(&joint.axis);
+            let motion = match joint.motion {
+                Motion::Revolute => (rodrigues(axis, qi), [0.0; 3]),
+                Motion::Prismatic => (IDENTITY, axis.map(|a| a * qi)),
+            };
+            t = mul_f64(&t, &motion);
+        }
+        Some(mul_f64(&t, &self.tool.to_f64()))
+    }
+}
+
+type F64Frame = ([[f64; 3]; 3], [f64; 3]);
+
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn mul_f64(a: &F64Frame, b: &F64Frame) -> F64Frame {
+    let mut r = [[0.0; 3]; 3];
+    let mut p = a.1;
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = (0..3).map(|k| a.0[i][k] * b.0[k][j]).sum();
+        }
+        p[i] += (0..3).map(|k| a.0[i][k] * b.1[k]).sum::<f64>();
+    }
+    (r, p)
+}
+
+/// The rotation about the unit `k` by `t`.
+fn rodrigues(k: [f64; 3], t: f64) -> [[f64; 3]; 3] {
+    let (s, c) = t.sin_cos();
+    let v = 1.0 - c;
+    let [x, y, z] = k;
+    [
+        [c + x * x * v, x * y * v - z * s, x * z * v + y * s],
+        [y * x * v + z * s, c + y * y * v, y * z * v - x * s],
+        [z * x * v - y * s, z * y * v + x * s, c + z * z * v],
+    ]
+}
+
+/// The exact angle `k * pi/12`, or the error naming it.
+fn angle(v: Value, what: &str) -> Result<i64, GeometryError> {
+    exact::twelfths(v).ok_or_else(|| GeometryError::InexactAngle {
+        what: what.to_owned(),
+        value: v.value,
+    })
+}
+
+/// A base or tool transform of the table, exact.
+fn transform(t: &Transform, what: &str) -> Result<Frame, GeometryError> {
+    let mut out = Frame::identity();
+    for (i, factor) in t.factors.iter().enumerate() {
+        let name = |axis: &str| format!("{what} factor {} (rot_{axis})", i + 1);
+        let f = match *factor {
+            Elementary::RotX(v) => Frame::rotation_twelfths(0, angle(v, &name("x"))?)?,
+            Elementary::RotY(v) => Frame::rotation_twelfths(1, angle(v, &name("y"))?)?,
+            Elementary::RotZ(v) => Frame::rotation_twelfths(2, angle(v, &name("z"))?)?,
+            Elementary::Trans(t) => Frame::translation([
+                exact::length(t[0])?,
+                exact::length(t[1])?,
+                exact::length(t[2])?,
+            ]),
+        };
+        out = out.compose(&f)?;
+    }
+    Ok(out)
+}
+
+impl PoeAxis {
+    /// The point `p + s h` on the axis.
+    pub fn point_at(&self, s: &Exact) -> QResult<Vec3> {
+        super::frame::add3(&self.p, &scale3(&self.h, s)?)
+    }
+}
