@@ -254,6 +254,8 @@ impl Axes<'_> {
     /// Why axes `i < j` do not meet at one fixed point for every configuration, or the point.
     fn always_meet(&self, i: usize, j: usize) -> QResult<Result<Vec3, String>> {
         let (lo, hi) = (i.min(j), i.max(j));
+        // A relation across other joints is only that of q = 0.
+        let at = if hi > lo + 1 { " at q = 0" } else { "" };
         let point = match self.relation(lo, hi)? {
             Relation::Intersecting { point } => point,
             Relation::Directions { .. } => {
@@ -263,14 +265,18 @@ impl Axes<'_> {
                 )));
             }
             Relation::Collinear => {
-                return Ok(Err(format!("axes {} and {} coincide", lo + 1, hi + 1)));
+                return Ok(Err(format!("axes {} and {} coincide{at}", lo + 1, hi + 1)));
             }
             Relation::Parallel => {
-                return Ok(Err(format!("axes {} and {} are parallel", lo + 1, hi + 1)));
+                return Ok(Err(format!(
+                    "axes {} and {} are parallel{at}",
+                    lo + 1,
+                    hi + 1
+                )));
             }
             Relation::Skew => {
                 return Ok(Err(format!(
-                    "axes {} and {} do not meet ({} m apart)",
+                    "axes {} and {} do not meet{at} ({} m apart)",
                     lo + 1,
                     hi + 1,
                     num(self.distance(lo, hi)?)
@@ -324,9 +330,15 @@ impl Axes<'_> {
     /// The three axes parallel for every configuration, or why not.
     fn all_parallel(&self, k: [usize; 3]) -> QResult<Result<(), String>> {
         for (a, b) in [(k[0], k[1]), (k[1], k[2])] {
-            if !self.always_parallel(a.min(b), a.max(b))? {
+            let (lo, hi) = (a.min(b), a.max(b));
+            if !self.always_parallel(lo, hi)? {
+                let only = if self.parallel(lo, hi)? {
+                    " for every configuration (only at q = 0)"
+                } else {
+                    ""
+                };
                 return Ok(Err(format!(
-                    "axes {} and {} are not parallel",
+                    "axes {} and {} are not parallel{only}",
                     a + 1,
                     b + 1
                 )));

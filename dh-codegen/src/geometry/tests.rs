@@ -415,6 +415,20 @@ fn panda_with_q7_fixed_has_a_spherical_shoulder() {
         .find(|p| p.i == 5 && p.j == 6)
         .expect("pair 6-7");
     assert_eq!(skew67.relation, Relation::Skew);
+    // What fixing q3 (the first choice) lacks, in words.
+    assert!(
+        s.reason.contains(
+            "joint 3 was tried first: fixing it leaves no spherical wrist (axes 5, 6, 7: axes 6 \
+             and 7 do not meet (0.088 m apart))"
+        ),
+        "{}",
+        s.reason
+    );
+    assert!(
+        s.reason.contains("axes 2 and 4 are parallel at q = 0"),
+        "{}",
+        s.reason
+    );
     assert!((skew67.distance - 0.088).abs() < 1e-12);
 }
 
