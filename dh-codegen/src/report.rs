@@ -660,7 +660,10 @@ mod tests {
     use crate::parse::parse_text;
 
     fn report(name: &str) -> Report {
-        let path = format!("{}/../arms/{name}.dh", env!("CARGO_MANIFEST_DIR"));
+        let path = format!(
+            "{}/../generated-kin/arms/{name}.dh",
+            env!("CARGO_MANIFEST_DIR")
+        );
         let text = std::fs::read_to_string(path).expect("bundled table");
         derivation(&parse_text(&text).expect("bundled table parses"))
     }

@@ -5,7 +5,10 @@ use dh_codegen::parse::{TextError, TextErrors, parse_text};
 use std::f64::consts::PI;
 
 fn arm(file: &str) -> DhTable {
-    let path = format!("{}/../arms/{file}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../generated-kin/arms/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     parse_text(&src).unwrap_or_else(|e| panic!("{path}:\n{e}"))
 }
@@ -776,7 +779,10 @@ fn no_panics() {
         let _ = parse_text(&words.join(" "));
     }
     // Mutations of a real table: deletions, duplications and insertions of characters.
-    let path = format!("{}/../arms/jaco2.dh", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../generated-kin/arms/jaco2.dh",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let base: Vec<char> = std::fs::read_to_string(path)
         .unwrap_or_default()
         .chars()
@@ -870,8 +876,8 @@ fn macro_input() {
     );
 
     // `file = "..."`, relative to CARGO_MANIFEST_DIR (set by cargo for tests too).
-    let file =
-        parse_macro_input(quote!(file = "../arms/jaco2.dh")).unwrap_or_else(|e| panic!("{e}"));
+    let file = parse_macro_input(quote!(file = "../generated-kin/arms/jaco2.dh"))
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(file.table.name, "Jaco2");
     let path = file.file.unwrap_or_default();
     assert!(

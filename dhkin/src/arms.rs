@@ -150,10 +150,10 @@ impl Model for DynChain {
     }
 }
 
-/// Declares the bundled arms, once each: the `--arm` name, the generated type in
-/// `generated_kin::arms` and the table file in the workspace's `arms/` folder.
-macro_rules! bundled_arms {
-    ($($arm:ident => $name:literal, $file:literal;)*) => {
+/// Generates, from the list of bundled arms ([`generated_kin::bundled_arms!`]), the
+/// [`BundledArm`] implementations and [`ArmName`] with its matches.
+macro_rules! arm_names {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
         $(
             impl BundledArm<{ generated_kin::arms::$arm::DOF }> for generated_kin::arms::$arm {
                 fn table() -> &'static ArmTable<{ generated_kin::arms::$arm::DOF }> {
@@ -176,7 +176,7 @@ macro_rules! bundled_arms {
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum)]
         pub enum ArmName {
             $(
-                #[doc = concat!("`arms/", $file, "`")]
+                #[doc = concat!("`", $file, "`")]
                 #[value(name = $name)]
                 $arm,
             )*
@@ -197,25 +197,21 @@ macro_rules! bundled_arms {
             /// directory).
             pub fn table_text(self) -> &'static str {
                 match self {
-                    $(ArmName::$arm => include_str!(concat!("../../arms/", $file)),)*
+                    $(ArmName::$arm => generated_kin::arms::$arm::TABLE_TEXT,)*
                 }
             }
 
-            /// The table's path in the workspace, for messages and headers.
+            /// The table's path in `generated-kin` (`arms/NAME.dh`), for messages and headers.
             pub fn table_path(self) -> &'static str {
                 match self {
-                    $(ArmName::$arm => concat!("arms/", $file),)*
+                    $(ArmName::$arm => generated_kin::arms::$arm::TABLE_FILE,)*
                 }
             }
         }
     };
 }
 
-bundled_arms! {
-    Jaco2 => "jaco2", "jaco2.dh";
-    Puma560 => "puma560", "puma560.dh";
-    Panda => "panda", "panda.dh";
-}
+generated_kin::bundled_arms!(arm_names);
 
 /// The arm of `--arm NAME` (generated code) or `--table FILE` (the generic chain).
 pub fn load(arm: Option<ArmName>, table_file: Option<&Path>) -> Result<Box<dyn Model>, Error> {

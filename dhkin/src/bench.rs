@@ -44,7 +44,6 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Pose, batch};
 
 use crate::arms::ArmName;
@@ -137,43 +136,43 @@ pub fn run(args: &BenchArgs, out: &mut dyn Write) -> Result<(), Error> {
     } else {
         usize::MAX
     };
-    let results = match args.arm {
-        ArmName::Jaco2 => measure_arm::<Jaco2, 7>(&Jaco2::TABLE, &load(args, limit)?, reps, |q| {
-            let v = black_box(Jaco2::singularity(q));
-            v.det_jjt + v.det_j22
-        }),
-        ArmName::Puma560 => {
-            measure_arm::<Puma560, 6>(&Puma560::TABLE, &load(args, limit)?, reps, |q| {
-                let v = black_box(Puma560::singularity(q));
-                v.det_jjt + v.det_j22
-            })
-        }
-        ArmName::Panda => measure_arm::<Panda, 7>(&Panda::TABLE, &load(args, limit)?, reps, |q| {
-            let v = black_box(Panda::singularity(q));
-            v.det_jjt + v.det_j22
-        }),
-    };
-    let configs = results.1;
+    let (results, configs, arm_name) = measure_bundled(args, limit, reps)?;
     let write = |out: &mut dyn Write, text: &str| writeln!(out, "{text}").map_err(Error::stdout);
     if args.json {
-        for m in &results.0 {
+        for m in &results {
             write(out, &m.json())?;
         }
     } else {
-        write(out, &table(&results.0, args.arm_name(), configs))?;
+        write(out, &table(&results, arm_name, configs))?;
     }
     Ok(())
 }
 
-impl BenchArgs {
-    fn arm_name(&self) -> &'static str {
-        match self.arm {
-            ArmName::Jaco2 => Jaco2::TABLE.name,
-            ArmName::Puma560 => Puma560::TABLE.name,
-            ArmName::Panda => Panda::TABLE.name,
+/// Every metric of the bundled arm of `args` ([`generated_kin::bundled_arms!`]), the number of
+/// configurations and the arm's name.
+macro_rules! bench_bundled {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+        fn measure_bundled(
+            args: &BenchArgs,
+            limit: usize,
+            reps: usize,
+        ) -> Result<(Vec<Measurement>, usize, &'static str), Error> {
+            use generated_kin::arms::*;
+            Ok(match args.arm {
+                $(ArmName::$arm => {
+                    const N: usize = $arm::DOF;
+                    let (m, n) = measure_arm::<$arm, N>(&$arm::TABLE, &load(args, limit)?, reps, |q| {
+                        let v = black_box($arm::singularity(q));
+                        v.det_jjt + v.det_j22
+                    });
+                    (m, n, $arm::TABLE.name)
+                })*
+            })
         }
-    }
+    };
 }
+
+generated_kin::bundled_arms!(bench_bundled);
 
 /// The configurations: `--input`, or [`DEFAULT_CONFIGS`] generated ones; at most `limit`.
 fn load<const N: usize>(args: &BenchArgs, limit: usize) -> Result<Vec<[f64; N]>, Error> {

@@ -10,9 +10,7 @@ use std::io::{self, Write};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use clap::ValueEnum;
 use dh_codegen::DhTable;
-use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
     solve_numeric, validate_target,
@@ -41,33 +39,56 @@ pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
             None => Err(Error::input("give an arm: --arm NAME or --table FILE")),
         };
     };
-    let name = arm_name(arm);
-    let home = Seed::Jaco2Home;
-    // One line per bundled arm and method (the compiler flags a newly bundled arm here).
-    match (arm, args.method) {
-        (ArmName::Jaco2, IkMethod::Analytic) => {
-            let solver = Analytic(AnalyticIk::jaco2());
-            run_with(&solver, &Jaco2::TABLE, home, args, out)
-        }
-        (ArmName::Jaco2, IkMethod::Numeric) => {
-            run_with(&Numeric(Jaco2), &Jaco2::TABLE, home, args, out)
-        }
-        (ArmName::Puma560, IkMethod::Analytic) => Err(unsupported(
-            &name,
-            "it has 6 joints (the solver is for 7-joint arms with theta3 as the redundancy)",
-        )),
-        (ArmName::Puma560, IkMethod::Numeric) => {
-            run_with(&Numeric(Puma560), &Puma560::TABLE, Seed::Middle, args, out)
-        }
-        (ArmName::Panda, IkMethod::Analytic) => {
-            let solver = Analytic(analytic(&name, Panda, &Panda::TABLE)?);
-            run_with(&solver, &Panda::TABLE, Seed::Middle, args, out)
-        }
-        (ArmName::Panda, IkMethod::Numeric) => {
-            run_with(&Numeric(Panda), &Panda::TABLE, Seed::Middle, args, out)
-        }
-    }
+    run_bundled(arm, args, out)
 }
+
+/// `ik --arm NAME` for each bundled arm ([`generated_kin::bundled_arms!`]): its generated code,
+/// from the JACO2's home configuration for the JACO2 and the middle of the limits otherwise.
+macro_rules! ik_bundled {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+        fn run_bundled(arm: ArmName, args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
+            let seed = if arm == ArmName::Jaco2 { Seed::Jaco2Home } else { Seed::Middle };
+            match arm {
+                $(ArmName::$arm => ik_methods!($dof, $arm, $name, seed, args, out),)*
+            }
+        }
+    };
+}
+
+/// Both methods on the bundled arm `$arm` with `$dof` joints: Algorithm 1 needs 7.
+macro_rules! ik_methods {
+    (7, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
+        let table = &generated_kin::arms::$arm::TABLE;
+        match $args.method {
+            IkMethod::Analytic => {
+                let solver = Analytic(analytic($name, generated_kin::arms::$arm, table)?);
+                run_with(&solver, table, $seed, $args, $out)
+            }
+            IkMethod::Numeric => run_with(
+                &Numeric(generated_kin::arms::$arm),
+                table,
+                $seed,
+                $args,
+                $out,
+            ),
+        }
+    }};
+    ($dof:tt, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
+        let table = &generated_kin::arms::$arm::TABLE;
+        match $args.method {
+            IkMethod::Analytic => Err(not_seven_joints($name, $dof)),
+            IkMethod::Numeric => run_with(
+                &Numeric(generated_kin::arms::$arm),
+                table,
+                $seed,
+                $args,
+                $out,
+            ),
+        }
+    }};
+}
+
+generated_kin::bundled_arms!(ik_bundled);
 
 /// `ik --table FILE`: the solvers on the generic chain of the table (`origin` names it).
 fn run_table(
@@ -79,13 +100,7 @@ fn run_table(
     let dof = table.joints.len();
     if args.method == IkMethod::Analytic {
         if dof != 7 {
-            return Err(unsupported(
-                &table.name,
-                &format!(
-                    "it has {dof} joints (the solver is for 7-joint arms with theta3 as the \
-                     redundancy)"
-                ),
-            ));
+            return Err(not_seven_joints(&table.name, dof));
         }
         let table = table::to_arm_table::<7>(table, origin)?;
         let solver = Analytic(analytic(table.name, Chain::new(&table), &table)?);
@@ -129,9 +144,14 @@ fn unsupported(name: &str, reason: &str) -> Error {
     ))
 }
 
-fn arm_name(arm: ArmName) -> String {
-    arm.to_possible_value()
-        .map_or_else(|| format!("{arm:?}"), |v| v.get_name().to_owned())
+/// Why `--method analytic` does not apply to an arm of `dof` joints other than 7.
+fn not_seven_joints(name: &str, dof: usize) -> Error {
+    unsupported(
+        name,
+        &format!(
+            "it has {dof} joints (the solver is for 7-joint arms with theta3 as the redundancy)"
+        ),
+    )
 }
 
 /// The start of the path without `--seed-deg`.
@@ -437,6 +457,7 @@ fn write_outcome<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use generated_kin::arms::{Jaco2, Panda, Puma560};
 
     #[test]
     fn poses_of_both_formats_agree() {

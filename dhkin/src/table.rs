@@ -134,7 +134,7 @@ mod tests {
 
     #[test]
     fn jaco2_table_converts_to_the_bundled_arm_table() {
-        let text = include_str!("../../arms/jaco2.dh");
+        let text = include_str!("../../generated-kin/arms/jaco2.dh");
         let table = parse("jaco2.dh", text).and_then(|t| to_arm_table::<7>(&t, "jaco2.dh"));
         match table {
             Ok(t) => {
@@ -153,7 +153,7 @@ mod tests {
 
     #[test]
     fn jaco2_table_converts_to_the_bundled_table() {
-        let text = include_str!("../../arms/jaco2.dh");
+        let text = include_str!("../../generated-kin/arms/jaco2.dh");
         let chain = parse("jaco2.dh", text)
             .and_then(|t| to_chain(&t).map_err(|e| Error::input(e.to_string())));
         let expected = DynChain::from_table(&Jaco2::TABLE);

@@ -6,7 +6,10 @@ use std::process::{Command, Output, Stdio};
 use std::io::Write;
 
 const HOME_DEG: &str = "283.24,162.71,0,43.58,265.23,257.52,288.14";
-const JACO2_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../arms/jaco2.dh");
+const JACO2_TABLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../generated-kin/arms/jaco2.dh"
+);
 
 fn dhkin(args: &[&str]) -> Output {
     match Command::new(env!("CARGO_BIN_EXE_dhkin"))
@@ -244,7 +247,13 @@ fn table_file_matches_the_generated_arm() {
         }
     }
     // The relative path from the crate directory (the tests' working directory) works too.
-    let output = dhkin(&["fk", "--table", "../arms/jaco2.dh", "--deg", HOME_DEG]);
+    let output = dhkin(&[
+        "fk",
+        "--table",
+        "../generated-kin/arms/jaco2.dh",
+        "--deg",
+        HOME_DEG,
+    ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let position = labelled(&stdout(&output), "position (m)");
     assert_close(&position, &[0.2113, -0.2656, 0.5065], 5e-5);

@@ -1,8 +1,63 @@
-//! The bundled arms, generated at compile time from the tables in the workspace's `arms/`.
+//! The bundled arms, generated at compile time from the tables in this crate's `arms/` folder.
 //!
-//! Adding an arm is one table file and one line here (or in any crate: paths are relative to
-//! the invoking crate's `Cargo.toml`).
+//! [`bundled_arms!`](crate::bundled_arms) holds the one list of them; this module, the CLI's
+//! `--arm` values and every match on them are generated from it. Adding a bundled arm is one
+//! table file in `generated-kin/arms/` and one line in that list. (An arm of your own needs
+//! no list: `generated_kin::arm!(file = "...")` in any crate, the path relative to that crate's
+//! `Cargo.toml`.)
+//!
+//! Besides the items `arm!` emits, each bundled arm has `TABLE_FILE` (the table's path in this
+//! crate, such as `arms/jaco2.dh`) and `TABLE_TEXT` (the table's text, carried in the binary
+//! of whoever uses it, so a program can show or re-derive the table from any directory).
 
-crate::arm!(file = "../arms/jaco2.dh");
-crate::arm!(file = "../arms/puma560.dh");
-crate::arm!(file = "../arms/panda.dh");
+/// The one list of bundled arms: passes it to the macro `$callback`, which receives
+///
+/// ```text
+/// $( Type, joints, "cli-name", "arms/file.dh"; )*
+/// ```
+///
+/// one line per arm: the generated type (in [`generated_kin::arms`](crate::arms)), its number
+/// of joints (a literal token, so a callback can match on it; checked against the type's `DOF`
+/// at compile time), its name on the command line (`--arm`) and its table file, relative to
+/// `generated-kin/Cargo.toml`. A callback that does not need a field ignores it; a callback
+/// is a `macro_rules!` in the caller's scope:
+///
+/// ```
+/// macro_rules! names {
+///     ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => { [$($name),*] };
+/// }
+/// assert_eq!(generated_kin::bundled_arms!(names), ["jaco2", "puma560", "panda"]);
+/// ```
+#[macro_export]
+macro_rules! bundled_arms {
+    ($callback:ident) => {
+        $callback! {
+            Jaco2, 7, "jaco2", "arms/jaco2.dh";
+            Puma560, 6, "puma560", "arms/puma560.dh";
+            Panda, 7, "panda", "arms/panda.dh";
+        }
+    };
+}
+
+/// Generates the bundled arms from the list: `arm!` on each table file, then the table's
+/// path and text beside the generated items.
+macro_rules! generate_arms {
+    ($($arm:ident, $dof:tt, $name:literal, $file:tt;)*) => {
+        $(
+            crate::arm!(file = $file);
+
+            impl $arm {
+                /// The table's path in `generated-kin` (the list in [`crate::bundled_arms`]).
+                pub const TABLE_FILE: &'static str = $file;
+                /// The table's text.
+                pub const TABLE_TEXT: &'static str =
+                    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/", $file));
+            }
+
+            // The list's joint count is the table's.
+            const _: () = assert!($arm::DOF == $dof);
+        )*
+    };
+}
+
+crate::bundled_arms!(generate_arms);

@@ -1,6 +1,7 @@
 //! generated-kin: the runtime of dhkin.
 //!
-//! The bundled arms (generated at compile time by [`arm!`] from `arms/*.dh`), the one
+//! The bundled arms (generated at compile time by [`arm!`] from `arms/*.dh`, listed once in
+//! [`bundled_arms!`]), the one
 //! [`Kinematics`] trait that generated arms and the generic numeric [`chain`] both implement,
 //! and the plain-array [`Pose`] and [`Jacobian`] types the emitted code returns.
 // Without the `std` feature the core (the generated arms, the trait, poses, the scalar trait,

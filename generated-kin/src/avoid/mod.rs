@@ -43,26 +43,16 @@ pub use strategy::{
 
 use nalgebra::Vector3;
 
-use crate::arms::{Jaco2, Panda, Puma560};
 use crate::chain::Chain;
-use crate::kinematics::Kinematics;
+use crate::kinematics::{GeneratedArm, Kinematics};
 use crate::pose::Jacobian;
 use crate::table::JointKind;
 
 /// An arm whose Jacobian's partial derivatives `dJ/dq_k` are available exactly (not by
 /// finite differences): what the `redundancy` strategy needs for its analytic gradients.
 ///
-/// Generated arms implement it by evaluating their generic Jacobian at dual numbers
-/// ([`dual::jacobian_derivatives_with`]); for another generated arm `Arm` with `N` joints:
-///
-/// ```ignore
-/// impl JacobianDerivatives<N> for Arm {
-///     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
-///         dual::jacobian_derivatives_with(q, Arm::jacobian)
-///     }
-/// }
-/// ```
-///
+/// Every generated arm ([`GeneratedArm`], bundled or made by `arm!` in any crate) implements
+/// it by evaluating its generic Jacobian at dual numbers ([`dual::jacobian_derivatives_with`]).
 /// The generic [`Chain`] implements it by the closed-form derivative of the geometric
 /// Jacobian (joint `k` turns every axis and point distal to it).
 pub trait JacobianDerivatives<const N: usize>: Kinematics<N> {
@@ -70,21 +60,9 @@ pub trait JacobianDerivatives<const N: usize>: Kinematics<N> {
     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]);
 }
 
-impl JacobianDerivatives<7> for Jaco2 {
-    fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, Jaco2::jacobian)
-    }
-}
-
-impl JacobianDerivatives<7> for Panda {
-    fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, Panda::jacobian)
-    }
-}
-
-impl JacobianDerivatives<6> for Puma560 {
-    fn jacobian_derivatives(&self, q: &[f64; 6]) -> (Jacobian<f64, 6>, [Jacobian<f64, 6>; 6]) {
-        dual::jacobian_derivatives_with(q, Puma560::jacobian)
+impl<A: GeneratedArm<N>, const N: usize> JacobianDerivatives<N> for A {
+    fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
+        dual::jacobian_derivatives_with(q, A::jacobian_in::<Dual<N>>)
     }
 }
 

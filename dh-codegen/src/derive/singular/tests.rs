@@ -2,7 +2,10 @@ use super::*;
 use crate::parse::parse_text;
 
 fn table(name: &str) -> DhTable {
-    let path = format!("{}/../arms/{name}.dh", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../generated-kin/arms/{name}.dh",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(path).expect("bundled table");
     parse_text(&text).expect("bundled table parses")
 }
