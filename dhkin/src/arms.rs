@@ -1,15 +1,12 @@
 //! Which arm a command runs: a bundled arm by name (its generated code), or any table file
 //! (the generic chain), behind one object-safe [`Model`] interface.
 
-use std::path::Path;
-
 use clap::ValueEnum;
 use generated_kin::{
     ArmTable, DynChain, JointKind, Kinematics, Pose, Singularities, SingularityInfo,
 };
 
 use crate::error::Error;
-use crate::table;
 
 /// What `fk` and `jacobian` need of an arm, for joint vectors of any length (checked).
 pub trait Model {
@@ -213,18 +210,10 @@ macro_rules! arm_names {
 
 generated_kin::bundled_arms!(arm_names);
 
-/// The arm of `--arm NAME` (generated code) or `--table FILE` (the generic chain).
-pub fn load(arm: Option<ArmName>, table_file: Option<&Path>) -> Result<Box<dyn Model>, Error> {
-    match (arm, table_file) {
-        (Some(arm), _) => Ok(arm.model()),
-        (None, Some(path)) => Ok(Box::new(table::load_chain(path)?)),
-        (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::table;
 
     #[test]
     fn bundled_tables_parse_and_match_the_generated_arms() {

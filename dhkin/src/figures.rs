@@ -3,9 +3,12 @@
 //!
 //! Fonts come from the `dejavu` crate (embedded bytes), so figures need no system fonts.
 
-use plotters::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Once;
+
+use plotters::prelude::*;
+
+use crate::error::Error;
 
 /// One line of a chart.
 #[derive(Debug, Clone)]
@@ -135,4 +138,11 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<(), String> {
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+/// Draws `chart` into `dir/file` and returns its path; a failure is an [`Error::Failure`].
+pub fn figure(dir: &Path, file: &str, chart: &Chart<'_>) -> Result<PathBuf, Error> {
+    let path = dir.join(file);
+    draw(&path, chart).map_err(|e| Error::Failure(format!("cannot draw a figure: {e}")))?;
+    Ok(path)
 }

@@ -12,18 +12,12 @@
 
 mod arms;
 mod batch;
-mod bench;
 mod cli;
-mod derive;
-mod emit;
+mod commands;
 mod error;
-mod eval;
 mod figures;
-mod ik;
 mod output;
-mod reproduce;
-mod reproduce_ik;
-mod singularity;
+mod source;
 mod table;
 
 use std::io::{self, BufWriter, Write};
@@ -32,8 +26,9 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use crate::cli::{Cli, Command};
+use crate::commands::eval::Quantity;
+use crate::commands::{bench, derive, emit, eval, ik, reproduce, singularity};
 use crate::error::Error;
-use crate::eval::Quantity;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -1,7 +1,6 @@
 //! Table files: read and parse a `.dh` file, and turn the compiler's validated model
 //! ([`dh_codegen::DhTable`]) into the runtime's generic chain ([`DynChain`]).
 
-use std::borrow::Cow;
 use std::path::Path;
 
 use dh_codegen::DhTable;
@@ -10,7 +9,6 @@ use generated_kin::{
     ArmTable, ChainError, Convention, DynChain, JointKind, JointLimits, Link, Pose,
 };
 
-use crate::cli::ArmSource;
 use crate::error::Error;
 
 /// Parses the text of a table; errors are `origin:line:col: message`, one a line.
@@ -34,18 +32,6 @@ pub fn read(path: &Path) -> Result<String, Error> {
 /// Reads and parses the table file at `path`.
 pub fn load(path: &Path) -> Result<DhTable, Error> {
     parse(&path.display().to_string(), &read(path)?)
-}
-
-/// The table of `--arm NAME` (its bundled text) or `--table FILE`, parsed, with its origin (a
-/// path) for messages and headers.
-pub fn load_source(arm: &ArmSource) -> Result<(String, DhTable), Error> {
-    let (origin, text): (String, Cow<'static, str>) = match (arm.arm, &arm.table) {
-        (Some(arm), _) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
-        (None, Some(path)) => (path.display().to_string(), Cow::Owned(read(path)?)),
-        (None, None) => return Err(Error::input("give an arm: --arm NAME or --table FILE")),
-    };
-    let table = parse(&origin, &text)?;
-    Ok((origin, table))
 }
 
 /// Reads and parses the table file at `path` and builds its generic chain.

@@ -5,16 +5,64 @@
 
 use std::io::{self, Write};
 
+use clap::Args;
+
 use generated_kin::{SingularClass, SingularityInfo, SingularityReport};
 use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 
-use crate::arms::{self, Model, Predicates};
+use crate::arms::{Model, Predicates};
 use crate::batch;
-use crate::cli::SingularityArgs;
 use crate::error::Error;
-use crate::eval;
 use crate::output::{self, Format};
+use crate::source::{ArmSource, JointSource};
+
+/// The long help of the command: formats and exit status.
+pub const SINGULARITY_FORMATS: &str = "\
+With --table FILE (the generic chain, no derived predicates) only det_jjt and sigma_min are
+computed: factors and minors are empty and no class is reported.
+
+Output:
+  --deg/--rad: the report, as text: det(J J^T), sigma_min, det(J22), the minors of J11, every
+           factor's value (and |f|/bound, as the distances use it), the distance to each class
+           and the classes within the threshold.
+  --input: one line per configuration, comma-separated, full precision:
+           det_jjt, sigma_min, det_j22, the minors M1.. of J11, the factors F1.. (in the order
+           of `dhkin derive`), distance_boundary, distance_internal, distance_wrist (`inf` for a
+           class the arm has no condition of), then the classes within the threshold, nearest
+           first, separated by `;` (an empty last field when none).
+           Without derived predicates (--table, or an arm without a spherical wrist):
+           det_jjt, sigma_min only.
+  --json:  one object per configuration and line: det_jjt, sigma_min, det_j22 (null without a
+           spherical wrist), minors [..], factors {text: value}, distance {class: value or
+           null}, classes [names within the threshold, nearest first], threshold.
+
+det_jjt is det(J J^T) (det(J^T J) for fewer than six joints): the manipulability squared.
+sigma_min is the smallest singular value of the 6xN Jacobian (nalgebra's SVD).
+A class's distance is, over its conditions, the smallest of the largest normalised factor
+|f| / bound of the condition: 0 is exactly singular.
+
+Exit status: 0 on success, 2 for bad input (a bad line stops the run after the output of the
+lines before it; stderr names the line), 1 for I/O errors.";
+
+/// Arguments of `singularity`.
+#[derive(Debug, Args)]
+pub struct SingularityArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    #[command(flatten)]
+    pub joints: JointSource,
+    /// Report a class when its distance is below X.
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = generated_kin::singularity::DEFAULT_CLASS_THRESHOLD
+    )]
+    pub threshold: f64,
+    /// JSON output: one object per configuration, one a line.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `singularity` with `args`, writing to `out`.
 pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
@@ -24,7 +72,7 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
             "--threshold: {threshold} is not a finite number >= 0"
         )));
     }
-    let model = arms::load(args.arm.arm, args.arm.table.as_deref())?;
+    let model = args.arm.model()?;
     let mut eval = Evaluator {
         model: model.as_ref(),
         info: model.singularity_info(),
@@ -32,7 +80,7 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
         jacobian: Vec::new(),
         predicates: Predicates::default(),
     };
-    if let Some((flag, q)) = eval::single(&args.joints, model.as_ref())? {
+    if let Some((flag, q)) = args.joints.single(model.as_ref())? {
         let format = if args.json {
             Format::Json
         } else {
@@ -40,7 +88,7 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
         };
         return eval.write(out, format, &q).map_err(|e| e.context(flag));
     }
-    let input = eval::batch_input(&args.joints)?;
+    let input = args.joints.batch_input()?;
     let format = if args.json { Format::Json } else { Format::Csv };
     batch::for_each_line(input, |q| eval.write(out, format, q))?;
     Ok(())

@@ -1,46 +1,27 @@
-//! `dhkin reproduce`: the paper's experiments 4.1 (inverse kinematics along a line) and 4.2
-//! (singularity avoidance along a vertical line), with PNG figures, `summary.md` and
-//! `summary.json` in the output folder.
+//! Experiment 4.2 of `dhkin reproduce`: from home, +z then -z through the singular region at
+//! 0.1 m/s, every avoidance strategy; its figures and its Markdown and JSON summaries.
 
-use crate::error::Error;
-use crate::figures::{Chart, Series, draw};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
 use generated_kin::avoid::{
     Experiment42, Experiment42Config, Feedback, Sample, StrategyRun, run_experiment_4_2,
 };
 use serde_json::{Value, json};
-use std::fmt::Write as _;
-use std::io::Write;
-use std::path::{Path, PathBuf};
 
-/// Options of `dhkin reproduce`.
-#[derive(Debug, Clone, clap::Args)]
-pub struct ReproduceArgs {
-    /// Output folder (created if missing).
-    #[arg(long, default_value = "dhkin-out")]
-    pub out: PathBuf,
-    /// Experiment 4.2 with closed-loop error feedback (`x' = x_d' + gain e`) instead of the
-    /// paper's open-loop rates.
-    #[arg(long, value_name = "GAIN")]
-    pub closed_loop: Option<f64>,
-}
+use super::section::{finite, progress};
+use crate::error::Error;
+use crate::figures::{Chart, Series, figure};
 
-/// Runs both experiments, writes the figures and summaries, prints the summary tables.
-pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| Error::io(format!("cannot create {}", args.out.display()), e))?;
-    let mut md = String::from("# dhkin reproduce: the paper's experiments\n\n");
-    let mut summary = serde_json::Map::new();
-    let mut figures = Vec::new();
-
-    progress("experiment 4.1: inverse kinematics along +y, analytic and numerical");
-    let (e41_md, e41_json, mut f41) = crate::reproduce_ik::experiment_4_1(&args.out)?;
-    md.push_str(&e41_md);
-    summary.insert("experiment_4_1".into(), e41_json);
-    figures.append(&mut f41);
-
-    progress("experiment 4.2: +z then -z through the singular region, four strategies");
+/// Runs the experiment (closed loop with `closed_loop`'s gain, else the paper's open loop),
+/// draws its figures into `dir`, returns the Markdown section, the JSON object and the figure
+/// paths.
+pub fn experiment_4_2(
+    closed_loop: Option<f64>,
+    dir: &Path,
+) -> Result<(String, Value, Vec<PathBuf>), Error> {
     let mut config = Experiment42Config::default();
-    if let Some(gain) = args.closed_loop {
+    if let Some(gain) = closed_loop {
         if !(gain.is_finite() && gain > 0.0) {
             return Err(Error::input(format!(
                 "--closed-loop: the gain must be positive and finite, got {gain}"
@@ -51,39 +32,8 @@ pub fn run(args: &ReproduceArgs, out: &mut dyn Write) -> Result<(), Error> {
     let exp =
         run_experiment_4_2(&config).map_err(|e| Error::Failure(format!("experiment 4.2: {e}")))?;
     progress("experiment 4.2: figures");
-    figures.append(&mut figures_4_2(&exp, &args.out)?);
-    md.push_str(&summary_4_2_md(&exp));
-    summary.insert("experiment_4_2".into(), summary_4_2_json(&exp));
-
-    md.push_str("\n## Figures\n\n");
-    for f in &figures {
-        let name = f
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let _ = writeln!(md, "- ![{name}]({name})");
-    }
-    let write = |name: &str, text: &str| {
-        let path = args.out.join(name);
-        std::fs::write(&path, text)
-            .map_err(|e| Error::io(format!("cannot write {}", path.display()), e))
-    };
-    write("summary.md", &md)?;
-    let json = serde_json::to_string_pretty(&Value::Object(summary))
-        .map_err(|e| Error::Failure(e.to_string()))?;
-    write("summary.json", &format!("{json}\n"))?;
-    progress(&format!(
-        "wrote {} figures, summary.md and summary.json to {}",
-        figures.len(),
-        args.out.display()
-    ));
-    out.write_all(md.split("\n## Figures").next().unwrap_or("").as_bytes())
-        .map_err(Error::stdout)?;
-    Ok(())
-}
-
-pub(crate) fn progress(msg: &str) {
-    eprintln!("[dhkin reproduce] {msg}");
+    let figures = figures_4_2(&exp, dir)?;
+    Ok((summary_4_2_md(&exp), summary_4_2_json(&exp), figures))
 }
 
 fn joint_series(samples: &[&Sample<7>], value: impl Fn(&Sample<7>, usize) -> f64) -> Vec<Series> {
@@ -95,12 +45,6 @@ fn joint_series(samples: &[&Sample<7>], value: impl Fn(&Sample<7>, usize) -> f64
             )
         })
         .collect()
-}
-
-pub(crate) fn figure(dir: &Path, file: &str, chart: &Chart<'_>) -> Result<PathBuf, Error> {
-    let path = dir.join(file);
-    draw(&path, chart).map_err(|e| Error::Failure(format!("cannot draw a figure: {e}")))?;
-    Ok(path)
 }
 
 fn figures_4_2(exp: &Experiment42, dir: &Path) -> Result<Vec<PathBuf>, Error> {
@@ -330,9 +274,4 @@ fn summary_4_2_json(exp: &Experiment42) -> Value {
         );
     }
     Value::Object(m)
-}
-
-/// JSON has no NaN or infinity: such values become `null`.
-pub(crate) fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
 }

@@ -3,13 +3,48 @@
 
 use std::io::{self, Write};
 
+use clap::Args;
+
 use generated_kin::Pose;
 
-use crate::arms::{self, Model};
+use crate::arms::Model;
 use crate::batch;
-use crate::cli::{EvalArgs, JointSource};
 use crate::error::Error;
 use crate::output::{self, Format};
+use crate::source::{ArmSource, JointSource};
+
+/// The long help of the command: formats and exit status.
+pub const FK_FORMATS: &str = "\
+Output:
+  --deg/--rad: position, rotation rows and x-y-z Euler angles (R = Rx(a) Ry(b) Rz(c)), as text.
+  --input: one line per configuration, 12 comma-separated numbers in full precision:
+           R row-major, then p (metres).
+  --json:  one object per configuration and line: position [3], rotation [3][3], euler_xyz [3].
+
+Exit status: 0 on success, 2 for bad input (a bad line stops the run after the output of the
+lines before it; stderr names the line), 1 for I/O errors.";
+
+/// The long help of the command: formats and exit status.
+pub const JACOBIAN_FORMATS: &str = "\
+Output:
+  --deg/--rad: the 6 rows, as text.
+  --input: one line per configuration, 6N comma-separated numbers in full precision, row-major.
+  --json:  one object per configuration and line: rows [6][N].
+
+Exit status: 0 on success, 2 for bad input (a bad line stops the run after the output of the
+lines before it; stderr names the line), 1 for I/O errors.";
+
+/// Arguments of `fk` and `jacobian`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    #[command(flatten)]
+    pub joints: JointSource,
+    /// JSON output: one object per configuration, one a line.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// What to compute.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,13 +57,13 @@ pub enum Quantity {
 
 /// Runs `fk` or `jacobian` with `args`, writing to `out`.
 pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<(), Error> {
-    let model = arms::load(args.arm.arm, args.arm.table.as_deref())?;
+    let model = args.arm.model()?;
     let mut eval = Evaluator {
         model: model.as_ref(),
         quantity,
         scratch: Vec::new(),
     };
-    if let Some((flag, q)) = single(&args.joints, model.as_ref())? {
+    if let Some((flag, q)) = args.joints.single(model.as_ref())? {
         let format = if args.json {
             Format::Json
         } else {
@@ -36,42 +71,10 @@ pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<
         };
         return eval.write(out, format, &q).map_err(|e| e.context(flag));
     }
-    let input = batch_input(&args.joints)?;
+    let input = args.joints.batch_input()?;
     let format = if args.json { Format::Json } else { Format::Csv };
     batch::for_each_line(input, |q| eval.write(out, format, q))?;
     Ok(())
-}
-
-/// The configuration given by `--deg` or `--rad`, in radians (prismatic joints of `model`:
-/// metres, as given), with its flag; `None` for `--input`.
-pub fn single(
-    joints: &JointSource,
-    model: &dyn Model,
-) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
-    let (flag, list, degrees) = match (&joints.deg, &joints.rad) {
-        (Some(deg), _) => ("--deg", deg, true),
-        (None, Some(rad)) => ("--rad", rad, false),
-        (None, None) => return Ok(None),
-    };
-    let mut q = batch::parse_list(flag, list)?;
-    if degrees {
-        for (i, v) in q.iter_mut().enumerate() {
-            if !model.prismatic(i) {
-                *v = v.to_radians();
-            }
-        }
-    }
-    Ok(Some((flag, q)))
-}
-
-/// The opened `--input` of `joints`.
-pub fn batch_input(joints: &JointSource) -> Result<batch::Input, Error> {
-    match &joints.input {
-        Some(path) => batch::open(path),
-        None => Err(Error::input(
-            "give joint values: --deg, --rad or --input FILE",
-        )),
-    }
 }
 
 /// Computes and writes one result at a time, reusing its buffer.

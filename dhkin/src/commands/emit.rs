@@ -3,15 +3,26 @@
 
 use std::io::Write;
 
+use clap::Args;
+
 use dh_codegen::{ArmPrograms, DhTable, OpCounts};
 
-use crate::cli::EmitArgs;
 use crate::error::Error;
-use crate::table;
+use crate::source::ArmSource;
+
+/// Arguments of `emit`.
+#[derive(Debug, Args)]
+pub struct EmitArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    /// Print only the table of operation counts.
+    #[arg(long)]
+    pub counts: bool,
+}
 
 /// Runs `emit` with `args`, writing to `out`.
 pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (origin, table) = table::load_source(&args.arm)?;
+    let (origin, table) = args.arm.table()?;
     let (_, analysis, programs) = dh_codegen::derive_all(&table);
     let counts = counts_table(&table, &programs);
     if args.counts {

@@ -7,9 +7,11 @@
 //! (`ok = false` with the closest candidate), and the run ends with exit status 3.
 
 use std::io::{self, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
+use clap::{Args, ValueEnum};
 use dh_codegen::DhTable;
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
@@ -20,10 +22,90 @@ use serde_json::json;
 
 use crate::arms::ArmName;
 use crate::batch;
-use crate::cli::{IkArgs, IkMethod};
 use crate::error::Error;
+use crate::source::ArmSource;
 use crate::table;
 
+/// The long help of the command: formats and exit status.
+pub const IK_FORMATS: &str = "\
+Poses (--pose, and each line of --input), comma-separated, decided by the count:
+   6 numbers: x,y,z,a,b,c        position (metres) and x-y-z Euler angles (radians),
+                                 R = Rx(a) Ry(b) Rz(c) (as `fk` prints them);
+  12 numbers: x,y,z,r00,..,r22   position, then the rotation matrix row-major (orthonormal with
+                                 det +1 within 1e-6; projected onto the nearest rotation).
+  The pose is world_T_tool, base and tool transforms included, as `fk` returns it (`fk --json`
+  gives position and euler_xyz; note that `fk --input` lines put R first, then p).
+
+Arm: --arm NAME (the generated code) or --table FILE (any table, up to 12 joints, on the generic
+numeric chain; --method analytic needs a 7-joint table of the JACO2's structure).
+
+Seed: --seed-deg (one value per joint, degrees), else the JACO2's home configuration
+(283.24,162.71,0,43.58,265.23,257.52,288.14 deg), for other arms the middle of each joint's
+limits (0 without limits). With --input the poses form a path: each line starts from the
+previous line's solution (after a failed line: the last solution found, or the seed).
+
+Output, one line per pose:
+  text:   `ok` or `fail`, then key=value fields: q (radians, full precision, comma-separated;
+          for `fail` the closest candidate found, or `none`), position_error_m,
+          orientation_error_rad, solver, iterations, branch (analytic only), solve_us and, for
+          `fail`, error=<message> (the rest of the line).
+  --json: one object a line: ok (bool), q (array, radians; the closest candidate when not ok,
+          null if none), position_error_m, orientation_error_rad (of q; null without q), error
+          (message; only when not ok), solver (\"analytic\", \"numeric\" or \"lm\": which one
+          produced q), iterations (theta3 samples for analytic, iterations for numeric/lm,
+          summed over the fallback), restarts, branch (\"shoulder+ elbow- wrist+\" or null),
+          solve_us (wall time of the solve, microseconds).
+
+Exit status: 0 when every pose was solved, 3 when some pose was not (every line is still
+written: look for `fail` / \"ok\":false), 2 for bad input (a pose line that is not 6 or 12
+finite numbers, a rotation that is not one, a wrong --seed-deg, --method analytic for an arm
+the analytic solver does not support; a bad line stops the run after the output of the lines
+before it; stderr names the line), 1 for I/O errors.";
+
+/// How `ik` solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IkMethod {
+    /// Algorithm 1: the closed form, searched over theta3 (JACO2-type arms).
+    Analytic,
+    /// Algorithm 2 from the seed, then Levenberg-Marquardt with random restarts (every arm).
+    Numeric,
+}
+
+/// Where the target poses come from.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct PoseSource {
+    /// One pose: `x,y,z,a,b,c` (metres, x-y-z Euler radians) or `x,y,z,r00,..,r22`.
+    #[arg(long, value_name = "x,y,z,..", allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Batch input (`-`: standard input): one pose a line, in either format; blank lines and
+    /// lines starting with `#` are skipped. Each line is seeded by the previous solution.
+    ///
+    /// Whitespace around fields is allowed, Windows (CRLF) line endings too, and the last line
+    /// needs no newline. Every field must be a finite number. Streamed: each output line is
+    /// written as it is computed; a bad line stops the run with an error naming its number.
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+}
+
+/// Arguments of `ik`.
+#[derive(Debug, Args)]
+pub struct IkArgs {
+    /// The arm: a bundled one (its generated code) or a table file (the generic chain).
+    #[command(flatten)]
+    pub arm: ArmSource,
+    /// The solver.
+    #[arg(long, value_enum)]
+    pub method: IkMethod,
+    #[command(flatten)]
+    pub pose: PoseSource,
+    /// The starting configuration, degrees, one value per joint (default: see below).
+    #[arg(long, value_name = "a,b,c..", allow_hyphen_values = true)]
+    pub seed_deg: Option<String>,
+    /// JSON output: one object per pose, one a line.
+    #[arg(long)]
+    pub json: bool,
+}
 /// The JACO2's home configuration (DESIGN.md; the paper's), degrees: the default seed.
 pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
 

@@ -3,17 +3,49 @@
 
 use std::io::Write;
 
+use clap::Args;
+
 use dh_codegen::OpCounts;
 use dh_codegen::report::{self, MinorEntry, Report};
 use serde_json::{Map, Value, json};
 
-use crate::cli::DeriveArgs;
 use crate::error::Error;
-use crate::table;
+use crate::source::ArmSource;
+
+/// The long help of the command: formats and exit status.
+pub const DERIVE_FORMATS: &str = "\
+The derivation runs at run time, as the `arm!` macro runs it at compile time, for a bundled
+arm's table or any table file. Joints and columns are numbered from 1; frames from 0 (the base).
+
+Output:
+  text:   whether the arm has a spherical wrist (the wrist-centre frame and the frame the blocks
+          are expressed in), the lengths' values, the factored minors M1.. of J11 (those that
+          vanish identically, and why), det(J11 J11^T) as the sum of their squares, det(J22),
+          the maximal minors W1.. of Jw (det(J J^T) = det(Jw Jw^T) = their sum of squares), the
+          factors F1.., the factor/minor table, the position conditions (J11 loses rank) and the
+          singular conditions with their classes (boundary, internal, wrist). Without a
+          spherical wrist: only det(J J^T), emitted as straight-line code, with its cost.
+  --json: one object: arm, dof, spherical_wrist, wrist_centre_frame, frame (null without a
+          wrist), factors [{name, text, joints, constant, bound}], minors and full_minors
+          [{name, columns, text, identically_zero, reason}], det_j22, det_jjt (its form and
+          operation counts), conditions [{factors (texts), class}], position_conditions
+          [{factors}], lengths {name: value}.
+
+Exit status: 0 on success, 2 for a bad table, 1 for I/O errors.";
+
+/// Arguments of `derive`.
+#[derive(Debug, Args)]
+pub struct DeriveArgs {
+    #[command(flatten)]
+    pub arm: ArmSource,
+    /// JSON output: one object.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `derive` with `args`, writing to `out`.
 pub fn run(args: &DeriveArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (_, table) = table::load_source(&args.arm)?;
+    let (_, table) = args.arm.table()?;
     let report = report::derivation(&table);
     if args.json {
         serde_json::to_writer(&mut *out, &to_json(&report)).map_err(|e| Error::stdout(e.into()))?;

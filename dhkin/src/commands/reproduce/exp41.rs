@@ -2,15 +2,17 @@
 //! with the orientation held; every point is solved by the analytic method (Algorithm 1) and the
 //! numerical one (Algorithm 2), each seeded by its previous solution.
 
-use crate::error::Error;
-use crate::figures::{Chart, Series};
-use crate::reproduce::{figure, finite, progress};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
 use generated_kin::ik::experiment::{
     Experiment41, Experiment41Config, Method41, experiment_4_1 as run_41,
 };
 use serde_json::{Value, json};
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+
+use super::section::{finite, progress};
+use crate::error::Error;
+use crate::figures::{Chart, Series, figure};
 
 /// Runs the experiment (31 points at 0.1 s, and the paper's 200-point variant), draws the
 /// figures (the paper's Figures 4-6), returns the Markdown section, the JSON object and the
