@@ -2,7 +2,7 @@
 //! | --input FILE`): the shared argument groups and their one resolution.
 
 use std::borrow::Cow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use dh_codegen::DhTable;
@@ -44,23 +44,41 @@ pub struct JointSource {
     pub input: Option<PathBuf>,
 }
 
+/// The arm that `--arm NAME | --table FILE` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Arm<'a> {
+    /// A bundled arm: its generated code.
+    Bundled(ArmName),
+    /// A table file: the generic chain (or the table's derivation).
+    Table(&'a Path),
+}
+
 impl ArmSource {
-    /// The arm of `--arm NAME` (generated code) or `--table FILE` (the generic chain).
-    pub fn model(&self) -> Result<Box<dyn Model>, Error> {
+    /// Which arm was given: the one place that reads `--arm` and `--table` (clap makes them
+    /// exclusive and one of them required; the error covers a caller that built the
+    /// arguments itself).
+    pub fn resolve(&self) -> Result<Arm<'_>, Error> {
         match (self.arm, &self.table) {
-            (Some(arm), _) => Ok(arm.model()),
-            (None, Some(path)) => Ok(Box::new(table::load_chain(path)?)),
+            (Some(arm), _) => Ok(Arm::Bundled(arm)),
+            (None, Some(path)) => Ok(Arm::Table(path)),
             (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
         }
     }
 
-    /// The table of `--arm NAME` (its bundled text) or `--table FILE`, parsed, with its origin (a
-    /// path) for messages and headers.
+    /// The arm's generated code, or the generic chain of the table file.
+    pub fn model(&self) -> Result<Box<dyn Model>, Error> {
+        Ok(match self.resolve()? {
+            Arm::Bundled(arm) => arm.model(),
+            Arm::Table(path) => Box::new(table::load_chain(path)?),
+        })
+    }
+
+    /// The arm's table (a bundled arm's text, or the file), parsed, with its origin (a path)
+    /// for messages and headers.
     pub fn table(&self) -> Result<(String, DhTable), Error> {
-        let (origin, text): (String, Cow<'static, str>) = match (self.arm, &self.table) {
-            (Some(arm), _) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
-            (None, Some(path)) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
-            (None, None) => return Err(Error::input("give an arm: --arm NAME or --table FILE")),
+        let (origin, text): (String, Cow<'static, str>) = match self.resolve()? {
+            Arm::Bundled(arm) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
+            Arm::Table(path) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
         };
         let table = table::parse(&origin, &text)?;
         Ok((origin, table))

@@ -61,3 +61,12 @@ macro_rules! generate_arms {
 }
 
 crate::bundled_arms!(generate_arms);
+
+/// The JACO2's home configuration of the paper (Wang et al. 2022), degrees: the start of its
+/// experiments and `dhkin ik`'s default seed for the JACO2.
+pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
+
+/// [`JACO2_HOME_DEG`] in radians.
+pub fn jaco2_home() -> [f64; 7] {
+    JACO2_HOME_DEG.map(f64::to_radians)
+}

@@ -45,10 +45,9 @@ fn config(rng: &mut Rng) -> [f64; 7] {
     })
 }
 
-const HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
-
+/// The JACO2's home configuration, radians.
 fn home() -> [f64; 7] {
-    HOME_DEG.map(f64::to_radians)
+    generated_kin::arms::jaco2_home()
 }
 
 fn median(v: &mut [f64]) -> f64 {

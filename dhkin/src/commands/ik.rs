@@ -23,7 +23,7 @@ use serde_json::json;
 use crate::arms::ArmName;
 use crate::batch;
 use crate::error::Error;
-use crate::source::ArmSource;
+use crate::source::{Arm, ArmSource};
 use crate::table;
 
 /// The long help of the command: formats and exit status.
@@ -106,22 +106,16 @@ pub struct IkArgs {
     #[arg(long)]
     pub json: bool,
 }
-/// The JACO2's home configuration (DESIGN.md; the paper's), degrees: the default seed.
-pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
-
 /// The exit status when some pose was not solved (every result line is still written).
 pub const EXIT_NOT_SOLVED: u8 = 3;
 
 /// Runs `ik` with `args`, writing to `out`: exit status 0 when every pose was solved,
 /// [`EXIT_NOT_SOLVED`] otherwise.
 pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
-    let Some(arm) = args.arm.arm else {
-        return match &args.arm.table {
-            Some(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
-            None => Err(Error::input("give an arm: --arm NAME or --table FILE")),
-        };
-    };
-    run_bundled(arm, args, out)
+    match args.arm.resolve()? {
+        Arm::Bundled(arm) => run_bundled(arm, args, out),
+        Arm::Table(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
+    }
 }
 
 /// `ik --arm NAME` for each bundled arm ([`generated_kin::bundled_arms!`]): its generated code,
@@ -248,8 +242,9 @@ enum Seed {
 impl Seed {
     fn config<const N: usize>(self, table: &ArmTable<N>) -> [f64; N] {
         match self {
-            Seed::Jaco2Home if N == JACO2_HOME_DEG.len() => {
-                std::array::from_fn(|i| JACO2_HOME_DEG[i].to_radians())
+            Seed::Jaco2Home if N == 7 => {
+                let home = generated_kin::arms::jaco2_home();
+                std::array::from_fn(|i| home[i])
             }
             _ => table
                 .limits

@@ -9,8 +9,7 @@ use super::strategy::Strategy;
 use crate::arms::Jaco2;
 use crate::singularity::SingularClass;
 
-/// The paper's home configuration of the JACO2, degrees.
-pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
+pub use crate::arms::{JACO2_HOME_DEG, jaco2_home};
 
 /// Kinova's joint-speed limits of the JACO2, rad/s: 36 deg/s for joints 1-4, 48 deg/s for
 /// joints 5-7 (the paper's simulations do not use them).
@@ -19,11 +18,6 @@ pub const KINOVA_SPEED_LIMITS: [f64; 7] = {
     let b = 48.0 * core::f64::consts::PI / 180.0;
     [a, a, a, a, b, b, b]
 };
-
-/// The home configuration in radians.
-pub fn jaco2_home() -> [f64; 7] {
-    JACO2_HOME_DEG.map(f64::to_radians)
-}
 
 /// The nearest singular class of a JACO2 configuration, from the compiler's derived
 /// predicates: the class whose conditions' factors are closest to zero
