@@ -17,7 +17,8 @@ use std::hint::black_box;
 use benches::N;
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
-use generated_kin::avoid::{Dls, DlsState, Experiment42Config, run_experiment_4_2};
+use generated_kin::avoid::{Dls, DlsState};
+use generated_kin::paper::exp42::{Experiment42Config, run_experiment_4_2};
 use generated_kin::{Chain, Kinematics};
 use nalgebra::{SMatrix, SVector};
 

@@ -37,6 +37,9 @@ pub mod ik;
 #[cfg(feature = "std")]
 pub mod pose_error;
 
+#[cfg(feature = "paper")]
+pub mod paper;
+
 pub use dh_macro::arm;
 pub use kinematics::{GeneratedArm, Kinematics};
 pub use ops::OpCounts;

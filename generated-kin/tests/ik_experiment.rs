@@ -1,10 +1,11 @@
-//! The paper's experiment 4.1 (`generated_kin::ik::experiment`): both methods along the path,
+//! The paper's experiment 4.1 (`generated_kin::paper::exp41`, feature `paper`): both methods along the path,
 //! accurate and continuous. Run with `--nocapture` to see the summaries (timings meaningful in
 //! `--release` only; nothing here asserts on time).
+#![cfg(feature = "paper")]
 
 use generated_kin::Kinematics;
 use generated_kin::arms::Jaco2;
-use generated_kin::ik::experiment::{Experiment41, Experiment41Config, Method41, experiment_4_1};
+use generated_kin::paper::exp41::{Experiment41, Experiment41Config, Method41, experiment_4_1};
 use generated_kin::pose_error::pose_residuals;
 
 fn check(run: &Experiment41, points: usize) {

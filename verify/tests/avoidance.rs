@@ -20,10 +20,10 @@ use generated_kin::avoid;
 use generated_kin::avoid::sigma::PINV_RCOND;
 use generated_kin::avoid::strategy::cost_and_gradient;
 use generated_kin::avoid::{
-    Consistent, Cost, Dls, Feedback, Follower, FollowerConfig, JacobianDerivatives,
-    KINOVA_SPEED_LIMITS, LinePath, Lq, Outcome, RateError, Run, Segment, SingularJjt, sigma_min,
-    singular_class,
+    Consistent, Cost, Dls, Feedback, Follower, FollowerConfig, JacobianDerivatives, LinePath, Lq,
+    Outcome, RateError, Run, Segment, SingularJjt, sigma_min,
 };
+use generated_kin::paper::exp42::{KINOVA_SPEED_LIMITS, singular_class};
 use generated_kin::{Chain, Jacobian, Kinematics, SingularClass, Singularities};
 use nalgebra::{DMatrix, Matrix6, SMatrix, SVector, Vector6};
 use proptest::prelude::*;

@@ -1,5 +1,5 @@
-//! Singularity avoidance: a resolved-rate path follower with four strategies, and the paper's
-//! experiment 4.2.
+//! Singularity avoidance: a resolved-rate path follower with four strategies (the paper's
+//! experiment 4.2 with them is `generated_kin::paper::exp42`, feature `paper`).
 //!
 //! - [`path`]: Cartesian paths (straight segments at given velocities, orientation held or
 //!   turning at a constant rate), parameterised by nominal time.
@@ -12,15 +12,12 @@
 //!   adjugate of `J J^T`, all from an LQ factorisation: no SVD in the loop.
 //! - [`crate::dual`] (re-exported): forward-mode dual numbers, so a generated arm's generic Jacobian gives
 //!   `dJ/dq_k` exactly ([`JacobianDerivatives`]).
-//! - [`experiment`]: the paper's experiment 4.2 on the JACO2, every strategy, logs and
-//!   summary rows.
 //!
 //! The design, the choices made and the comparison with the paper are in
 //! `docs/avoidance.md`.
 
 pub use crate::dual;
 mod dls;
-pub mod experiment;
 pub mod follower;
 pub mod path;
 pub mod sigma;
@@ -28,10 +25,6 @@ pub mod strategy;
 
 pub use crate::dual::Dual;
 pub use dls::{DlsState, DlsStep};
-pub use experiment::{
-    Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS,
-    StrategyRun, Summary, experiment_path, jaco2_home, run_experiment_4_2, singular_class,
-};
 pub use follower::{
     Events, Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Sample, Turns,
 };

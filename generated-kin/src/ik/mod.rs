@@ -23,7 +23,6 @@
 pub mod analytic;
 mod atan2;
 pub mod error;
-pub mod experiment;
 pub mod numeric;
 pub mod options;
 pub mod report;

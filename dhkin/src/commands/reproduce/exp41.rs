@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use generated_kin::ik::experiment::{
+use generated_kin::paper::exp41::{
     Experiment41, Experiment41Config, Method41, experiment_4_1 as run_41,
 };
 use serde_json::{Value, json};

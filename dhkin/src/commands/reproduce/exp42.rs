@@ -4,8 +4,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use generated_kin::avoid::{
-    Experiment42, Experiment42Config, Feedback, Sample, StrategyRun, run_experiment_4_2,
+use generated_kin::avoid::{Feedback, Sample};
+use generated_kin::paper::exp42::{
+    Experiment42, Experiment42Config, StrategyRun, run_experiment_4_2,
 };
 use serde_json::{Value, json};
 

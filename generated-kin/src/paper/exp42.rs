@@ -3,13 +3,13 @@
 //! path lies outside the workspace), orientation held, control cycle 0.01 s; every strategy
 //! is run and summarised.
 
-use super::follower::{Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Turns};
-use super::path::{LinePath, PathError, Segment};
-use super::strategy::Strategy;
-use crate::arms::Jaco2;
+use crate::arms::{Jaco2, jaco2_home};
+use crate::avoid::follower::{
+    Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Turns,
+};
+use crate::avoid::path::{LinePath, PathError, Segment};
+use crate::avoid::strategy::Strategy;
 use crate::singularity::SingularClass;
-
-pub use crate::arms::{JACO2_HOME_DEG, jaco2_home};
 
 /// Kinova's joint-speed limits of the JACO2, rad/s: 36 deg/s for joints 1-4, 48 deg/s for
 /// joints 5-7 (the paper's simulations do not use them).

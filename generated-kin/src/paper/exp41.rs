@@ -16,9 +16,10 @@
 
 use std::time::Instant;
 
-use super::{AnalyticIk, Cost, IkError, IkSolution, NumericOptions, SearchOptions, solve_numeric};
-use crate::arms::Jaco2;
-use crate::avoid::experiment::jaco2_home;
+use crate::arms::{Jaco2, jaco2_home};
+use crate::ik::{
+    AnalyticIk, Cost, IkError, IkSolution, NumericOptions, SearchOptions, solve_numeric,
+};
 use crate::kinematics::Kinematics;
 use crate::pose::Pose;
 use crate::pose_error::pose_residuals;
