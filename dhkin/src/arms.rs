@@ -1,15 +1,12 @@
 //! Which arm a command runs: a bundled arm by name (its generated code), or any table file
 //! (the generic chain), behind one object-safe [`Model`] interface.
 
-use std::path::Path;
-
 use clap::ValueEnum;
 use generated_kin::{
     ArmTable, DynChain, JointKind, Kinematics, Pose, Singularities, SingularityInfo,
 };
 
 use crate::error::Error;
-use crate::table;
 
 /// What `fk` and `jacobian` need of an arm, for joint vectors of any length (checked).
 pub trait Model {
@@ -150,10 +147,10 @@ impl Model for DynChain {
     }
 }
 
-/// Declares the bundled arms, once each: the `--arm` name, the generated type in
-/// `generated_kin::arms` and the table file in the workspace's `arms/` folder.
-macro_rules! bundled_arms {
-    ($($arm:ident => $name:literal, $file:literal;)*) => {
+/// Generates, from the list of bundled arms ([`generated_kin::bundled_arms!`]), the
+/// [`BundledArm`] implementations and [`ArmName`] with its matches.
+macro_rules! arm_names {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
         $(
             impl BundledArm<{ generated_kin::arms::$arm::DOF }> for generated_kin::arms::$arm {
                 fn table() -> &'static ArmTable<{ generated_kin::arms::$arm::DOF }> {
@@ -176,7 +173,7 @@ macro_rules! bundled_arms {
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ValueEnum)]
         pub enum ArmName {
             $(
-                #[doc = concat!("`arms/", $file, "`")]
+                #[doc = concat!("`", $file, "`")]
                 #[value(name = $name)]
                 $arm,
             )*
@@ -197,38 +194,26 @@ macro_rules! bundled_arms {
             /// directory).
             pub fn table_text(self) -> &'static str {
                 match self {
-                    $(ArmName::$arm => include_str!(concat!("../../arms/", $file)),)*
+                    $(ArmName::$arm => generated_kin::arms::$arm::TABLE_TEXT,)*
                 }
             }
 
-            /// The table's path in the workspace, for messages and headers.
+            /// The table's path in `generated-kin` (`arms/NAME.dh`), for messages and headers.
             pub fn table_path(self) -> &'static str {
                 match self {
-                    $(ArmName::$arm => concat!("arms/", $file),)*
+                    $(ArmName::$arm => generated_kin::arms::$arm::TABLE_FILE,)*
                 }
             }
         }
     };
 }
 
-bundled_arms! {
-    Jaco2 => "jaco2", "jaco2.dh";
-    Puma560 => "puma560", "puma560.dh";
-    Panda => "panda", "panda.dh";
-}
-
-/// The arm of `--arm NAME` (generated code) or `--table FILE` (the generic chain).
-pub fn load(arm: Option<ArmName>, table_file: Option<&Path>) -> Result<Box<dyn Model>, Error> {
-    match (arm, table_file) {
-        (Some(arm), _) => Ok(arm.model()),
-        (None, Some(path)) => Ok(Box::new(table::load_chain(path)?)),
-        (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
-    }
-}
+generated_kin::bundled_arms!(arm_names);
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::table;
 
     #[test]
     fn bundled_tables_parse_and_match_the_generated_arms() {

@@ -1,5 +1,5 @@
-//! Singularity avoidance: a resolved-rate path follower with four strategies, and the paper's
-//! experiment 4.2.
+//! Singularity avoidance: a resolved-rate path follower with four strategies (the paper's
+//! experiment 4.2 with them is `generated_kin::paper::exp42`, feature `paper`).
 //!
 //! - [`path`]: Cartesian paths (straight segments at given velocities, orientation held or
 //!   turning at a constant rate), parameterised by nominal time.
@@ -12,15 +12,12 @@
 //!   adjugate of `J J^T`, all from an LQ factorisation: no SVD in the loop.
 //! - [`crate::dual`] (re-exported): forward-mode dual numbers, so a generated arm's generic Jacobian gives
 //!   `dJ/dq_k` exactly ([`JacobianDerivatives`]).
-//! - [`experiment`]: the paper's experiment 4.2 on the JACO2, every strategy, logs and
-//!   summary rows.
 //!
 //! The design, the choices made and the comparison with the paper are in
 //! `docs/avoidance.md`.
 
 pub use crate::dual;
 mod dls;
-pub mod experiment;
 pub mod follower;
 pub mod path;
 pub mod sigma;
@@ -28,10 +25,6 @@ pub mod strategy;
 
 pub use crate::dual::Dual;
 pub use dls::{DlsState, DlsStep};
-pub use experiment::{
-    Experiment42, Experiment42Config, ExperimentError, JACO2_HOME_DEG, KINOVA_SPEED_LIMITS,
-    StrategyRun, Summary, experiment_path, jaco2_home, run_experiment_4_2, singular_class,
-};
 pub use follower::{
     Events, Feedback, Follower, FollowerConfig, FollowerError, Outcome, Run, Sample, Turns,
 };
@@ -43,26 +36,16 @@ pub use strategy::{
 
 use nalgebra::Vector3;
 
-use crate::arms::{Jaco2, Panda, Puma560};
 use crate::chain::Chain;
-use crate::kinematics::Kinematics;
+use crate::kinematics::{GeneratedArm, Kinematics};
 use crate::pose::Jacobian;
 use crate::table::JointKind;
 
 /// An arm whose Jacobian's partial derivatives `dJ/dq_k` are available exactly (not by
 /// finite differences): what the `redundancy` strategy needs for its analytic gradients.
 ///
-/// Generated arms implement it by evaluating their generic Jacobian at dual numbers
-/// ([`dual::jacobian_derivatives_with`]); for another generated arm `Arm` with `N` joints:
-///
-/// ```ignore
-/// impl JacobianDerivatives<N> for Arm {
-///     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
-///         dual::jacobian_derivatives_with(q, Arm::jacobian)
-///     }
-/// }
-/// ```
-///
+/// Every generated arm ([`GeneratedArm`], bundled or made by `arm!` in any crate) implements
+/// it by evaluating its generic Jacobian at dual numbers ([`dual::jacobian_derivatives_with`]).
 /// The generic [`Chain`] implements it by the closed-form derivative of the geometric
 /// Jacobian (joint `k` turns every axis and point distal to it).
 pub trait JacobianDerivatives<const N: usize>: Kinematics<N> {
@@ -70,21 +53,9 @@ pub trait JacobianDerivatives<const N: usize>: Kinematics<N> {
     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]);
 }
 
-impl JacobianDerivatives<7> for Jaco2 {
-    fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, Jaco2::jacobian)
-    }
-}
-
-impl JacobianDerivatives<7> for Panda {
-    fn jacobian_derivatives(&self, q: &[f64; 7]) -> (Jacobian<f64, 7>, [Jacobian<f64, 7>; 7]) {
-        dual::jacobian_derivatives_with(q, Panda::jacobian)
-    }
-}
-
-impl JacobianDerivatives<6> for Puma560 {
-    fn jacobian_derivatives(&self, q: &[f64; 6]) -> (Jacobian<f64, 6>, [Jacobian<f64, 6>; 6]) {
-        dual::jacobian_derivatives_with(q, Puma560::jacobian)
+impl<A: GeneratedArm<N>, const N: usize> JacobianDerivatives<N> for A {
+    fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
+        dual::jacobian_derivatives_with(q, A::jacobian_in::<Dual<N>>)
     }
 }
 

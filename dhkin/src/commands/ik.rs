@@ -7,12 +7,12 @@
 //! (`ok = false` with the closest candidate), and the run ends with exit status 3.
 
 use std::io::{self, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use clap::ValueEnum;
+use clap::{Args, ValueEnum};
 use dh_codegen::DhTable;
-use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
     solve_numeric, validate_target,
@@ -22,52 +22,149 @@ use serde_json::json;
 
 use crate::arms::ArmName;
 use crate::batch;
-use crate::cli::{IkArgs, IkMethod};
 use crate::error::Error;
+use crate::source::{Arm, ArmSource};
 use crate::table;
 
-/// The JACO2's home configuration (DESIGN.md; the paper's), degrees: the default seed.
-pub const JACO2_HOME_DEG: [f64; 7] = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14];
+/// The long help of the command: formats and exit status.
+pub const IK_FORMATS: &str = "\
+Poses (--pose, and each line of --input), comma-separated, decided by the count:
+   6 numbers: x,y,z,a,b,c        position (metres) and x-y-z Euler angles (radians),
+                                 R = Rx(a) Ry(b) Rz(c) (as `fk` prints them);
+  12 numbers: x,y,z,r00,..,r22   position, then the rotation matrix row-major (orthonormal with
+                                 det +1 within 1e-6; projected onto the nearest rotation).
+  The pose is world_T_tool, base and tool transforms included, as `fk` returns it (`fk --json`
+  gives position and euler_xyz; note that `fk --input` lines put R first, then p).
 
+Arm: --arm NAME (the generated code) or --table FILE (any table, up to 12 joints, on the generic
+numeric chain; --method analytic needs a 7-joint table of the JACO2's structure).
+
+Seed: --seed-deg (one value per joint, degrees), else the JACO2's home configuration
+(283.24,162.71,0,43.58,265.23,257.52,288.14 deg), for other arms the middle of each joint's
+limits (0 without limits). With --input the poses form a path: each line starts from the
+previous line's solution (after a failed line: the last solution found, or the seed).
+
+Output, one line per pose:
+  text:   `ok` or `fail`, then key=value fields: q (radians, full precision, comma-separated;
+          for `fail` the closest candidate found, or `none`), position_error_m,
+          orientation_error_rad, solver, iterations, branch (analytic only), solve_us and, for
+          `fail`, error=<message> (the rest of the line).
+  --json: one object a line: ok (bool), q (array, radians; the closest candidate when not ok,
+          null if none), position_error_m, orientation_error_rad (of q; null without q), error
+          (message; only when not ok), solver (\"analytic\", \"numeric\" or \"lm\": which one
+          produced q), iterations (theta3 samples for analytic, iterations for numeric/lm,
+          summed over the fallback), restarts, branch (\"shoulder+ elbow- wrist+\" or null),
+          solve_us (wall time of the solve, microseconds).
+
+Exit status: 0 when every pose was solved, 3 when some pose was not (every line is still
+written: look for `fail` / \"ok\":false), 2 for bad input (a pose line that is not 6 or 12
+finite numbers, a rotation that is not one, a wrong --seed-deg, --method analytic for an arm
+the analytic solver does not support; a bad line stops the run after the output of the lines
+before it; stderr names the line), 1 for I/O errors.";
+
+/// How `ik` solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IkMethod {
+    /// Algorithm 1: the closed form, searched over theta3 (JACO2-type arms).
+    Analytic,
+    /// Algorithm 2 from the seed, then Levenberg-Marquardt with random restarts (every arm).
+    Numeric,
+}
+
+/// Where the target poses come from.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct PoseSource {
+    /// One pose: `x,y,z,a,b,c` (metres, x-y-z Euler radians) or `x,y,z,r00,..,r22`.
+    #[arg(long, value_name = "x,y,z,..", allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Batch input (`-`: standard input): one pose a line, in either format; blank lines and
+    /// lines starting with `#` are skipped. Each line is seeded by the previous solution.
+    ///
+    /// Whitespace around fields is allowed, Windows (CRLF) line endings too, and the last line
+    /// needs no newline. Every field must be a finite number. Streamed: each output line is
+    /// written as it is computed; a bad line stops the run with an error naming its number.
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+}
+
+/// Arguments of `ik`.
+#[derive(Debug, Args)]
+pub struct IkArgs {
+    /// The arm: a bundled one (its generated code) or a table file (the generic chain).
+    #[command(flatten)]
+    pub arm: ArmSource,
+    /// The solver.
+    #[arg(long, value_enum)]
+    pub method: IkMethod,
+    #[command(flatten)]
+    pub pose: PoseSource,
+    /// The starting configuration, degrees, one value per joint (default: see below).
+    #[arg(long, value_name = "a,b,c..", allow_hyphen_values = true)]
+    pub seed_deg: Option<String>,
+    /// JSON output: one object per pose, one a line.
+    #[arg(long)]
+    pub json: bool,
+}
 /// The exit status when some pose was not solved (every result line is still written).
 pub const EXIT_NOT_SOLVED: u8 = 3;
 
 /// Runs `ik` with `args`, writing to `out`: exit status 0 when every pose was solved,
 /// [`EXIT_NOT_SOLVED`] otherwise.
 pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
-    let Some(arm) = args.arm.arm else {
-        return match &args.arm.table {
-            Some(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
-            None => Err(Error::input("give an arm: --arm NAME or --table FILE")),
-        };
-    };
-    let name = arm_name(arm);
-    let home = Seed::Jaco2Home;
-    // One line per bundled arm and method (the compiler flags a newly bundled arm here).
-    match (arm, args.method) {
-        (ArmName::Jaco2, IkMethod::Analytic) => {
-            let solver = Analytic(AnalyticIk::jaco2());
-            run_with(&solver, &Jaco2::TABLE, home, args, out)
-        }
-        (ArmName::Jaco2, IkMethod::Numeric) => {
-            run_with(&Numeric(Jaco2), &Jaco2::TABLE, home, args, out)
-        }
-        (ArmName::Puma560, IkMethod::Analytic) => Err(unsupported(
-            &name,
-            "it has 6 joints (the solver is for 7-joint arms with theta3 as the redundancy)",
-        )),
-        (ArmName::Puma560, IkMethod::Numeric) => {
-            run_with(&Numeric(Puma560), &Puma560::TABLE, Seed::Middle, args, out)
-        }
-        (ArmName::Panda, IkMethod::Analytic) => {
-            let solver = Analytic(analytic(&name, Panda, &Panda::TABLE)?);
-            run_with(&solver, &Panda::TABLE, Seed::Middle, args, out)
-        }
-        (ArmName::Panda, IkMethod::Numeric) => {
-            run_with(&Numeric(Panda), &Panda::TABLE, Seed::Middle, args, out)
-        }
+    match args.arm.resolve()? {
+        Arm::Bundled(arm) => run_bundled(arm, args, out),
+        Arm::Table(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
     }
 }
+
+/// `ik --arm NAME` for each bundled arm ([`generated_kin::bundled_arms!`]): its generated code,
+/// from the JACO2's home configuration for the JACO2 and the middle of the limits otherwise.
+macro_rules! ik_bundled {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+        fn run_bundled(arm: ArmName, args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
+            let seed = if arm == ArmName::Jaco2 { Seed::Jaco2Home } else { Seed::Middle };
+            match arm {
+                $(ArmName::$arm => ik_methods!($dof, $arm, $name, seed, args, out),)*
+            }
+        }
+    };
+}
+
+/// Both methods on the bundled arm `$arm` with `$dof` joints: Algorithm 1 needs 7.
+macro_rules! ik_methods {
+    (7, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
+        let table = &generated_kin::arms::$arm::TABLE;
+        match $args.method {
+            IkMethod::Analytic => {
+                let solver = Analytic(analytic($name, generated_kin::arms::$arm, table)?);
+                run_with(&solver, table, $seed, $args, $out)
+            }
+            IkMethod::Numeric => run_with(
+                &Numeric(generated_kin::arms::$arm),
+                table,
+                $seed,
+                $args,
+                $out,
+            ),
+        }
+    }};
+    ($dof:tt, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
+        let table = &generated_kin::arms::$arm::TABLE;
+        match $args.method {
+            IkMethod::Analytic => Err(not_seven_joints($name, $dof)),
+            IkMethod::Numeric => run_with(
+                &Numeric(generated_kin::arms::$arm),
+                table,
+                $seed,
+                $args,
+                $out,
+            ),
+        }
+    }};
+}
+
+generated_kin::bundled_arms!(ik_bundled);
 
 /// `ik --table FILE`: the solvers on the generic chain of the table (`origin` names it).
 fn run_table(
@@ -79,13 +176,7 @@ fn run_table(
     let dof = table.joints.len();
     if args.method == IkMethod::Analytic {
         if dof != 7 {
-            return Err(unsupported(
-                &table.name,
-                &format!(
-                    "it has {dof} joints (the solver is for 7-joint arms with theta3 as the \
-                     redundancy)"
-                ),
-            ));
+            return Err(not_seven_joints(&table.name, dof));
         }
         let table = table::to_arm_table::<7>(table, origin)?;
         let solver = Analytic(analytic(table.name, Chain::new(&table), &table)?);
@@ -129,9 +220,14 @@ fn unsupported(name: &str, reason: &str) -> Error {
     ))
 }
 
-fn arm_name(arm: ArmName) -> String {
-    arm.to_possible_value()
-        .map_or_else(|| format!("{arm:?}"), |v| v.get_name().to_owned())
+/// Why `--method analytic` does not apply to an arm of `dof` joints other than 7.
+fn not_seven_joints(name: &str, dof: usize) -> Error {
+    unsupported(
+        name,
+        &format!(
+            "it has {dof} joints (the solver is for 7-joint arms with theta3 as the redundancy)"
+        ),
+    )
 }
 
 /// The start of the path without `--seed-deg`.
@@ -146,8 +242,9 @@ enum Seed {
 impl Seed {
     fn config<const N: usize>(self, table: &ArmTable<N>) -> [f64; N] {
         match self {
-            Seed::Jaco2Home if N == JACO2_HOME_DEG.len() => {
-                std::array::from_fn(|i| JACO2_HOME_DEG[i].to_radians())
+            Seed::Jaco2Home if N == 7 => {
+                let home = generated_kin::arms::jaco2_home();
+                std::array::from_fn(|i| home[i])
             }
             _ => table
                 .limits
@@ -437,6 +534,7 @@ fn write_outcome<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use generated_kin::arms::{Jaco2, Panda, Puma560};
 
     #[test]
     fn poses_of_both_formats_agree() {

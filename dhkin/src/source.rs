@@ -1,0 +1,117 @@
+//! Where a command's arm and joint values come from (`--arm NAME | --table FILE`, `--deg | --rad
+//! | --input FILE`): the shared argument groups and their one resolution.
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use dh_codegen::DhTable;
+
+use crate::arms::{ArmName, Model};
+use crate::batch;
+use crate::error::Error;
+use crate::table;
+
+/// Which arm: a bundled one or a table file.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct ArmSource {
+    /// A bundled arm (fk/jacobian: its generated code).
+    #[arg(long, value_name = "NAME", value_enum)]
+    pub arm: Option<ArmName>,
+    /// A D-H table file (fk/jacobian: run on the generic numeric chain).
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+}
+
+/// Where the joint values come from.
+#[derive(Debug, Args)]
+#[group(required = true, multiple = false)]
+pub struct JointSource {
+    /// One configuration in degrees, comma-separated (prismatic joints: metres).
+    #[arg(long, value_name = "a,b,c..", allow_hyphen_values = true)]
+    pub deg: Option<String>,
+    /// One configuration in radians, comma-separated (prismatic joints: metres).
+    #[arg(long, value_name = "a,b,c..", allow_hyphen_values = true)]
+    pub rad: Option<String>,
+    /// Batch input (`-`: standard input): one configuration a line, comma-separated radians;
+    /// blank lines and lines starting with `#` are skipped.
+    ///
+    /// Whitespace around fields is allowed, Windows (CRLF) line endings too, and the last line
+    /// needs no newline. Every field must be a finite number. Streamed: each output line is
+    /// written as it is computed; a bad line stops the run with an error naming its number.
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<PathBuf>,
+}
+
+/// The arm that `--arm NAME | --table FILE` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Arm<'a> {
+    /// A bundled arm: its generated code.
+    Bundled(ArmName),
+    /// A table file: the generic chain (or the table's derivation).
+    Table(&'a Path),
+}
+
+impl ArmSource {
+    /// Which arm was given: the one place that reads `--arm` and `--table` (clap makes them
+    /// exclusive and one of them required; the error covers a caller that built the
+    /// arguments itself).
+    pub fn resolve(&self) -> Result<Arm<'_>, Error> {
+        match (self.arm, &self.table) {
+            (Some(arm), _) => Ok(Arm::Bundled(arm)),
+            (None, Some(path)) => Ok(Arm::Table(path)),
+            (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
+        }
+    }
+
+    /// The arm's generated code, or the generic chain of the table file.
+    pub fn model(&self) -> Result<Box<dyn Model>, Error> {
+        Ok(match self.resolve()? {
+            Arm::Bundled(arm) => arm.model(),
+            Arm::Table(path) => Box::new(table::load_chain(path)?),
+        })
+    }
+
+    /// The arm's table (a bundled arm's text, or the file), parsed, with its origin (a path)
+    /// for messages and headers.
+    pub fn table(&self) -> Result<(String, DhTable), Error> {
+        let (origin, text): (String, Cow<'static, str>) = match self.resolve()? {
+            Arm::Bundled(arm) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
+            Arm::Table(path) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
+        };
+        let table = table::parse(&origin, &text)?;
+        Ok((origin, table))
+    }
+}
+
+impl JointSource {
+    /// The configuration given by `--deg` or `--rad`, in radians (prismatic joints of `model`:
+    /// metres, as given), with its flag; `None` for `--input`.
+    pub fn single(&self, model: &dyn Model) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
+        let (flag, list, degrees) = match (&self.deg, &self.rad) {
+            (Some(deg), _) => ("--deg", deg, true),
+            (None, Some(rad)) => ("--rad", rad, false),
+            (None, None) => return Ok(None),
+        };
+        let mut q = batch::parse_list(flag, list)?;
+        if degrees {
+            for (i, v) in q.iter_mut().enumerate() {
+                if !model.prismatic(i) {
+                    *v = v.to_radians();
+                }
+            }
+        }
+        Ok(Some((flag, q)))
+    }
+
+    /// The opened `--input`.
+    pub fn batch_input(&self) -> Result<batch::Input, Error> {
+        match &self.input {
+            Some(path) => batch::open(path),
+            None => Err(Error::input(
+                "give joint values: --deg, --rad or --input FILE",
+            )),
+        }
+    }
+}
