@@ -20,6 +20,7 @@ pub mod pose;
 pub mod scalar;
 pub mod simd;
 pub mod singularity;
+pub mod subproblem;
 pub mod table;
 pub mod trig;
 

@@ -1,0 +1,62 @@
+//! SP4: the rotation about one axis that puts a point at a given height along a direction.
+
+use super::sp1::prepare;
+use super::vector::{Vec3, cross, dot, unit_axis};
+use super::{Angles, EXACT_TOLERANCE, Solutions};
+use crate::math;
+
+/// SP4: `t` with `h^T R(k, t) p = d`, `k` a unit axis through the origin, `h` a direction
+/// (normalised if it is not unit), `p` a point, `d` a signed height: the plane `h^T x = d`
+/// met by the circle of `p` about `k` (joint 1 of the UR class: the tool's offset from the
+/// plane of the parallel axes).
+///
+/// `h^T R(k, t) p = e + a cos t + b sin t` with `e = (k · p)(k · h)`,
+/// `a = (k × p) · (k × h)` (the parts across `k`) and `b = (k × p) · h`; with
+/// `r = sqrt(a^2 + b^2)`, the height runs between `e - r` and `e + r`, the top at
+/// `phi = atan2(b, a)`. With `c = d - e`:
+/// - `|c| < r`: two solutions, `phi + psi` then `phi - psi`, `cos psi = c / r`, the sine
+///   from `sqrt((r - c)(r + c))`.
+/// - `c` within the tolerance of `r` (or `-r`): one double root, `phi` (or `phi + pi`), exact.
+/// - `|c| > r` by more: the least-squares candidate is the end nearer `d`, which minimises
+///   `|h^T R(k, t) p - d|`.
+///
+/// Degenerate when the height does not depend on `t` (`r` within the tolerance: `h` or `p`
+/// parallel to `k`): one value, `phi` (0 when `a = b = 0`), exact when `|c|` is within the
+/// tolerance. The tolerance scales with `max(|p_i|, |d|)`.
+pub fn sp4(h: &Vec3, k: &Vec3, p: &Vec3, d: f64) -> Angles {
+    sp4_with_tolerance(h, k, p, d, EXACT_TOLERANCE)
+}
+
+/// [`sp4`] with a relative tolerance `tol` in place of [`EXACT_TOLERANCE`].
+pub fn sp4_with_tolerance(h: &Vec3, k: &Vec3, p: &Vec3, d: f64, tol: f64) -> Angles {
+    let (Some(h), Some(k), Some((p, _, d, scale))) =
+        (unit_axis(h), unit_axis(k), prepare(p, &[0.0; 3], d))
+    else {
+        return Solutions::invalid(0.0);
+    };
+    let kxp = cross(&k, &p);
+    let kxh = cross(&k, &h);
+    let a = dot(&kxp, &kxh);
+    let b = dot(&kxp, &h);
+    let c = d - dot(&k, &p) * dot(&k, &h);
+    let r = math::sqrt(a * a + b * b);
+    let tol_abs = tol * scale;
+    let one = |t: f64, exact: bool, free: bool| Solutions::from_values(&[t], 0.0, exact, free);
+    if r <= tol_abs {
+        return one(
+            math::atan2(b, a),
+            c <= r + tol_abs && c >= -r - tol_abs,
+            true,
+        );
+    }
+    if c >= r - tol_abs {
+        return one(math::atan2(b, a), c <= r + tol_abs, false);
+    }
+    if c <= -r + tol_abs {
+        return one(math::atan2(-b, -a), c >= -r - tol_abs, false);
+    }
+    let w = math::sqrt((r - c) * (r + c));
+    let plus = math::atan2(b * c + a * w, a * c - b * w);
+    let minus = math::atan2(b * c - a * w, a * c + b * w);
+    Solutions::from_values(&[plus, minus], 0.0, true, false)
+}
