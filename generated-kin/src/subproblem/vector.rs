@@ -78,10 +78,11 @@ fn normalise_slow(k: &Vec3) -> Option<Vec3> {
     if !(m > 0.0 && m <= f64::MAX) {
         return None;
     }
-    // Divide by the largest coordinate first, so the squares neither overflow nor underflow.
-    let k = scaled(k, 1.0 / m);
+    // Divide by the largest coordinate first, so the squares neither overflow nor underflow
+    // (dividing: the reciprocal of a subnormal overflows).
+    let k = [k[0] / m, k[1] / m, k[2] / m];
     let n = norm(&k);
-    Some(scaled(&k, 1.0 / n))
+    Some([k[0] / n, k[1] / n, k[2] / n])
 }
 
 /// The power of two that brings `m` (the largest coordinate of a call, finite, `>= 0`) near 1
