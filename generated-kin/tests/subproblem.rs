@@ -178,13 +178,16 @@ fn axes_need_not_be_unit() {
     assert!(s.is_exact() && (s.first().unwrap() + FRAC_PI_2).abs() < 1e-15);
 }
 
+/// Two axes, two points and a distance of one timed call.
+type Case = (Vec3, Vec3, Vec3, Vec3, f64);
+
 /// Rough cost per call (not an assertion): run in `--release` with `--ignored --nocapture`.
 #[test]
 #[ignore = "timing, for information"]
 fn timing_per_call() {
     let mut rng = Rng(0x5EED_0053);
     let n = 4096;
-    let cases: Vec<(Vec3, Vec3, Vec3, Vec3, f64)> = (0..n)
+    let cases: Vec<Case> = (0..n)
         .map(|_| {
             let (k1, k2) = (unit(&mut rng), unit(&mut rng));
             let p1: Vec3 = rng.array(-1.0, 1.0);
@@ -194,7 +197,7 @@ fn timing_per_call() {
         })
         .collect();
     let reps = 200;
-    let time = |name: &str, f: &dyn Fn(&(Vec3, Vec3, Vec3, Vec3, f64)) -> f64| {
+    let time = |name: &str, f: &dyn Fn(&Case) -> f64| {
         let mut sum = 0.0;
         let start = Instant::now();
         for _ in 0..reps {

@@ -341,7 +341,7 @@ proptest! {
             finite_all(s4.as_slice()) && s4.is_empty() == (zero(&k1) || zero(&k2)),
             "{s4:?}"
         );
-        for s in [&s1.as_slice()[..], s3.as_slice(), s4.as_slice()] {
+        for s in [s1.as_slice(), s3.as_slice(), s4.as_slice()] {
             prop_assert!(s.iter().all(|x| x.abs() <= PI));
         }
     }

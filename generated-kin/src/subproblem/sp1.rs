@@ -73,8 +73,8 @@ impl AboutAxis {
 #[inline(always)]
 pub(super) fn prepare(p1: &Vec3, p2: &Vec3, extra: f64) -> Option<(Vec3, Vec3, f64, f64)> {
     let m = max_or_nan(max_or_nan(max_abs(p1), max_abs(p2)), abs(extra));
-    // Rejects NaN (fails every comparison) and infinity.
-    if !(m <= f64::MAX) {
+    // Rejects NaN (`max_or_nan` keeps it) and infinity.
+    if !m.is_finite() {
         return None;
     }
     let f = scale_factor(m);

@@ -74,8 +74,8 @@ pub(super) fn unit_axis(k: &Vec3) -> Option<Vec3> {
 #[cold]
 fn normalise_slow(k: &Vec3) -> Option<Vec3> {
     let m = max_abs(k);
-    // Rejects NaN (fails every comparison), infinity and zero.
-    if !(m > 0.0 && m <= f64::MAX) {
+    // Rejects NaN (`max_abs` keeps it), infinity and zero.
+    if !m.is_finite() || m == 0.0 {
         return None;
     }
     // Divide by the largest coordinate first, so the squares neither overflow nor underflow
