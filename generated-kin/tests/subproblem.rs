@@ -208,6 +208,8 @@ fn timing_per_call() {
         let ns = start.elapsed().as_nanos() as f64 / (reps * n) as f64;
         println!("{name}: {ns:.1} ns per call (checksum {sum:.3})");
     };
+    // A calibration on a shared machine: one libm atan2 of the same data.
+    time("atan2 (baseline)", &|(_, _, p1, p2, _)| p1[0].atan2(p2[1]));
     time("sp1", &|(k1, _, p1, p2, _)| {
         sp1(k1, p1, p2).first().unwrap_or(0.0)
     });
