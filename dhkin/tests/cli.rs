@@ -288,10 +288,10 @@ fn wrong_joint_count_and_unknown_arm() {
         stderr(&output)
     );
 
-    let output = dhkin(&["fk", "--arm", "ur5", "--rad", "0"]);
+    let output = dhkin(&["fk", "--arm", "ur10", "--rad", "0"]);
     assert!(!output.status.success());
     let err = stderr(&output);
-    for name in ["jaco2", "puma560", "panda"] {
+    for name in ["jaco2", "puma560", "panda", "ur5", "iiwa14"] {
         assert!(err.contains(name), "{err}");
     }
 }

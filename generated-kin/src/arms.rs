@@ -26,7 +26,7 @@
 /// macro_rules! names {
 ///     ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => { [$($name),*] };
 /// }
-/// assert_eq!(generated_kin::bundled_arms!(names), ["jaco2", "puma560", "panda"]);
+/// assert_eq!(generated_kin::bundled_arms!(names), ["jaco2", "puma560", "panda", "ur5", "iiwa14"]);
 /// ```
 #[macro_export]
 macro_rules! bundled_arms {
@@ -35,6 +35,8 @@ macro_rules! bundled_arms {
             Jaco2, 7, "jaco2", "arms/jaco2.dh";
             Puma560, 6, "puma560", "arms/puma560.dh";
             Panda, 7, "panda", "arms/panda.dh";
+            Ur5, 6, "ur5", "arms/ur5.dh";
+            Iiwa14, 7, "iiwa14", "arms/iiwa14.dh";
         }
     };
 }
