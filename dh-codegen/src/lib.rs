@@ -1,56 +1,35 @@
 //! dh-codegen: the dhkin kinematics compiler as a library.
 //!
-//! Pipeline: [`parse`] (one grammar, from macro tokens or from text) → [`model`] (the validated
-//! table) → [`derive`](mod@derive) (kinematics as expressions in the [`sym`] engine) → [`lower`]
-//! (a scheduled straight-line program with operation counts) → [`emit`] (Rust tokens).
-//! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run time.
+//! Pipeline, one stage a module:
+//!
+//! 1. [`parse`]: one grammar, from macro tokens or from text, into
+//! 2. [`model`]: the validated D-H table ([`DhTable`]).
+//! 3. [`derive`](mod@derive): the kinematics (forward kinematics, Jacobian) as expressions in
+//!    the [`sym`] engine, and the singularity analysis ([`derive::singular`]: spherical wrist,
+//!    minors, factors, conditions, why a minor vanishes), computed exactly in [`poly`]
+//!    (polynomials over the rationals: normal forms, gcds, factoring; the largest part).
+//! 4. [`lower`]: scheduled straight-line programs with operation counts ([`ArmPrograms`]).
+//! 5. [`emit`]: Rust tokens (`quote!` only there), paths into the runtime `generated_kin`.
+//!
+//! [`compile`] runs stages 3 and 4 for one table and returns them as a [`Compiled`], whose
+//! [`Compiled::tokens`] runs stage 5; [`expand`] is the macro's whole job (parse, compile,
+//! emit). [`report`] only formats a [`Compiled`]'s analysis as text and data (`dhkin derive`).
+//! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run
+//! time.
+//!
+//! Feature `pretty`: `Compiled::source`, the emitted items as formatted Rust.
 
 pub mod derive;
 pub mod emit;
 pub mod lower;
 pub mod model;
 pub mod parse;
+mod pipeline;
 pub mod poly;
 pub mod report;
 pub mod sym;
 
-use proc_macro2::TokenStream;
-use quote::quote;
-
 pub use derive::{Derived, derive};
-pub use emit::ArmPrograms;
-pub use lower::{OpCounts, Program};
+pub use lower::{ArmCounts, ArmPrograms, OpCounts, Program};
 pub use model::DhTable;
-
-/// The macro's whole job: tokens of `arm!(...)` in, the arm's items (or `compile_error!`s) out.
-pub fn expand(input: TokenStream) -> TokenStream {
-    match parse::parse_macro_input(input) {
-        Ok(input) => {
-            let items = compile(&input.table);
-            // Make Cargo rebuild the invoking crate when the table file changes.
-            let track = input.file.map(|path| {
-                let path = path.to_string_lossy().into_owned();
-                quote! { const _: &str = ::core::include_str!(#path); }
-            });
-            quote! { #items #track }
-        }
-        Err(err) => err.to_compile_error(),
-    }
-}
-
-/// Derives, lowers and emits the items of one arm.
-pub fn compile(table: &DhTable) -> TokenStream {
-    let (_, analysis, programs) = derive_all(table);
-    emit::arm_items(table, &programs, analysis.as_ref())
-}
-
-/// The derivations of `table` and their lowered programs: what `compile` emits, for tools
-/// that report on it (the CLI's `derive` and `emit`). The singularity analysis is `None`
-/// when its exact arithmetic overflowed; `det(J J^T)` is then derived numerically.
-pub fn derive_all(table: &DhTable) -> (Derived, Option<derive::singular::Analysis>, ArmPrograms) {
-    let mut derived = derive(table);
-    let analysis = derive::singular::analyse(table).ok();
-    let predicates = derive::predicates::build(&mut derived, analysis.as_ref());
-    let programs = ArmPrograms::new(&derived, &predicates);
-    (derived, analysis, programs)
-}
+pub use pipeline::{Compiled, compile, expand};

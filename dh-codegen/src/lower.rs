@@ -4,7 +4,12 @@
 //! elimination: hash-consing made every repeated subexpression one node), or when it is a
 //! sine or cosine (emitted as one `sin_cos` pair per angle). Every other node is inlined into
 //! its single user, so the program reads like hand-written arithmetic.
+//!
+//! [`ArmPrograms::new`] lowers the four functions of one arm (`fk`, `jacobian`, `fk_jacobian`,
+//! `singularity`) from one derivation; [`lower`] schedules any set of outputs of a graph.
 
+use crate::derive::Derived;
+use crate::derive::predicates::Predicates;
 use crate::sym::{ExprId, Graph, Node};
 use std::collections::BTreeMap;
 
@@ -112,6 +117,62 @@ pub struct Program {
     pub outputs: Vec<Expr>,
     /// What it costs.
     pub counts: OpCounts,
+}
+
+/// The four programs of an arm.
+#[derive(Debug, Clone)]
+pub struct ArmPrograms {
+    /// `fk`: 12 outputs, the rotation row-major then the translation.
+    pub fk: Program,
+    /// `jacobian`: `6 * dof` outputs, row-major.
+    pub jacobian: Program,
+    /// `fk_jacobian`: the outputs of `fk` followed by those of `jacobian`, sharing work.
+    pub fk_jacobian: Program,
+    /// `singularity`: the factors, the minors of `J11`, `det(J22)` and `det(J J^T)`.
+    pub singularity: Program,
+    /// How many factors and minors `singularity` returns.
+    pub factor_count: usize,
+    /// How many minors of `J11` `singularity` returns.
+    pub minor_count: usize,
+}
+
+/// The operation counts of an arm's four programs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ArmCounts {
+    /// Of `fk`.
+    pub fk: OpCounts,
+    /// Of `jacobian`.
+    pub jacobian: OpCounts,
+    /// Of `fk_jacobian`.
+    pub fk_jacobian: OpCounts,
+    /// Of `singularity`.
+    pub singularity: OpCounts,
+}
+
+impl ArmPrograms {
+    /// Lowers the functions of `derived` and the `predicates` built in its graph.
+    pub fn new(derived: &Derived, predicates: &Predicates) -> ArmPrograms {
+        let (fk_out, jac_out) = (derived.fk_outputs(), derived.jacobian_outputs());
+        let both: Vec<_> = fk_out.iter().chain(&jac_out).copied().collect();
+        ArmPrograms {
+            fk: lower(&derived.graph, &fk_out),
+            jacobian: lower(&derived.graph, &jac_out),
+            fk_jacobian: lower(&derived.graph, &both),
+            singularity: lower(&derived.graph, &predicates.outputs()),
+            factor_count: predicates.factors.len(),
+            minor_count: predicates.minors.len(),
+        }
+    }
+
+    /// What each of the four programs costs.
+    pub fn counts(&self) -> ArmCounts {
+        ArmCounts {
+            fk: self.fk.counts,
+            jacobian: self.jacobian.counts,
+            fk_jacobian: self.fk_jacobian.counts,
+            singularity: self.singularity.counts,
+        }
+    }
 }
 
 /// Schedules the part of `g` that `outputs` need.

@@ -90,6 +90,16 @@ pub enum Convention {
     Modified,
 }
 
+impl Convention {
+    /// `"standard"` or `"modified"`, as the table writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Convention::Standard => "standard",
+            Convention::Modified => "modified",
+        }
+    }
+}
+
 /// Whether a joint turns or slides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum JointKind {

@@ -1,16 +1,16 @@
-//! The derivation as a report: what [`crate::derive_all`] found about a table's singularities,
+//! The derivation as a report: what [`crate::compile`] found about a table's singularities,
 //! in readable form ([`Report`]'s `Display`, used by `dhkin derive`) and as plain data (its
-//! fields, which a caller turns into JSON).
+//! fields, which a caller turns into JSON). Formatting only: everything reported, down to why
+//! a minor vanishes, is derived in [`crate::derive::singular`].
 //!
 //! Joints and columns are numbered from 1 here, as in the paper (the analysis counts from 0);
 //! frames keep their numbers (0 = base, `i` = after row `i`).
 
 use std::fmt;
 
-use crate::derive::singular::{Analysis, Factored, Wrist};
+use crate::derive::singular::{Analysis, Minor, Vanishing};
 use crate::lower::OpCounts;
-use crate::model::{Convention, DhTable};
-use crate::poly::{Poly, PolyResult, VarSet, determinant};
+use crate::pipeline::Compiled;
 
 /// The derivation of one table's singularity analysis.
 #[derive(Debug, Clone)]
@@ -113,117 +113,96 @@ pub struct ConditionEntry {
     pub class: &'static str,
 }
 
-/// Derives `table` (as the `arm!` macro does) and reports on its singularity analysis.
-pub fn derivation(table: &DhTable) -> Report {
-    let (_, analysis, programs) = crate::derive_all(table);
-    let convention = match table.convention {
-        Convention::Standard => "standard",
-        Convention::Modified => "modified",
-    };
-    let mut report = Report {
-        arm: table.name.clone(),
-        dof: table.dof(),
-        convention,
-        analysed: analysis.is_some(),
-        wrist: None,
-        factors: Vec::new(),
-        conditions: Vec::new(),
-        position_conditions: Vec::new(),
-        lengths: Vec::new(),
-        singularity_counts: programs.singularity.counts,
-    };
-    let Some(a) = analysis else {
-        return report;
-    };
-    report.lengths = a
-        .symbols
-        .constants
-        .iter()
-        .map(|&(v, x)| (a.vars().name(v).unwrap_or("?").to_owned(), x))
-        .collect();
-    let Some(w) = &a.wrist else {
-        return report;
-    };
-    report.factors = a
-        .factors
-        .iter()
-        .enumerate()
-        .map(|(i, f)| FactorEntry {
-            name: format!("F{}", i + 1),
-            text: f.text.clone(),
-            joints: f.joints.iter().map(|j| j + 1).collect(),
-            constant: f.is_constant(),
-            bound: f.bound,
-        })
-        .collect();
-    let minors: Vec<MinorEntry> = w
-        .minors
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let reason = m
-                .value
-                .constant
-                .is_zero()
-                .then(|| arm_minor_reason(&a, w, &m.columns));
-            minor_entry(&a, format!("M{}", i + 1), &m.columns, &m.value, reason)
-        })
-        .collect();
-    let n = table.dof();
-    let full_minors = w
-        .full_minors
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            let reason = m
-                .value
-                .constant
-                .is_zero()
-                .then(|| full_minor_reason(&minors, &m.columns, n));
-            minor_entry(&a, format!("W{}", i + 1), &m.columns, &m.value, reason)
-        })
-        .collect();
-    let mut conditions: Vec<ConditionEntry> = a
-        .conditions
-        .iter()
-        .map(|c| ConditionEntry {
-            factors: c.factors.clone(),
-            class: c.class.name(),
-        })
-        .collect();
-    let rank = |name: &str| match name {
-        "boundary" => 0,
-        "internal" => 1,
-        _ => 2,
-    };
-    conditions.sort_by_key(|c| rank(c.class));
-    report.conditions = conditions;
-    report.position_conditions = a.position_conditions.clone();
-    report.wrist = Some(WristReport {
-        centre_frame: w.centre_frame,
-        frame: w.frame,
-        arm_joints: n - 3,
-        minors,
-        det_j22: a.factored_text(&w.det_j22),
-        det_j22_factors: w.det_j22.factors.iter().map(|&(i, _)| i).collect(),
-        full_minors,
-    });
-    report
+impl Report {
+    /// The report on `compiled`'s singularity analysis.
+    pub fn new(compiled: &Compiled) -> Report {
+        let table = &compiled.table;
+        let mut report = Report {
+            arm: table.name.clone(),
+            dof: table.dof(),
+            convention: table.convention.name(),
+            analysed: compiled.analysis.is_some(),
+            wrist: None,
+            factors: Vec::new(),
+            conditions: Vec::new(),
+            position_conditions: Vec::new(),
+            lengths: Vec::new(),
+            singularity_counts: compiled.programs.singularity.counts,
+        };
+        let Some(a) = &compiled.analysis else {
+            return report;
+        };
+        report.lengths = a
+            .symbols
+            .constants
+            .iter()
+            .map(|&(v, x)| (a.vars().name(v).unwrap_or("?").to_owned(), x))
+            .collect();
+        let Some(w) = &a.wrist else {
+            return report;
+        };
+        report.factors = a
+            .factors
+            .iter()
+            .enumerate()
+            .map(|(i, f)| FactorEntry {
+                name: format!("F{}", i + 1),
+                text: f.text.clone(),
+                joints: f.joints.iter().map(|j| j + 1).collect(),
+                constant: f.is_constant(),
+                bound: f.bound,
+            })
+            .collect();
+        let minors: Vec<MinorEntry> = w
+            .minors
+            .iter()
+            .enumerate()
+            .map(|(i, m)| minor_entry(a, format!("M{}", i + 1), m))
+            .collect();
+        let full_minors = w
+            .full_minors
+            .iter()
+            .enumerate()
+            .map(|(i, m)| minor_entry(a, format!("W{}", i + 1), m))
+            .collect();
+        let mut conditions: Vec<ConditionEntry> = a
+            .conditions
+            .iter()
+            .map(|c| ConditionEntry {
+                factors: c.factors.clone(),
+                class: c.class.name(),
+            })
+            .collect();
+        let rank = |name: &str| match name {
+            "boundary" => 0,
+            "internal" => 1,
+            _ => 2,
+        };
+        conditions.sort_by_key(|c| rank(c.class));
+        report.conditions = conditions;
+        report.position_conditions = a.position_conditions.clone();
+        report.wrist = Some(WristReport {
+            centre_frame: w.centre_frame,
+            frame: w.frame,
+            arm_joints: report.dof - 3,
+            minors,
+            det_j22: a.factored_text(&w.det_j22),
+            det_j22_factors: w.det_j22.factors.iter().map(|&(i, _)| i).collect(),
+            full_minors,
+        });
+        report
+    }
 }
 
-fn minor_entry(
-    a: &Analysis,
-    name: String,
-    columns: &[usize],
-    value: &Factored,
-    identically_zero: Option<String>,
-) -> MinorEntry {
+fn minor_entry(a: &Analysis, name: String, minor: &Minor) -> MinorEntry {
     MinorEntry {
         name,
-        columns: columns.iter().map(|c| c + 1).collect(),
-        text: a.factored_text(value),
-        factors: value.factors.iter().map(|&(i, _)| i).collect(),
-        identically_zero,
+        columns: minor.columns.iter().map(|c| c + 1).collect(),
+        text: a.factored_text(&minor.value),
+        factors: minor.value.factors.iter().map(|&(i, _)| i).collect(),
+        identically_zero: minor
+            .vanishing
+            .map(|why| vanishing_text(why, &minor.columns)),
     }
 }
 
@@ -236,95 +215,27 @@ fn joint_list(columns: &[usize]) -> String {
     }
 }
 
-/// Why the minor of `J11` on `columns` vanishes identically. The axis of joint `j` is the
-/// line with direction `z_j` (`J21`'s column) and moment `m_j = z_j x (w - o_j)` about the
-/// wrist centre `w` (`J11`'s column): its Pluecker coordinates, so the geometry is decided on
-/// the exact polynomials.
-fn arm_minor_reason(a: &Analysis, w: &Wrist, columns: &[usize]) -> String {
+/// Why the minor on `columns` (0-based joints) vanishes, as a sentence.
+fn vanishing_text(why: Vanishing, columns: &[usize]) -> String {
     let axes = joint_list(columns);
-    let structural =
-        format!("the columns of joints {axes} are linearly dependent for every configuration");
-    match geometry(a.vars(), w, columns) {
-        Ok(Some(reason)) => reason,
-        Ok(None) | Err(_) => structural,
-    }
-}
-
-fn geometry(vars: &VarSet, w: &Wrist, columns: &[usize]) -> PolyResult<Option<String>> {
-    let axes = joint_list(columns);
-    for &c in columns {
-        if w.j11[c].iter().all(Poly::is_zero) {
-            return Ok(Some(format!(
-                "the wrist centre lies on the axis of joint {}, so its column is zero",
-                c + 1
-            )));
-        }
-    }
-    let pairs: Vec<(usize, usize)> = columns
-        .iter()
-        .enumerate()
-        .flat_map(|(i, &x)| columns[i + 1..].iter().map(move |&y| (x, y)))
-        .collect();
-    let mut parallel = true;
-    let mut meet = true;
-    for &(x, y) in &pairs {
-        parallel &= cross(&w.j21[x], &w.j21[y], vars)?.iter().all(Poly::is_zero);
-        // Reciprocal product z_x . m_y + z_y . m_x: zero iff the lines meet (or are parallel).
-        let r = dot(&w.j21[x], &w.j11[y])?.checked_add(&dot(&w.j21[y], &w.j11[x])?)?;
-        meet &= r.trig_reduce(vars)?.is_zero();
-    }
-    if parallel {
-        return Ok(Some(format!("the axes of joints {axes} are parallel")));
-    }
-    if meet {
-        let rows: Vec<Vec<Poly>> = (0..3)
-            .map(|r| columns.iter().map(|&c| w.j21[c][r].clone()).collect())
-            .collect();
-        let directions = determinant(&rows, vars)?;
-        // Pairwise-meeting lines with independent directions pass through one point.
-        return Ok(Some(if directions.is_zero() {
+    match why {
+        Vanishing::CentreOnAxis(joint) => format!(
+            "the wrist centre lies on the axis of joint {}, so its column is zero",
+            joint + 1
+        ),
+        Vanishing::ParallelAxes => format!("the axes of joints {axes} are parallel"),
+        Vanishing::AxesMeet => format!("the axes of joints {axes} meet in one point"),
+        Vanishing::AxesMeetCoplanar => {
             format!("the axes of joints {axes} meet pairwise and their directions are coplanar")
-        } else {
-            format!("the axes of joints {axes} meet in one point")
-        }));
-    }
-    Ok(None)
-}
-
-fn dot(a: &[Poly; 3], b: &[Poly; 3]) -> PolyResult<Poly> {
-    let mut acc = Poly::zero();
-    for (x, y) in a.iter().zip(b) {
-        acc = acc.checked_add(&x.checked_mul(y)?)?;
-    }
-    Ok(acc)
-}
-
-fn cross(a: &[Poly; 3], b: &[Poly; 3], vars: &VarSet) -> PolyResult<[Poly; 3]> {
-    let c = |i: usize, j: usize| -> PolyResult<Poly> {
-        a[i].checked_mul(&b[j])?
-            .checked_sub(&a[j].checked_mul(&b[i])?)?
-            .trig_reduce(vars)
-    };
-    Ok([c(1, 2)?, c(2, 0)?, c(0, 1)?])
-}
-
-/// Why a maximal minor of `Jw` vanishes identically: with all three wrist columns it is
-/// `det(J11 of the other columns) * det(J22)` (the block `J12` is zero).
-fn full_minor_reason(minors: &[MinorEntry], columns: &[usize], n: usize) -> String {
-    let arm: Vec<usize> = columns.iter().copied().filter(|&c| c < n - 3).collect();
-    if arm.len() == 3 {
-        let one_based: Vec<usize> = arm.iter().map(|c| c + 1).collect();
-        if let Some(m) = minors.iter().find(|m| m.columns == one_based) {
-            return format!(
-                "it is {}*det(J22), and {} is identically zero",
-                m.name, m.name
-            );
+        }
+        Vanishing::ArmMinorTimesWrist(i) => {
+            let m = format!("M{}", i + 1);
+            format!("it is {m}*det(J22), and {m} is identically zero")
+        }
+        Vanishing::DependentColumns => {
+            format!("the columns of joints {axes} are linearly dependent for every configuration")
         }
     }
-    format!(
-        "the columns of joints {} are linearly dependent for every configuration",
-        joint_list(columns)
-    )
 }
 
 impl Report {
@@ -662,7 +573,9 @@ mod tests {
     fn report(name: &str) -> Report {
         let path = format!("{}/../arms/{name}.dh", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(path).expect("bundled table");
-        derivation(&parse_text(&text).expect("bundled table parses"))
+        Report::new(&crate::compile(
+            &parse_text(&text).expect("bundled table parses"),
+        ))
     }
 
     #[test]

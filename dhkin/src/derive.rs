@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use dh_codegen::OpCounts;
-use dh_codegen::report::{self, MinorEntry, Report};
+use dh_codegen::report::{MinorEntry, Report};
 use serde_json::{Map, Value, json};
 
 use crate::cli::DeriveArgs;
@@ -14,7 +14,7 @@ use crate::table;
 /// Runs `derive` with `args`, writing to `out`.
 pub fn run(args: &DeriveArgs, out: &mut impl Write) -> Result<(), Error> {
     let (_, table) = table::load_source(&args.arm)?;
-    let report = report::derivation(&table);
+    let report = Report::new(&dh_codegen::compile(&table));
     if args.json {
         serde_json::to_writer(&mut *out, &to_json(&report)).map_err(|e| Error::stdout(e.into()))?;
         out.write_all(b"\n").map_err(Error::stdout)

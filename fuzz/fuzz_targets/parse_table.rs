@@ -9,7 +9,7 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(table) = dh_codegen::parse::parse_text(text) {
         // Bound the work: the fuzzer finds long chains quickly, and each joint costs time.
         if table.dof() <= 8 {
-            let tokens = dh_codegen::compile(&table);
+            let tokens = dh_codegen::compile(&table).tokens();
             assert!(!tokens.is_empty());
         }
     }

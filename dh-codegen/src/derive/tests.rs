@@ -321,7 +321,7 @@ fn operation_counts() {
 
 #[test]
 fn emitted_tokens_parse_as_rust() {
-    let tokens = crate::compile(&jaco2());
+    let tokens = crate::compile(&jaco2()).tokens();
     let file: syn::File = syn::parse2(tokens).expect("emitted code parses");
     assert!(!file.items.is_empty());
     if std::env::var_os("DHKIN_PRINT_EMIT").is_some() {

@@ -3,46 +3,11 @@
 
 mod expr;
 
-use crate::derive::Derived;
-use crate::derive::predicates::Predicates;
 use crate::derive::singular::Analysis;
-use crate::lower::{OpCounts, Program, lower};
+use crate::lower::{ArmPrograms, OpCounts};
 use crate::model::{Convention, DhTable, JointKind, Transform};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-
-/// The three programs emitted for an arm.
-#[derive(Debug, Clone)]
-pub struct ArmPrograms {
-    /// `fk`: 12 outputs, the rotation row-major then the translation.
-    pub fk: Program,
-    /// `jacobian`: `6 * dof` outputs, row-major.
-    pub jacobian: Program,
-    /// `fk_jacobian`: the outputs of `fk` followed by those of `jacobian`, sharing work.
-    pub fk_jacobian: Program,
-    /// `singularity`: the factors, the minors of `J11`, `det(J22)` and `det(J J^T)`.
-    pub singularity: Program,
-    /// How many factors and minors `singularity` returns.
-    pub factor_count: usize,
-    /// How many minors of `J11` `singularity` returns.
-    pub minor_count: usize,
-}
-
-impl ArmPrograms {
-    /// Lowers the functions of `derived` and the `predicates` built in its graph.
-    pub fn new(derived: &Derived, predicates: &Predicates) -> ArmPrograms {
-        let (fk_out, jac_out) = (derived.fk_outputs(), derived.jacobian_outputs());
-        let both: Vec<_> = fk_out.iter().chain(&jac_out).copied().collect();
-        ArmPrograms {
-            fk: lower(&derived.graph, &fk_out),
-            jacobian: lower(&derived.graph, &jac_out),
-            fk_jacobian: lower(&derived.graph, &both),
-            singularity: lower(&derived.graph, &predicates.outputs()),
-            factor_count: predicates.factors.len(),
-            minor_count: predicates.minors.len(),
-        }
-    }
-}
 
 /// The items `arm!` generates for `table`: the arm type, its inherent functions and
 /// constants, and its `Kinematics` implementation.

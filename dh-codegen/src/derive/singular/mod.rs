@@ -8,6 +8,8 @@
 
 mod chain;
 mod conditions;
+mod vanishing;
+mod vector;
 mod wrist;
 
 pub(crate) use wrist::subsets;
@@ -56,6 +58,27 @@ pub struct Minor {
     pub columns: Vec<usize>,
     /// Its value.
     pub value: Factored,
+    /// Why it vanishes for every configuration: `Some` exactly when it is identically zero.
+    pub vanishing: Option<Vanishing>,
+}
+
+/// Why a minor is identically zero, as far as the geometry of its axes tells.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Vanishing {
+    /// The wrist centre lies on the axis of this joint (0-based), so its column of `J11` is
+    /// zero.
+    CentreOnAxis(usize),
+    /// The axes of the minor's joints are parallel.
+    ParallelAxes,
+    /// The axes of the minor's joints meet in one point.
+    AxesMeet,
+    /// The axes of the minor's joints meet pairwise and their directions are coplanar.
+    AxesMeetCoplanar,
+    /// A maximal minor of `Jw` holding all three wrist columns: it is this minor of `J11`
+    /// (an index into [`Wrist::minors`]) times `det(J22)`, and that minor is identically zero.
+    ArmMinorTimesWrist(usize),
+    /// The columns are linearly dependent; no simpler cause was found.
+    DependentColumns,
 }
 
 /// The wrist-centre analysis of an arm whose last three axes meet in one point.

@@ -1,7 +1,8 @@
 //! Spherical-wrist detection and the blocks of the wrist-centre Jacobian.
 
 use super::chain::{PFrame, Symbols, frames_in};
-use super::{Factor, Minor, Wrist, file_factors};
+use super::vector::{cross, sub};
+use super::{Factor, Minor, Wrist, file_factors, vanishing};
 use crate::model::{Convention, DhTable, JointKind};
 use crate::poly::{Poly, PolyResult, VarSet, determinant};
 
@@ -15,27 +16,10 @@ fn axis(frames: &[PFrame], convention: Convention, j: usize) -> ([Poly; 3], [Pol
     (f.axis(2), f.p.clone())
 }
 
-fn sub3(a: &[Poly; 3], b: &[Poly; 3]) -> PolyResult<[Poly; 3]> {
-    Ok([
-        a[0].checked_sub(&b[0])?,
-        a[1].checked_sub(&b[1])?,
-        a[2].checked_sub(&b[2])?,
-    ])
-}
-
-fn cross(a: &[Poly; 3], b: &[Poly; 3], vars: &VarSet) -> PolyResult<[Poly; 3]> {
-    let c = |i: usize, j: usize| -> PolyResult<Poly> {
-        a[i].checked_mul(&b[j])?
-            .checked_sub(&a[j].checked_mul(&b[i])?)?
-            .trig_reduce(vars)
-    };
-    Ok([c(1, 2)?, c(2, 0)?, c(0, 1)?])
-}
-
 /// Whether `w` lies on the axis `(z, o)` for every configuration: `(w - o) x z == 0`
 /// identically, decided on the exact normal forms.
 fn on_axis(w: &[Poly; 3], z: &[Poly; 3], o: &[Poly; 3], vars: &VarSet) -> PolyResult<bool> {
-    Ok(cross(&sub3(w, o)?, z, vars)?.iter().all(Poly::is_zero))
+    Ok(cross(&sub(w, o)?, z, vars)?.iter().all(Poly::is_zero))
 }
 
 /// The spherical wrist of `table`, if its last three axes meet in one point for every `q`
@@ -87,7 +71,7 @@ pub(super) fn analyse(
         let mut size = 0;
         for j in 0..n - 3 {
             let (z, o) = axis(&frames, table.convention, j);
-            size += cross(&z, &sub3(&w, &o)?, vars)?
+            size += cross(&z, &sub(&w, &o)?, vars)?
                 .iter()
                 .map(Poly::len)
                 .sum::<usize>();
@@ -106,7 +90,7 @@ pub(super) fn analyse(
         let (z, o) = axis(&frames, table.convention, j);
         match table.joints[j].kind {
             JointKind::Revolute => {
-                j11.push(cross(&z, &sub3(&w, &o)?, vars)?);
+                j11.push(cross(&z, &sub(&w, &o)?, vars)?);
                 j21.push(z);
             }
             // A sliding joint moves the wrist centre along its axis and turns nothing.
@@ -129,9 +113,15 @@ pub(super) fn analyse(
     for cols in subsets(n - 3, 3) {
         let m: Vec<[Poly; 3]> = cols.iter().map(|&c| j11[c].clone()).collect();
         let d = determinant(&columns_to_rows(&m), vars)?;
+        let value = file_factors(&d, symbols, factors)?;
+        let why_zero = value
+            .constant
+            .is_zero()
+            .then(|| vanishing::arm_minor(&j11, &j21, &cols, vars));
         minors.push(Minor {
             columns: cols,
-            value: file_factors(&d, symbols, factors)?,
+            value,
+            vanishing: why_zero,
         });
     }
 
@@ -154,9 +144,15 @@ pub(super) fn analyse(
             .map(|r| cols.iter().map(|&c| column(c)[r].clone()).collect())
             .collect();
         let d = determinant(&rows, vars)?;
+        let value = file_factors(&d, symbols, factors)?;
+        let why_zero = value
+            .constant
+            .is_zero()
+            .then(|| vanishing::full_minor(&minors, &cols, n));
         full_minors.push(Minor {
             columns: cols,
-            value: file_factors(&d, symbols, factors)?,
+            value,
+            vanishing: why_zero,
         });
     }
     Ok(Some(Wrist {
