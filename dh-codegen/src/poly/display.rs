@@ -7,18 +7,6 @@
 use super::{Factorization, Monomial, Poly, Rational, VarId, VarSet};
 use core::fmt;
 
-/// Sort key of a variable's name: letters, then the trailing number numerically, then the id
-/// (for names from another set).
-pub(crate) fn name_key(vars: &VarSet, v: VarId) -> (String, u64, String, VarId) {
-    let name = vars
-        .name(v)
-        .map_or_else(|| format!("x{}", v.index()), str::to_string);
-    let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
-    let (stem, num) = name.split_at(name.len() - digits);
-    let n = num.parse::<u64>().unwrap_or(0);
-    (stem.to_string(), n, name.clone(), v)
-}
-
 /// A [`Monomial`] with variable names from a [`VarSet`].
 #[derive(Debug, Clone, Copy)]
 pub struct MonomialDisplay<'a> {
@@ -73,7 +61,7 @@ impl fmt::Display for MonomialDisplay<'_> {
             return f.write_str("1");
         }
         let mut vs: Vec<(VarId, u32)> = self.monomial.exponents().collect();
-        vs.sort_by_cached_key(|&(v, _)| name_key(self.vars, v));
+        vs.sort_by_cached_key(|&(v, _)| self.vars.name_key(v));
         for (i, (v, e)) in vs.into_iter().enumerate() {
             if i > 0 {
                 f.write_str("*")?;

@@ -13,7 +13,7 @@
 //! joints are substituted at once (one `t_j` each), because factors mixing two joints are
 //! hidden through both.
 
-use super::factor::{Search, factor_core, soft};
+use super::plain::{Search, factor_core, soft};
 use super::{Poly, PolyError, PolyResult, Rational, VarId, VarSet};
 use std::collections::BTreeMap;
 

@@ -28,6 +28,7 @@ mod halfangle;
 mod matrix;
 mod modp;
 mod monomial;
+mod plain;
 #[allow(clippy::module_inception)]
 mod poly;
 mod rational;
@@ -36,10 +37,11 @@ mod testutil;
 mod var;
 
 pub use display::{FactorizationDisplay, MonomialDisplay, PolyDisplay};
-pub use factor::{Factorization, factor, factor_plain};
+pub use factor::factor;
 pub use gcd::{content_in, gcd};
 pub use matrix::{MAX_DET_SIZE, determinant, mat_mul};
 pub use monomial::Monomial;
+pub use plain::{Factorization, factor_plain};
 pub use poly::Poly;
 pub use rational::Rational;
 pub use var::{VarId, VarKind, VarSet};

@@ -114,6 +114,18 @@ impl VarSet {
         self.vars.get(v.index()).map(|i| i.name.as_str())
     }
 
+    /// Sort key of a variable's name: letters, then the trailing number numerically, then the
+    /// id (for names from another set), so `c3 < d5 < s4` and `s2 < s10`.
+    pub(crate) fn name_key(&self, v: VarId) -> (String, u64, String, VarId) {
+        let name = self
+            .name(v)
+            .map_or_else(|| format!("x{}", v.index()), str::to_string);
+        let digits = name.len() - name.trim_end_matches(|c: char| c.is_ascii_digit()).len();
+        let (stem, num) = name.split_at(name.len() - digits);
+        let n = num.parse::<u64>().unwrap_or(0);
+        (stem.to_string(), n, name.clone(), v)
+    }
+
     /// The kind of a variable.
     pub fn kind(&self, v: VarId) -> Option<&VarKind> {
         self.vars.get(v.index()).map(|i| &i.kind)
