@@ -1,6 +1,7 @@
 //! The validated D-H table: owned values in metres and radians, each item with the span of the
 //! tokens it came from so later stages can still point at the user's text.
 
+use crate::poly::gcd_u128;
 use proc_macro2::Span;
 
 /// A number from the table. Angles that are rational multiples of pi keep that form exactly,
@@ -34,7 +35,7 @@ impl Value {
 
     /// Exactly `p/q * pi`.
     pub fn pi_fraction(p: i64, q: i64) -> Value {
-        let g = gcd(p.unsigned_abs(), q.unsigned_abs()).max(1) as i64;
+        let g = gcd_u128(p.unsigned_abs().into(), q.unsigned_abs().into()).max(1) as i64;
         let (mut p, mut q) = (p / g, q / g);
         if q < 0 {
             p = -p;
@@ -72,13 +73,6 @@ impl Value {
             _ => None,
         }
     }
-}
-
-fn gcd(mut a: u64, mut b: u64) -> u64 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
 }
 
 /// Which D-H convention the table is written in.

@@ -4,92 +4,17 @@
 
 use super::cursor::{Cursor, Errors, describe, error_range};
 use crate::model::Value;
+use crate::poly::Rational;
 use core::f64::consts::PI;
 use proc_macro2::{Delimiter, Span, TokenTree};
 
-/// An exact rational `n/d`, `d > 0`, reduced.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Ratio {
-    n: i128,
-    d: i128,
-}
-
-fn gcd(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
-}
-
-impl Ratio {
-    pub(crate) const ZERO: Ratio = Ratio { n: 0, d: 1 };
-    pub(crate) const ONE: Ratio = Ratio { n: 1, d: 1 };
-
-    /// `n/d` reduced, `None` if `d == 0` or on overflow.
-    pub(crate) fn new(n: i128, d: i128) -> Option<Ratio> {
-        if d == 0 {
-            return None;
-        }
-        let g = gcd(n.unsigned_abs(), d.unsigned_abs()).max(1);
-        let g = i128::try_from(g).ok()?;
-        let (mut n, mut d) = (n / g, d / g);
-        if d < 0 {
-            n = n.checked_neg()?;
-            d = d.checked_neg()?;
-        }
-        Some(Ratio { n, d })
-    }
-
-    pub(crate) fn is_zero(self) -> bool {
-        self.n == 0
-    }
-
-    pub(crate) fn numer(self) -> i128 {
-        self.n
-    }
-
-    pub(crate) fn denom(self) -> i128 {
-        self.d
-    }
-
-    fn add(self, o: Ratio) -> Option<Ratio> {
-        let g = i128::try_from(gcd(self.d.unsigned_abs(), o.d.unsigned_abs()).max(1)).ok()?;
-        let d = (self.d / g).checked_mul(o.d)?;
-        let n = self
-            .n
-            .checked_mul(o.d / g)?
-            .checked_add(o.n.checked_mul(self.d / g)?)?;
-        Ratio::new(n, d)
-    }
-
-    fn neg(self) -> Option<Ratio> {
-        Some(Ratio {
-            n: self.n.checked_neg()?,
-            d: self.d,
-        })
-    }
-
-    fn mul(self, o: Ratio) -> Option<Ratio> {
-        // Cross-reduce first to keep the products small.
-        let g1 = i128::try_from(gcd(self.n.unsigned_abs(), o.d.unsigned_abs()).max(1)).ok()?;
-        let g2 = i128::try_from(gcd(o.n.unsigned_abs(), self.d.unsigned_abs()).max(1)).ok()?;
-        let n = (self.n / g1).checked_mul(o.n / g2)?;
-        let d = (self.d / g2).checked_mul(o.d / g1)?;
-        Ratio::new(n, d)
-    }
-
-    fn recip(self) -> Option<Ratio> {
-        Ratio::new(self.d, self.n)
-    }
-
-    /// The nearest f64 when numerator and denominator are exact in f64, else `None`.
-    fn to_f64(self) -> Option<f64> {
-        const EXACT: u128 = 1 << 53;
-        if self.n.unsigned_abs() <= EXACT && self.d.unsigned_abs() <= EXACT {
-            Some(self.n as f64 / self.d as f64)
-        } else {
-            None
-        }
+/// The nearest f64 of `r` when numerator and denominator are exact in f64, else `None`.
+fn exact_f64(r: Rational) -> Option<f64> {
+    const EXACT: u128 = 1 << 53;
+    if r.numer().unsigned_abs() <= EXACT && r.denom().unsigned_abs() <= EXACT {
+        Some(r.numer() as f64 / r.denom() as f64)
+    } else {
+        None
     }
 }
 
@@ -97,29 +22,31 @@ impl Ratio {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Num {
     pub(crate) f: f64,
-    pub(crate) exact: Option<(Ratio, Ratio)>,
+    pub(crate) exact: Option<(Rational, Rational)>,
 }
 
 impl Num {
     pub(crate) const ZERO: Num = Num {
         f: 0.0,
-        exact: Some((Ratio::ZERO, Ratio::ZERO)),
+        exact: Some((Rational::ZERO, Rational::ZERO)),
     };
     const PI: Num = Num {
         f: PI,
-        exact: Some((Ratio::ZERO, Ratio::ONE)),
+        exact: Some((Rational::ZERO, Rational::ONE)),
     };
 
-    fn rational(r: Ratio, f: f64) -> Num {
+    fn rational(r: Rational, f: f64) -> Num {
         Num {
             f,
-            exact: Some((r, Ratio::ZERO)),
+            exact: Some((r, Rational::ZERO)),
         }
     }
 
     fn add(self, o: Num) -> Num {
         let exact = match (self.exact, o.exact) {
-            (Some((a0, a1)), Some((b0, b1))) => a0.add(b0).zip(a1.add(b1)),
+            (Some((a0, a1)), Some((b0, b1))) => {
+                a0.checked_add(b0).ok().zip(a1.checked_add(b1).ok())
+            }
             _ => None,
         };
         Num {
@@ -129,14 +56,19 @@ impl Num {
     }
 
     fn neg(self) -> Num {
-        let exact = self.exact.and_then(|(a0, a1)| a0.neg().zip(a1.neg()));
+        // Cannot overflow: a `Rational` is never `i128::MIN` over anything.
+        let exact = self.exact.map(|(a0, a1)| (-a0, -a1));
         Num { f: -self.f, exact }
     }
 
     fn mul(self, o: Num) -> Num {
         let exact = match (self.exact, o.exact) {
-            (Some((a0, a1)), Some((b0, b1))) if a1.is_zero() => a0.mul(b0).zip(a0.mul(b1)),
-            (Some((a0, a1)), Some((b0, b1))) if b1.is_zero() => a0.mul(b0).zip(a1.mul(b0)),
+            (Some((a0, a1)), Some((b0, b1))) if a1.is_zero() => {
+                a0.checked_mul(b0).ok().zip(a0.checked_mul(b1).ok())
+            }
+            (Some((a0, a1)), Some((b0, b1))) if b1.is_zero() => {
+                a0.checked_mul(b0).ok().zip(a1.checked_mul(b0).ok())
+            }
             _ => None, // pi * pi, or inexact
         };
         Num {
@@ -147,9 +79,10 @@ impl Num {
 
     fn div(self, o: Num) -> Num {
         let exact = match (self.exact, o.exact) {
-            (Some((a0, a1)), Some((b0, b1))) if b1.is_zero() => {
-                b0.recip().and_then(|r| a0.mul(r).zip(a1.mul(r)))
-            }
+            (Some((a0, a1)), Some((b0, b1))) if b1.is_zero() => b0
+                .checked_recip()
+                .ok()
+                .and_then(|r| a0.checked_mul(r).ok().zip(a1.checked_mul(r).ok())),
             _ => None, // division by an expression with pi, or inexact
         };
         Num {
@@ -170,7 +103,7 @@ impl Num {
     pub(crate) fn deg_to_rad(self) -> Num {
         let k = Num {
             f: PI / 180.0,
-            exact: Ratio::new(1, 180).map(|r| (Ratio::ZERO, r)),
+            exact: Rational::new(1, 180).ok().map(|r| (Rational::ZERO, r)),
         };
         let mut out = self.mul(k);
         out.f = self.f * PI / 180.0;
@@ -182,14 +115,7 @@ impl Num {
 
     /// `self / 1000` (millimetres to metres), exact where possible.
     pub(crate) fn mm_to_m(self) -> Num {
-        let k = Ratio::new(1000, 1).map_or(
-            Num {
-                f: 1000.0,
-                exact: None,
-            },
-            |r| Num::rational(r, 1000.0),
-        );
-        let mut out = self.div(k);
+        let mut out = self.div(Num::rational(Rational::int(1000), 1000.0));
         if let Some(v) = out.exact_value() {
             out.f = v;
         }
@@ -200,7 +126,7 @@ impl Num {
     fn exact_value(self) -> Option<f64> {
         let (r0, r1) = self.exact?;
         if r1.is_zero() {
-            r0.to_f64()
+            exact_f64(r0)
         } else if r0.is_zero() {
             let (p, q) = (
                 i64::try_from(r1.numer()).ok()?,
@@ -208,7 +134,7 @@ impl Num {
             );
             Some(Value::pi_fraction(p, q).value)
         } else {
-            Some(r0.to_f64()? + r1.to_f64()? * PI)
+            Some(exact_f64(r0)? + exact_f64(r1)? * PI)
         }
     }
 
@@ -225,7 +151,7 @@ impl Num {
 }
 
 /// Parses a decimal literal's digits (`49`, `-0.2755`, `1e-3`, `2.5E+2`) exactly.
-fn parse_decimal(digits: &str) -> Option<Ratio> {
+fn parse_decimal(digits: &str) -> Option<Rational> {
     let (neg, s) = match digits.strip_prefix('-') {
         Some(rest) => (true, rest),
         None => (false, digits),
@@ -249,9 +175,9 @@ fn parse_decimal(digits: &str) -> Option<Ratio> {
     let pow = 10i128.checked_pow(exp.unsigned_abs())?;
     let n = if neg { n.checked_neg()? } else { n };
     if exp >= 0 {
-        Ratio::new(n.checked_mul(pow)?, 1)
+        Rational::new(n.checked_mul(pow)?, 1).ok()
     } else {
-        Ratio::new(n, pow)
+        Rational::new(n, pow).ok()
     }
 }
 
@@ -470,7 +396,7 @@ fn number(lit: &proc_macro2::Literal, errors: &mut Errors) -> Option<Num> {
     };
     let exact = parse_decimal(&digits);
     Some(match exact {
-        Some(r) => Num::rational(r, r.to_f64().unwrap_or(f)),
+        Some(r) => Num::rational(r, exact_f64(r).unwrap_or(f)),
         None => Num { f, exact: None },
     })
 }
@@ -490,23 +416,22 @@ mod tests {
 
     #[test]
     fn decimals_are_exact() {
-        assert_eq!(parse_decimal("0.2755"), Ratio::new(2755, 10000));
-        assert_eq!(parse_decimal("-1e-3"), Ratio::new(-1, 1000));
-        assert_eq!(parse_decimal("2.5E+2"), Ratio::new(250, 1));
+        assert_eq!(parse_decimal("0.2755"), Rational::new(2755, 10000).ok());
+        assert_eq!(parse_decimal("-1e-3"), Rational::new(-1, 1000).ok());
+        assert_eq!(parse_decimal("2.5E+2"), Some(Rational::int(250)));
         assert_eq!(parse_decimal("1e999"), None);
         assert_eq!(parse_decimal(""), None);
     }
 
     #[test]
     fn pi_arithmetic() {
-        let ninety = Num::rational(Ratio::ONE, 1.0).mul(Num {
+        let ninety = Num::rational(Rational::ONE, 1.0).mul(Num {
             f: 90.0,
-            exact: Ratio::new(90, 1).map(|r| (r, Ratio::ZERO)),
+            exact: Some((Rational::int(90), Rational::ZERO)),
         });
-        let v = ninety.mul(Num::PI).div(Num::rational(
-            Ratio::new(180, 1).unwrap_or(Ratio::ONE),
-            180.0,
-        ));
+        let v = ninety
+            .mul(Num::PI)
+            .div(Num::rational(Rational::int(180), 180.0));
         assert_eq!(v.to_value().pi_multiple, Some((1, 2)));
         assert_eq!(Num::PI.mul(Num::PI).to_value().pi_multiple, None);
         assert_eq!(Num::ZERO.to_value().pi_multiple, Some((0, 1)));

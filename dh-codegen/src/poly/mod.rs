@@ -44,6 +44,7 @@ pub use monomial::Monomial;
 pub use plain::{Factorization, factor_plain};
 pub use poly::Poly;
 pub use rational::Rational;
+pub(crate) use rational::gcd_u128;
 pub use var::{VarId, VarKind, VarSet};
 
 use core::fmt;

@@ -366,7 +366,7 @@ fn linear_search(q: &Poly, x: VarId, s: &mut Search) -> PolyResult<Option<Poly>>
                     continue;
                 }
                 for &beta in &ib {
-                    if crate::poly::rational::gcd_u128(alpha as u128, beta as u128) != 1 {
+                    if super::gcd_u128(alpha as u128, beta as u128) != 1 {
                         continue;
                     }
                     for sign in [1i128, -1] {

@@ -13,6 +13,7 @@ pub struct Rational {
     den: i128,
 }
 
+/// The greatest common divisor of two integers (the crate's one integer gcd; `gcd(0, 0) = 0`).
 pub(crate) fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
     while b != 0 {
         (a, b) = (b, a % b);
