@@ -13,36 +13,9 @@ use crate::derive::predicates::Predicates;
 use crate::sym::{ExprId, Graph, Node};
 use std::collections::BTreeMap;
 
-/// Operation counts of a straight-line program. Each distinct operation is counted once.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct OpCounts {
-    /// Additions and subtractions.
-    pub add: u32,
-    /// Multiplications.
-    pub mul: u32,
-    /// Divisions.
-    pub div: u32,
-    /// Negations.
-    pub neg: u32,
-    /// `sin_cos` pairs (one per angle, however many of sine and cosine are used).
-    pub sin_cos: u32,
-    /// Square roots.
-    pub sqrt: u32,
-    /// Multiply-adds emitted as one `mul_add` (each is also counted in `add` and `mul`).
-    pub fma: u32,
-}
-
-impl OpCounts {
-    /// Arithmetic operations: additions, multiplications, divisions and negations.
-    pub fn arithmetic(&self) -> u32 {
-        self.add + self.mul + self.div + self.neg
-    }
-
-    /// Arithmetic instructions on a target with fused multiply-add: each `mul_add` is one.
-    pub fn fused(&self) -> u32 {
-        self.arithmetic() - self.fma
-    }
-}
+// The runtime's own type (`dh-core`), emitted as each arm's `*_OPS`.
+#[doc(inline)]
+pub use dh_core::OpCounts;
 
 /// A value an expression reads.
 #[derive(Debug, Clone, Copy, PartialEq)]

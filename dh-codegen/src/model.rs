@@ -4,6 +4,10 @@
 use crate::poly::gcd_u128;
 use proc_macro2::Span;
 
+// The runtime's own types (`dh-core`): the model and the emitted `ArmTable` share them.
+#[doc(inline)]
+pub use dh_core::{Convention, JointKind};
+
 /// A number from the table. Angles that are rational multiples of pi keep that form exactly,
 /// so `cos(pi/2)` folds to an exact 0 instead of `6.1e-17`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,34 +77,6 @@ impl Value {
             _ => None,
         }
     }
-}
-
-/// Which D-H convention the table is written in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Convention {
-    /// Standard (distal): `T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`.
-    Standard,
-    /// Modified (proximal, Craig): `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`.
-    Modified,
-}
-
-impl Convention {
-    /// `"standard"` or `"modified"`, as the table writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Convention::Standard => "standard",
-            Convention::Modified => "modified",
-        }
-    }
-}
-
-/// Whether a joint turns or slides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum JointKind {
-    /// `theta = q + offset`.
-    Revolute,
-    /// `d = q + offset`.
-    Prismatic,
 }
 
 /// Position limits of a joint, converted to radians (revolute) or metres (prismatic).

@@ -6,9 +6,7 @@ use std::path::Path;
 
 use dh_codegen::DhTable;
 use dh_codegen::model::{self, Transform};
-use generated_kin::{
-    ArmTable, ChainError, Convention, DynChain, JointKind, JointLimits, Link, Pose,
-};
+use generated_kin::{ArmTable, ChainError, DynChain, JointLimits, Link, Pose};
 
 use crate::cli::ArmSource;
 use crate::error::Error;
@@ -57,7 +55,7 @@ pub fn load_chain(path: &Path) -> Result<DynChain, Error> {
 pub fn to_chain(table: &DhTable) -> Result<DynChain, ChainError> {
     DynChain::new(
         table.name.clone(),
-        convention(table.convention),
+        table.convention,
         table.joints.iter().map(link).collect(),
         table.joints.iter().map(limits).collect(),
         pose(&table.base),
@@ -81,20 +79,13 @@ pub fn to_arm_table<const N: usize>(table: &DhTable, origin: &str) -> Result<Arm
     let leak = |s: &str| -> &'static str { Box::leak(s.to_owned().into_boxed_str()) };
     Ok(ArmTable {
         name: leak(&table.name),
-        convention: convention(table.convention),
+        convention: table.convention,
         joint_names: joints.each_ref().map(|j| leak(&j.name)),
         links: joints.each_ref().map(link),
         limits: joints.each_ref().map(limits),
         base: pose(&table.base),
         tool: pose(&table.tool),
     })
-}
-
-fn convention(c: model::Convention) -> Convention {
-    match c {
-        model::Convention::Standard => Convention::Standard,
-        model::Convention::Modified => Convention::Modified,
-    }
 }
 
 fn limits(joint: &model::Joint) -> Option<JointLimits> {
@@ -107,10 +98,7 @@ fn limits(joint: &model::Joint) -> Option<JointLimits> {
 /// One D-H row; the column of the joint variable holds its offset.
 fn link(joint: &model::Joint) -> Link {
     Link {
-        kind: match joint.kind {
-            model::JointKind::Revolute => JointKind::Revolute,
-            model::JointKind::Prismatic => JointKind::Prismatic,
-        },
+        kind: joint.kind,
         alpha: joint.alpha.value,
         a: joint.a.value,
         d: joint.d.value,

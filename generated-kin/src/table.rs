@@ -3,25 +3,9 @@
 
 use crate::pose::Pose;
 
-/// Which D-H convention a table is written in. A table always says; nothing is guessed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Convention {
-    /// Standard (distal) D-H: `T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`; joint `i` turns
-    /// about `z_{i-1}`.
-    Standard,
-    /// Modified (proximal, Craig) D-H: `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`;
-    /// joint `i` turns about `z_i`. Row `i` of the table holds `alpha_{i-1}` and `a_{i-1}`.
-    Modified,
-}
-
-/// Whether a joint turns (`theta = q + offset`) or slides (`d = q + offset`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum JointKind {
-    /// `theta_i = q_i + theta` (radians).
-    Revolute,
-    /// `d_i = q_i + d` (metres).
-    Prismatic,
-}
+// Defined in `dh-core`, shared with the compiler that emits them.
+#[doc(inline)]
+pub use dh_core::{Convention, JointKind};
 
 /// One row of a D-H table. The column that holds the joint variable holds its offset.
 #[derive(Debug, Clone, Copy, PartialEq)]
