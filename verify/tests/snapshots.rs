@@ -1,0 +1,142 @@
+//! Snapshots of the emitted code: for every bundled arm, the formatted Rust that `arm!` expands
+//! to (what `dhkin emit --arm NAME` prints below its count header) is committed in
+//! `tests/snapshots/<stem>.rs`, so a change to the emitter shows in review as a diff of the
+//! generated code. A deliberate change updates them in the same commit:
+//!
+//!     UPDATE_SNAPSHOTS=1 cargo test -p verify --test snapshots
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+/// The folder of the bundled arms' tables, relative to the workspace root.
+const BUNDLED_ARMS: &str = "arms";
+
+const UPDATE: &str = "UPDATE_SNAPSHOTS=1 cargo test -p verify --test snapshots";
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn snapshot_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
+}
+
+/// The `.rs` or `.dh` files of `dir`, by stem, sorted.
+fn stems(dir: &Path, extension: &str) -> Vec<String> {
+    let entries =
+        fs::read_dir(dir).unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()));
+    let mut stems: Vec<String> = entries
+        .filter_map(|entry| {
+            let path = entry.ok()?.path();
+            (path.extension()? == extension)
+                .then(|| path.file_stem()?.to_str().map(String::from))?
+        })
+        .collect();
+    stems.sort();
+    stems
+}
+
+/// The snapshot of the table file `table`: a header, then the formatted emitted items.
+fn snapshot(table: &Path, stem: &str) -> Result<String, String> {
+    let text =
+        fs::read_to_string(table).map_err(|e| format!("cannot read {}: {e}", table.display()))?;
+    let parsed = dh_codegen::parse::parse_text(&text)
+        .map_err(|e| format!("{} does not parse: {e:?}", table.display()))?;
+    let source = dh_codegen::compile(&parsed)
+        .source()
+        .map_err(|e| format!("{}: the emitted code does not parse: {e}", table.display()))?;
+    Ok(format!(
+        "// @generated from the bundled table `{stem}.dh` by verify/tests/snapshots.rs: the items\n\
+         // that `arm!` expands to, as `dhkin emit --arm {stem}` prints them. Do not edit; after a\n\
+         // deliberate change of the emitter, update all snapshots in the same commit with\n\
+         //     {UPDATE}\n\n{source}"
+    ))
+}
+
+/// Where `actual` first differs from `expected`: the 1-based line and both lines.
+fn first_difference(expected: &str, actual: &str) -> Option<(usize, String, String)> {
+    let (mut e, mut a) = (expected.lines(), actual.lines());
+    for line in 1.. {
+        match (e.next(), a.next()) {
+            (None, None) => {
+                let end = "(end of file; the final newlines differ)".to_owned();
+                return (expected != actual).then(|| (line, end.clone(), end));
+            }
+            (x, y) if x != y => {
+                let show =
+                    |l: Option<&str>| l.map_or("(end of file)".to_owned(), |l| format!("`{l}`"));
+                return Some((line, show(x), show(y)));
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
+#[test]
+fn emitted_code_matches_the_committed_snapshots() {
+    let arms = workspace_root().join(BUNDLED_ARMS);
+    let dir = snapshot_dir();
+    let update = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v != "0");
+    let tables = stems(&arms, "dh");
+    assert!(
+        !tables.is_empty(),
+        "no bundled tables in {}",
+        arms.display()
+    );
+    let mut failures = Vec::new();
+    for stem in &tables {
+        let path = dir.join(format!("{stem}.rs"));
+        let shown = format!("verify/tests/snapshots/{stem}.rs");
+        let actual = match snapshot(&arms.join(format!("{stem}.dh")), stem) {
+            Ok(s) => s,
+            Err(e) => {
+                failures.push(e);
+                continue;
+            }
+        };
+        if update {
+            fs::create_dir_all(&dir)
+                .and_then(|()| fs::write(&path, &actual))
+                .unwrap_or_else(|e| {
+                    failures.push(format!("cannot write {shown}: {e}"));
+                });
+            continue;
+        }
+        let Ok(expected) = fs::read_to_string(&path) else {
+            failures.push(format!(
+                "the bundled arm `{stem}.dh` has no snapshot {shown}: create it with `{UPDATE}`"
+            ));
+            continue;
+        };
+        if let Some((line, was, now)) = first_difference(&expected, &actual) {
+            failures.push(format!(
+                "{shown} differs from the emitted code at line {line}:\n  snapshot: {was}\n  emitted:  {now}\n\
+                 if the change is deliberate, update the snapshots in the same commit: `{UPDATE}`"
+            ));
+        }
+    }
+    for stem in stems(&dir, "rs") {
+        if !tables.contains(&stem) {
+            failures.push(format!(
+                "verify/tests/snapshots/{stem}.rs has no bundled table `{stem}.dh` any more: delete it"
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn the_first_difference_is_named_by_line() {
+    assert_eq!(first_difference("a\nb\n", "a\nb\n"), None);
+    assert_eq!(
+        first_difference("a\nb\nc\n", "a\nx\nc\n"),
+        Some((2, "`b`".to_owned(), "`x`".to_owned()))
+    );
+    assert_eq!(
+        first_difference("a\n", "a\nb\n"),
+        Some((2, "(end of file)".to_owned(), "`b`".to_owned()))
+    );
+    // Only the final newline differs.
+    assert!(matches!(first_difference("a\n", "a"), Some((2, _, _))));
+}
