@@ -4,40 +4,18 @@
 //! elimination: hash-consing made every repeated subexpression one node), or when it is a
 //! sine or cosine (emitted as one `sin_cos` pair per angle). Every other node is inlined into
 //! its single user, so the program reads like hand-written arithmetic.
+//!
+//! [`ArmPrograms::new`] lowers the four functions of one arm (`fk`, `jacobian`, `fk_jacobian`,
+//! `singularity`) from one derivation; [`lower`] schedules any set of outputs of a graph.
 
+use crate::derive::Derived;
+use crate::derive::predicates::Predicates;
 use crate::sym::{ExprId, Graph, Node};
 use std::collections::BTreeMap;
 
-/// Operation counts of a straight-line program. Each distinct operation is counted once.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct OpCounts {
-    /// Additions and subtractions.
-    pub add: u32,
-    /// Multiplications.
-    pub mul: u32,
-    /// Divisions.
-    pub div: u32,
-    /// Negations.
-    pub neg: u32,
-    /// `sin_cos` pairs (one per angle, however many of sine and cosine are used).
-    pub sin_cos: u32,
-    /// Square roots.
-    pub sqrt: u32,
-    /// Multiply-adds emitted as one `mul_add` (each is also counted in `add` and `mul`).
-    pub fma: u32,
-}
-
-impl OpCounts {
-    /// Arithmetic operations: additions, multiplications, divisions and negations.
-    pub fn arithmetic(&self) -> u32 {
-        self.add + self.mul + self.div + self.neg
-    }
-
-    /// Arithmetic instructions on a target with fused multiply-add: each `mul_add` is one.
-    pub fn fused(&self) -> u32 {
-        self.arithmetic() - self.fma
-    }
-}
+// The runtime's own type (`dh-core`), emitted as each arm's `*_OPS`.
+#[doc(inline)]
+pub use dh_core::OpCounts;
 
 /// A value an expression reads.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +90,62 @@ pub struct Program {
     pub outputs: Vec<Expr>,
     /// What it costs.
     pub counts: OpCounts,
+}
+
+/// The four programs of an arm.
+#[derive(Debug, Clone)]
+pub struct ArmPrograms {
+    /// `fk`: 12 outputs, the rotation row-major then the translation.
+    pub fk: Program,
+    /// `jacobian`: `6 * dof` outputs, row-major.
+    pub jacobian: Program,
+    /// `fk_jacobian`: the outputs of `fk` followed by those of `jacobian`, sharing work.
+    pub fk_jacobian: Program,
+    /// `singularity`: the factors, the minors of `J11`, `det(J22)` and `det(J J^T)`.
+    pub singularity: Program,
+    /// How many factors and minors `singularity` returns.
+    pub factor_count: usize,
+    /// How many minors of `J11` `singularity` returns.
+    pub minor_count: usize,
+}
+
+/// The operation counts of an arm's four programs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ArmCounts {
+    /// Of `fk`.
+    pub fk: OpCounts,
+    /// Of `jacobian`.
+    pub jacobian: OpCounts,
+    /// Of `fk_jacobian`.
+    pub fk_jacobian: OpCounts,
+    /// Of `singularity`.
+    pub singularity: OpCounts,
+}
+
+impl ArmPrograms {
+    /// Lowers the functions of `derived` and the `predicates` built in its graph.
+    pub fn new(derived: &Derived, predicates: &Predicates) -> ArmPrograms {
+        let (fk_out, jac_out) = (derived.fk_outputs(), derived.jacobian_outputs());
+        let both: Vec<_> = fk_out.iter().chain(&jac_out).copied().collect();
+        ArmPrograms {
+            fk: lower(&derived.graph, &fk_out),
+            jacobian: lower(&derived.graph, &jac_out),
+            fk_jacobian: lower(&derived.graph, &both),
+            singularity: lower(&derived.graph, &predicates.outputs()),
+            factor_count: predicates.factors.len(),
+            minor_count: predicates.minors.len(),
+        }
+    }
+
+    /// What each of the four programs costs.
+    pub fn counts(&self) -> ArmCounts {
+        ArmCounts {
+            fk: self.fk.counts,
+            jacobian: self.jacobian.counts,
+            fk_jacobian: self.fk_jacobian.counts,
+            singularity: self.singularity.counts,
+        }
+    }
 }
 
 /// Schedules the part of `g` that `outputs` need.

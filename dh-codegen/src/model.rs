@@ -1,7 +1,12 @@
 //! The validated D-H table: owned values in metres and radians, each item with the span of the
 //! tokens it came from so later stages can still point at the user's text.
 
+use crate::poly::gcd_u128;
 use proc_macro2::Span;
+
+// The runtime's own types (`dh-core`): the model and the emitted `ArmTable` share them.
+#[doc(inline)]
+pub use dh_core::{Convention, JointKind};
 
 /// A number from the table. Angles that are rational multiples of pi keep that form exactly,
 /// so `cos(pi/2)` folds to an exact 0 instead of `6.1e-17`.
@@ -34,7 +39,7 @@ impl Value {
 
     /// Exactly `p/q * pi`.
     pub fn pi_fraction(p: i64, q: i64) -> Value {
-        let g = gcd(p.unsigned_abs(), q.unsigned_abs()).max(1) as i64;
+        let g = gcd_u128(p.unsigned_abs().into(), q.unsigned_abs().into()).max(1) as i64;
         let (mut p, mut q) = (p / g, q / g);
         if q < 0 {
             p = -p;
@@ -72,31 +77,6 @@ impl Value {
             _ => None,
         }
     }
-}
-
-fn gcd(mut a: u64, mut b: u64) -> u64 {
-    while b != 0 {
-        (a, b) = (b, a % b);
-    }
-    a
-}
-
-/// Which D-H convention the table is written in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Convention {
-    /// Standard (distal): `T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`.
-    Standard,
-    /// Modified (proximal, Craig): `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`.
-    Modified,
-}
-
-/// Whether a joint turns or slides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum JointKind {
-    /// `theta = q + offset`.
-    Revolute,
-    /// `d = q + offset`.
-    Prismatic,
 }
 
 /// Position limits of a joint, converted to radians (revolute) or metres (prismatic).
