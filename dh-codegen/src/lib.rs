@@ -11,6 +11,11 @@
 //! 4. [`lower`]: scheduled straight-line programs with operation counts ([`ArmPrograms`]).
 //! 5. [`emit`]: Rust tokens (`quote!` only there), paths into the runtime `generated_kin`.
 //!
+//! Beside the pipeline, [`geometry`] sees the arm as joint axes and points rather than D-H rows
+//! (an exact general joint model, its product-of-exponentials form, which axes meet or are
+//! parallel, and the arm's closed-form IK class): the front of the IK compiler, written so that
+//! any source of a chain (a D-H table today, a URDF next) lowers to it.
+//!
 //! [`compile`] runs stages 3 and 4 for one table and returns them as a [`Compiled`], whose
 //! [`Compiled::tokens`] runs stage 5; [`expand`] is the macro's whole job (parse, compile,
 //! emit). [`report`] only formats a [`Compiled`]'s analysis as text and data (`dhkin derive`).
