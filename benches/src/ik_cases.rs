@@ -5,9 +5,10 @@ use std::f64::consts::PI;
 
 use generated_kin::arms::Jaco2;
 use generated_kin::ik::angle_in_limits;
+use generated_kin::rng::XorShift;
 use generated_kin::{Kinematics, Pose};
 
-use crate::{N, SEED, XorShift};
+use crate::{N, SEED};
 
 /// How far the previous configuration of a path is from the true one, per joint, radians.
 pub const PATH_STEP: f64 = 0.01;

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
 use generated_kin::arms::Jaco2;
+use generated_kin::rng::XorShift;
 use generated_kin::{ArmTable, Chain, Convention, Jacobian, JointKind, Kinematics, Pose};
 use k::nalgebra as kna;
 
@@ -35,43 +36,11 @@ pub const FK_TOL: f64 = 1e-12;
 /// Tolerance of the agreement check on the Jacobian entries.
 pub const JAC_TOL: f64 = 1e-10;
 
-/// A tiny xorshift64* generator: fixed seed, same sequence on every machine.
-#[derive(Debug, Clone)]
-pub struct XorShift(u64);
-
-impl XorShift {
-    /// A generator started at `seed` (a zero seed is replaced, xorshift never leaves zero).
-    pub fn new(seed: u64) -> Self {
-        XorShift(if seed == 0 { SEED } else { seed })
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-
-    /// Uniform in `[0, 1)`, 53 bits.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
-
-/// `n` configurations of `M` joints, each joint uniform in `[-pi, pi]`, from `seed`.
+/// `n` configurations of `M` joints, each joint uniform in `[-pi, pi]`, from `seed`
+/// ([`XorShift`]; `dhkin bench` draws the same).
 pub fn random_configs<const M: usize>(n: usize, seed: u64) -> Vec<[f64; M]> {
     let mut rng = XorShift::new(seed);
-    (0..n)
-        .map(|_| std::array::from_fn(|_| rng.uniform(-PI, PI)))
-        .collect()
+    (0..n).map(|_| rng.uniform_array(-PI, PI)).collect()
 }
 
 /// The benchmark inputs: `n` JACO2 configurations uniform in `[-pi, pi]`, seed [`SEED`].

@@ -45,6 +45,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use generated_kin::arms::{Jaco2, Panda, Puma560};
+use generated_kin::rng::XorShift;
 use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Pose, batch};
 
 use crate::arms::ArmName;
@@ -199,19 +200,11 @@ fn load<const N: usize>(args: &BenchArgs, limit: usize) -> Result<Vec<[f64; N]>,
     Ok(qs)
 }
 
-/// `n` configurations uniform in `[-pi, pi]` from `seed` (xorshift64*, 53-bit uniforms: the
-/// same generator as the criterion benches' inputs).
+/// `n` configurations uniform in `[-pi, pi]` from `seed` ([`XorShift`]: the criterion
+/// benches' inputs are drawn the same way).
 pub fn random_configs<const N: usize>(n: usize, seed: u64) -> Vec<[f64; N]> {
-    let mut x = if seed == 0 { SEED } else { seed };
-    let mut next = move || {
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    };
-    (0..n)
-        .map(|_| std::array::from_fn(|_| -PI + 2.0 * PI * next()))
-        .collect()
+    let mut rng = XorShift::new(seed);
+    (0..n).map(|_| rng.uniform_array(-PI, PI)).collect()
 }
 
 /// Times `pass` (one loop over all `n` configurations, returning its part of the checksum):

@@ -17,6 +17,7 @@ pub mod kinematics;
 mod math;
 pub mod ops;
 pub mod pose;
+pub mod rng;
 pub mod scalar;
 pub mod simd;
 pub mod singularity;

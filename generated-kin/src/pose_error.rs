@@ -287,14 +287,9 @@ mod tests {
 
     #[test]
     fn log_inverts_exp_over_the_whole_range() {
-        let mut x: u64 = 0x1234_5678_9abc_def1;
+        let mut rng = crate::rng::XorShift::new(0x1234_5678_9abc_def1);
         for i in 0..2000 {
-            let mut next = || {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-            };
+            let mut next = || rng.uniform(-1.0, 1.0);
             let axis = [next(), next(), next()];
             let n = norm3(&axis);
             let angle = match i % 4 {

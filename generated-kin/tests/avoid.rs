@@ -11,9 +11,7 @@
 use generated_kin::SingularClass;
 use generated_kin::arms::Jaco2;
 use generated_kin::avoid::*;
-
-mod common;
-use common::Rng;
+use generated_kin::rng::XorShift;
 
 // ---------------------------------------------------------------------------------------------
 // Damped least squares
@@ -409,7 +407,7 @@ fn dls_step_matches_the_svd_step() {
     use nalgebra::{SMatrix, SVector};
     let dls = Dls::default();
     let x = [0.01, -0.02, 0.1, 0.05, 0.0, -0.03];
-    let mut rng = Rng(0x05ee_dd15);
+    let mut rng = XorShift::new(0x05ee_dd15);
     let mut state = DlsState::default();
     let mut q = [0.3, 2.8, 0.1, 2.9, 0.2, 2.0, 0.4];
     let mut inside = 0;

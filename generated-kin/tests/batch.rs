@@ -11,23 +11,21 @@ use std::f64::consts::PI;
 
 use generated_kin::arms::{Jaco2, Panda, Puma560};
 use generated_kin::batch::{self, BatchError};
+use generated_kin::rng::XorShift;
 use generated_kin::{GeneratedArm, Jacobian, Pose};
-
-mod common;
-use common::Rng;
 
 const TOL: f64 = 1e-14;
 
 /// Fixed-seed configurations uniform in `[-pi, pi]` (xorshift64*), a few beyond `1e5` rad (the
 /// sin/cos fallback lanes) and exact zeros mixed in.
 fn configs<const N: usize>(n: usize, seed: u64) -> Vec<[f64; N]> {
-    let mut rng = Rng(seed | 1);
+    let mut rng = XorShift::new(seed | 1);
     (0..n)
         .map(|i| {
             std::array::from_fn(|j| match (i * 7 + j) % 23 {
                 0 => 0.0,
-                1 => 2.0e5 * (rng.unit() - 0.5) + 1.1e5,
-                _ => PI * (2.0 * rng.unit() - 1.0),
+                1 => 2.0e5 * (rng.next_f64() - 0.5) + 1.1e5,
+                _ => PI * (2.0 * rng.next_f64() - 1.0),
             })
         })
         .collect()

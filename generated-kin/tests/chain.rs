@@ -7,14 +7,12 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use generated_kin::chain::{Frames, link_matrix, matrix_to_pose, pose_to_matrix};
+use generated_kin::rng::XorShift;
 use generated_kin::{
     ArmTable, Chain, ChainError, Convention, DynChain, JointKind, JointLimits, Kinematics, Link,
     Pose,
 };
 use nalgebra::Matrix4;
-
-mod common;
-use common::Rng;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -125,7 +123,7 @@ fn to_modified<const N: usize>(std: &ArmTable<N>) -> ArmTable<N> {
 
 /// A random table: mixed joint kinds, all parameters and offsets non-zero, random base and
 /// tool transforms.
-fn random_table<const N: usize>(rng: &mut Rng, convention: Convention) -> ArmTable<N> {
+fn random_table<const N: usize>(rng: &mut XorShift, convention: Convention) -> ArmTable<N> {
     let links = std::array::from_fn(|_| {
         let kind = if rng.uniform(0.0, 1.0) < 0.3 {
             JointKind::Prismatic
@@ -140,12 +138,12 @@ fn random_table<const N: usize>(rng: &mut Rng, convention: Convention) -> ArmTab
             theta: rng.uniform(-PI, PI),
         }
     });
-    let base = Pose::from_euler_xyz(rng.array(-PI, PI), rng.array(-1.0, 1.0));
-    let tool = Pose::from_euler_xyz(rng.array(-PI, PI), rng.array(-0.3, 0.3));
+    let base = Pose::from_euler_xyz(rng.uniform_array(-PI, PI), rng.uniform_array(-1.0, 1.0));
+    let tool = Pose::from_euler_xyz(rng.uniform_array(-PI, PI), rng.uniform_array(-0.3, 0.3));
     table("random", convention, links, base, tool)
 }
 
-fn random_q<const N: usize>(rng: &mut Rng, table: &ArmTable<N>) -> [f64; N] {
+fn random_q<const N: usize>(rng: &mut XorShift, table: &ArmTable<N>) -> [f64; N] {
     std::array::from_fn(|i| match table.links[i].kind {
         JointKind::Revolute => rng.uniform(-2.0 * PI, 2.0 * PI),
         JointKind::Prismatic => rng.uniform(-1.0, 1.0),
@@ -242,7 +240,7 @@ fn assert_jacobian_close<const N: usize>(
     }
 }
 
-fn check_against_differences<const N: usize>(what: &str, table: &ArmTable<N>, rng: &mut Rng) {
+fn check_against_differences<const N: usize>(what: &str, table: &ArmTable<N>, rng: &mut XorShift) {
     let chain = Chain::new(table);
     for k in 0..300 {
         let q = random_q(rng, table);
@@ -281,7 +279,7 @@ fn jaco2_home_pose_matches_the_paper() {
 fn jaco2_written_in_modified_dh_gives_the_same_pose_and_jacobian() {
     let std_table = jaco2();
     let (std_chain, mod_chain) = (Chain::new(&std_table), Chain::new(&to_modified(&std_table)));
-    let mut rng = Rng(0x1234_5678_9abc_def1);
+    let mut rng = XorShift::new(0x1234_5678_9abc_def1);
     for _ in 0..200 {
         let q = random_q(&mut rng, &std_table);
         let (ps, js) = std_chain.fk_jacobian(&q);
@@ -322,11 +320,11 @@ fn planar_2r_modified() -> ArmTable<2> {
 
 #[test]
 fn planar_2r_closed_form() {
-    let mut rng = Rng(7);
+    let mut rng = XorShift::new(7);
     for t in [planar_2r_standard(), planar_2r_modified()] {
         let chain = Chain::new(&t);
         for _ in 0..100 {
-            let q = rng.array::<2>(-PI, PI);
+            let q = rng.uniform_array::<2>(-PI, PI);
             let (s1, c1) = q[0].sin_cos();
             let (s12, c12) = (q[0] + q[1]).sin_cos();
             let want = Pose {
@@ -361,7 +359,7 @@ fn revolute_prismatic_closed_form() {
         Pose::identity(),
     );
     let chain = Chain::new(&t);
-    let mut rng = Rng(99);
+    let mut rng = XorShift::new(99);
     for _ in 0..100 {
         let q = [rng.uniform(-PI, PI), rng.uniform(-1.0, 1.0)];
         let (s1, c1) = q[0].sin_cos();
@@ -403,9 +401,9 @@ fn link_matrices_are_the_textbook_products() {
             1., 0., 0., a, 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.,
         )
     };
-    let mut rng = Rng(5);
+    let mut rng = XorShift::new(5);
     for _ in 0..50 {
-        let [alpha, a, d, theta, q] = rng.array(-2.0, 2.0);
+        let [alpha, a, d, theta, q] = rng.uniform_array(-2.0, 2.0);
         for kind in [JointKind::Revolute, JointKind::Prismatic] {
             let link = Link {
                 kind,
@@ -434,13 +432,17 @@ fn link_matrices_are_the_textbook_products() {
 
 #[test]
 fn jaco2_jacobian_matches_central_differences() {
-    check_against_differences("jaco2", &jaco2(), &mut Rng(0xdead_beef));
-    check_against_differences("jaco2 mod", &to_modified(&jaco2()), &mut Rng(0xfeed));
+    check_against_differences("jaco2", &jaco2(), &mut XorShift::new(0xdead_beef));
+    check_against_differences(
+        "jaco2 mod",
+        &to_modified(&jaco2()),
+        &mut XorShift::new(0xfeed),
+    );
 }
 
 #[test]
 fn random_tables_jacobian_matches_central_differences() {
-    let mut rng = Rng(0x0123_4567_89ab_cdef);
+    let mut rng = XorShift::new(0x0123_4567_89ab_cdef);
     for convention in [Convention::Standard, Convention::Modified] {
         for k in 0..4 {
             let t: ArmTable<6> = random_table(&mut rng, convention);
@@ -451,7 +453,7 @@ fn random_tables_jacobian_matches_central_differences() {
 
 #[test]
 fn random_standard_and_modified_tables_agree() {
-    let mut rng = Rng(31337);
+    let mut rng = XorShift::new(31337);
     for _ in 0..20 {
         let std_table: ArmTable<5> = random_table(&mut rng, Convention::Standard);
         let mod_table = to_modified(&std_table);
@@ -474,7 +476,7 @@ fn random_standard_and_modified_tables_agree() {
 fn frames_are_the_running_products() {
     let t = jaco2();
     let chain = Chain::new(&t);
-    let mut rng = Rng(11);
+    let mut rng = XorShift::new(11);
     let q = random_q(&mut rng, &t);
     let frames: Frames<[Matrix4<f64>; 7]> = chain.frames(&q);
     let mut m = pose_to_matrix(&t.base);
@@ -513,7 +515,7 @@ fn dyn_of<const N: usize>(t: &ArmTable<N>) -> DynChain {
 
 #[test]
 fn dyn_chain_agrees_with_chain() {
-    let mut rng = Rng(2024);
+    let mut rng = XorShift::new(2024);
     let mut tables: Vec<ArmTable<7>> = vec![jaco2(), to_modified(&jaco2())];
     tables.push(random_table(&mut rng, Convention::Standard));
     tables.push(random_table(&mut rng, Convention::Modified));
@@ -659,7 +661,7 @@ fn dyn_chain_rejects_bad_tables() {
 
 #[test]
 fn extreme_finite_inputs_do_not_panic() {
-    let mut rng = Rng(77);
+    let mut rng = XorShift::new(77);
     let t: ArmTable<6> = random_table(&mut rng, Convention::Modified);
     let (chain, dynchain) = (Chain::new(&t), dyn_of(&t));
     for q in [

@@ -18,10 +18,8 @@ use generated_kin::ik::{
     SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
     validate_target,
 };
+use generated_kin::rng::XorShift;
 use generated_kin::{Chain, Kinematics};
-
-mod common;
-use common::Rng;
 
 // The same helpers as `verify::jaco2` (this crate's tests cannot depend on `verify`).
 #[allow(
@@ -37,7 +35,7 @@ use jaco2::{angle_distance, in_limits, residuals};
 // ---------------------------------------------------------------------------------------------
 
 /// A configuration within the JACO2's limits (free joints in [-pi, pi)).
-fn config(rng: &mut Rng) -> [f64; 7] {
+fn config(rng: &mut XorShift) -> [f64; 7] {
     let limits = Jaco2::TABLE.limits;
     std::array::from_fn(|i| match limits[i] {
         Some(l) => rng.uniform(l.lower, l.upper),
@@ -417,7 +415,7 @@ fn path_along_y_is_continuous_for_both_methods() {
 #[test]
 fn timings() {
     let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(2024);
+    let mut rng = XorShift::new(2024);
     let n = 300;
     let (mut t_search, mut t_num, mut t_lm, mut t_analytic) = (vec![], vec![], vec![], vec![]);
     for _ in 0..n {

@@ -29,12 +29,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::hint::black_box;
 use std::time::Instant;
 
+use generated_kin::rng::XorShift;
 use generated_kin::trig::{
     REDUCTION_LIMIT, sin_cos_array, sin_cos_array_f32, sin_cos_f64x4, sin_cos_f64x8, sin_cos_slice,
 };
-
-mod common;
-use common::Rng;
 
 // ---------------------------------------------------------------------------------------------
 // Measure and generators
@@ -211,9 +209,11 @@ impl Stats {
 
 /// `n` points evenly over `[lo, hi]`, each nudged by a random fraction of the spacing so that the
 /// grid does not sit on round numbers.
-fn grid(lo: f64, hi: f64, n: usize, rng: &mut Rng) -> Vec<f64> {
+fn grid(lo: f64, hi: f64, n: usize, rng: &mut XorShift) -> Vec<f64> {
     let h = (hi - lo) / n as f64;
-    (0..n).map(|i| lo + h * (i as f64 + rng.unit())).collect()
+    (0..n)
+        .map(|i| lo + h * (i as f64 + rng.next_f64()))
+        .collect()
 }
 
 /// For every `k` with `|k * pi/2| <= 1e5`, positive and negative: the double nearest `k*pi/2`
@@ -239,7 +239,7 @@ fn near_multiples(neighbours: i64, offsets: &[f64]) -> Vec<f64> {
 /// `n` random angles: a quarter uniform on `[-1e5, 1e5]`, a quarter on `[-pi, pi]` (joint
 /// ranges), a quarter on `[-4pi, 4pi]`, a quarter log-uniform in magnitude over `[1e-300, 1e5]`
 /// with random sign (tiny angles, subnormal squares).
-fn random(n: usize, rng: &mut Rng) -> Vec<f64> {
+fn random(n: usize, rng: &mut XorShift) -> Vec<f64> {
     (0..n)
         .map(|i| match i % 4 {
             0 => rng.uniform(-REDUCTION_LIMIT, REDUCTION_LIMIT),
@@ -255,7 +255,7 @@ fn random(n: usize, rng: &mut Rng) -> Vec<f64> {
 }
 
 fn run_accuracy(name: &str, dense: usize, fine: usize, neighbours: i64, rand: usize) {
-    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut rng = XorShift::new(0x9E37_79B9_7F4A_7C15);
     let t0 = Instant::now();
     let offsets = [1e-12, 1e-9, 1e-6, 1e-3];
     let sets: [(&str, Vec<f64>); 4] = [
@@ -403,7 +403,7 @@ fn zeros_and_tiny() {
 /// point give the same lanes as the vector kernels themselves.
 #[test]
 fn lengths_and_entry_points() {
-    fn one<const N: usize>(rng: &mut Rng) {
+    fn one<const N: usize>(rng: &mut XorShift) {
         let x: [f64; N] = core::array::from_fn(|_| rng.uniform(-10.0, 10.0));
         let (s, c) = sin_cos_array(&x);
         let (mut s2, mut c2) = (vec![0.0; N], vec![0.0; N]);
@@ -421,7 +421,7 @@ fn lengths_and_entry_points() {
             assert_eq!((v4s.to_array()[i % 4], v4c.to_array()[i % 4]), (s[i], c[i]));
         }
     }
-    let mut rng = Rng(7);
+    let mut rng = XorShift::new(7);
     let _ = sin_cos_array::<0>(&[]);
     one::<1>(&mut rng);
     one::<2>(&mut rng);
@@ -451,7 +451,7 @@ fn slice_length_mismatch_panics() {
 /// within 2 ulp of libm's own `f32::sin_cos`.
 #[test]
 fn f32_version() {
-    let mut rng = Rng(11);
+    let mut rng = XorShift::new(11);
     let (mut max_ref, mut max_libm) = (0u64, 0u64);
     let mut xs: Vec<f32> = (0..70_000)
         .map(|i| match i % 2 {
@@ -515,7 +515,7 @@ fn timing() {
         per.sort_by(f64::total_cmp);
         (per[per.len() / 2], per[0])
     }
-    let mut rng = Rng(42);
+    let mut rng = XorShift::new(42);
     let qs: Vec<[f64; 7]> = (0..10_000)
         .map(|_| core::array::from_fn(|_| rng.uniform(-PI, PI)))
         .collect();

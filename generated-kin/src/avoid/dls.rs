@@ -231,13 +231,8 @@ mod tests {
 
     /// A deterministic stream of numbers in `[-1, 1)`.
     fn numbers(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-        }
+        let mut rng = crate::rng::XorShift::new(seed);
+        move || rng.uniform(-1.0, 1.0)
     }
 
     #[test]

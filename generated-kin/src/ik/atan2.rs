@@ -88,7 +88,8 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::atan2;
-    use crate::ik::numeric::XorShift;
+    // The restarts' seeding, so that the draws are the ones this test was measured with.
+    use crate::ik::numeric::restart_rng;
 
     /// Distance in units in the last place (both finite, same sign or zero).
     fn ulps(a: f64, b: f64) -> u64 {
@@ -101,7 +102,7 @@ mod tests {
 
     #[test]
     fn within_two_ulp_of_std() {
-        let mut rng = XorShift::new(11);
+        let mut rng = restart_rng(11);
         let mut worst = (0, 0.0, 0.0);
         let mut check = |y: f64, x: f64| {
             let (a, b) = (atan2(y, x), y.atan2(x));

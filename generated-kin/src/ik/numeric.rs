@@ -21,6 +21,7 @@ use super::{check_seed, project_into_limits, validate_target, wrap_angle};
 use crate::kinematics::Kinematics;
 use crate::pose::{Jacobian, Pose};
 use crate::pose_error::{error_norms, pose_error, pose_residuals};
+use crate::rng::XorShift;
 use crate::table::JointLimits;
 
 /// The Jacobian as a nalgebra matrix.
@@ -310,28 +311,11 @@ fn pushes_out(x: f64, dx: f64, limits: Option<JointLimits>) -> bool {
     (x <= l.lower + 1e-12 && dx < 0.0) || (x >= l.upper - 1e-12 && dx > 0.0)
 }
 
-/// A tiny deterministic xorshift64* generator for the restarts.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct XorShift(u64);
-
-impl XorShift {
-    pub(super) fn new(seed: u64) -> XorShift {
-        // Never zero (xorshift's fixed point).
-        XorShift(seed ^ 0x2545_F491_4F6C_DD1D | 1)
-    }
-
-    fn next_f64(&mut self) -> f64 {
-        let mut x = self.0;
-        x ^= x >> 12;
-        x ^= x << 25;
-        x ^= x >> 27;
-        self.0 = x;
-        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub(super) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
+/// The generator of the restarts for `seed` ([`LmOptions::rng_seed`]): the seed mixed with a
+/// constant and made odd (never zero), as the restarts have always been drawn, so that
+/// solutions do not change with the generator's home.
+pub(super) fn restart_rng(seed: u64) -> XorShift {
+    XorShift::new(seed ^ 0x2545_F491_4F6C_DD1D | 1)
 }
 
 /// Damped Levenberg-Marquardt from `seed`, then from up to `options.max_restarts` random
@@ -374,7 +358,7 @@ pub fn solve_lm<K: Kinematics<N>, const N: usize>(
     }
 
     let limits = kin.limits();
-    let mut rng = XorShift::new(options.rng_seed);
+    let mut rng = restart_rng(options.rng_seed);
     let mut best: Option<(f64, IkSolution<N>)> = None;
     let mut iterations = 0;
     for attempt in 0..=options.max_restarts {

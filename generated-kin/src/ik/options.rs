@@ -185,7 +185,8 @@ pub struct LmOptions {
     /// An attempt is abandoned when 10 accepted steps in a row each reduce the squared error
     /// by less than this fraction (a local minimum). Default `1e-3`.
     pub stall_ratio: f64,
-    /// Seed of the deterministic random restarts (xorshift64*). Default `0x9E37_79B9_7F4A_7C15`.
+    /// Seed of the deterministic random restarts ([`crate::rng::XorShift`], started from this
+    /// seed mixed with a constant). Default `0x9E37_79B9_7F4A_7C15`.
     pub rng_seed: u64,
 }
 

@@ -695,9 +695,11 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::numeric::XorShift;
+    // The restarts' seeding, so that the draws are the ones this test was measured with.
+    use super::super::numeric::restart_rng;
     use super::*;
     use crate::arms::Jaco2;
+    use crate::rng::XorShift;
 
     /// Skipping samples by the motion cost's lower bound must not change the result: same
     /// outcome, branch, theta3 and q as the search that evaluates every sample of the same
@@ -707,7 +709,7 @@ mod tests {
     fn bound_skips_nothing_that_matters() {
         let ik = AnalyticIk::jaco2();
         let limits = *ik.limits();
-        let mut rng = XorShift::new(7);
+        let mut rng = restart_rng(7);
         let random_q = |rng: &mut XorShift| -> [f64; 7] {
             core::array::from_fn(|i| match limits[i] {
                 Some(l) => rng.uniform(l.lower, l.upper),
