@@ -35,6 +35,8 @@ pub mod error;
 #[cfg(feature = "std")]
 pub mod ik;
 #[cfg(feature = "std")]
+pub mod manipulability;
+#[cfg(feature = "std")]
 pub mod pose_error;
 
 pub use dh_macro::arm;

@@ -18,6 +18,7 @@ use generated_kin::ik::{
     SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
     validate_target,
 };
+use generated_kin::manipulability;
 use generated_kin::rng::XorShift;
 use generated_kin::{Chain, Kinematics};
 
@@ -466,7 +467,7 @@ fn timings() {
 fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
     let cases: [(Cost, [f64; 7]); 4] = [
         (
-            Cost::InverseManipulability,
+            Cost::Manipulability(manipulability::Cost::InverseDet),
             [
                 -5.33176929673631,
                 5.427973365394561,
@@ -490,7 +491,7 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
             ],
         ),
         (
-            Cost::InverseConditionNumber,
+            Cost::Manipulability(manipulability::Cost::InverseConditionNumber),
             [
                 -3.369532737951779,
                 5.427973095008022,
@@ -502,7 +503,7 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
             ],
         ),
         (
-            Cost::InverseSigmaMinSquared,
+            Cost::Manipulability(manipulability::Cost::InverseSigmaMinSq),
             [
                 -6.283185032393228,
                 0.8552116418078617,
@@ -571,7 +572,10 @@ fn search_polishes_a_point_like_feasible_set() {
         ],
     ];
     for q in cases {
-        for cost in [Cost::default(), Cost::InverseManipulability] {
+        for cost in [
+            Cost::default(),
+            Cost::Manipulability(manipulability::Cost::InverseDet),
+        ] {
             assert_search_from_nowhere_solves(&cost, &q);
         }
     }

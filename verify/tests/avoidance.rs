@@ -18,7 +18,6 @@ use std::f64::consts::PI;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::avoid;
 use generated_kin::avoid::sigma::PINV_RCOND;
-use generated_kin::avoid::strategy::cost_and_gradient;
 use generated_kin::avoid::{
     Consistent, Cost, Dls, Feedback, Follower, FollowerConfig, JacobianDerivatives,
     KINOVA_SPEED_LIMITS, LinePath, Lq, Outcome, RateError, Run, Segment, SingularJjt, sigma_min,
@@ -294,12 +293,12 @@ fn max_abs_diff<const R: usize, const C: usize>(a: &[[f64; C]; R], b: &[[f64; C]
     m
 }
 
-/// A cost and its gradient at `q` by `cost_and_gradient` (the dual-number derivatives).
+/// A cost and its gradient at `q` by `Cost::value_and_gradient` (the dual-number derivatives).
 fn cost_at(cost: Cost, q: &[f64; 7]) -> Result<(f64, [f64; 7]), TestCaseError> {
     let (j, dj) = Jaco2.jacobian_derivatives(q);
     let lq = Lq::new(&j);
     let s = lq.sigma_min(None);
-    cost_and_gradient(cost, &j, &dj, &lq, &s)
+    cost.value_and_gradient(&j, &dj, &lq, &s)
         .map_err(|e| TestCaseError::fail(format!("{cost:?} at {q:?}: {e:?}")))
 }
 

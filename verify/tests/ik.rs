@@ -21,6 +21,7 @@ use generated_kin::ik::{
     AnalyticIk, BranchPolicy, Cost, CostContext, IkError, IkSolution, LmOptions, NullSpace,
     NumericOptions, SINGULAR_WRIST, SearchCost, SearchOptions, solve_lm, solve_numeric, wrap_angle,
 };
+use generated_kin::manipulability;
 use generated_kin::pose_error::{pose_residuals, rotation_log};
 use generated_kin::{ArmTable, Chain, Kinematics, Pose};
 use proptest::prelude::*;
@@ -285,9 +286,9 @@ proptest! {
         q in jaco2_config(),
         cost in prop_oneof![
             Just(Cost::default()),
-            Just(Cost::InverseManipulability),
-            Just(Cost::InverseSigmaMinSquared),
-            Just(Cost::InverseConditionNumber),
+            Just(Cost::Manipulability(manipulability::Cost::InverseDet)),
+            Just(Cost::Manipulability(manipulability::Cost::InverseSigmaMinSq)),
+            Just(Cost::Manipulability(manipulability::Cost::InverseConditionNumber)),
         ],
         from_q in any::<bool>(),
     ) {
@@ -591,9 +592,13 @@ fn search_minimises_the_singularity_costs_against_a_fine_scan() {
     };
     let (worse, total) = (Cell::new(0u32), Cell::new(0u32));
     let cost = prop_oneof![
-        Just(Cost::InverseManipulability),
-        Just(Cost::InverseSigmaMinSquared),
-        Just(Cost::InverseConditionNumber),
+        Just(Cost::Manipulability(manipulability::Cost::InverseDet)),
+        Just(Cost::Manipulability(
+            manipulability::Cost::InverseSigmaMinSq
+        )),
+        Just(Cost::Manipulability(
+            manipulability::Cost::InverseConditionNumber
+        )),
     ];
     check_fixed_by_default(
         16,
@@ -614,7 +619,8 @@ fn search_minimises_the_singularity_costs_against_a_fine_scan() {
                     }
                 }
             }
-            if found > scan * (1.0 + 1e-6) {
+            // Relative to |scan|: the inverse condition number's cost is negative.
+            if found > scan + 1e-6 * scan.abs() {
                 worse.set(worse.get() + 1);
             }
             Ok(())

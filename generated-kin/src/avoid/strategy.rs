@@ -8,8 +8,9 @@
 //!   `lambda^2 = 0` if `sigma_min > eps`, else `(1 - (sigma_min/eps)^2) lambda_max^2` (eq.
 //!   22-23; defaults `eps = 0.1`, `lambda_max^2 = 0.1`).
 //! - [`Strategy::Redundancy`] (`redundancy`): `dq = J^+ x' + alpha (I - J^+ J) phi`,
-//!   `phi = -grad H(q)` for a cost `H` ([`Cost`]; eq. 15-19), the gradient analytic from the
-//!   exact `dJ/dq_k` of forward-mode differentiation ([`JacobianDerivatives`]).
+//!   `phi = -grad H(q)` for a manipulability cost `H` ([`Cost`]; eq. 15-19), the gradient
+//!   analytic from the exact `dJ/dq_k` of forward-mode differentiation
+//!   ([`JacobianDerivatives`]).
 //! - [`Strategy::Consistent`] (`consistent`): the singularity-consistent method (Section 3.2),
 //!   `dq = b f`, `f = J^T adj(J J^T) x'`, `ds/dt = b det(J J^T)` with the time scaling `b`
 //!   of [`TimeScaling`], bounded so that no joint exceeds its speed limit.
@@ -17,6 +18,9 @@
 //! [`JacobianDerivatives`]: super::JacobianDerivatives
 
 use super::sigma::{Lq, SigmaMin, SingularJjt};
+/// The costs of the redundancy strategy: the manipulability costs, shared with the IK search.
+pub use crate::manipulability::Cost;
+use crate::manipulability::{CostError, jt_mul};
 use crate::pose::Jacobian;
 
 /// Damped least squares with variable damping (the paper's eq. 22-23).
@@ -45,31 +49,6 @@ impl Dls {
         } else {
             let r = sigma_min / self.eps;
             (1.0 - r * r) * self.lambda_max_sq
-        }
-    }
-}
-
-/// The cost whose negative gradient the redundancy strategy follows in the null space.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Cost {
-    /// `H = 1 / det(J J^T)`: `dH/dq_k = -2 tr(J^+ dJ/dq_k) / det(J J^T)` (from
-    /// `d det(A) = det(A) tr(A^-1 dA)`, `dA = dJ J^T + J dJ^T`).
-    InverseDet,
-    /// `H = 1 / sigma_min^2`: `d sigma_min^2/dq_k = 2 u^T (dJ/dq_k) J^T u` (`u` the unit left
-    /// singular vector; simple `sigma_min` assumed).
-    InverseSigmaMinSq,
-    /// `H = -sigma_min / sigma_max` (maximise the inverse condition number), with
-    /// `d sigma_i/dq_k = u_i^T (dJ/dq_k) v_i`, `v_i = J^T u_i / sigma_i`.
-    InverseConditionNumber,
-}
-
-impl Cost {
-    /// `"inverse_det"`, `"inverse_sigma_min_sq"` or `"inverse_condition_number"`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Cost::InverseDet => "inverse_det",
-            Cost::InverseSigmaMinSq => "inverse_sigma_min_sq",
-            Cost::InverseConditionNumber => "inverse_condition_number",
         }
     }
 }
@@ -225,87 +204,19 @@ impl From<SingularJjt> for RateError {
     }
 }
 
-/// `J^T y` (N-vector).
-#[inline]
-pub(crate) fn jt_mul<const N: usize>(j: &Jacobian<f64, N>, y: &[f64; 6]) -> [f64; N] {
-    core::array::from_fn(|c| (0..6).map(|r| j[r][c] * y[r]).sum())
+impl From<CostError> for RateError {
+    fn from(e: CostError) -> Self {
+        match e {
+            CostError::Singular(e) => RateError::Singular(e),
+            CostError::NonFinite => RateError::NonFiniteCost,
+        }
+    }
 }
 
 /// `J x` (6-vector).
 #[inline]
 pub(crate) fn j_mul<const N: usize>(j: &Jacobian<f64, N>, x: &[f64; N]) -> [f64; 6] {
     core::array::from_fn(|r| j[r].iter().zip(x).map(|(a, b)| a * b).sum())
-}
-
-/// `u^T M w` for a 6xN matrix `M`.
-#[inline]
-fn bilinear<const N: usize>(u: &[f64; 6], m: &Jacobian<f64, N>, w: &[f64; N]) -> f64 {
-    (0..6)
-        .map(|r| u[r] * m[r].iter().zip(w).map(|(a, b)| a * b).sum::<f64>())
-        .sum()
-}
-
-/// The unit vector of `x` (zero stays zero).
-fn unit<const N: usize>(x: &[f64; N]) -> [f64; N] {
-    let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if n > 0.0 && n.is_finite() {
-        x.map(|v| v / n)
-    } else {
-        *x
-    }
-}
-
-/// The value of `cost` at the configuration factored in `lq` (with `sigma` its smallest
-/// singular value) and its gradient in the joints, from `J` and `dj[k] = dJ/dq_k`.
-///
-/// Errors: the cost or the gradient is not finite; `J J^T` singular for [`Cost::InverseDet`].
-pub fn cost_and_gradient<const N: usize>(
-    cost: Cost,
-    j: &Jacobian<f64, N>,
-    dj: &[Jacobian<f64, N>; N],
-    lq: &Lq<N>,
-    sigma: &SigmaMin,
-) -> Result<(f64, [f64; N]), RateError> {
-    let (value, grad) = match cost {
-        Cost::InverseDet => {
-            let det = lq.det_jjt();
-            let p = lq.pinv_matrix()?;
-            // tr(J^+ dJ_k) = sum_{c,r} p[c][r] dJ_k[r][c].
-            let grad = core::array::from_fn(|k| {
-                let tr: f64 = (0..N)
-                    .map(|c| (0..6).map(|r| p[c][r] * dj[k][r][c]).sum::<f64>())
-                    .sum();
-                -2.0 * tr / det
-            });
-            (1.0 / det, grad)
-        }
-        Cost::InverseSigmaMinSq => {
-            let lambda = sigma.sigma * sigma.sigma;
-            let w = jt_mul(j, &sigma.u);
-            let grad = core::array::from_fn(|k| {
-                let dl = 2.0 * bilinear(&sigma.u, &dj[k], &w);
-                -dl / (lambda * lambda)
-            });
-            (1.0 / lambda, grad)
-        }
-        Cost::InverseConditionNumber => {
-            let (smax, umax) = lq.sigma_max();
-            let smin = sigma.sigma;
-            let vmin = unit(&jt_mul(j, &sigma.u));
-            let vmax = unit(&jt_mul(j, &umax));
-            let grad = core::array::from_fn(|k| {
-                let dmin = bilinear(&sigma.u, &dj[k], &vmin);
-                let dmax = bilinear(&umax, &dj[k], &vmax);
-                -(dmin * smax - smin * dmax) / (smax * smax)
-            });
-            (-smin / smax, grad)
-        }
-    };
-    if value.is_finite() && grad.iter().all(|g| g.is_finite()) {
-        Ok((value, grad))
-    } else {
-        Err(RateError::NonFiniteCost)
-    }
 }
 
 /// What a time-driven strategy returns for one step.
@@ -343,7 +254,7 @@ pub(crate) fn redundancy_rates<const N: usize>(
     x: &[f64; 6],
 ) -> Result<[f64; N], RateError> {
     let base = lq.pinv(x)?;
-    let (_, grad) = cost_and_gradient(params.cost, j, dj, lq, sigma)?;
+    let (_, grad) = params.cost.value_and_gradient(j, dj, lq, sigma)?;
     let phi = grad.map(|g| -g);
     let null = lq.null_project(&phi);
     Ok(core::array::from_fn(|i| base[i] + params.alpha * null[i]))

@@ -57,8 +57,6 @@
 use core::cmp::Ordering;
 use core::f64::consts::{PI, TAU};
 
-use nalgebra::{Cholesky, Matrix6, SMatrix, SymmetricEigen};
-
 use super::analytic::{AnalyticIk, Candidate, Fallback};
 use super::error::IkError;
 use super::numeric::solve_numeric;
@@ -66,6 +64,7 @@ use super::options::{BranchPolicy, NumericOptions, SearchOptions, positive};
 use super::report::{Branch, IkSolution};
 use super::{angle_in_limits, check_seed, wrap_angle};
 use crate::kinematics::Kinematics;
+use crate::manipulability;
 use crate::pose::Pose;
 use crate::table::JointLimits;
 
@@ -114,13 +113,9 @@ pub enum Cost {
         /// The weights `lambda_i`.
         weights: [f64; 7],
     },
-    /// `1 / det(J J^T)`: far from singularities (manipulability `sqrt(det)` large).
-    InverseManipulability,
-    /// `1 / sigma_min^2`, `sigma_min` the smallest singular value of `J`.
-    InverseSigmaMinSquared,
-    /// `sigma_max / sigma_min`, the condition number: minimising it maximises the inverse
-    /// condition number `sigma_min / sigma_max`.
-    InverseConditionNumber,
+    /// A manipulability cost of the candidate's Jacobian (far from singularities is lower):
+    /// the same costs the avoidance's `redundancy` strategy follows.
+    Manipulability(manipulability::Cost),
 }
 
 impl Default for Cost {
@@ -128,20 +123,6 @@ impl Default for Cost {
     fn default() -> Self {
         Cost::Motion { weights: [1.0; 7] }
     }
-}
-
-/// `J J^T` of a 6x7 Jacobian.
-fn jjt<K: Kinematics<7>>(kin: &K, q: &[f64; 7]) -> Matrix6<f64> {
-    let j = kin.jacobian(q);
-    let jm = SMatrix::<f64, 6, 7>::from_fn(|r, c| j[r][c]);
-    jm * jm.transpose()
-}
-
-/// Eigenvalues of `J J^T` (the squared singular values of `J`), smallest and largest.
-fn sigma2_range<K: Kinematics<7>>(kin: &K, q: &[f64; 7]) -> Option<(f64, f64)> {
-    let eig = SymmetricEigen::try_new(jjt(kin, q), 1e-15, 500)?;
-    let v = eig.eigenvalues;
-    Some((v.min().max(0.0), v.max()))
 }
 
 /// The motion cost summed over the joints in `known` (bit `i`: joint `i`). With every joint
@@ -184,21 +165,7 @@ impl SearchCost for Cost {
     fn cost<K: Kinematics<7>>(&self, ctx: &CostContext<'_, K>, q: &[f64; 7]) -> f64 {
         match self {
             Cost::Motion { weights } => motion(weights, ctx, q, 0x7f),
-            Cost::InverseManipulability => match Cholesky::new(jjt(ctx.kinematics, q)) {
-                Some(ch) => {
-                    let det = ch.determinant();
-                    if det > 0.0 { 1.0 / det } else { f64::INFINITY }
-                }
-                None => f64::INFINITY,
-            },
-            Cost::InverseSigmaMinSquared => match sigma2_range(ctx.kinematics, q) {
-                Some((lo, _)) if lo > 0.0 => 1.0 / lo,
-                _ => f64::INFINITY,
-            },
-            Cost::InverseConditionNumber => match sigma2_range(ctx.kinematics, q) {
-                Some((lo, hi)) if lo > 0.0 => (hi / lo).sqrt(),
-                _ => f64::INFINITY,
-            },
+            Cost::Manipulability(m) => m.value(&ctx.kinematics.jacobian(q)),
         }
     }
 }
