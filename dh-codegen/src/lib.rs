@@ -4,6 +4,28 @@
 //! table) → [`derive`](mod@derive) (kinematics as expressions in the [`sym`] engine) → [`lower`]
 //! (a scheduled straight-line program with operation counts) → [`emit`] (Rust tokens).
 //! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run time.
+//!
+//! The macro's whole job, [`expand`], as a library call: tokens of a table in, the arm's items
+//! out (a malformed table gives `compile_error!` items instead, never a panic):
+//!
+//! ```
+//! let table: proc_macro2::TokenStream = "
+//!     arm Planar2 {
+//!         convention: standard,
+//!         joints: {
+//!             j1: revolute { alpha: 0, a: 1.0, d: 0, theta: q },
+//!             j2: revolute { alpha: 0, a: 0.5, d: 0, theta: q },
+//!         },
+//!     }"
+//! .parse()
+//! .unwrap();
+//! let items = dh_codegen::expand(table).to_string();
+//! assert!(items.contains("Planar2") && items.contains("fn fk_jacobian"));
+//! assert!(!items.contains("compile_error"));
+//!
+//! let broken: proc_macro2::TokenStream = "arm Broken { convention: sideways }".parse().unwrap();
+//! assert!(dh_codegen::expand(broken).to_string().contains("compile_error"));
+//! ```
 
 pub mod derive;
 pub mod emit;

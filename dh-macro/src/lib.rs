@@ -2,6 +2,28 @@
 //!
 //! This crate only converts token streams at the edges; everything else lives in
 //! [`dh_codegen`], a normal library that the CLI and the tests use too.
+//!
+//! The macro is meant to be used through `generated-kin` (as `generated_kin::arm!`), whose types
+//! the generated code names:
+//!
+//! ```
+//! dh_macro::arm! {
+//!     arm Planar2 {
+//!         convention: standard,
+//!         joints: {
+//!             j1: revolute { alpha: 0, a: 1.0, d: 0, theta: q },
+//!             j2: revolute { alpha: 0, a: 0.5, d: 0, theta: q },
+//!         },
+//!     }
+//! }
+//!
+//! // Stretched out along x: the end at 1.5 m.
+//! let pose = Planar2::fk(&[0.0_f64, 0.0]);
+//! assert!((pose.translation[0] - 1.5).abs() < 1e-12);
+//! // Folded back at the elbow: 1.0 - 0.5.
+//! let pose = Planar2::fk(&[0.0, std::f64::consts::PI]);
+//! assert!((pose.translation[0] - 0.5).abs() < 1e-12);
+//! ```
 
 /// Generates a zero-sized arm type with `fk`, `jacobian`, `fk_jacobian`, its table and its
 /// operation counts, from a D-H table written inline or in a file:

@@ -3,6 +3,21 @@
 //! The bundled arms (generated at compile time by [`arm!`] from `arms/*.dh`), the one
 //! [`Kinematics`] trait that generated arms and the generic numeric [`chain`] both implement,
 //! and the plain-array [`Pose`] and [`Jacobian`] types the emitted code returns.
+//!
+//! ```
+//! use generated_kin::arms::Jaco2;
+//! use generated_kin::{Chain, Kinematics};
+//!
+//! // The paper's home configuration of the JACO2, in degrees.
+//! let q = [283.24, 162.71, 0.0, 43.58, 265.23, 257.52, 288.14].map(f64::to_radians);
+//! let (pose, jacobian) = Jaco2::fk_jacobian(&q);
+//! let t = pose.translation;
+//! assert!((t[0] - 0.2113).abs() < 1e-4 && (t[1] + 0.2656).abs() < 1e-4);
+//! // The generated code agrees with the generic numeric chain of the same table.
+//! let (generic, generic_jacobian) = Chain::new(&Jaco2::TABLE).fk_jacobian(&q);
+//! assert!((0..3).all(|i| (generic.translation[i] - t[i]).abs() < 1e-12));
+//! assert!((0..6).all(|r| (0..7).all(|c| (generic_jacobian[r][c] - jacobian[r][c]).abs() < 1e-12)));
+//! ```
 // Without the `std` feature the core (the generated arms, the trait, poses, the scalar trait,
 // the singularity predicates, the batched trigonometry) builds for targets without an operating
 // system; the numeric parts (the generic chain, IK, avoidance, batches) need `std`.

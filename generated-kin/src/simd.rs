@@ -143,7 +143,7 @@ macro_rules! impl_lanes {
         impl Lanes<$L> for $V {
             #[inline(always)]
             fn from_lanes(lanes: [f64; $L]) -> Self {
-                $V::new(lanes)
+                $V::from(lanes)
             }
             #[inline(always)]
             fn to_lanes(self) -> [f64; $L] {
@@ -201,9 +201,9 @@ mod tests {
         let x = [0.3, -2.5, 1e4, 2e5];
         let v = f64x4::from_lanes(x);
         let (s, c) = Scalar::sin_cos(v);
-        let (a, b) = (f64x4::new([1.5, -0.25, 3.0, 7.0]), f64x4::splat(0.125));
+        let (a, b) = (f64x4::from([1.5, -0.25, 3.0, 7.0]), f64x4::splat(0.125));
         let fma = Scalar::mul_add(v, a, b);
-        let root = Scalar::sqrt(f64x4::new([4.0, 2.0, 0.0, 1e-300]));
+        let root = Scalar::sqrt(f64x4::from([4.0, 2.0, 0.0, 1e-300]));
         for (k, &xk) in x.iter().enumerate() {
             let (sk, ck) = <f64 as Scalar>::sin_cos_array([xk]);
             assert_eq!(lanes4(s)[k].to_bits(), sk[0].to_bits(), "sin lane {k}");
@@ -216,7 +216,7 @@ mod tests {
         // `scatter` (the 8x8 transposes with AVX-512): every length, full groups and rests.
         for e in 0..=20 {
             let rows: [f64x8; 20] = core::array::from_fn(|r| {
-                f64x8::new(core::array::from_fn(|k| (100 * r + k) as f64))
+                f64x8::from(core::array::from_fn(|k| (100 * r + k) as f64))
             });
             let mut outs = [[-1.0; 21]; 8];
             f64x8::scatter(&rows[..e], outs.each_mut().map(|o| &mut o[..]));
@@ -227,7 +227,7 @@ mod tests {
                 }
             }
             let rows4: [f64x4; 20] = core::array::from_fn(|r| {
-                f64x4::new(core::array::from_fn(|k| (100 * r + k) as f64))
+                f64x4::from(core::array::from_fn(|k| (100 * r + k) as f64))
             });
             let mut outs4 = [[-1.0; 20]; 4];
             f64x4::scatter(&rows4[..e], outs4.each_mut().map(|o| &mut o[..e]));

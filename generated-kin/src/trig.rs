@@ -234,8 +234,8 @@ macro_rules! lane_kernel {
                     let mut sa = sin_x[i].to_array();
                     let mut ca = cos_x[i].to_array();
                     fix_lanes::<$L>(x[i].to_array(), &mut sa, &mut ca);
-                    sin_x[i] = $V::new(sa);
-                    cos_x[i] = $V::new(ca);
+                    sin_x[i] = $V::from(sa);
+                    cos_x[i] = $V::from(ca);
                 }
             }
             (sin_x, cos_x)
@@ -273,21 +273,21 @@ fn fill(x: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let len = x.len();
     let mut i = 0;
     while i + 8 <= len {
-        let (s, c) = sin_cos_f64x8(f64x8::new(core::array::from_fn(|k| x[i + k])));
+        let (s, c) = sin_cos_f64x8(f64x8::from(core::array::from_fn(|k| x[i + k])));
         sin[i..i + 8].copy_from_slice(&s.to_array());
         cos[i..i + 8].copy_from_slice(&c.to_array());
         i += 8;
     }
     let rest = len - i;
     if rest > 4 {
-        let v = f64x8::new(core::array::from_fn(
+        let v = f64x8::from(core::array::from_fn(
             |k| if k < rest { x[i + k] } else { 0.0 },
         ));
         let (s, c) = sin_cos_f64x8(v);
         sin[i..].copy_from_slice(&s.to_array()[..rest]);
         cos[i..].copy_from_slice(&c.to_array()[..rest]);
     } else if rest > 0 {
-        let v = f64x4::new(core::array::from_fn(
+        let v = f64x4::from(core::array::from_fn(
             |k| if k < rest { x[i + k] } else { 0.0 },
         ));
         let (s, c) = sin_cos_f64x4(v);

@@ -15,21 +15,13 @@ use std::time::Instant;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
     AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NumericOptions,
-    SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
-    validate_target,
+    SearchCost, SearchOptions, Tolerance, angle_distance, angle_in_limits, solve_lm, solve_numeric,
+    validate_target, within_limits,
 };
 use generated_kin::manipulability;
+use generated_kin::pose_error::pose_residuals;
 use generated_kin::rng::XorShift;
 use generated_kin::{Chain, Kinematics};
-
-// The same helpers as `verify::jaco2` (this crate's tests cannot depend on `verify`).
-#[allow(
-    dead_code,
-    reason = "shared with verify/tests/ik.rs; this file uses some of it"
-)]
-#[path = "../../verify/src/jaco2.rs"]
-mod jaco2;
-use jaco2::{angle_distance, in_limits, residuals};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -329,8 +321,8 @@ fn limits_make_some_poses_unsolvable_at_a_given_theta3() {
     let target = Jaco2::fk(&q);
     match ik.solve_all(&target, q[2], None) {
         Err(IkError::NoSolutionInLimits { closest: Some(c) }) => {
-            assert!(!in_limits(&c.q));
-            let (p, o) = residuals(&c.q, &target);
+            assert!(!within_limits(&c.q, &Jaco2::TABLE.limits));
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&c.q));
             assert!(p < 1e-9 && o < 1e-9);
         }
         other => panic!("{other:?}"),
@@ -384,7 +376,7 @@ fn path_along_y_is_continuous_for_both_methods() {
             (&a, &mut prev_a, &mut worst_a),
             (&n, &mut prev_n, &mut worst_n),
         ] {
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             assert!(p <= 1e-9 && o <= 1e-9);
             // Plain differences: the reported representatives themselves are continuous.
             let jump =
@@ -527,9 +519,9 @@ fn assert_search_from_nowhere_solves(cost: &Cost, q: &[f64; 7]) {
     let target = Jaco2::fk(q);
     match ik.search(&target, None, cost, &SearchOptions::default()) {
         Ok(s) => {
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
-            assert!(in_limits(&s.q), "{cost:?}: {s}");
+            assert!(within_limits(&s.q, &Jaco2::TABLE.limits), "{cost:?}: {s}");
             assert_eq!(s.branch, Some(ik.branch_of(&s.q)), "{s}");
         }
         Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),

@@ -1,7 +1,6 @@
 //! Independent numerics for checking the generated kinematics: proptest strategies, central
 //! differences and forward-mode dual numbers. The tests live in `tests/`.
 
-pub mod jaco2;
 pub mod numeric;
 pub mod strategies;
 

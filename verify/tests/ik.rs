@@ -19,14 +19,14 @@ use std::f64::consts::PI;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
     AnalyticIk, BranchPolicy, Cost, CostContext, IkError, IkSolution, LmOptions, NullSpace,
-    NumericOptions, SINGULAR_WRIST, SearchCost, SearchOptions, solve_lm, solve_numeric, wrap_angle,
+    NumericOptions, SINGULAR_WRIST, SearchCost, SearchOptions, angle_distance, solve_lm,
+    solve_numeric, within_limits, wrap_angle,
 };
 use generated_kin::manipulability;
 use generated_kin::pose_error::{pose_residuals, rotation_log};
 use generated_kin::{ArmTable, Chain, Kinematics, Pose};
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestRunner};
-use verify::jaco2::{angle_distance, in_limits, residuals};
 use verify::strategies::{cases, config_in_limits, config_inside_limits, unit_vector};
 
 /// The smallest singular value of the arm's Jacobian without joint 3's column: the
@@ -47,12 +47,12 @@ fn reaches_in_limits(
     max_m: f64,
     max_rad: f64,
 ) -> Result<(), TestCaseError> {
-    let (p, o) = residuals(&s.q, target);
+    let (p, o) = pose_residuals(target, &Jaco2::fk(&s.q));
     prop_assert!(
         p <= max_m && o <= max_rad,
         "{label}: recomputed {p:e} m {o:e} rad for {s}"
     );
-    prop_assert!(in_limits(&s.q), "{label}: {s}");
+    prop_assert!(within_limits(&s.q, &Jaco2::TABLE.limits), "{label}: {s}");
     Ok(())
 }
 
@@ -161,9 +161,9 @@ proptest! {
         let recovery = 1e-9f64.max(1e-14 / sigma_min_theta3_fixed(&Jaco2, &q));
         let mut found = false;
         for s in &sols {
-            prop_assert!(in_limits(&s.q), "{s}");
+            prop_assert!(within_limits(&s.q, &Jaco2::TABLE.limits), "{s}");
             prop_assert!(s.position_error_m <= 1e-10 && s.orientation_error_rad <= 1e-10, "{s}");
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             prop_assert!(p <= 1e-10 && o <= 1e-10, "fk: {p:e} m {o:e} rad for {s}");
             let (p, o) = pose_residuals(&target, &chain.fk(&s.q));
             prop_assert!(p <= 1e-10 && o <= 1e-10, "chain: {p:e} m {o:e} rad for {s}");
@@ -259,7 +259,7 @@ proptest! {
         let sols = AnalyticIk::jaco2().solve_all(&target, q[2], Some(&q));
         let sols = sols.map_err(|e| TestCaseError::fail(format!("{e:?}")))?;
         for s in &sols {
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             prop_assert!(p <= 1e-10 && o <= 1e-10, "{p:e} m {o:e} rad for {s}");
         }
         let arm_error = |s: &[f64; 7]| (0..4).map(|i| wrap_angle(s[i] - q[i]).abs()).sum::<f64>();
@@ -383,7 +383,11 @@ fn algorithm2_converges_from_nearby_seeds_for_generated_and_generic_arms() {
                 Err(e) => {
                     both = false;
                     prop_assert!(matches!(e, IkError::NotConverged { .. }), "{arm}: {e:?}");
-                    prop_assert!(e.closest().is_some_and(|c| in_limits(&c.q)), "{arm}: {e:?}");
+                    prop_assert!(
+                        e.closest()
+                            .is_some_and(|c| within_limits(&c.q, &Jaco2::TABLE.limits)),
+                        "{arm}: {e:?}"
+                    );
                 }
             }
         }
@@ -668,8 +672,8 @@ fn analytic_ik_with_other_theta3_values_reaches_the_target_or_says_why_not() {
             Err(IkError::NoSolutionInLimits { closest }) => {
                 prop_assert!(closest.is_some(), "no closest candidate");
                 let Some(c) = closest else { unreachable!() };
-                prop_assert!(!in_limits(&c.q), "{c}");
-                let (p, o) = residuals(&c.q, &target);
+                prop_assert!(!within_limits(&c.q, &Jaco2::TABLE.limits), "{c}");
+                let (p, o) = pose_residuals(&target, &Jaco2::fk(&c.q));
                 prop_assert!(p < 1e-9 && o < 1e-9, "out-of-limit candidate misses: {c}");
             }
             Err(e) => prop_assert!(false, "{e}"),
@@ -790,7 +794,7 @@ proptest! {
             };
             prop_assert!(fits, "{solver} on {spoil:?}: {e:?}");
             if let Some(c) = e.closest() {
-                let (p, _) = residuals(&c.q, &target);
+                let (p, _) = pose_residuals(&target, &Jaco2::fk(&c.q));
                 prop_assert!(p > 0.4, "{solver}: a closest candidate {p} m from a far target");
             }
         }

@@ -93,6 +93,23 @@ pub fn wrap_angle(x: f64) -> f64 {
     if r <= -PI { r + TAU } else { r }
 }
 
+/// The largest joint difference between `a` and `b` modulo 2 pi (in `[0, pi]`): how far apart
+/// two configurations are when whole turns of a joint do not count.
+pub fn angle_distance<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Whether every joint of `q` that has limits lies within them (the bounds included).
+pub fn within_limits<const N: usize>(q: &[f64; N], limits: &[Option<JointLimits>; N]) -> bool {
+    limits
+        .iter()
+        .zip(q)
+        .all(|(l, &x)| l.is_none_or(|l| l.contains(x)))
+}
+
 /// `x` moved by whole turns into `[lower, lower + 2 pi)`.
 #[inline]
 fn from_lower(x: f64, lower: f64) -> f64 {
