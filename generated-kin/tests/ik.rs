@@ -15,29 +15,20 @@ use std::time::Instant;
 use generated_kin::arms::{Jaco2, Panda};
 use generated_kin::ik::{
     AnalyticIk, Branch, BranchPolicy, Cost, CostContext, IkError, LmOptions, NumericOptions,
-    SearchCost, SearchOptions, Tolerance, angle_in_limits, solve_lm, solve_numeric,
-    validate_target,
+    SearchCost, SearchOptions, Tolerance, angle_distance, angle_in_limits, solve_lm, solve_numeric,
+    validate_target, within_limits,
 };
+use generated_kin::manipulability;
+use generated_kin::pose_error::pose_residuals;
+use generated_kin::rng::XorShift;
 use generated_kin::{Chain, Kinematics};
-
-mod common;
-use common::Rng;
-
-// The same helpers as `verify::jaco2` (this crate's tests cannot depend on `verify`).
-#[allow(
-    dead_code,
-    reason = "shared with verify/tests/ik.rs; this file uses some of it"
-)]
-#[path = "../../verify/src/jaco2.rs"]
-mod jaco2;
-use jaco2::{angle_distance, in_limits, residuals};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
 // ---------------------------------------------------------------------------------------------
 
 /// A configuration within the JACO2's limits (free joints in [-pi, pi)).
-fn config(rng: &mut Rng) -> [f64; 7] {
+fn config(rng: &mut XorShift) -> [f64; 7] {
     let limits = Jaco2::TABLE.limits;
     std::array::from_fn(|i| match limits[i] {
         Some(l) => rng.uniform(l.lower, l.upper),
@@ -329,8 +320,8 @@ fn limits_make_some_poses_unsolvable_at_a_given_theta3() {
     let target = Jaco2::fk(&q);
     match ik.solve_all(&target, q[2], None) {
         Err(IkError::NoSolutionInLimits { closest: Some(c) }) => {
-            assert!(!in_limits(&c.q));
-            let (p, o) = residuals(&c.q, &target);
+            assert!(!within_limits(&c.q, &Jaco2::TABLE.limits));
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&c.q));
             assert!(p < 1e-9 && o < 1e-9);
         }
         other => panic!("{other:?}"),
@@ -384,7 +375,7 @@ fn path_along_y_is_continuous_for_both_methods() {
             (&a, &mut prev_a, &mut worst_a),
             (&n, &mut prev_n, &mut worst_n),
         ] {
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             assert!(p <= 1e-9 && o <= 1e-9);
             // Plain differences: the reported representatives themselves are continuous.
             let jump =
@@ -416,7 +407,7 @@ fn path_along_y_is_continuous_for_both_methods() {
 #[test]
 fn timings() {
     let ik = AnalyticIk::jaco2();
-    let mut rng = Rng(2024);
+    let mut rng = XorShift::new(2024);
     let n = 300;
     let (mut t_search, mut t_num, mut t_lm, mut t_analytic) = (vec![], vec![], vec![], vec![]);
     for _ in 0..n {
@@ -467,7 +458,7 @@ fn timings() {
 fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
     let cases: [(Cost, [f64; 7]); 4] = [
         (
-            Cost::InverseManipulability,
+            Cost::Manipulability(manipulability::Cost::InverseDet),
             [
                 -5.33176929673631,
                 5.427973365394561,
@@ -491,7 +482,7 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
             ],
         ),
         (
-            Cost::InverseConditionNumber,
+            Cost::Manipulability(manipulability::Cost::InverseConditionNumber),
             [
                 -3.369532737951779,
                 5.427973095008022,
@@ -503,7 +494,7 @@ fn search_finds_a_feasible_sliver_narrower_than_the_grid() {
             ],
         ),
         (
-            Cost::InverseSigmaMinSquared,
+            Cost::Manipulability(manipulability::Cost::InverseSigmaMinSq),
             [
                 -6.283185032393228,
                 0.8552116418078617,
@@ -527,9 +518,9 @@ fn assert_search_from_nowhere_solves(cost: &Cost, q: &[f64; 7]) {
     let target = Jaco2::fk(q);
     match ik.search(&target, None, cost, &SearchOptions::default()) {
         Ok(s) => {
-            let (p, o) = residuals(&s.q, &target);
+            let (p, o) = pose_residuals(&target, &Jaco2::fk(&s.q));
             assert!(p <= 1e-9 && o <= 1e-9, "{cost:?}: {p:e} m {o:e} rad");
-            assert!(in_limits(&s.q), "{cost:?}: {s}");
+            assert!(within_limits(&s.q, &Jaco2::TABLE.limits), "{cost:?}: {s}");
             assert_eq!(s.branch, Some(ik.branch_of(&s.q)), "{s}");
         }
         Err(e) => panic!("{cost:?} at {q:?}: {e:?}"),
@@ -572,7 +563,10 @@ fn search_polishes_a_point_like_feasible_set() {
         ],
     ];
     for q in cases {
-        for cost in [Cost::default(), Cost::InverseManipulability] {
+        for cost in [
+            Cost::default(),
+            Cost::Manipulability(manipulability::Cost::InverseDet),
+        ] {
             assert_search_from_nowhere_solves(&cost, &q);
         }
     }

@@ -12,8 +12,7 @@ use std::time::Instant;
 
 use generated_kin::subproblem::{Vec3, rotate, sp1, sp2, sp3, sp4, wrap_angle};
 
-mod common;
-use common::Rng;
+use generated_kin::rng::XorShift as Rng;
 
 const X: Vec3 = [1.0, 0.0, 0.0];
 const Y: Vec3 = [0.0, 1.0, 0.0];
@@ -81,10 +80,10 @@ fn zero_vectors() {
 
 #[test]
 fn parallel_axes_in_sp2_give_one_pair_of_a_family() {
-    let mut rng = Rng(0x5EED_0051);
+    let mut rng = Rng::new(0x5EED_0051);
     for _ in 0..200 {
         let k = unit(&mut rng);
-        let p1: Vec3 = rng.array(-1.0, 1.0);
+        let p1: Vec3 = rng.uniform_array(-1.0, 1.0);
         let (t1, t2) = (rng.uniform(-PI, PI), rng.uniform(-PI, PI));
         for sign in [1.0, -1.0] {
             let k2 = k.map(|x| sign * x);
@@ -131,10 +130,10 @@ fn distance_exactly_at_the_ends_is_one_double_root() {
 
 #[test]
 fn huge_and_tiny_magnitudes_solve_as_the_unit_instance() {
-    let mut rng = Rng(0x5EED_0052);
+    let mut rng = Rng::new(0x5EED_0052);
     for _ in 0..100 {
         let (k, k2) = (unit(&mut rng), unit(&mut rng));
-        let p1: Vec3 = rng.array(-1.0, 1.0);
+        let p1: Vec3 = rng.uniform_array(-1.0, 1.0);
         let t = rng.uniform(-PI, PI);
         let p2 = rotate(&k, t, &p1);
         let d = distance(&p1, &X);
@@ -185,12 +184,12 @@ type Case = (Vec3, Vec3, Vec3, Vec3, f64);
 #[test]
 #[ignore = "timing, for information"]
 fn timing_per_call() {
-    let mut rng = Rng(0x5EED_0053);
+    let mut rng = Rng::new(0x5EED_0053);
     let n = 4096;
     let cases: Vec<Case> = (0..n)
         .map(|_| {
             let (k1, k2) = (unit(&mut rng), unit(&mut rng));
-            let p1: Vec3 = rng.array(-1.0, 1.0);
+            let p1: Vec3 = rng.uniform_array(-1.0, 1.0);
             let t = rng.uniform(-PI, PI);
             let p2 = rotate(&k2, -0.5, &rotate(&k1, t, &p1));
             (k1, k2, p1, p2, distance(&rotate(&k1, t, &p1), &p2))
