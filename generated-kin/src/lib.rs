@@ -13,6 +13,7 @@
 extern crate self as generated_kin;
 
 pub mod arms;
+pub mod closed_form;
 pub mod dual;
 pub mod kinematics;
 mod math;

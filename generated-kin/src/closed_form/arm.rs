@@ -1,0 +1,175 @@
+//! The arm as the plans see it: revolute axes and points at `q = 0` and the tool pose at
+//! `q = 0` (product-of-exponentials form), built from a D-H table at run time.
+
+use super::linalg::{Mat3, add, cross, mul, mul_vec, norm, rotation, scale, sub};
+use crate::pose::Pose;
+use crate::subproblem::Vec3;
+use crate::table::JointLimits;
+
+/// An arm of `N` revolute joints in product-of-exponentials form: joint `i` turns about the
+/// unit axis `axes[i]` through `points[i]` (both in the base frame at `q = 0`), and
+///
+/// `T(q) = E_1(q_1) ... E_N(q_N) T_0`, `E_i(t) = [R(h_i, t), (I - R(h_i, t)) p_i]`,
+///
+/// with `T_0 = tool` the tool pose at `q = 0`. Plain data: a table read at run time gets it by
+/// [`PoeArm::from_table`], without rustc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoeArm<const N: usize> {
+    /// Unit joint axes `h_i`, base frame, at `q = 0`.
+    pub axes: [Vec3; N],
+    /// A point on each axis, base frame, at `q = 0`, metres.
+    pub points: [Vec3; N],
+    /// The tool pose at `q = 0` (`world_T_tool`).
+    pub tool: Pose<f64>,
+    /// The joint limits; `None` for a joint without limits.
+    pub limits: [Option<JointLimits>; N],
+}
+
+/// Why a table or chain has no product-of-exponentials form here.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ArmDataError {
+    /// Joint `joint` (0-based) is prismatic: the plans are for revolute arms.
+    Prismatic {
+        /// The joint.
+        joint: usize,
+    },
+    /// An axis, point or tool entry is not finite, or an axis has length zero.
+    NonFinite,
+    /// The fixed joint of [`PoeArm::fix_joint`] is out of range or its value is not finite.
+    BadFixedJoint {
+        /// The joint asked for.
+        joint: usize,
+    },
+}
+
+impl core::fmt::Display for ArmDataError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ArmDataError::Prismatic { joint } => write!(
+                f,
+                "joint {} is prismatic: the closed-form plans are for revolute arms",
+                joint + 1
+            ),
+            ArmDataError::NonFinite => {
+                write!(
+                    f,
+                    "an axis, point or tool entry is not finite (or an axis is zero)"
+                )
+            }
+            ArmDataError::BadFixedJoint { joint } => write!(
+                f,
+                "joint {} cannot be fixed (out of range, or the value is not finite)",
+                joint + 1
+            ),
+        }
+    }
+}
+
+/// `(R, t)` of `E(t) = exp` of joint `(h, p)` by `angle`: `R(h, angle)`, `(I - R) p`.
+#[inline(always)]
+pub(super) fn joint_motion(h: &Vec3, p: &Vec3, angle: f64) -> (Mat3, Vec3) {
+    let r = rotation(h, angle);
+    (r, sub(p, &mul_vec(&r, p)))
+}
+
+impl<const N: usize> PoeArm<N> {
+    /// The arm of a table (base and tool transforms and joint offsets included): the axes of
+    /// the generic chain's frames at `q = 0`.
+    #[cfg(feature = "std")]
+    pub fn from_table(table: &crate::table::ArmTable<N>) -> Result<PoeArm<N>, ArmDataError> {
+        if let Some(joint) = table
+            .links
+            .iter()
+            .position(|l| l.kind != crate::table::JointKind::Revolute)
+        {
+            return Err(ArmDataError::Prismatic { joint });
+        }
+        let chain = crate::chain::Chain::new(table);
+        let frames = chain.frames(&[0.0; N]);
+        let mut axes = [[0.0; 3]; N];
+        let mut points = [[0.0; 3]; N];
+        for (j, (h, p)) in axes.iter_mut().zip(points.iter_mut()).enumerate() {
+            let Some((point, direction)) = frames.joint_axis(j) else {
+                return Err(ArmDataError::NonFinite);
+            };
+            *h = [direction.x, direction.y, direction.z];
+            *p = [point.x, point.y, point.z];
+        }
+        PoeArm {
+            axes,
+            points,
+            tool: frames.tool_pose(),
+            limits: table.limits,
+        }
+        .checked()
+    }
+
+    /// The arm with every entry checked finite and each axis made unit.
+    pub fn checked(mut self) -> Result<PoeArm<N>, ArmDataError> {
+        let finite = |v: &Vec3| v.iter().all(|x| x.is_finite());
+        if !self.points.iter().all(finite)
+            || !self.tool.to_row_major().iter().all(|x| x.is_finite())
+        {
+            return Err(ArmDataError::NonFinite);
+        }
+        for h in &mut self.axes {
+            let n = norm(h);
+            if !(finite(h) && n > 0.0 && n.is_finite()) {
+                return Err(ArmDataError::NonFinite);
+            }
+            *h = scale(h, 1.0 / n);
+        }
+        Ok(self)
+    }
+
+    /// `T(q) = E_1(q_1) ... E_N(q_N) T_0`, the product of exponentials.
+    pub fn fk(&self, q: &[f64; N]) -> Pose<f64> {
+        let mut r = self.tool.rotation;
+        let mut t = self.tool.translation;
+        // From the tool inwards: T <- E_i T.
+        for i in (0..N).rev() {
+            let (ri, ti) = joint_motion(&self.axes[i], &self.points[i], q[i]);
+            r = mul(&ri, &r);
+            t = add(&mul_vec(&ri, &t), &ti);
+        }
+        Pose {
+            rotation: r,
+            translation: t,
+        }
+    }
+}
+
+impl PoeArm<7> {
+    /// The 6R arm left when joint `joint` (0-based) stays at `value`: the joints after it are
+    /// carried by its motion `E_j(value)` (`E_j E_k(t) = E'_k(t) E_j` with axis `R_j h_k`
+    /// through `E_j p_k`), and so is the tool pose. The limits of the six are kept.
+    pub fn fix_joint(&self, joint: usize, value: f64) -> Result<PoeArm<6>, ArmDataError> {
+        if joint >= 7 || !value.is_finite() {
+            return Err(ArmDataError::BadFixedJoint { joint });
+        }
+        let (r, t) = joint_motion(&self.axes[joint], &self.points[joint], value);
+        let mut out = PoeArm {
+            axes: [[0.0; 3]; 6],
+            points: [[0.0; 3]; 6],
+            tool: Pose {
+                rotation: mul(&r, &self.tool.rotation),
+                translation: add(&mul_vec(&r, &self.tool.translation), &t),
+            },
+            limits: [None; 6],
+        };
+        for (k, i) in (0..7).filter(|&i| i != joint).enumerate() {
+            let (h, p) = (&self.axes[i], &self.points[i]);
+            (out.axes[k], out.points[k], out.limits[k]) = if i > joint {
+                (mul_vec(&r, h), add(&mul_vec(&r, p), &t), self.limits[i])
+            } else {
+                (*h, *p, self.limits[i])
+            };
+        }
+        Ok(out)
+    }
+}
+
+/// The distance of the point `x` from the line through `p` along the unit `h`.
+pub(super) fn distance_to_line(x: &Vec3, p: &Vec3, h: &Vec3) -> f64 {
+    norm(&cross(&sub(x, p), h))
+}

@@ -1,0 +1,295 @@
+//! The classes a plan solves, the numeric check that an arm fits its class, and the points
+//! each class's plan precomputes.
+
+use super::arm::{PoeArm, distance_to_line};
+use super::linalg::{add, cross, dot, norm, perpendicular, scale, sub};
+use crate::subproblem::Vec3;
+
+/// How far (metres, and sine of angles) the data may be from the class's exact relations.
+pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
+
+/// The least distance (metres) or sine a relation that must not hold has to keep: below it
+/// a subproblem of the plan would be ill-conditioned.
+pub const NONDEGENERATE_MARGIN: f64 = 1e-6;
+
+/// The closed-form class of a 6R arm (the names of `dh_codegen::geometry::IkClass`), given by
+/// the caller and checked against the data by [`Plan::new`](super::Plan::new).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Class {
+    /// Axes 4, 5, 6 meet in one point (PUMA 560, KUKA KR): the wrist centre is placed by
+    /// joints 1-3 as `position` says, then SP2 gives joints 4, 5 and SP1 joint 6.
+    SphericalWrist {
+        /// How joints 1-3 place the wrist centre.
+        position: Position,
+    },
+    /// Axes 2, 3, 4 are parallel and axes 5, 6 meet (the UR family): SP4 for joint 1, SP4
+    /// for joint 5, SP1 for joint 6, then the planar 3R of joints 2-4 (SP3 for joint 3, SP1
+    /// for joint 2, joint 4 from the known sum).
+    ThreeParallel,
+}
+
+/// How joints 1-3 place a spherical wrist's centre.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Position {
+    /// Axes 1, 2 meet: SP3 for joint 3 (the centre's distance from the meeting point), then
+    /// SP2 for joints 1, 2.
+    TwoIntersecting,
+    /// Axes 2, 3 are parallel: SP4 for joint 1 (the centre's height along them), SP3 for
+    /// joint 3, SP1 for joint 2.
+    TwoParallel,
+}
+
+/// Why an arm does not fit the class it was given (joints 1-based in the text, 0-based in
+/// the fields; for a 7R arm, the arm's own numbering).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ClassError {
+    /// The arm data itself is unusable.
+    Arm(super::ArmDataError),
+    /// Two axes that must meet are this far apart (or parallel: `distance` infinite).
+    AxesDoNotMeet {
+        /// The two joints.
+        axes: [usize; 2],
+        /// The distance between the lines, metres.
+        distance: f64,
+    },
+    /// The wrist axes meet pairwise, but in points this far apart.
+    WristNotConcurrent {
+        /// The distance of the two meeting points, metres.
+        distance: f64,
+    },
+    /// Two axes that must be parallel make this sine.
+    NotParallel {
+        /// The two joints.
+        axes: [usize; 2],
+        /// `|h_i x h_j|`.
+        sine: f64,
+    },
+    /// Two axes that must not be parallel (or one line) are.
+    Parallel {
+        /// The two joints.
+        axes: [usize; 2],
+    },
+    /// A point the plan turns about an axis lies on it, so its subproblem has no isolated
+    /// solution.
+    PointOnAxis {
+        /// Which point.
+        point: &'static str,
+        /// The axis.
+        axis: usize,
+    },
+}
+
+impl core::fmt::Display for ClassError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ClassError::Arm(e) => write!(f, "{e}"),
+            ClassError::AxesDoNotMeet { axes, distance } => write!(
+                f,
+                "axes {} and {} must meet but are {distance:e} m apart (tolerance {GEOMETRY_TOLERANCE:e})",
+                axes[0] + 1,
+                axes[1] + 1
+            ),
+            ClassError::WristNotConcurrent { distance } => write!(
+                f,
+                "the wrist axes meet pairwise in points {distance:e} m apart, not in one point"
+            ),
+            ClassError::NotParallel { axes, sine } => write!(
+                f,
+                "axes {} and {} must be parallel but make an angle of sine {sine:e}",
+                axes[0] + 1,
+                axes[1] + 1
+            ),
+            ClassError::Parallel { axes } => write!(
+                f,
+                "axes {} and {} must not be parallel (or one line)",
+                axes[0] + 1,
+                axes[1] + 1
+            ),
+            ClassError::PointOnAxis { point, axis } => write!(
+                f,
+                "the {point} lies on axis {}, so that axis cannot move it",
+                axis + 1
+            ),
+        }
+    }
+}
+
+impl ClassError {
+    /// The same error with joint indices moved through `map`.
+    pub(super) fn renumber(self, map: &[usize; 6]) -> ClassError {
+        let m = |j: usize| map.get(j).copied().unwrap_or(j);
+        match self {
+            ClassError::AxesDoNotMeet { axes, distance } => ClassError::AxesDoNotMeet {
+                axes: axes.map(m),
+                distance,
+            },
+            ClassError::NotParallel { axes, sine } => ClassError::NotParallel {
+                axes: axes.map(m),
+                sine,
+            },
+            ClassError::Parallel { axes } => ClassError::Parallel { axes: axes.map(m) },
+            ClassError::PointOnAxis { point, axis } => ClassError::PointOnAxis {
+                point,
+                axis: m(axis),
+            },
+            other => other,
+        }
+    }
+}
+
+/// The closest points of two lines, `None` when they are parallel within the margin.
+fn closest_points(p: &Vec3, h: &Vec3, q: &Vec3, k: &Vec3) -> Option<(Vec3, Vec3)> {
+    let b = dot(h, k);
+    let denominator = 1.0 - b * b;
+    if norm(&cross(h, k)) <= NONDEGENERATE_MARGIN {
+        return None;
+    }
+    let w = sub(p, q);
+    let (d, e) = (dot(h, &w), dot(k, &w));
+    let s = (b * e - d) / denominator;
+    let t = (e - b * d) / denominator;
+    Some((add(p, &scale(h, s)), add(q, &scale(k, t))))
+}
+
+/// The meeting point of axes `i` and `j` (the midpoint of the closest points) and the
+/// distance between them; distance infinite when parallel.
+fn meeting(arm: &PoeArm<6>, i: usize, j: usize) -> (Vec3, f64) {
+    match closest_points(&arm.points[i], &arm.axes[i], &arm.points[j], &arm.axes[j]) {
+        Some((a, b)) => (scale(&add(&a, &b), 0.5), norm(&sub(&a, &b))),
+        None => (arm.points[i], f64::INFINITY),
+    }
+}
+
+/// The point where axes `i` and `j` meet, or the error.
+fn must_meet(arm: &PoeArm<6>, i: usize, j: usize) -> Result<Vec3, ClassError> {
+    let (point, distance) = meeting(arm, i, j);
+    if distance.is_nan() || distance > GEOMETRY_TOLERANCE {
+        return Err(ClassError::AxesDoNotMeet {
+            axes: [i, j],
+            distance,
+        });
+    }
+    Ok(point)
+}
+
+fn must_be_parallel(arm: &PoeArm<6>, i: usize, j: usize) -> Result<(), ClassError> {
+    let sine = norm(&cross(&arm.axes[i], &arm.axes[j]));
+    if sine.is_nan() || sine > GEOMETRY_TOLERANCE {
+        return Err(ClassError::NotParallel { axes: [i, j], sine });
+    }
+    Ok(())
+}
+
+fn must_not_be_parallel(arm: &PoeArm<6>, i: usize, j: usize) -> Result<(), ClassError> {
+    let sine = norm(&cross(&arm.axes[i], &arm.axes[j]));
+    if sine.is_nan() || sine <= NONDEGENERATE_MARGIN {
+        return Err(ClassError::Parallel { axes: [i, j] });
+    }
+    Ok(())
+}
+
+fn must_be_off_axis(
+    arm: &PoeArm<6>,
+    x: &Vec3,
+    axis: usize,
+    point: &'static str,
+) -> Result<(), ClassError> {
+    let distance = distance_to_line(x, &arm.points[axis], &arm.axes[axis]);
+    if distance.is_nan() || distance <= NONDEGENERATE_MARGIN {
+        return Err(ClassError::PointOnAxis { point, axis });
+    }
+    Ok(())
+}
+
+/// The points and directions a class's plan uses, computed from the arm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Geometry {
+    /// Spherical wrist: the centre at `q = 0`, a unit vector across axis 6, and for
+    /// [`Position::TwoIntersecting`] the meeting point of axes 1, 2.
+    SphericalWrist {
+        position: Position,
+        centre: Vec3,
+        shoulder: Vec3,
+        across6: Vec3,
+    },
+    /// Three parallel axes: the meeting point of axes 5, 6, the direction `h` of the parallel
+    /// axes (axis 2's), the signs of axes 3 and 4 along it, and a unit vector across `h`.
+    ThreeParallel {
+        wrist: Vec3,
+        sign3: f64,
+        sign4: f64,
+        across: Vec3,
+    },
+}
+
+impl Geometry {
+    /// The plan's points, without the checks (a 7R plan recomputes them per fixed value).
+    pub(super) fn of(arm: &PoeArm<6>, class: Class) -> Geometry {
+        match class {
+            Class::SphericalWrist { position } => Geometry::SphericalWrist {
+                position,
+                centre: meeting(arm, 3, 4).0,
+                shoulder: meeting(arm, 0, 1).0,
+                across6: perpendicular(&arm.axes[5]),
+            },
+            Class::ThreeParallel => {
+                let h = &arm.axes[1];
+                let sign = |j: usize| {
+                    if dot(h, &arm.axes[j]) >= 0.0 {
+                        1.0
+                    } else {
+                        -1.0
+                    }
+                };
+                Geometry::ThreeParallel {
+                    wrist: meeting(arm, 4, 5).0,
+                    sign3: sign(2),
+                    sign4: sign(3),
+                    across: perpendicular(h),
+                }
+            }
+        }
+    }
+
+    /// Checks that `arm` fits `class` within [`GEOMETRY_TOLERANCE`] and that no subproblem of
+    /// the plan is degenerate for every pose, then computes the points.
+    pub(super) fn checked(arm: &PoeArm<6>, class: Class) -> Result<Geometry, ClassError> {
+        match class {
+            Class::SphericalWrist { position } => {
+                must_not_be_parallel(arm, 3, 4)?;
+                must_not_be_parallel(arm, 4, 5)?;
+                let c45 = must_meet(arm, 3, 4)?;
+                let c56 = must_meet(arm, 4, 5)?;
+                let distance = norm(&sub(&c45, &c56));
+                if distance.is_nan() || distance > GEOMETRY_TOLERANCE {
+                    return Err(ClassError::WristNotConcurrent { distance });
+                }
+                match position {
+                    Position::TwoIntersecting => {
+                        must_not_be_parallel(arm, 0, 1)?;
+                        let shoulder = must_meet(arm, 0, 1)?;
+                        must_be_off_axis(arm, &c45, 2, "wrist centre")?;
+                        must_be_off_axis(arm, &shoulder, 2, "meeting point of axes 1 and 2")?;
+                    }
+                    Position::TwoParallel => {
+                        must_be_parallel(arm, 1, 2)?;
+                        must_not_be_parallel(arm, 0, 1)?;
+                        must_be_off_axis(arm, &c45, 2, "wrist centre")?;
+                        must_be_off_axis(arm, &arm.points[1], 2, "axis 2")?;
+                    }
+                }
+            }
+            Class::ThreeParallel => {
+                must_be_parallel(arm, 1, 2)?;
+                must_be_parallel(arm, 1, 3)?;
+                must_not_be_parallel(arm, 0, 1)?;
+                must_not_be_parallel(arm, 4, 1)?;
+                must_not_be_parallel(arm, 4, 5)?;
+                must_meet(arm, 4, 5)?;
+                must_be_off_axis(arm, &arm.points[3], 2, "axis 4")?;
+                must_be_off_axis(arm, &arm.points[1], 2, "axis 2")?;
+            }
+        }
+        Ok(Geometry::of(arm, class))
+    }
+}

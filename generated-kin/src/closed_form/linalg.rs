@@ -1,0 +1,142 @@
+//! The 3-vector and 3x3 rotation arithmetic of the plans (plain arrays, no `std`).
+
+use crate::math;
+use crate::subproblem::Vec3;
+
+/// A rotation matrix, row-major.
+pub type Mat3 = [[f64; 3]; 3];
+
+#[inline(always)]
+pub fn dot(a: &Vec3, b: &Vec3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+pub fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+#[inline(always)]
+pub fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline(always)]
+pub fn add(a: &Vec3, b: &Vec3) -> Vec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[inline(always)]
+pub fn scale(a: &Vec3, f: f64) -> Vec3 {
+    [a[0] * f, a[1] * f, a[2] * f]
+}
+
+#[inline(always)]
+pub fn norm(a: &Vec3) -> f64 {
+    math::sqrt(dot(a, a))
+}
+
+/// `m v`.
+#[inline(always)]
+pub fn mul_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+    [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v)]
+}
+
+/// `m^T v`.
+#[inline(always)]
+pub fn mul_t_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+    [
+        m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
+        m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+        m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2],
+    ]
+}
+
+/// `a b`.
+#[inline(always)]
+pub fn mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut m = [[0.0; 3]; 3];
+    for (row, a_row) in m.iter_mut().zip(a) {
+        for (c, entry) in row.iter_mut().enumerate() {
+            *entry = a_row[0] * b[0][c] + a_row[1] * b[1][c] + a_row[2] * b[2][c];
+        }
+    }
+    m
+}
+
+/// `a b^T`.
+#[inline(always)]
+pub fn mul_t(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut m = [[0.0; 3]; 3];
+    for (row, a_row) in m.iter_mut().zip(a) {
+        for (entry, b_row) in row.iter_mut().zip(b) {
+            *entry = dot(a_row, b_row);
+        }
+    }
+    m
+}
+
+/// `a^T b`.
+#[inline(always)]
+pub fn t_mul(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut m = [[0.0; 3]; 3];
+    for (r, row) in m.iter_mut().enumerate() {
+        for (c, entry) in row.iter_mut().enumerate() {
+            *entry = a[0][r] * b[0][c] + a[1][r] * b[1][c] + a[2][r] * b[2][c];
+        }
+    }
+    m
+}
+
+/// `R(k, t)` for a unit `k` (Rodrigues).
+#[inline(always)]
+pub fn rotation(k: &Vec3, t: f64) -> Mat3 {
+    let (s, c) = math::sin_cos(t);
+    let v = 1.0 - c;
+    let [x, y, z] = *k;
+    [
+        [c + x * x * v, x * y * v - z * s, x * z * v + y * s],
+        [y * x * v + z * s, c + y * y * v, y * z * v - x * s],
+        [z * x * v - y * s, z * y * v + x * s, c + z * z * v],
+    ]
+}
+
+/// The largest entry of `|R R^T - I|` and `|det R - 1|`, NaN if an entry is.
+pub fn rotation_defect(r: &Mat3) -> f64 {
+    let rrt = mul_t(r, r);
+    let det = dot(&r[0], &cross(&r[1], &r[2]));
+    let mut worst = abs(det - 1.0);
+    for (i, row) in rrt.iter().enumerate() {
+        for (j, &x) in row.iter().enumerate() {
+            let d = abs(x - if i == j { 1.0 } else { 0.0 });
+            if d.is_nan() || d > worst {
+                worst = d;
+            }
+        }
+    }
+    worst
+}
+
+/// `|x|` by the sign bit (no `std`).
+#[inline(always)]
+pub fn abs(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() & !(1u64 << 63))
+}
+
+/// A unit vector across `h` (unit).
+pub fn perpendicular(h: &Vec3) -> Vec3 {
+    // Cross with the coordinate axis least aligned with h.
+    let e = if abs(h[0]) <= abs(h[1]) && abs(h[0]) <= abs(h[2]) {
+        [1.0, 0.0, 0.0]
+    } else if abs(h[1]) <= abs(h[2]) {
+        [0.0, 1.0, 0.0]
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    let v = cross(h, &e);
+    scale(&v, 1.0 / norm(&v))
+}

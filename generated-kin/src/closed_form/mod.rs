@@ -1,0 +1,51 @@
+//! Closed-form inverse kinematics by subproblems, every branch, interpreted from numeric
+//! product-of-exponentials data: the plan that the compiler will emit as straight-line code,
+//! run here on an arm read at run time.
+//!
+//! An arm is a [`PoeArm`]: unit axes `h_i` and points `p_i` at `q = 0` and the tool pose
+//! `T_0`, so that `T(q) = E_1(q_1) ... E_N(q_N) T_0` ([`PoeArm::from_table`] builds it from any
+//! D-H table through the generic chain's frames). The caller names its [`Class`] (what
+//! `dh_codegen::geometry` detects exactly); [`Plan::new`] checks numerically that the data
+//! fits it within [`GEOMETRY_TOLERANCE`] and returns a [`ClassError`] if not.
+//!
+//! | class | arms | steps (see [`crate::subproblem`]) | branches |
+//! |---|---|---|---|
+//! | [`Class::SphericalWrist`], [`Position::TwoIntersecting`] | PUMA 560; JACO2, iiwa14 with joint 3 fixed | wrist centre; SP3 (joint 3), SP2 (1, 2); SP2 (4, 5), SP1 (6) | 8 |
+//! | [`Class::SphericalWrist`], [`Position::TwoParallel`] | PUMA 560, KUKA KR | SP4 (1), SP3 (3), SP1 (2); SP2 (4, 5), SP1 (6) | 8 |
+//! | [`Class::ThreeParallel`] | UR5 | SP4 (1), SP4 (5), SP1 (6), SP1 (sum of 2-4), SP3 (3), SP1 (2), sum (4) | 8 |
+//!
+//! A 7R arm with one joint as the redundancy parameter is a [`RedundantPlan`]: per solve the
+//! fixed joint's motion is folded into the joints after it ([`PoeArm::fix_joint`]) and the 6R
+//! left is solved by its class.
+//!
+//! # Results
+//!
+//! [`IkSolutions`] holds up to [`MAX_SOLUTIONS`] (8) solutions in a fixed array. Each has its
+//! joint values mapped into the limits modulo `2 pi` (a branch with a joint outside them is
+//! dropped), its [`Branch`] (the root of each two-root step), `exact` (false for the
+//! least-squares candidates of an unreachable pose: every subproblem then returns its
+//! candidate and the branch goes on) and its [`Singularity`]: the joints that are coupled
+//! when one is free (one consistent solution, the free joint from the seed, 0 without one)
+//! and the joints at a double root (two branches met; one is returned). [`distance`],
+//! [`IkSolutions::sort_by_distance`] and [`IkSolutions::nearest`] compare angles modulo
+//! `2 pi`.
+//!
+//! Nothing allocates and nothing panics; bad input gives a [`SolveError`], and every finite
+//! target gives finite joint values. Everything but the table constructors builds without
+//! `std`.
+
+mod arm;
+mod class;
+mod linalg;
+mod parallel;
+mod plan;
+mod solution;
+mod spherical;
+
+pub use arm::{ArmDataError, PoeArm};
+pub use class::{Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, Position};
+pub use plan::{Plan, ROTATION_TOLERANCE, RedundantPlan, SolveError};
+pub use solution::{
+    Branch, IkSolution, IkSolutions, Joints, LIMIT_SLACK, MAX_SOLUTIONS, Sign, Singularity,
+    angle_in_limits, distance,
+};

@@ -1,0 +1,123 @@
+//! The plan of a 6R arm with three parallel axes (2, 3, 4) and axes 5, 6 meeting (the UR
+//! family): SP4 for joint 1, SP4 for joint 5, SP1 for joint 6, SP1 for the sum of joints 2-4,
+//! then the planar 3R: SP3 for joint 3, SP1 for joint 2, joint 4 from the sum.
+
+use super::arm::PoeArm;
+use super::linalg::{add, dot, mul_t_vec, mul_vec, norm, rotation, sub, t_mul};
+use super::plan::{Displacement, Raw};
+use super::solution::{Branch, Joints, Sign, Singularity};
+use crate::subproblem::{Vec3, rotate, sp1, sp3, sp4, wrap_angle};
+
+/// The points the plan needs (see `Geometry::ThreeParallel`).
+pub(super) struct Points {
+    pub wrist: Vec3,
+    pub sign3: f64,
+    pub sign4: f64,
+    pub across: Vec3,
+}
+
+fn seed_of(seed: Option<&[f64; 6]>, j: usize) -> f64 {
+    seed.map_or(0.0, |s| s[j])
+}
+
+fn double_root(len: usize, exact: bool, degenerate: bool) -> bool {
+    len == 1 && exact && !degenerate
+}
+
+/// With `h` the parallel axes' direction, `w` the meeting point of axes 5, 6 (fixed by
+/// joints 5, 6), `G = E_1 ... E_6`:
+/// - joints 2-4 keep heights along `h`: `h . E_1^{-1} G w0 = h . w0` (SP4, joint 1);
+/// - `M = R_1^T R_G = R(h, theta) R_5 R_6` with `theta` the (signed) sum of joints 2-4, so
+///   `h . M h6 = h . R_5 h6` (SP4, joint 5) and `R_6^T R_5^T h = M^T h` (SP1, joint 6), and
+///   `R(h, theta) = M R_6^T R_5^T` (SP1 on a vector across `h`);
+/// - `E_2 E_3 p4 = E_1^{-1} G w0 - R(h, theta) (w0 - p4)`: its distance from axis 2's point
+///   gives joint 3 (SP3), its direction joint 2 (SP1).
+pub(super) fn solve(
+    arm: &PoeArm<6>,
+    points: &Points,
+    g: &Displacement,
+    seed: Option<&[f64; 6]>,
+    emit: &mut impl FnMut(Raw),
+) {
+    let (h, p) = (&arm.axes, &arm.points);
+    let dir = &h[1];
+    let w0 = &points.wrist;
+    let w = g.apply(w0);
+    let w1 = sub(&w, &p[0]);
+    let shoulders = sp4(dir, &h[0], &w1, dot(dir, &sub(w0, &p[0])));
+    let mut roots = [0.0; 2];
+    let mut base = Singularity::default();
+    let count = if shoulders.is_degenerate() {
+        // The wrist point on axis 1: joint 1 free (from the seed).
+        base.coupled = Joints::of(&[0]);
+        roots[0] = -seed_of(seed, 0);
+        1
+    } else {
+        if double_root(shoulders.len(), shoulders.is_exact(), false) {
+            base.double_root = base.double_root.with(0);
+        }
+        for (r, &t) in roots.iter_mut().zip(shoulders.as_slice()) {
+            *r = t;
+        }
+        shoulders.len()
+    };
+    let p4_3 = sub(&p[3], &p[2]);
+    let p2_3 = sub(&p[1], &p[2]);
+    let w0_4 = sub(w0, &p[3]);
+    for (i1, &t1) in roots.iter().take(count).enumerate() {
+        let q1 = -t1;
+        let m = t_mul(&rotation(&h[0], q1), &g.rotation);
+        let wrists = sp4(dir, &h[4], &h[5], dot(dir, &mul_vec(&m, &h[5])));
+        let mut singular1 = base;
+        if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
+            singular1.double_root = singular1.double_root.with(4);
+        }
+        let y = add(&rotate(&h[0], t1, &w1), &p[0]);
+        let mt_dir = mul_t_vec(&m, dir);
+        for (i5, &q5) in wrists.as_slice().iter().enumerate() {
+            let mut singular = singular1;
+            let lifted = rotate(&h[4], -q5, dir);
+            let sixes = sp1(&h[5], &lifted, &mt_dir);
+            let q6 = if sixes.is_degenerate() {
+                // Axis 6 parallel to the others (the wrist singularity): joint 6 and the sum
+                // of joints 2-4 couple; joint 6 from the seed.
+                singular.coupled = singular.coupled.with(5).with(1).with(2).with(3);
+                seed_of(seed, 5)
+            } else {
+                // SP1 turns R_5^T h onto M^T h by -q6.
+                -sixes.first().unwrap_or(0.0)
+            };
+            let u = rotate(&h[5], -q6, &rotate(&h[4], -q5, &points.across));
+            let sum = sp1(dir, &points.across, &mul_vec(&m, &u));
+            let theta = sum.first().unwrap_or(0.0);
+            let z = sub(&y, &rotate(dir, theta, &w0_4));
+            let z2 = sub(&z, &p[1]);
+            let elbows = sp3(&h[2], &p4_3, &p2_3, norm(&z2));
+            if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
+                singular.double_root = singular.double_root.with(2);
+            }
+            for (i3, &q3) in elbows.as_slice().iter().enumerate() {
+                let v = sub(&add(&rotate(&h[2], q3, &p4_3), &p[2]), &p[1]);
+                let q2 = sp1(dir, &v, &z2);
+                let q2v = q2.first().unwrap_or(0.0);
+                let q4 = points.sign4 * wrap_angle(theta - q2v - points.sign3 * q3);
+                let exact = shoulders.is_exact()
+                    && wrists.is_exact()
+                    && sixes.is_exact()
+                    && sum.is_exact()
+                    && elbows.is_exact()
+                    && q2.is_exact();
+                emit(Raw {
+                    q: [q1, q2v, q3, q4, q5, q6],
+                    branch: Branch {
+                        shoulder: Sign::of_index(i1),
+                        elbow: Sign::of_index(i3),
+                        wrist: Sign::of_index(i5),
+                    },
+                    exact,
+                    singular,
+                });
+            }
+        }
+    }
+}

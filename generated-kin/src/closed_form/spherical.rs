@@ -1,0 +1,239 @@
+//! The plan of a 6R arm with a spherical wrist: the wrist centre from the target, joints 1-3
+//! placing it (SP3 + SP2, or SP4 + SP3 + SP1), then the wrist's orientation (SP2 + SP1).
+
+use super::arm::PoeArm;
+use super::class::Position;
+use super::linalg::{Mat3, add, mul, norm, rotation, sub, t_mul};
+use super::plan::{Displacement, Raw};
+use super::solution::{Branch, Joints, Sign, Singularity};
+use crate::subproblem::{Vec3, rotate, sp1, sp2, sp3, sp4};
+
+/// The points the plan needs (see `Geometry::SphericalWrist`).
+pub(super) struct Points {
+    pub position: Position,
+    pub centre: Vec3,
+    pub shoulder: Vec3,
+    pub across6: Vec3,
+}
+
+/// Joints 1-3 of one branch, with its flags, before the wrist.
+#[derive(Clone, Copy)]
+struct Arm3 {
+    q: [f64; 3],
+    shoulder: Sign,
+    elbow: Sign,
+    exact: bool,
+    singular: Singularity,
+}
+
+fn seed_of(seed: Option<&[f64; 6]>, j: usize) -> f64 {
+    seed.map_or(0.0, |s| s[j])
+}
+
+/// A two-root result's flag: one exact value that is not a free angle is a double root.
+fn double_root(len: usize, exact: bool, degenerate: bool) -> bool {
+    len == 1 && exact && !degenerate
+}
+
+pub(super) fn solve(
+    arm: &PoeArm<6>,
+    points: &Points,
+    g: &Displacement,
+    seed: Option<&[f64; 6]>,
+    emit: &mut impl FnMut(Raw),
+) {
+    let c = g.apply(&points.centre);
+    let mut first = [None; 4];
+    match points.position {
+        Position::TwoIntersecting => intersecting(arm, points, &c, seed, &mut first),
+        Position::TwoParallel => parallel(arm, points, &c, seed, &mut first),
+    }
+    for a in first.iter().flatten() {
+        wrist(arm, points, g, a, seed, emit);
+    }
+}
+
+/// Axes 1, 2 meet at `s`: `|E_3 c0 - s| = |c - s|` (SP3, joint 3), then
+/// `R(h1, -q1) (c - s) = R(h2, q2) (E_3 c0 - s)` (SP2, joints 1 and 2).
+fn intersecting(
+    arm: &PoeArm<6>,
+    points: &Points,
+    c: &Vec3,
+    seed: Option<&[f64; 6]>,
+    out: &mut [Option<Arm3>; 4],
+) {
+    let (h, p) = (&arm.axes, &arm.points);
+    let s = &points.shoulder;
+    let x = sub(c, s);
+    let c3 = sub(&points.centre, &p[2]);
+    let elbows = sp3(&h[2], &c3, &sub(s, &p[2]), norm(&x));
+    let elbow_root = double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate());
+    let mut n = 0;
+    for (i3, &q3) in elbows.as_slice().iter().enumerate() {
+        let v = sub(&add(&rotate(&h[2], q3, &c3), &p[2]), s);
+        let pairs = sp2(&h[0], &x, &h[1], &v);
+        let mut singular = Singularity::default();
+        if elbow_root {
+            singular.double_root = singular.double_root.with(2);
+        }
+        if pairs.is_degenerate() {
+            // The centre on axis 1 (joint 1 free) or on axis 2 (joint 2 free): the free one
+            // from the seed, the other by SP1.
+            let (q1, q2, free) = if norm(&super::linalg::cross(&h[0], &x))
+                <= norm(&super::linalg::cross(&h[1], &v))
+            {
+                let q1 = seed_of(seed, 0);
+                let q2 = sp1(&h[1], &v, &rotate(&h[0], -q1, &x));
+                (q1, q2.first().unwrap_or(0.0), 0)
+            } else {
+                let q2 = seed_of(seed, 1);
+                let t1 = sp1(&h[0], &x, &rotate(&h[1], q2, &v));
+                (-t1.first().unwrap_or(0.0), q2, 1)
+            };
+            singular.coupled = Joints::of(&[free]);
+            if let Some(slot) = out.get_mut(n) {
+                *slot = Some(Arm3 {
+                    q: [q1, q2, q3],
+                    shoulder: Sign::Plus,
+                    elbow: Sign::of_index(i3),
+                    exact: elbows.is_exact() && pairs.is_exact(),
+                    singular,
+                });
+                n += 1;
+            }
+            continue;
+        }
+        if double_root(pairs.len(), pairs.is_exact(), false) {
+            singular.double_root = singular.double_root.with(0).with(1);
+        }
+        for (i12, &[t1, q2]) in pairs.as_slice().iter().enumerate() {
+            if let Some(slot) = out.get_mut(n) {
+                *slot = Some(Arm3 {
+                    q: [-t1, q2, q3],
+                    shoulder: Sign::of_index(i12),
+                    elbow: Sign::of_index(i3),
+                    exact: elbows.is_exact() && pairs.is_exact(),
+                    singular,
+                });
+                n += 1;
+            }
+        }
+    }
+}
+
+/// Axes 2, 3 parallel: the centre's height along them is kept by joints 2 and 3, so
+/// `h2 . (E_1^{-1} c) = h2 . c0` (SP4, joint 1); then `|E_3 c0 - p2| = |E_1^{-1} c - p2|`
+/// (SP3, joint 3) and SP1 for joint 2.
+fn parallel(
+    arm: &PoeArm<6>,
+    points: &Points,
+    c: &Vec3,
+    seed: Option<&[f64; 6]>,
+    out: &mut [Option<Arm3>; 4],
+) {
+    let (h, p) = (&arm.axes, &arm.points);
+    let c1 = sub(c, &p[0]);
+    let height = super::linalg::dot(&h[1], &sub(&points.centre, &p[0]));
+    let shoulders = sp4(&h[1], &h[0], &c1, height);
+    let c3 = sub(&points.centre, &p[2]);
+    let p23 = sub(&p[1], &p[2]);
+    let mut n = 0;
+    let mut singular1 = Singularity::default();
+    let mut roots = [0.0; 2];
+    let count = if shoulders.is_degenerate() {
+        // The centre on axis 1: joint 1 free.
+        singular1.coupled = Joints::of(&[0]);
+        roots[0] = -seed_of(seed, 0);
+        1
+    } else {
+        if double_root(shoulders.len(), shoulders.is_exact(), false) {
+            singular1.double_root = singular1.double_root.with(0);
+        }
+        for (r, &t) in roots.iter_mut().zip(shoulders.as_slice()) {
+            *r = t;
+        }
+        shoulders.len()
+    };
+    for (i1, &t1) in roots.iter().take(count).enumerate() {
+        let q1 = -t1;
+        let y = add(&rotate(&h[0], t1, &c1), &p[0]);
+        let y2 = sub(&y, &p[1]);
+        let elbows = sp3(&h[2], &c3, &p23, norm(&y2));
+        let mut singular = singular1;
+        if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
+            singular.double_root = singular.double_root.with(2);
+        }
+        for (i3, &q3) in elbows.as_slice().iter().enumerate() {
+            let v = sub(&add(&rotate(&h[2], q3, &c3), &p[2]), &p[1]);
+            let q2 = sp1(&h[1], &v, &y2);
+            if let Some(slot) = out.get_mut(n) {
+                *slot = Some(Arm3 {
+                    q: [q1, q2.first().unwrap_or(0.0), q3],
+                    shoulder: Sign::of_index(i1),
+                    elbow: Sign::of_index(i3),
+                    exact: shoulders.is_exact() && elbows.is_exact() && q2.is_exact(),
+                    singular,
+                });
+                n += 1;
+            }
+        }
+    }
+}
+
+/// The wrist of one branch of joints 1-3: `R_w = (R_1 R_2 R_3)^T R_G = R_4 R_5 R_6`; SP2 turns
+/// axis 6 onto `R_w h6` (joints 4, 5), SP1 the rest about axis 6 (joint 6).
+fn wrist(
+    arm: &PoeArm<6>,
+    points: &Points,
+    g: &Displacement,
+    a: &Arm3,
+    seed: Option<&[f64; 6]>,
+    emit: &mut impl FnMut(Raw),
+) {
+    let h = &arm.axes;
+    let r123: Mat3 = mul(
+        &mul(&rotation(&h[0], a.q[0]), &rotation(&h[1], a.q[1])),
+        &rotation(&h[2], a.q[2]),
+    );
+    let rw = t_mul(&r123, &g.rotation);
+    let target6 = super::linalg::mul_vec(&rw, &h[5]);
+    let target_across = super::linalg::mul_vec(&rw, &points.across6);
+    let pairs = sp2(&h[3], &target6, &h[4], &h[5]);
+    let mut one = |q4: f64, q5: f64, wrist: Sign, exact45: bool, singular: Singularity| {
+        let back = rotate(&h[4], -q5, &rotate(&h[3], -q4, &target_across));
+        let q6 = sp1(&h[5], &points.across6, &back);
+        emit(Raw {
+            q: [a.q[0], a.q[1], a.q[2], q4, q5, q6.first().unwrap_or(0.0)],
+            branch: Branch {
+                shoulder: a.shoulder,
+                elbow: a.elbow,
+                wrist,
+            },
+            exact: a.exact && exact45 && q6.is_exact(),
+            singular,
+        });
+    };
+    if pairs.is_degenerate() {
+        // Axis 6 turned onto axis 4 (s5 = 0 on a PUMA): only a combination of joints 4 and 6
+        // is defined; joint 4 from the seed, joint 5 by SP1, joint 6 from the rest.
+        let q4 = seed_of(seed, 3);
+        let q5 = sp1(&h[4], &h[5], &rotate(&h[3], -q4, &target6));
+        let mut singular = a.singular;
+        singular.coupled = singular.coupled.with(3).with(5);
+        one(
+            q4,
+            q5.first().unwrap_or(0.0),
+            Sign::Plus,
+            pairs.is_exact() && q5.is_exact(),
+            singular,
+        );
+        return;
+    }
+    let mut singular = a.singular;
+    if double_root(pairs.len(), pairs.is_exact(), false) {
+        singular.double_root = singular.double_root.with(3).with(4);
+    }
+    for (i, &[t4, q5]) in pairs.as_slice().iter().enumerate() {
+        one(-t4, q5, Sign::of_index(i), pairs.is_exact(), singular);
+    }
+}
