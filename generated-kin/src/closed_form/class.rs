@@ -8,6 +8,12 @@ use crate::subproblem::Vec3;
 /// How far (metres, and sine of angles) the data may be from the class's exact relations.
 pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
 
+/// The relative tolerance of the orientation subproblems (their vectors are unit, so it is
+/// in radians): they act on the rotation left by the joints solved before them, which carry
+/// about `1e-12` of rounding, so the subproblems' default `1e-12` would take a singular wrist
+/// (only within that rounding of `s5 = 0`) for an unreachable one.
+pub const WRIST_TOLERANCE: f64 = 1e-10;
+
 /// The least distance (metres) or sine a relation that must not hold has to keep: below it
 /// a subproblem of the plan would be ill-conditioned.
 pub const NONDEGENERATE_MARGIN: f64 = 1e-6;

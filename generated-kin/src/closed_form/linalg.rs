@@ -140,3 +140,28 @@ pub fn perpendicular(h: &Vec3) -> Vec3 {
     let v = cross(h, &e);
     scale(&v, 1.0 / norm(&v))
 }
+
+/// `R(k, t) p` for a unit `k` from `(sin t, cos t)` (Rodrigues), so that one angle's
+/// `sin_cos` serves several vectors.
+#[inline(always)]
+pub fn rotate_sc(k: &Vec3, (s, c): (f64, f64), p: &Vec3) -> Vec3 {
+    let kxp = cross(k, p);
+    let along = dot(k, p) * (1.0 - c);
+    [
+        p[0] * c + kxp[0] * s + k[0] * along,
+        p[1] * c + kxp[1] * s + k[1] * along,
+        p[2] * c + kxp[2] * s + k[2] * along,
+    ]
+}
+
+/// `(sin t, cos t)`.
+#[inline(always)]
+pub fn sc(t: f64) -> (f64, f64) {
+    math::sin_cos(t)
+}
+
+/// `(sin(-t), cos(-t))` of a pair of `t`.
+#[inline(always)]
+pub fn neg((s, c): (f64, f64)) -> (f64, f64) {
+    (-s, c)
+}

@@ -43,7 +43,9 @@ mod solution;
 mod spherical;
 
 pub use arm::{ArmDataError, PoeArm};
-pub use class::{Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, Position};
+pub use class::{
+    Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, Position, WRIST_TOLERANCE,
+};
 pub use plan::{Plan, ROTATION_TOLERANCE, RedundantPlan, SolveError};
 pub use solution::{
     Branch, IkSolution, IkSolutions, Joints, LIMIT_SLACK, MAX_SOLUTIONS, Sign, Singularity,

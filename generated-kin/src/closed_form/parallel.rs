@@ -3,10 +3,13 @@
 //! then the planar 3R: SP3 for joint 3, SP1 for joint 2, joint 4 from the sum.
 
 use super::arm::PoeArm;
-use super::linalg::{add, dot, mul_t_vec, mul_vec, norm, rotation, sub, t_mul};
+use super::class::WRIST_TOLERANCE;
+use super::linalg::{add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation, sc, sub, t_mul};
 use super::plan::{Displacement, Raw};
 use super::solution::{Branch, Joints, Sign, Singularity};
-use crate::subproblem::{Vec3, rotate, sp1, sp3, sp4, wrap_angle};
+use crate::subproblem::{
+    Vec3, rotate, sp1, sp1_with_tolerance, sp3, sp4, sp4_with_tolerance, wrap_angle,
+};
 
 /// The points the plan needs (see `Geometry::ThreeParallel`).
 pub(super) struct Points {
@@ -67,7 +70,13 @@ pub(super) fn solve(
     for (i1, &t1) in roots.iter().take(count).enumerate() {
         let q1 = -t1;
         let m = t_mul(&rotation(&h[0], q1), &g.rotation);
-        let wrists = sp4(dir, &h[4], &h[5], dot(dir, &mul_vec(&m, &h[5])));
+        let wrists = sp4_with_tolerance(
+            dir,
+            &h[4],
+            &h[5],
+            dot(dir, &mul_vec(&m, &h[5])),
+            WRIST_TOLERANCE,
+        );
         let mut singular1 = base;
         if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
             singular1.double_root = singular1.double_root.with(4);
@@ -76,8 +85,9 @@ pub(super) fn solve(
         let mt_dir = mul_t_vec(&m, dir);
         for (i5, &q5) in wrists.as_slice().iter().enumerate() {
             let mut singular = singular1;
-            let lifted = rotate(&h[4], -q5, dir);
-            let sixes = sp1(&h[5], &lifted, &mt_dir);
+            let back5 = neg(sc(q5));
+            let lifted = rotate_sc(&h[4], back5, dir);
+            let sixes = sp1_with_tolerance(&h[5], &lifted, &mt_dir, WRIST_TOLERANCE);
             let q6 = if sixes.is_degenerate() {
                 // Axis 6 parallel to the others (the wrist singularity): joint 6 and the sum
                 // of joints 2-4 couple; joint 6 from the seed.
@@ -87,8 +97,8 @@ pub(super) fn solve(
                 // SP1 turns R_5^T h onto M^T h by -q6.
                 -sixes.first().unwrap_or(0.0)
             };
-            let u = rotate(&h[5], -q6, &rotate(&h[4], -q5, &points.across));
-            let sum = sp1(dir, &points.across, &mul_vec(&m, &u));
+            let u = rotate_sc(&h[5], neg(sc(q6)), &rotate_sc(&h[4], back5, &points.across));
+            let sum = sp1_with_tolerance(dir, &points.across, &mul_vec(&m, &u), WRIST_TOLERANCE);
             let theta = sum.first().unwrap_or(0.0);
             let z = sub(&y, &rotate(dir, theta, &w0_4));
             let z2 = sub(&z, &p[1]);

@@ -259,12 +259,21 @@ pub const LIMIT_SLACK: f64 = 1e-11;
 /// [`IkSolution::q`]), `None` when none lies within them.
 pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -> Option<f64> {
     let Some(lim) = limits else {
+        if reference.is_none() && x > -PI && x <= PI {
+            return Some(x);
+        }
         return Some(match reference {
             Some(r) => r + wrap_angle(x - r),
             None => wrap_angle(x),
         });
     };
-    if lim.upper - lim.lower >= TAU {
+    let wide = lim.upper - lim.lower >= TAU;
+    // The common case: an angle of the plan (in [-pi, pi]) already within the limits, and
+    // no reference to prefer another representative.
+    if lim.contains(x) && (!wide || reference.is_none()) {
+        return Some(x);
+    }
+    if wide {
         let target = reference.unwrap_or_else(|| wrap_angle(x));
         let near = target + wrap_angle(x - target);
         let mut best: Option<f64> = None;

@@ -3,10 +3,11 @@
 
 use super::arm::PoeArm;
 use super::class::Position;
-use super::linalg::{Mat3, add, mul, norm, rotation, sub, t_mul};
+use super::class::WRIST_TOLERANCE;
+use super::linalg::{add, mul_vec, neg, norm, rotate_sc, sc, sub};
 use super::plan::{Displacement, Raw};
 use super::solution::{Branch, Joints, Sign, Singularity};
-use crate::subproblem::{Vec3, rotate, sp1, sp2, sp3, sp4};
+use crate::subproblem::{Vec3, rotate, sp1, sp1_with_tolerance, sp2, sp2_with_tolerance, sp3, sp4};
 
 /// The points the plan needs (see `Geometry::SphericalWrist`).
 pub(super) struct Points {
@@ -48,8 +49,10 @@ pub(super) fn solve(
         Position::TwoIntersecting => intersecting(arm, points, &c, seed, &mut first),
         Position::TwoParallel => parallel(arm, points, &c, seed, &mut first),
     }
+    let goal6 = mul_vec(&g.rotation, &arm.axes[5]);
+    let goal_across = mul_vec(&g.rotation, &points.across6);
     for a in first.iter().flatten() {
-        wrist(arm, points, g, a, seed, emit);
+        wrist(arm, points, &goal6, &goal_across, a, seed, emit);
     }
 }
 
@@ -181,27 +184,31 @@ fn parallel(
 }
 
 /// The wrist of one branch of joints 1-3: `R_w = (R_1 R_2 R_3)^T R_G = R_4 R_5 R_6`; SP2 turns
-/// axis 6 onto `R_w h6` (joints 4, 5), SP1 the rest about axis 6 (joint 6).
+/// axis 6 onto `R_w h6` (joints 4, 5), SP1 the rest about axis 6 (joint 6). `goal6` and
+/// `goal_across` are `R_G h6` and `R_G x6` (`x6` across axis 6).
 fn wrist(
     arm: &PoeArm<6>,
     points: &Points,
-    g: &Displacement,
+    goal6: &Vec3,
+    goal_across: &Vec3,
     a: &Arm3,
     seed: Option<&[f64; 6]>,
     emit: &mut impl FnMut(Raw),
 ) {
     let h = &arm.axes;
-    let r123: Mat3 = mul(
-        &mul(&rotation(&h[0], a.q[0]), &rotation(&h[1], a.q[1])),
-        &rotation(&h[2], a.q[2]),
-    );
-    let rw = t_mul(&r123, &g.rotation);
-    let target6 = super::linalg::mul_vec(&rw, &h[5]);
-    let target_across = super::linalg::mul_vec(&rw, &points.across6);
-    let pairs = sp2(&h[3], &target6, &h[4], &h[5]);
+    // R_w v = R(h3, -q3) R(h2, -q2) R(h1, -q1) R_G v.
+    let (s1, s2, s3) = (neg(sc(a.q[0])), neg(sc(a.q[1])), neg(sc(a.q[2])));
+    let turn = |v: &Vec3| rotate_sc(&h[2], s3, &rotate_sc(&h[1], s2, &rotate_sc(&h[0], s1, v)));
+    let target6 = turn(goal6);
+    let target_across = turn(goal_across);
+    let pairs = sp2_with_tolerance(&h[3], &target6, &h[4], &h[5], WRIST_TOLERANCE);
     let mut one = |q4: f64, q5: f64, wrist: Sign, exact45: bool, singular: Singularity| {
-        let back = rotate(&h[4], -q5, &rotate(&h[3], -q4, &target_across));
-        let q6 = sp1(&h[5], &points.across6, &back);
+        let back = rotate_sc(
+            &h[4],
+            neg(sc(q5)),
+            &rotate_sc(&h[3], neg(sc(q4)), &target_across),
+        );
+        let q6 = sp1_with_tolerance(&h[5], &points.across6, &back, WRIST_TOLERANCE);
         emit(Raw {
             q: [a.q[0], a.q[1], a.q[2], q4, q5, q6.first().unwrap_or(0.0)],
             branch: Branch {
@@ -217,7 +224,7 @@ fn wrist(
         // Axis 6 turned onto axis 4 (s5 = 0 on a PUMA): only a combination of joints 4 and 6
         // is defined; joint 4 from the seed, joint 5 by SP1, joint 6 from the rest.
         let q4 = seed_of(seed, 3);
-        let q5 = sp1(&h[4], &h[5], &rotate(&h[3], -q4, &target6));
+        let q5 = sp1_with_tolerance(&h[4], &h[5], &rotate(&h[3], -q4, &target6), WRIST_TOLERANCE);
         let mut singular = a.singular;
         singular.coupled = singular.coupled.with(3).with(5);
         one(
