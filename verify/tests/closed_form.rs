@@ -514,3 +514,42 @@ fn timing_all_branch_solves() {
         report("iiwa14", solve, fk);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    /// The JACO2 at a fixed theta3: the interpreted plan and the hand-written closed form
+    /// (`ik::AnalyticIk`) give the same solutions within the limits (modulo 2 pi), away from
+    /// singular configurations (where each picks its own free angle). Within 1e-10 rad
+    /// (rounding: gaps of 2e-12 occur).
+    #[test]
+    fn jaco2_agrees_with_the_hand_written_closed_form(
+        q in config_in_limits::<7>(Jaco2::TABLE.limits)
+    ) {
+        prop_assume!(det6(&Jaco2::jacobian(&q), Some(2)) > 1e-4);
+        let target = Jaco2::fk(&q);
+        let plan = RedundantPlan::from_table(&Jaco2::TABLE, 2, WRIST_TWO_AXES).unwrap();
+        let ours: Vec<[f64; 7]> = plan
+            .solve(&target, q[2], None)
+            .unwrap()
+            .iter()
+            .filter(|s| s.exact)
+            .map(|s| s.q)
+            .collect();
+        let theirs: Vec<[f64; 7]> = generated_kin::ik::AnalyticIk::jaco2()
+            .solve_all(&target, q[2], None)
+            .map(|all| all.iter().map(|s| s.q).collect())
+            .unwrap_or_default();
+        let nearest = |a: &[f64; 7], set: &[[f64; 7]]| {
+            set.iter().map(|b| config_gap(a, b)).fold(f64::INFINITY, f64::min)
+        };
+        for a in &theirs {
+            let gap = nearest(a, &ours);
+            prop_assert!(gap < 1e-10, "analytic {a:?} not in the plan's set (gap {gap:e})");
+        }
+        for a in &ours {
+            let gap = nearest(a, &theirs);
+            prop_assert!(gap < 1e-10, "plan's {a:?} not in the analytic set (gap {gap:e})");
+        }
+    }
+}
