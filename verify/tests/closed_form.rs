@@ -429,6 +429,28 @@ fn bad_input_is_an_error_value() {
     assert!(iiwa.solve(&target, 3.0, None).is_err());
     assert!(iiwa.solve(&target, f64::NAN, None).is_err());
     assert!(iiwa.solve(&target, 0.1, None).unwrap().any_exact());
+    // Far beyond reach, up to overflow of the squares: finite candidates, none exact.
+    let ur = Plan::from_table(&Ur5::TABLE, Class::ThreeParallel).unwrap();
+    for far in [1e3, 1e150, 1e300, f64::MAX] {
+        let mut target = Puma560::fk(&[0.3; 6]);
+        target.translation = [far, -far, far];
+        let all = [
+            plan.solve(&target, None).unwrap(),
+            puma_plan(WRIST_PARALLEL).solve(&target, None).unwrap(),
+            ur.solve(&target, None).unwrap(),
+        ];
+        for s in all.iter().flatten() {
+            assert!(
+                !s.exact && s.q.iter().all(|x| x.is_finite()),
+                "{far:e}: {s:?}"
+            );
+        }
+        let s = iiwa.solve(&target, 0.1, None).unwrap();
+        assert!(
+            s.iter()
+                .all(|s| !s.exact && s.q.iter().all(|x| x.is_finite()))
+        );
+    }
 }
 
 /// Timing of one all-branch solve per pose, beside one generated `fk` call in the same run:
