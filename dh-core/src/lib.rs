@@ -16,6 +16,8 @@
 
 #![no_std]
 
+pub mod rng;
+
 /// Which D-H convention a table is written in. A table always says; nothing is guessed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Convention {

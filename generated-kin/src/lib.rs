@@ -34,7 +34,9 @@ pub mod kinematics;
 mod math;
 pub mod ops;
 pub mod pose;
-pub mod rng;
+/// The random generator of reproducible inputs (defined in `dh-core`, shared with the compiler's
+/// tests).
+pub use dh_core::rng;
 pub mod scalar;
 pub mod simd;
 pub mod singularity;

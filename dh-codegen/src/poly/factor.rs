@@ -291,7 +291,7 @@ fn single_var_plus(p: &Poly, c: i64) -> Option<VarId> {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
-    use super::super::testutil::{Rng, parse, random_point, var};
+    use super::super::testutil::{Rng, int, parse, random_point, var};
     use super::super::{PolyError, determinant, factor_plain, mat_mul};
     use super::*;
 
@@ -317,7 +317,7 @@ mod tests {
             assert!(k.is_one(), "factor not normalised: {}", q.display(vs));
             assert_eq!(&pp, q);
         }
-        let mut rng = Rng(0x5eed ^ p.len() as u64);
+        let mut rng = Rng::new(0x5eed ^ p.len() as u64);
         for _ in 0..50 {
             let pt = random_point(vs, &mut rng);
             let x = p.eval_with(|v| pt[v.index()]);
@@ -485,7 +485,7 @@ mod tests {
 
     #[test]
     fn random_products_round_trip() {
-        let mut rng = Rng(42);
+        let mut rng = Rng::new(42);
         let names = ["s1", "c1", "s2", "c2", "s3", "c3", "d1", "d3", "a2"];
         for round in 0..40 {
             let mut vs = VarSet::new();
@@ -493,19 +493,19 @@ mod tests {
                 super::super::testutil::var(&mut vs, n);
             }
             let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
-            let nf = rng.int(1, 3);
-            let mut p = Poly::constant(Rational::int(rng.int(-4, 4).max(1)));
+            let nf = int(&mut rng, 1, 3);
+            let mut p = Poly::constant(Rational::int(int(&mut rng, -4, 4).max(1)));
             for _ in 0..nf {
                 // A random linear or bilinear factor with small integer coefficients.
-                let mut f = Poly::int(rng.int(-2, 2));
-                for _ in 0..rng.int(1, 3) {
-                    let a = Poly::var(ids[rng.int(0, 8) as usize]);
-                    let b = if rng.int(0, 1) == 1 {
-                        Poly::var(ids[rng.int(0, 8) as usize])
+                let mut f = Poly::int(int(&mut rng, -2, 2));
+                for _ in 0..int(&mut rng, 1, 3) {
+                    let a = Poly::var(ids[int(&mut rng, 0, 8) as usize]);
+                    let b = if int(&mut rng, 0, 1) == 1 {
+                        Poly::var(ids[int(&mut rng, 0, 8) as usize])
                     } else {
                         Poly::one()
                     };
-                    let c = Rational::int(rng.int(-3, 3));
+                    let c = Rational::int(int(&mut rng, -3, 3));
                     f = f
                         .checked_add(&a.checked_mul(&b).unwrap().checked_scale(c).unwrap())
                         .unwrap();
@@ -720,7 +720,7 @@ mod tests {
 
     #[test]
     fn hidden_trig_products_are_mostly_recovered() {
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         let names = ["s1", "c1", "s2", "c2", "d1", "d3"];
         let mut ok = 0;
         let mut tot = 0;
@@ -732,15 +732,15 @@ mod tests {
             }
             let ids: Vec<VarId> = names.iter().map(|n| vs.lookup(n).unwrap()).collect();
             let mut p = Poly::one();
-            let nf = rng.int(2, 3);
+            let nf = int(&mut rng, 2, 3);
             let mut count = 0;
             let mut orig: Vec<String> = Vec::new();
             for _ in 0..nf {
-                let mut f = Poly::int(rng.int(-2, 2));
-                for _ in 0..rng.int(2, 3) {
-                    let a = Poly::var(ids[rng.int(0, 5) as usize]);
-                    let b = if rng.int(0, 2) == 0 {
-                        Poly::var(ids[rng.int(0, 5) as usize])
+                let mut f = Poly::int(int(&mut rng, -2, 2));
+                for _ in 0..int(&mut rng, 2, 3) {
+                    let a = Poly::var(ids[int(&mut rng, 0, 5) as usize]);
+                    let b = if int(&mut rng, 0, 2) == 0 {
+                        Poly::var(ids[int(&mut rng, 0, 5) as usize])
                     } else {
                         Poly::one()
                     };
@@ -748,7 +748,7 @@ mod tests {
                         .checked_add(
                             &a.checked_mul(&b)
                                 .unwrap()
-                                .checked_scale(Rational::int(rng.int(-3, 3)))
+                                .checked_scale(Rational::int(int(&mut rng, -3, 3)))
                                 .unwrap(),
                         )
                         .unwrap();

@@ -480,24 +480,24 @@ pub(super) fn sort_factors(factors: &mut [(Poly, u32)], vars: Option<&VarSet>) {
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
-    use super::super::testutil::Rng;
+    use super::super::testutil::{Rng, int};
     use super::*;
 
     #[test]
     fn plain_products_of_linear_forms_factor_completely() {
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for round in 0..30 {
             let mut vs = VarSet::new();
             let ids: Vec<VarId> = ["x", "y", "z", "w"]
                 .iter()
                 .map(|n| vs.other(n).unwrap())
                 .collect();
-            let mut p = Poly::int(rng.int(1, 6));
+            let mut p = Poly::int(int(&mut rng, 1, 6));
             let mut count = 0;
-            for _ in 0..rng.int(2, 4) {
-                let mut f = Poly::int(rng.int(-3, 3));
+            for _ in 0..int(&mut rng, 2, 4) {
+                let mut f = Poly::int(int(&mut rng, -3, 3));
                 for &v in &ids {
-                    let c = Rational::int(rng.int(-2, 2));
+                    let c = Rational::int(int(&mut rng, -2, 2));
                     f = f
                         .checked_add(&Poly::var(v).checked_scale(c).unwrap())
                         .unwrap();

@@ -118,26 +118,12 @@ impl Parser<'_> {
     }
 }
 
-/// splitmix64: deterministic pseudo-random numbers without a dependency.
-#[derive(Debug)]
-pub(crate) struct Rng(pub u64);
+/// The workspace's one generator (xorshift64*), with the integer draw these tests need.
+pub(crate) use dh_core::rng::XorShift as Rng;
 
-impl Rng {
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [lo, hi).
-    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    /// Uniform integer in [lo, hi].
-    pub(crate) fn int(&mut self, lo: i64, hi: i64) -> i64 {
-        lo + (self.next_u64() % ((hi - lo + 1) as u64)) as i64
-    }
+/// Uniform integer in `[lo, hi]`.
+pub(crate) fn int(rng: &mut Rng, lo: i64, hi: i64) -> i64 {
+    lo + (rng.next_u64() % ((hi - lo + 1) as u64)) as i64
 }
 
 /// Random values for every variable of `vs`: an angle per joint (so `s^2 + c^2 = 1`), lengths

@@ -1,5 +1,6 @@
 //! A small deterministic random generator (xorshift64*, Vigna 2016) for reproducible inputs:
-//! the restarts of the numeric IK, the benchmark configurations, the tests' random draws.
+//! the restarts of the numeric IK, the benchmark configurations, the random draws of the
+//! compiler's and the runtime's tests (one generator for all; `generated_kin::rng` re-exports it).
 //!
 //! Not for cryptography, and not a statistical workhorse: 64 bits of state, period `2^64 - 1`,
 //! the same sequence on every machine and with or without `std` (integer steps and one exact
@@ -12,7 +13,7 @@ pub const DEFAULT_SEED: u64 = 0x9E37_79B9_7F4A_7C15;
 /// output `x * 0x2545_F491_4F6C_DD1D`.
 ///
 /// ```
-/// use generated_kin::rng::XorShift;
+/// use dh_core::rng::XorShift;
 ///
 /// let mut a = XorShift::new(42);
 /// let mut b = XorShift::new(42);
