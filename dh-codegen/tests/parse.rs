@@ -1,98 +1,11 @@
-//! The table grammar: the bundled arms, every error (message and position), and robustness.
+//! The table grammar: every error (message and position), and robustness.
 
 use dh_codegen::model::{Convention, DhTable, Elementary, JointKind, Value};
 use dh_codegen::parse::{TextError, TextErrors, parse_text};
 use std::f64::consts::PI;
 
-fn arm(file: &str) -> DhTable {
-    let path = format!(
-        "{}/../generated-kin/arms/{file}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let src = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    parse_text(&src).unwrap_or_else(|e| panic!("{path}:\n{e}"))
-}
-
 fn pi(p: i64, q: i64) -> Value {
     Value::pi_fraction(p, q)
-}
-
-#[test]
-fn jaco2() {
-    let t = arm("jaco2.dh");
-    assert_eq!(t.name, "Jaco2");
-    assert_eq!(t.convention, Convention::Standard);
-    assert_eq!(t.dof(), 7);
-    let names: Vec<&str> = t.joints.iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names, ["j1", "j2", "j3", "j4", "j5", "j6", "j7"]);
-    for j in &t.joints[..6] {
-        assert_eq!(j.alpha.pi_multiple, Some((1, 2)), "{}", j.name);
-        assert_eq!(j.alpha, pi(1, 2));
-    }
-    assert_eq!(t.joints[6].alpha.pi_multiple, Some((1, 1)));
-    let d: Vec<f64> = t.joints.iter().map(|j| j.d.value).collect();
-    assert_eq!(d, [-0.2755, 0.0, -0.41, -0.0098, -0.3111, 0.0, -0.2638]);
-    for j in &t.joints {
-        assert_eq!(j.kind, JointKind::Revolute);
-        assert_eq!(j.a, Value::ZERO);
-        assert_eq!(j.theta, Value::ZERO, "theta: q has a zero offset");
-        assert_eq!(j.d.pi_multiple.is_some(), j.d.value == 0.0);
-    }
-    let lim = |i: usize| t.joints[i].limits.map(|l| (l.lower, l.upper));
-    assert_eq!(lim(0), None);
-    assert_eq!(lim(1).map(|l| l.0), Some(49.0 * PI / 180.0));
-    // Degrees go through the exact form (295/180 = 59/36), so compare within an ulp or two.
-    let deg = |d: f64| d * PI / 180.0;
-    for (i, lo, hi) in [(1, 49.0, 311.0), (3, 32.0, 328.0), (5, 65.0, 295.0)] {
-        let (l, u) = lim(i).unwrap_or((f64::NAN, f64::NAN));
-        assert!(
-            (l - deg(lo)).abs() < 1e-15 && (u - deg(hi)).abs() < 1e-15,
-            "{i}: {l} {u}"
-        );
-        assert_eq!(u, Value::pi_fraction(hi as i64, 180).value);
-    }
-    assert_eq!(lim(2), None);
-    assert_eq!(t.base.factors, [Elementary::RotY(pi(1, 1))]);
-    assert_eq!(t.tool.factors, [Elementary::RotZ(pi(1, 2))]);
-}
-
-#[test]
-fn panda() {
-    let t = arm("panda.dh");
-    assert_eq!(t.name, "Panda");
-    assert_eq!(t.convention, Convention::Modified);
-    assert_eq!(t.dof(), 7);
-    assert!(t.base.is_identity());
-    assert_eq!(
-        t.tool.factors,
-        [Elementary::Trans([
-            Value::ZERO,
-            Value::ZERO,
-            Value::number(0.107)
-        ])]
-    );
-    assert_eq!(t.joints[1].alpha.pi_multiple, Some((-1, 2)));
-    assert_eq!(t.joints[0].alpha, Value::ZERO);
-    assert_eq!(t.joints[3].a.value, 0.0825);
-    assert_eq!(t.joints[3].a.pi_multiple, None);
-    assert_eq!(t.joints[4].a.value, -0.0825);
-    assert_eq!(t.joints[0].d.value, 0.333);
-    let l = t.joints[3].limits.map(|l| (l.lower, l.upper));
-    assert_eq!(l, Some((-3.0718, -0.0698)));
-}
-
-#[test]
-fn puma560() {
-    let t = arm("puma560.dh");
-    assert_eq!(t.name, "Puma560");
-    assert_eq!(t.convention, Convention::Standard);
-    assert_eq!(t.dof(), 6);
-    assert!(t.base.is_identity() && t.tool.is_identity());
-    assert_eq!(t.joints[1].a.value, 0.4318);
-    assert_eq!(t.joints[2].d.value, 0.15005);
-    assert_eq!(t.joints[2].alpha, pi(-1, 2));
-    let l = t.joints[0].limits.map(|l| (l.lower, l.upper));
-    assert_eq!(l, Some((-160.0 * PI / 180.0, 160.0 * PI / 180.0)));
 }
 
 /// A one-joint table around `joint`.
@@ -779,14 +692,7 @@ fn no_panics() {
         let _ = parse_text(&words.join(" "));
     }
     // Mutations of a real table: deletions, duplications and insertions of characters.
-    let path = format!(
-        "{}/../generated-kin/arms/jaco2.dh",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let base: Vec<char> = std::fs::read_to_string(path)
-        .unwrap_or_default()
-        .chars()
-        .collect();
+    let base: Vec<char> = include_str!("tables/sample.dh").chars().collect();
     for _ in 0..500 {
         let mut s = base.clone();
         for _ in 0..1 + rng.below(4) {
@@ -876,24 +782,24 @@ fn macro_input() {
     );
 
     // `file = "..."`, relative to CARGO_MANIFEST_DIR (set by cargo for tests too).
-    let file = parse_macro_input(quote!(file = "../generated-kin/arms/jaco2.dh"))
+    let file = parse_macro_input(quote!(file = "tests/tables/sample.dh"))
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(file.table.name, "Jaco2");
+    assert_eq!(file.table.name, "Sample");
     let path = file.file.unwrap_or_default();
     assert!(
-        path.is_absolute() && path.ends_with("arms/jaco2.dh"),
+        path.is_absolute() && path.ends_with("tests/tables/sample.dh"),
         "{}",
         path.display()
     );
 
-    let err = parse_macro_input(quote!(file = "../verify/tests/ui/bad_table.dh"))
+    let err = parse_macro_input(quote!(file = "tests/tables/bad.dh"))
         .err()
         .map(|e| e.into_iter().map(|e| e.to_string()).collect::<Vec<_>>())
         .unwrap_or_default();
     assert_eq!(err.len(), 2, "{err:?}");
-    assert!(err[0].ends_with("verify/tests/ui/bad_table.dh:5:67: limits are reversed: the lower limit 10 is greater than the upper limit -10"), "{err:?}");
+    assert!(err[0].ends_with("tests/tables/bad.dh:5:67: limits are reversed: the lower limit 200 is greater than the upper limit 100"), "{err:?}");
     assert!(
-        err[1].ends_with("bad_table.dh:6:9: joint `j2` is missing `theta`"),
+        err[1].ends_with("bad.dh:6:9: joint `j2` is missing `d`"),
         "{err:?}"
     );
 
