@@ -10,6 +10,7 @@ use dh_codegen::DhTable;
 use crate::arms::{ArmName, Model};
 use crate::batch;
 use crate::error::Error;
+use crate::output::Format;
 use crate::table;
 
 /// Which arm: a bundled one or a table file.
@@ -86,9 +87,28 @@ impl ArmSource {
 }
 
 impl JointSource {
+    /// Calls `write(format, q)` for each configuration, `q` in radians (prismatic joints of
+    /// `model`: metres): the one of `--deg` or `--rad` (as text, or JSON with `json`; an error
+    /// names the flag), or every line of `--input` (as CSV, or JSON), streamed.
+    pub fn for_each(
+        &self,
+        model: &dyn Model,
+        json: bool,
+        mut write: impl FnMut(Format, &[f64]) -> Result<(), Error>,
+    ) -> Result<(), Error> {
+        if let Some((flag, q)) = self.single(model)? {
+            let format = if json { Format::Json } else { Format::Text };
+            return write(format, &q).map_err(|e| e.context(flag));
+        }
+        let input = self.batch_input()?;
+        let format = if json { Format::Json } else { Format::Csv };
+        batch::for_each_line(input, |q| write(format, q))?;
+        Ok(())
+    }
+
     /// The configuration given by `--deg` or `--rad`, in radians (prismatic joints of `model`:
     /// metres, as given), with its flag; `None` for `--input`.
-    pub fn single(&self, model: &dyn Model) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
+    fn single(&self, model: &dyn Model) -> Result<Option<(&'static str, Vec<f64>)>, Error> {
         let (flag, list, degrees) = match (&self.deg, &self.rad) {
             (Some(deg), _) => ("--deg", deg, true),
             (None, Some(rad)) => ("--rad", rad, false),
@@ -106,7 +126,7 @@ impl JointSource {
     }
 
     /// The opened `--input`.
-    pub fn batch_input(&self) -> Result<batch::Input, Error> {
+    fn batch_input(&self) -> Result<batch::Input, Error> {
         match &self.input {
             Some(path) => batch::open(path),
             None => Err(Error::input(

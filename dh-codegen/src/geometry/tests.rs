@@ -339,9 +339,10 @@ fn ur5_has_three_parallel_axes() {
     assert!(s.concurrent.is_empty(), "UR5 has no spherical wrist");
 }
 
-#[test]
-fn iiwa14_fixes_q3() {
-    let s = structure(&table(IIWA14));
+/// With joint 3 fixed, a spherical wrist (joints 5, 6, 7) and the position from axes 1 and 2,
+/// which meet: the class of the JACO2 and the iiwa14.
+#[track_caller]
+fn assert_wrist_after_fixing_joint_3(s: &Structure) {
     assert_eq!(s.free_joint, Some(2), "{}", s.reason);
     assert!(
         matches!(
@@ -355,6 +356,12 @@ fn iiwa14_fixes_q3() {
         "{:?}",
         s.class
     );
+}
+
+#[test]
+fn iiwa14_fixes_q3() {
+    let s = structure(&table(IIWA14));
+    assert_wrist_after_fixing_joint_3(&s);
     // Shoulder, elbow and wrist: axes 1-2-3, 3-4-5 and 5-6-7 each meet in one point.
     let triples: Vec<[usize; 3]> = s.concurrent.iter().map(|(k, _)| *k).collect();
     assert_eq!(triples, vec![[0, 1, 2], [2, 3, 4], [4, 5, 6]]);
@@ -363,19 +370,7 @@ fn iiwa14_fixes_q3() {
 #[test]
 fn jaco2_fixes_theta3() {
     let s = structure(&table(JACO2));
-    assert_eq!(s.free_joint, Some(2), "{}", s.reason);
-    assert!(
-        matches!(
-            s.class,
-            IkClass::SphericalWrist {
-                wrist: [4, 5, 6],
-                position: PositionSolve::TwoIntersecting { axes: [0, 1], .. },
-                ..
-            }
-        ),
-        "{:?}",
-        s.class
-    );
+    assert_wrist_after_fixing_joint_3(&s);
     // Fixing the elbow (joint 4) or a wrist joint leaves no class.
     let candidates: Vec<usize> = s.free_candidates.iter().map(|(j, _)| *j).collect();
     assert!(!candidates.contains(&3), "{candidates:?}");

@@ -8,7 +8,6 @@ use clap::Args;
 use generated_kin::Pose;
 
 use crate::arms::Model;
-use crate::batch;
 use crate::error::Error;
 use crate::output::{self, Format};
 use crate::source::{ArmSource, JointSource};
@@ -63,18 +62,10 @@ pub fn run(quantity: Quantity, args: &EvalArgs, out: &mut impl Write) -> Result<
         quantity,
         scratch: Vec::new(),
     };
-    if let Some((flag, q)) = args.joints.single(model.as_ref())? {
-        let format = if args.json {
-            Format::Json
-        } else {
-            Format::Text
-        };
-        return eval.write(out, format, &q).map_err(|e| e.context(flag));
-    }
-    let input = args.joints.batch_input()?;
-    let format = if args.json { Format::Json } else { Format::Csv };
-    batch::for_each_line(input, |q| eval.write(out, format, q))?;
-    Ok(())
+    args.joints
+        .for_each(model.as_ref(), args.json, |format, q| {
+            eval.write(out, format, q)
+        })
 }
 
 /// Computes and writes one result at a time, reusing its buffer.

@@ -131,28 +131,12 @@ macro_rules! ik_bundled {
     };
 }
 
-/// Both methods on the bundled arm `$arm` with `$dof` joints: Algorithm 1 needs 7.
+/// Both methods on the bundled arm `$arm` with `$dof` joints.
 macro_rules! ik_methods {
-    (7, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
-        let table = &generated_kin::arms::$arm::TABLE;
-        match $args.method {
-            IkMethod::Analytic => {
-                let solver = Analytic(analytic($name, generated_kin::arms::$arm, table)?);
-                run_with(&solver, table, $seed, $args, $out)
-            }
-            IkMethod::Numeric => run_with(
-                &Numeric(generated_kin::arms::$arm),
-                table,
-                $seed,
-                $args,
-                $out,
-            ),
-        }
-    }};
     ($dof:tt, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
         let table = &generated_kin::arms::$arm::TABLE;
         match $args.method {
-            IkMethod::Analytic => Err(not_seven_joints($name, $dof)),
+            IkMethod::Analytic => ik_analytic!($dof, $arm, $name, table, $seed, $args, $out),
             IkMethod::Numeric => run_with(
                 &Numeric(generated_kin::arms::$arm),
                 table,
@@ -162,6 +146,17 @@ macro_rules! ik_methods {
             ),
         }
     }};
+}
+
+/// Algorithm 1 on the bundled arm `$arm`: it needs 7 joints, an error for any other `$dof`.
+macro_rules! ik_analytic {
+    (7, $arm:ident, $name:literal, $table:ident, $seed:ident, $args:ident, $out:ident) => {{
+        let solver = Analytic(analytic($name, generated_kin::arms::$arm, $table)?);
+        run_with(&solver, $table, $seed, $args, $out)
+    }};
+    ($dof:tt, $arm:ident, $name:literal, $table:ident, $seed:ident, $args:ident, $out:ident) => {
+        Err(not_seven_joints($name, $dof))
+    };
 }
 
 generated_kin::bundled_arms!(ik_bundled);

@@ -12,7 +12,6 @@ use nalgebra::DMatrix;
 use serde_json::{Map, Value, json};
 
 use crate::arms::{Model, Predicates};
-use crate::batch;
 use crate::error::Error;
 use crate::output::{self, Format};
 use crate::source::{ArmSource, JointSource};
@@ -80,18 +79,10 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
         jacobian: Vec::new(),
         predicates: Predicates::default(),
     };
-    if let Some((flag, q)) = args.joints.single(model.as_ref())? {
-        let format = if args.json {
-            Format::Json
-        } else {
-            Format::Text
-        };
-        return eval.write(out, format, &q).map_err(|e| e.context(flag));
-    }
-    let input = args.joints.batch_input()?;
-    let format = if args.json { Format::Json } else { Format::Csv };
-    batch::for_each_line(input, |q| eval.write(out, format, q))?;
-    Ok(())
+    args.joints
+        .for_each(model.as_ref(), args.json, |format, q| {
+            eval.write(out, format, q)
+        })
 }
 
 /// Computes and writes one report at a time, reusing its buffers.
