@@ -6,7 +6,7 @@ use super::arm::PoeArm;
 use super::class::WRIST_TOLERANCE;
 use super::linalg::{add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation, sc, sub, t_mul};
 use super::plan::{Displacement, Raw};
-use super::solution::{Branch, Joints, Sign, Singularity};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, seed_of};
 use crate::subproblem::{
     Vec3, rotate, sp1, sp1_with_tolerance, sp3, sp4, sp4_with_tolerance, wrap_angle,
 };
@@ -17,14 +17,6 @@ pub(super) struct Points {
     pub sign3: f64,
     pub sign4: f64,
     pub across: Vec3,
-}
-
-fn seed_of(seed: Option<&[f64; 6]>, j: usize) -> f64 {
-    seed.map_or(0.0, |s| s[j])
-}
-
-fn double_root(len: usize, exact: bool, degenerate: bool) -> bool {
-    len == 1 && exact && !degenerate
 }
 
 /// With `h` the parallel axes' direction, `w` the meeting point of axes 5, 6 (fixed by

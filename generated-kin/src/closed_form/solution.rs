@@ -303,3 +303,13 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
     }
     None
 }
+
+/// The seed's value of joint `j`, 0 without a seed: a free joint's value at a singular pose.
+pub(super) fn seed_of(seed: Option<&[f64; 6]>, j: usize) -> f64 {
+    seed.map_or(0.0, |s| s[j])
+}
+
+/// A two-root step's flag: one exact value that is not a free angle is a double root.
+pub(super) fn double_root(len: usize, exact: bool, degenerate: bool) -> bool {
+    len == 1 && exact && !degenerate
+}

@@ -6,7 +6,7 @@ use super::class::Position;
 use super::class::WRIST_TOLERANCE;
 use super::linalg::{add, mul_vec, neg, norm, rotate_sc, sc, sub};
 use super::plan::{Displacement, Raw};
-use super::solution::{Branch, Joints, Sign, Singularity};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, seed_of};
 use crate::subproblem::{Vec3, rotate, sp1, sp1_with_tolerance, sp2, sp2_with_tolerance, sp3, sp4};
 
 /// The points the plan needs (see `Geometry::SphericalWrist`).
@@ -25,15 +25,6 @@ struct Arm3 {
     elbow: Sign,
     exact: bool,
     singular: Singularity,
-}
-
-fn seed_of(seed: Option<&[f64; 6]>, j: usize) -> f64 {
-    seed.map_or(0.0, |s| s[j])
-}
-
-/// A two-root result's flag: one exact value that is not a free angle is a double root.
-fn double_root(len: usize, exact: bool, degenerate: bool) -> bool {
-    len == 1 && exact && !degenerate
 }
 
 pub(super) fn solve(
