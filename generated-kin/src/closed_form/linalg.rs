@@ -2,23 +2,11 @@
 
 use crate::math;
 use crate::subproblem::Vec3;
+/// The subproblems' vector operations, shared.
+pub(crate) use crate::subproblem::vector::{abs, cross, dot, norm, scaled as scale};
 
 /// A rotation matrix, row-major.
 pub type Mat3 = [[f64; 3]; 3];
-
-#[inline(always)]
-pub fn dot(a: &Vec3, b: &Vec3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-#[inline(always)]
-pub fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
 
 #[inline(always)]
 pub fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
@@ -28,16 +16,6 @@ pub fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
 #[inline(always)]
 pub fn add(a: &Vec3, b: &Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-#[inline(always)]
-pub fn scale(a: &Vec3, f: f64) -> Vec3 {
-    [a[0] * f, a[1] * f, a[2] * f]
-}
-
-#[inline(always)]
-pub fn norm(a: &Vec3) -> f64 {
-    math::sqrt(dot(a, a))
 }
 
 /// `m v`.
@@ -119,12 +97,6 @@ pub fn rotation_defect(r: &Mat3) -> f64 {
         }
     }
     worst
-}
-
-/// `|x|` by the sign bit (no `std`).
-#[inline(always)]
-pub fn abs(x: f64) -> f64 {
-    f64::from_bits(x.to_bits() & !(1u64 << 63))
 }
 
 /// A unit vector across `h` (unit).

@@ -66,7 +66,7 @@ mod sp1;
 mod sp2;
 mod sp3;
 mod sp4;
-mod vector;
+pub(crate) mod vector;
 
 #[cfg(test)]
 mod tests;

@@ -1,4 +1,4 @@
-//! The few 3-vector operations the subproblems need, the input checks (axes, scaling) and two
+//! The few 3-vector operations the subproblems (and the closed-form plans) need, the input checks (axes, scaling) and two
 //! public helpers: [`rotate`] and [`wrap_angle`].
 
 use core::f64::consts::{PI, TAU};
@@ -9,12 +9,12 @@ use crate::math;
 pub type Vec3 = [f64; 3];
 
 #[inline(always)]
-pub(super) fn dot(a: &Vec3, b: &Vec3) -> f64 {
+pub(crate) fn dot(a: &Vec3, b: &Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline(always)]
-pub(super) fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+pub(crate) fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -23,12 +23,12 @@ pub(super) fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
 }
 
 #[inline(always)]
-pub(super) fn norm(a: &Vec3) -> f64 {
+pub(crate) fn norm(a: &Vec3) -> f64 {
     math::sqrt(dot(a, a))
 }
 
 #[inline(always)]
-pub(super) fn scaled(a: &Vec3, f: f64) -> Vec3 {
+pub(crate) fn scaled(a: &Vec3, f: f64) -> Vec3 {
     [a[0] * f, a[1] * f, a[2] * f]
 }
 
@@ -44,7 +44,7 @@ pub(super) fn combine(x: f64, a: &Vec3, y: f64, b: &Vec3) -> Vec3 {
 
 /// `|x|` (by the sign bit: no `std` needed).
 #[inline(always)]
-pub(super) fn abs(x: f64) -> f64 {
+pub(crate) fn abs(x: f64) -> f64 {
     f64::from_bits(x.to_bits() & !(1u64 << 63))
 }
 
