@@ -3,6 +3,8 @@
 //! `dh-codegen` (the compiler, run by the `arm!` macro) reads a table's [`Convention`] and
 //! [`JointKind`]s and counts the operations of what it emits ([`OpCounts`]); `generated-kin`
 //! (the runtime) re-exports all three, so generated code and its users see one type each.
+//! [`ik`] names the shape of a closed-form IK plan, which the compiler detects and the runtime
+//! solves.
 //!
 //! ```
 //! use dh_core::{Convention, JointKind, OpCounts};
@@ -16,6 +18,7 @@
 
 #![no_std]
 
+pub mod ik;
 pub mod rng;
 
 /// Which D-H convention a table is written in. A table always says; nothing is guessed.

@@ -172,3 +172,49 @@ fn panda_and_puma_reports() {
     assert_eq!(w.minors.len(), 1);
     assert_eq!(w.full_minors.len(), 1);
 }
+
+/// The plan each bundled arm's detected structure maps to: the shape the runtime solves.
+#[test]
+fn plan_shapes_of_the_bundled_arms() {
+    use dh_codegen::geometry::Structure;
+    use generated_kin::arms::{Iiwa14, Ur5};
+    use generated_kin::closed_form::{Class, PlanShape, Position};
+    let shape = |text: &str| Structure::of_table(&table(text)).plan_shape();
+    let wrist = |position| Class::SphericalWrist { position };
+    let expect = [
+        (
+            Jaco2::TABLE_TEXT,
+            wrist(Position::TwoIntersecting),
+            false,
+            Some(2),
+        ),
+        (
+            Iiwa14::TABLE_TEXT,
+            wrist(Position::TwoIntersecting),
+            false,
+            Some(2),
+        ),
+        (
+            Panda::TABLE_TEXT,
+            wrist(Position::TwoIntersecting),
+            true,
+            Some(6),
+        ),
+        (Ur5::TABLE_TEXT, Class::ThreeParallel, false, None),
+    ];
+    for (text, class, reversed, free_joint) in expect {
+        assert_eq!(
+            shape(text),
+            Ok(PlanShape {
+                class,
+                reversed,
+                free_joint
+            }),
+            "{}",
+            table(text).name
+        );
+    }
+    let puma = shape(Puma560::TABLE_TEXT).unwrap();
+    assert!(matches!(puma.class, Class::SphericalWrist { .. }) && !puma.reversed);
+    assert_eq!(puma.free_joint, None);
+}

@@ -16,13 +16,31 @@ use std::f64::consts::{PI, TAU};
 
 use generated_kin::arms::{Iiwa14, Jaco2, Panda, Puma560, Ur5};
 use generated_kin::closed_form::{
-    Class, ClassError, IkSolutions, Plan, PoeArm, Position, RedundantPlan, distance,
+    Class, ClassError, IkSolutions, Plan, PlanShape, PoeArm, Position, distance,
 };
 use generated_kin::subproblem::{rotate, sp1};
 use generated_kin::{Chain, Kinematics, Pose};
 use nalgebra::{Matrix3, Matrix6};
 use proptest::prelude::*;
 use verify::strategies::{any_config, cases, config_in_limits, config_inside_limits};
+
+/// The shape of a 6R plan of `class`.
+fn six(class: Class) -> PlanShape {
+    PlanShape {
+        class,
+        reversed: false,
+        free_joint: None,
+    }
+}
+
+/// The shape of a 7R plan with joint `free` (0-based) fixed.
+fn fixed(free: usize, class: Class) -> PlanShape {
+    PlanShape {
+        class,
+        reversed: false,
+        free_joint: Some(free),
+    }
+}
 
 const WRIST_TWO_AXES: Class = Class::SphericalWrist {
     position: Position::TwoIntersecting,
@@ -127,8 +145,8 @@ fn check_contains<const N: usize>(
     Ok(())
 }
 
-fn puma_plan(class: Class) -> Plan {
-    Plan::from_table(&Puma560::TABLE, class).unwrap()
+fn puma_plan(class: Class) -> Plan<6> {
+    Plan::from_table(&Puma560::TABLE, six(class)).unwrap()
 }
 
 #[test]
@@ -161,30 +179,30 @@ fn poe_data_reproduce_the_generic_chain() {
 
 #[test]
 fn classes_are_checked_against_the_data() {
-    assert!(Plan::from_table(&Puma560::TABLE, WRIST_TWO_AXES).is_ok());
-    assert!(Plan::from_table(&Puma560::TABLE, WRIST_PARALLEL).is_ok());
-    assert!(Plan::from_table(&Ur5::TABLE, Class::ThreeParallel).is_ok());
+    assert!(Plan::from_table(&Puma560::TABLE, six(WRIST_TWO_AXES)).is_ok());
+    assert!(Plan::from_table(&Puma560::TABLE, six(WRIST_PARALLEL)).is_ok());
+    assert!(Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).is_ok());
     assert!(matches!(
-        Plan::from_table(&Puma560::TABLE, Class::ThreeParallel),
+        Plan::from_table(&Puma560::TABLE, six(Class::ThreeParallel)),
         Err(ClassError::NotParallel { axes: [1, 3], .. })
     ));
-    let ur_wrist = Plan::from_table(&Ur5::TABLE, WRIST_TWO_AXES).unwrap_err();
+    let ur_wrist = Plan::from_table(&Ur5::TABLE, six(WRIST_TWO_AXES)).unwrap_err();
     assert!(
         matches!(ur_wrist, ClassError::WristNotConcurrent { .. }),
         "{ur_wrist}"
     );
-    assert!(RedundantPlan::from_table(&Jaco2::TABLE, 2, WRIST_TWO_AXES).is_ok());
-    assert!(RedundantPlan::from_table(&Iiwa14::TABLE, 2, WRIST_TWO_AXES).is_ok());
+    assert!(Plan::from_table(&Jaco2::TABLE, fixed(2, WRIST_TWO_AXES)).is_ok());
+    assert!(Plan::from_table(&Iiwa14::TABLE, fixed(2, WRIST_TWO_AXES)).is_ok());
     // JACO2 with the elbow fixed: no spherical wrist class (axes 5-7 still meet, but joints
     // 1, 2, 3 no longer place the centre the plan's way).
-    assert!(RedundantPlan::from_table(&Jaco2::TABLE, 3, WRIST_TWO_AXES).is_err());
+    assert!(Plan::from_table(&Jaco2::TABLE, fixed(3, WRIST_TWO_AXES)).is_err());
     // The Panda's wrist is offset: fixing q3 leaves no spherical wrist.
-    let panda = RedundantPlan::from_table(&Panda::TABLE, 2, WRIST_TWO_AXES).unwrap_err();
+    let panda = Plan::from_table(&Panda::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap_err();
     assert!(matches!(panda, ClassError::AxesDoNotMeet { .. }), "{panda}");
     // A calibration-size offset (0.1 mm) of the wrist: refused, with the distance.
     let mut table = Puma560::TABLE;
     table.links[4].d = 1e-4;
-    let e = Plan::from_table(&table, WRIST_TWO_AXES).unwrap_err();
+    let e = Plan::from_table(&table, six(WRIST_TWO_AXES)).unwrap_err();
     assert!(format!("{e}").contains("apart"), "{e}");
 }
 
@@ -230,9 +248,9 @@ macro_rules! six_dof_properties {
                 fn every_branch_reaches_and_q_is_found(
                     q in config_in_limits::<6>($arm::TABLE.limits)
                 ) {
-                    let plan = Plan::from_table(&$arm::TABLE, $class).unwrap();
+                    let plan = Plan::from_table(&$arm::TABLE, six($class)).unwrap();
                     let target = $arm::fk(&q);
-                    let solutions = plan.solve(&target, None).unwrap();
+                    let solutions = plan.solve(&target, None, None).unwrap();
                     check_solutions(&solutions, &target, $arm::fk, &$arm::TABLE.limits)?;
                     check_contains(&solutions, &q, &$arm::jacobian(&q), None)?;
                     // The seed helper: q itself is the nearest.
@@ -255,12 +273,12 @@ macro_rules! six_dof_properties {
                     direction in verify::strategies::unit_vector(),
                     far in 2.0..50.0f64,
                 ) {
-                    let plan = Plan::from_table(&$arm::TABLE, $class).unwrap();
+                    let plan = Plan::from_table(&$arm::TABLE, six($class)).unwrap();
                     let mut target = $arm::fk(&q);
                     for (t, d) in target.translation.iter_mut().zip(direction) {
                         *t = d * far;
                     }
-                    let solutions = plan.solve(&target, None).unwrap();
+                    let solutions = plan.solve(&target, None, None).unwrap();
                     prop_assert!(solutions.len() <= 8);
                     for s in &solutions {
                         prop_assert!(!s.exact, "exact solution {:?} of an unreachable pose", s.q);
@@ -277,7 +295,7 @@ six_dof_properties!(puma560_two_parallel, Puma560, WRIST_PARALLEL);
 six_dof_properties!(ur5, Ur5, Class::ThreeParallel);
 
 macro_rules! seven_dof_properties {
-    ($name:ident, $arm:ident) => {
+    ($name:ident, $arm:ident, $free:expr, $shape:expr) => {
         mod $name {
             use super::*;
 
@@ -288,14 +306,14 @@ macro_rules! seven_dof_properties {
                 fn every_branch_reaches_and_q_is_found(
                     q in config_in_limits::<7>($arm::TABLE.limits)
                 ) {
-                    let plan = RedundantPlan::from_table(&$arm::TABLE, 2, WRIST_TWO_AXES).unwrap();
+                    let plan = Plan::from_table(&$arm::TABLE, $shape).unwrap();
                     let target = $arm::fk(&q);
-                    let solutions = plan.solve(&target, q[2], None).unwrap();
+                    let solutions = plan.solve(&target, Some(q[$free]), None).unwrap();
                     check_solutions(&solutions, &target, $arm::fk, &$arm::TABLE.limits)?;
                     for s in &solutions {
-                        prop_assert!(angle_gap(s.q[2], q[2]) < 1e-12, "joint 3 moved: {:?}", s.q);
+                        prop_assert!(angle_gap(s.q[$free], q[$free]) < 1e-12, "the free joint moved: {:?}", s.q);
                     }
-                    check_contains(&solutions, &q, &$arm::jacobian(&q), Some(2))?;
+                    check_contains(&solutions, &q, &$arm::jacobian(&q), Some($free))?;
                 }
 
                 #[test]
@@ -304,12 +322,12 @@ macro_rules! seven_dof_properties {
                     direction in verify::strategies::unit_vector(),
                     far in 2.0..50.0f64,
                 ) {
-                    let plan = RedundantPlan::from_table(&$arm::TABLE, 2, WRIST_TWO_AXES).unwrap();
+                    let plan = Plan::from_table(&$arm::TABLE, $shape).unwrap();
                     let mut target = $arm::fk(&q);
                     for (t, d) in target.translation.iter_mut().zip(direction) {
                         *t = d * far;
                     }
-                    let solutions = plan.solve(&target, q[2], None).unwrap();
+                    let solutions = plan.solve(&target, Some(q[$free]), None).unwrap();
                     prop_assert!(solutions.len() <= 8);
                     for s in &solutions {
                         prop_assert!(!s.exact, "exact solution {:?} of an unreachable pose", s.q);
@@ -321,8 +339,18 @@ macro_rules! seven_dof_properties {
     };
 }
 
-seven_dof_properties!(jaco2, Jaco2);
-seven_dof_properties!(iiwa14, Iiwa14);
+seven_dof_properties!(jaco2, Jaco2, 2, fixed(2, WRIST_TWO_AXES));
+seven_dof_properties!(iiwa14, Iiwa14, 2, fixed(2, WRIST_TWO_AXES));
+// The Panda with q7 fixed: a spherical shoulder, solved as the reversed chain's wrist.
+seven_dof_properties!(
+    panda,
+    Panda,
+    6,
+    PlanShape {
+        reversed: true,
+        ..fixed(6, WRIST_TWO_AXES)
+    }
+);
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases(256)))]
@@ -340,7 +368,7 @@ proptest! {
         let target = Puma560::fk(&q);
         let mut seed = q;
         seed[3] = seed4;
-        let solutions = puma_plan(class).solve(&target, Some(&seed)).unwrap();
+        let solutions = puma_plan(class).solve(&target, None, Some(&seed)).unwrap();
         check_solutions(&solutions, &target, Puma560::fk, &Puma560::TABLE.limits)?;
         // The branch of q's joints 1-3 has s5 = 0: one solution, flagged, joint 4 from the
         // seed (the other arm branches need other wrist angles).
@@ -371,7 +399,7 @@ proptest! {
         q[2] = puma_stretched_q3();
         prop_assume!(Puma560::TABLE.limits[2].unwrap().contains(q[2]));
         let target = Puma560::fk(&q);
-        let solutions = puma_plan(class).solve(&target, None).unwrap();
+        let solutions = puma_plan(class).solve(&target, None, None).unwrap();
         check_solutions(&solutions, &target, Puma560::fk, &Puma560::TABLE.limits)?;
         prop_assert!(solutions.iter().any(|s| s.exact));
         for s in solutions.iter().filter(|s| s.exact) {
@@ -401,8 +429,8 @@ proptest! {
         let target = Ur5::fk(&q);
         let mut seed = q;
         seed[5] = seed6;
-        let plan = Plan::from_table(&Ur5::TABLE, Class::ThreeParallel).unwrap();
-        let solutions = plan.solve(&target, Some(&seed)).unwrap();
+        let plan = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();
+        let solutions = plan.solve(&target, None, Some(&seed)).unwrap();
         check_solutions(&solutions, &target, Ur5::fk, &Ur5::TABLE.limits)?;
         prop_assert!(solutions.iter().any(|s| s.exact));
         for s in solutions.iter().filter(|s| s.exact && angle_gap(s.q[4], q5) < 1e-9) {
@@ -417,27 +445,32 @@ fn bad_input_is_an_error_value() {
     let plan = puma_plan(WRIST_TWO_AXES);
     let mut target = Puma560::fk(&[0.1; 6]);
     target.translation[1] = f64::NAN;
-    assert!(plan.solve(&target, None).is_err());
+    assert!(plan.solve(&target, None, None).is_err());
     let mut target = Puma560::fk(&[0.1; 6]);
     target.rotation[0][0] = 2.0;
-    assert!(plan.solve(&target, None).is_err());
+    assert!(plan.solve(&target, None, None).is_err());
     let target = Puma560::fk(&[0.1; 6]);
-    assert!(plan.solve(&target, Some(&[f64::INFINITY; 6])).is_err());
-    let iiwa = RedundantPlan::from_table(&Iiwa14::TABLE, 2, WRIST_TWO_AXES).unwrap();
+    assert!(
+        plan.solve(&target, None, Some(&[f64::INFINITY; 6]))
+            .is_err()
+    );
+    let iiwa = Plan::from_table(&Iiwa14::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
     let target = Iiwa14::fk(&[0.1; 7]);
     // 3.0 rad is outside joint 3's +-170 deg.
-    assert!(iiwa.solve(&target, 3.0, None).is_err());
-    assert!(iiwa.solve(&target, f64::NAN, None).is_err());
-    assert!(iiwa.solve(&target, 0.1, None).unwrap().any_exact());
+    assert!(iiwa.solve(&target, Some(3.0), None).is_err());
+    assert!(iiwa.solve(&target, Some(f64::NAN), None).is_err());
+    assert!(iiwa.solve(&target, Some(0.1), None).unwrap().any_exact());
     // Far beyond reach, up to overflow of the squares: finite candidates, none exact.
-    let ur = Plan::from_table(&Ur5::TABLE, Class::ThreeParallel).unwrap();
+    let ur = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();
     for far in [1e3, 1e150, 1e300, f64::MAX] {
         let mut target = Puma560::fk(&[0.3; 6]);
         target.translation = [far, -far, far];
         let all = [
-            plan.solve(&target, None).unwrap(),
-            puma_plan(WRIST_PARALLEL).solve(&target, None).unwrap(),
-            ur.solve(&target, None).unwrap(),
+            plan.solve(&target, None, None).unwrap(),
+            puma_plan(WRIST_PARALLEL)
+                .solve(&target, None, None)
+                .unwrap(),
+            ur.solve(&target, None, None).unwrap(),
         ];
         for s in all.iter().flatten() {
             assert!(
@@ -445,7 +478,7 @@ fn bad_input_is_an_error_value() {
                 "{far:e}: {s:?}"
             );
         }
-        let s = iiwa.solve(&target, 0.1, None).unwrap();
+        let s = iiwa.solve(&target, Some(0.1), None).unwrap();
         assert!(
             s.iter()
                 .all(|s| !s.exact && s.q.iter().all(|x| x.is_finite()))
@@ -498,39 +531,43 @@ fn timing_all_branch_solves() {
         let plan = puma_plan(WRIST_TWO_AXES);
         let qs = configs::<6>();
         let targets: Vec<_> = qs.iter().map(Puma560::fk).collect();
-        let solve =
-            time(|i| black_box(plan.solve(black_box(&targets[i]), None)).map_or(0, |s| s.len()));
+        let solve = time(|i| {
+            black_box(plan.solve(black_box(&targets[i]), None, None)).map_or(0, |s| s.len())
+        });
         let fk = time(|i| black_box(Puma560::fk(black_box(&qs[i]))).translation.len());
         report("puma560", solve, fk);
     }
     {
-        let plan = Plan::from_table(&Ur5::TABLE, Class::ThreeParallel).unwrap();
+        let plan = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();
         let qs = configs::<6>();
         let targets: Vec<_> = qs.iter().map(Ur5::fk).collect();
-        let solve =
-            time(|i| black_box(plan.solve(black_box(&targets[i]), None)).map_or(0, |s| s.len()));
+        let solve = time(|i| {
+            black_box(plan.solve(black_box(&targets[i]), None, None)).map_or(0, |s| s.len())
+        });
         let fk = time(|i| black_box(Ur5::fk(black_box(&qs[i]))).translation.len());
         report("ur5", solve, fk);
     }
     {
-        let plan = RedundantPlan::from_table(&Jaco2::TABLE, 2, WRIST_TWO_AXES).unwrap();
+        let plan = Plan::from_table(&Jaco2::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
         let qs: Vec<[f64; 7]> = configs::<7>()
             .iter()
             .map(|q| std::array::from_fn(|j| q[j] * 2.0 + PI))
             .collect();
         let targets: Vec<_> = qs.iter().map(Jaco2::fk).collect();
         let solve = time(|i| {
-            black_box(plan.solve(black_box(&targets[i]), qs[i][2], None)).map_or(0, |s| s.len())
+            black_box(plan.solve(black_box(&targets[i]), Some(qs[i][2]), None))
+                .map_or(0, |s| s.len())
         });
         let fk = time(|i| black_box(Jaco2::fk(black_box(&qs[i]))).translation.len());
         report("jaco2", solve, fk);
     }
     {
-        let plan = RedundantPlan::from_table(&Iiwa14::TABLE, 2, WRIST_TWO_AXES).unwrap();
+        let plan = Plan::from_table(&Iiwa14::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
         let qs = configs::<7>();
         let targets: Vec<_> = qs.iter().map(Iiwa14::fk).collect();
         let solve = time(|i| {
-            black_box(plan.solve(black_box(&targets[i]), qs[i][2], None)).map_or(0, |s| s.len())
+            black_box(plan.solve(black_box(&targets[i]), Some(qs[i][2]), None))
+                .map_or(0, |s| s.len())
         });
         let fk = time(|i| black_box(Iiwa14::fk(black_box(&qs[i]))).translation.len());
         report("iiwa14", solve, fk);
@@ -550,9 +587,9 @@ proptest! {
     ) {
         prop_assume!(det6(&Jaco2::jacobian(&q), Some(2)) > 1e-4);
         let target = Jaco2::fk(&q);
-        let plan = RedundantPlan::from_table(&Jaco2::TABLE, 2, WRIST_TWO_AXES).unwrap();
+        let plan = Plan::from_table(&Jaco2::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
         let ours: Vec<[f64; 7]> = plan
-            .solve(&target, q[2], None)
+            .solve(&target, Some(q[2]), None)
             .unwrap()
             .iter()
             .filter(|s| s.exact)

@@ -22,6 +22,7 @@ use super::exact::QResult;
 use super::frame::{Vec3, cross, dot, is_zero3, sub3, to_f64_3};
 use crate::model::DhTable;
 use core::fmt;
+use dh_core::ik::{Class, PlanShape, Position};
 
 /// How two joint axes lie at `q = 0`.
 // Exact points are large (12 rationals); these are built a few dozen times per arm.
@@ -188,6 +189,86 @@ impl Structure {
             free_joint: None,
             free_candidates: Vec::new(),
             reason: format!("no exact model, so no structure can be decided: {e}"),
+        }
+    }
+}
+
+impl Structure {
+    /// The runtime plan that solves this class (`generated_kin::closed_form`), or why none
+    /// does: the classes whose joints sit where the plans expect them (joints numbered in the
+    /// 6R left after fixing the free joint), directly or in the reversed chain. The quartic
+    /// variants (SP5, SP6) have no plan yet.
+    pub fn plan_shape(&self) -> Result<PlanShape, String> {
+        let n = self.names.len();
+        // The 6R's joints in chain order, in the arm's numbering.
+        let k: Vec<usize> = (0..n).filter(|&j| Some(j) != self.free_joint).collect();
+        let at = |positions: &[usize]| -> Vec<usize> { positions.iter().map(|&i| k[i]).collect() };
+        let shape = |class, reversed| PlanShape {
+            class,
+            reversed,
+            free_joint: self.free_joint,
+        };
+        let position = |p: &PositionSolve, reversed: bool| -> Result<Position, String> {
+            let (meet, parallel) = if reversed {
+                (at(&[5, 4]), at(&[4, 3]))
+            } else {
+                (at(&[0, 1]), at(&[1, 2]))
+            };
+            match p {
+                PositionSolve::TwoIntersecting { axes, .. } if axes[..] == meet[..] => {
+                    Ok(Position::TwoIntersecting)
+                }
+                PositionSolve::TwoParallel { axes, .. } if axes[..] == parallel[..] => {
+                    Ok(Position::TwoParallel)
+                }
+                PositionSolve::General { .. } => Err(
+                    "the centre's position needs SP5 (a quartic), which has no plan yet".to_owned(),
+                ),
+                _ => Err("the position joints are not where the plans expect them".to_owned()),
+            }
+        };
+        if k.len() != 6 {
+            return Err(self.reason.clone());
+        }
+        match &self.class {
+            IkClass::SphericalWrist {
+                wrist, position: p, ..
+            } if wrist[..] == at(&[3, 4, 5])[..] => Ok(shape(
+                Class::SphericalWrist {
+                    position: position(p, false)?,
+                },
+                false,
+            )),
+            IkClass::SphericalShoulder {
+                shoulder,
+                position: p,
+                ..
+            } if shoulder[..] == at(&[0, 1, 2])[..] => Ok(shape(
+                Class::SphericalWrist {
+                    position: position(p, true)?,
+                },
+                true,
+            )),
+            IkClass::ThreeParallel {
+                parallel,
+                intersecting: Some((ends, _)),
+            } => {
+                if parallel[..] == at(&[1, 2, 3])[..] && ends[..] == at(&[4, 5])[..] {
+                    Ok(shape(Class::ThreeParallel, false))
+                } else if parallel[..] == at(&[2, 3, 4])[..] && ends[..] == at(&[0, 1])[..] {
+                    Ok(shape(Class::ThreeParallel, true))
+                } else {
+                    Err("the parallel axes are not where the plans expect them".to_owned())
+                }
+            }
+            IkClass::ThreeParallel {
+                intersecting: None, ..
+            } => Err(
+                "no end axes meet: the plan would need SP6 (a quartic), which has no plan yet"
+                    .to_owned(),
+            ),
+            IkClass::None => Err(self.reason.clone()),
+            _ => Err("the class's joints are not where the plans expect them".to_owned()),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! The arm as the plans see it: revolute axes and points at `q = 0` and the tool pose at
 //! `q = 0` (product-of-exponentials form), built from a D-H table at run time.
 
-use super::linalg::{Mat3, add, cross, mul, mul_vec, norm, rotation, scale, sub};
+use super::linalg::{
+    IDENTITY, Mat3, add, cross, mul, mul_t_vec, mul_vec, norm, rotation, scale, sub, transpose,
+};
 use crate::pose::Pose;
 use crate::subproblem::Vec3;
 use crate::table::JointLimits;
@@ -35,7 +37,8 @@ pub enum ArmDataError {
     },
     /// An axis, point or tool entry is not finite, or an axis has length zero.
     NonFinite,
-    /// The fixed joint of [`PoeArm::fix_joint`] is out of range or its value is not finite.
+    /// The fixed joint of [`PoeArm::six`] is out of range or its value is not finite (or the
+    /// arm has neither six joints nor seven with one fixed).
     BadFixedJoint {
         /// The joint asked for.
         joint: usize,
@@ -139,15 +142,27 @@ impl<const N: usize> PoeArm<N> {
     }
 }
 
-impl PoeArm<7> {
-    /// The 6R arm left when joint `joint` (0-based) stays at `value`: the joints after it are
-    /// carried by its motion `E_j(value)` (`E_j E_k(t) = E'_k(t) E_j` with axis `R_j h_k`
-    /// through `E_j p_k`), and so is the tool pose. The limits of the six are kept.
-    pub fn fix_joint(&self, joint: usize, value: f64) -> Result<PoeArm<6>, ArmDataError> {
-        if joint >= 7 || !value.is_finite() {
-            return Err(ArmDataError::BadFixedJoint { joint });
-        }
-        let (r, t) = joint_motion(&self.axes[joint], &self.points[joint], value);
+impl<const N: usize> PoeArm<N> {
+    /// The 6R arm a plan solves: this arm itself when it has six joints and `fixed` is
+    /// `None`; for seven joints, the six left when joint `j` of `fixed = Some((j, value))`
+    /// stays at `value` (0-based). The joints after it are carried by its motion `E_j(value)`
+    /// (`E_j E_k(t) = E'_k(t) E_j` with axis `R_j h_k` through `E_j p_k`), and so is the tool
+    /// pose. The limits of the six are kept.
+    pub fn six(&self, fixed: Option<(usize, f64)>) -> Result<PoeArm<6>, ArmDataError> {
+        let (joint, value) = match fixed {
+            None if N == 6 => (N, 0.0),
+            Some((joint, value)) if N == 7 && joint < 7 && value.is_finite() => (joint, value),
+            _ => {
+                return Err(ArmDataError::BadFixedJoint {
+                    joint: fixed.map_or(N, |(j, _)| j),
+                });
+            }
+        };
+        let (r, t) = if joint < N {
+            joint_motion(&self.axes[joint], &self.points[joint], value)
+        } else {
+            (IDENTITY, [0.0; 3])
+        };
         let mut out = PoeArm {
             axes: [[0.0; 3]; 6],
             points: [[0.0; 3]; 6],
@@ -157,7 +172,7 @@ impl PoeArm<7> {
             },
             limits: [None; 6],
         };
-        for (k, i) in (0..7).filter(|&i| i != joint).enumerate() {
+        for (k, i) in (0..N).filter(|&i| i != joint).enumerate() {
             let (h, p) = (&self.axes[i], &self.points[i]);
             (out.axes[k], out.points[k], out.limits[k]) = if i > joint {
                 (mul_vec(&r, h), add(&mul_vec(&r, p), &t), self.limits[i])
@@ -166,6 +181,30 @@ impl PoeArm<7> {
             };
         }
         Ok(out)
+    }
+}
+
+impl PoeArm<6> {
+    /// The reversed chain, from the tool to the base: `T(q)^{-1} = E'_1(q_6) ... E'_6(q_1)
+    /// T_0^{-1}` with `E'_k` the motion of joint `7 - k` seen from the tool frame at `q = 0`
+    /// and turning the other way (axis `-R_0^T h`, point `R_0^T (p - t_0)`), so the joint
+    /// values stay the same, only their order is reversed (and so are the limits).
+    pub fn reversed(&self) -> PoeArm<6> {
+        let r0 = &self.tool.rotation;
+        let t0 = &self.tool.translation;
+        let back = |v: &Vec3| mul_t_vec(r0, v);
+        let mut out = *self;
+        for k in 0..6 {
+            let i = 5 - k;
+            out.axes[k] = scale(&back(&self.axes[i]), -1.0);
+            out.points[k] = back(&sub(&self.points[i], t0));
+            out.limits[k] = self.limits[i];
+        }
+        out.tool = Pose {
+            rotation: transpose(r0),
+            translation: scale(&back(t0), -1.0),
+        };
+        out
     }
 }
 

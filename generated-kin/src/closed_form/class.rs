@@ -18,32 +18,7 @@ pub const WRIST_TOLERANCE: f64 = 1e-10;
 /// a subproblem of the plan would be ill-conditioned.
 pub const NONDEGENERATE_MARGIN: f64 = 1e-6;
 
-/// The closed-form class of a 6R arm (the names of `dh_codegen::geometry::IkClass`), given by
-/// the caller and checked against the data by [`Plan::new`](super::Plan::new).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Class {
-    /// Axes 4, 5, 6 meet in one point (PUMA 560, KUKA KR): the wrist centre is placed by
-    /// joints 1-3 as `position` says, then SP2 gives joints 4, 5 and SP1 joint 6.
-    SphericalWrist {
-        /// How joints 1-3 place the wrist centre.
-        position: Position,
-    },
-    /// Axes 2, 3, 4 are parallel and axes 5, 6 meet (the UR family): SP4 for joint 1, SP4
-    /// for joint 5, SP1 for joint 6, then the planar 3R of joints 2-4 (SP3 for joint 3, SP1
-    /// for joint 2, joint 4 from the known sum).
-    ThreeParallel,
-}
-
-/// How joints 1-3 place a spherical wrist's centre.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Position {
-    /// Axes 1, 2 meet: SP3 for joint 3 (the centre's distance from the meeting point), then
-    /// SP2 for joints 1, 2.
-    TwoIntersecting,
-    /// Axes 2, 3 are parallel: SP4 for joint 1 (the centre's height along them), SP3 for
-    /// joint 3, SP1 for joint 2.
-    TwoParallel,
-}
+pub use dh_core::ik::{Class, PlanShape, Position};
 
 /// Why an arm does not fit the class it was given (joints 1-based in the text, 0-based in
 /// the fields; for a 7R arm, the arm's own numbering).

@@ -34,6 +34,18 @@ pub fn mul_t_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     ]
 }
 
+/// The identity.
+pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// `m^T`.
+pub fn transpose(m: &Mat3) -> Mat3 {
+    [
+        [m[0][0], m[1][0], m[2][0]],
+        [m[0][1], m[1][1], m[2][1]],
+        [m[0][2], m[1][2], m[2][2]],
+    ]
+}
+
 /// `a b`.
 #[inline(always)]
 pub fn mul(a: &Mat3, b: &Mat3) -> Mat3 {

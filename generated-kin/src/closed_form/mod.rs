@@ -4,9 +4,10 @@
 //!
 //! An arm is a [`PoeArm`]: unit axes `h_i` and points `p_i` at `q = 0` and the tool pose
 //! `T_0`, so that `T(q) = E_1(q_1) ... E_N(q_N) T_0` ([`PoeArm::from_table`] builds it from any
-//! D-H table through the generic chain's frames). The caller names its [`Class`] (what
-//! `dh_codegen::geometry` detects exactly); [`Plan::new`] checks numerically that the data
-//! fits it within [`GEOMETRY_TOLERANCE`] and returns a [`ClassError`] if not.
+//! D-H table through the generic chain's frames). The caller names its [`PlanShape`] (what
+//! `dh_codegen::geometry` detects exactly: the [`Class`], whether the chain is solved
+//! reversed, the free joint of a 7R arm); [`Plan::new`] checks numerically that the data fits
+//! it within [`GEOMETRY_TOLERANCE`] and returns a [`ClassError`] if not.
 //!
 //! | class | arms | steps (see [`crate::subproblem`]) | branches |
 //! |---|---|---|---|
@@ -14,9 +15,11 @@
 //! | [`Class::SphericalWrist`], [`Position::TwoParallel`] | PUMA 560, KUKA KR | SP4 (1), SP3 (3), SP1 (2); SP2 (4, 5), SP1 (6) | 8 |
 //! | [`Class::ThreeParallel`] | UR5 | SP4 (1), SP4 (5), SP1 (6), SP1 (sum of 2-4), SP3 (3), SP1 (2), sum (4) | 8 |
 //!
-//! A 7R arm with one joint as the redundancy parameter is a [`RedundantPlan`]: per solve the
-//! fixed joint's motion is folded into the joints after it ([`PoeArm::fix_joint`]) and the 6R
-//! left is solved by its class.
+//! A 7R arm with one joint as the redundancy parameter is a `Plan<7>` whose shape names that
+//! joint: per solve its motion is folded into the joints after it ([`PoeArm::six`]) and the
+//! 6R left is solved by its class. A reversed shape solves the chain from the tool
+//! ([`PoeArm::reversed`]): a spherical shoulder (the Panda with q7 fixed) is the reversed
+//! chain's spherical wrist.
 //!
 //! # Results
 //!
@@ -44,9 +47,10 @@ mod spherical;
 
 pub use arm::{ArmDataError, PoeArm};
 pub use class::{
-    Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, Position, WRIST_TOLERANCE,
+    Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, PlanShape, Position,
+    WRIST_TOLERANCE,
 };
-pub use plan::{Plan, ROTATION_TOLERANCE, RedundantPlan, SolveError};
+pub use plan::{Plan, ROTATION_TOLERANCE, SolveError};
 pub use solution::{
     Branch, IkSolution, IkSolutions, Joints, LIMIT_SLACK, MAX_SOLUTIONS, Sign, Singularity,
     angle_in_limits, distance,

@@ -1,9 +1,9 @@
 //! The interpreted plan: an arm in product-of-exponentials form, its class checked, solved
 //! for every branch of a target pose.
 
-use super::arm::PoeArm;
-use super::class::{Class, ClassError, Geometry};
-use super::linalg::{Mat3, mul_t, mul_vec, rotation_defect, sub};
+use super::arm::{ArmDataError, PoeArm};
+use super::class::{Class, ClassError, Geometry, PlanShape};
+use super::linalg::{Mat3, mul_t, mul_vec, rotation_defect, sub, transpose};
 use super::solution::{Branch, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::{parallel, spherical};
 use crate::pose::Pose;
@@ -26,6 +26,11 @@ pub enum SolveError {
     },
     /// A seed entry is NaN or infinite.
     NonFiniteSeed,
+    /// A 7R plan was given no free value, or a 6R plan one.
+    FreeValue {
+        /// Whether the plan has a free joint (and so needs the value).
+        expected: bool,
+    },
     /// The fixed joint's value has no representative within its limits (or is not finite).
     FixedOutsideLimits {
         /// The joint (0-based).
@@ -44,6 +49,12 @@ impl core::fmt::Display for SolveError {
                 "the target's rotation is not orthonormal (defect {defect:e} > {ROTATION_TOLERANCE:e})"
             ),
             SolveError::NonFiniteSeed => write!(f, "the seed has a NaN or infinite entry"),
+            SolveError::FreeValue { expected: true } => {
+                write!(f, "the plan has a free joint: its value must be given")
+            }
+            SolveError::FreeValue { expected: false } => {
+                write!(f, "the plan has no free joint, but a free value was given")
+            }
             SolveError::FixedOutsideLimits { joint, value } => write!(
                 f,
                 "joint {}'s fixed value {value} is outside its limits (or not finite)",
@@ -90,14 +101,23 @@ impl Displacement {
     }
 }
 
-/// The closed-form plan of a 6R arm: every branch of a pose by the subproblems of its
-/// [`Class`].
+/// The closed-form plan of an arm of `N` revolute joints: every branch of a pose by the
+/// subproblems of the [`Class`] of its 6R, as its [`PlanShape`] says (for a 7R arm, the free
+/// joint's value is given per solve and its motion folded into the chain, [`PoeArm::six`];
+/// a reversed plan solves the chain from the tool, [`PoeArm::reversed`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plan {
-    arm: PoeArm<6>,
-    class: Class,
-    geometry: Geometry,
+pub struct Plan<const N: usize> {
+    arm: PoeArm<N>,
+    shape: PlanShape,
+    /// Joint `k` of the 6R solved (after reversing) is joint `map[k]` of the arm.
+    map: [usize; 6],
+    /// The 6R's points, when they do not depend on a free joint's value.
+    geometry: Option<Geometry>,
 }
+
+/// The free values at which [`Plan::new`] checks a 7R arm's class (it must hold for every
+/// value; these are generic ones).
+const CHECK_VALUES: [f64; 3] = [0.0, 1.137, -2.291];
 
 fn check_target(target: &Pose<f64>) -> Result<(), SolveError> {
     if !target.to_row_major().iter().all(|x| x.is_finite()) {
@@ -117,49 +137,154 @@ fn check_seed<const N: usize>(seed: Option<&[f64; N]>) -> Result<(), SolveError>
     }
 }
 
-impl Plan {
-    /// The plan of `arm` for `class`, after checking that the arm fits the class within
+/// `T^{-1}`.
+fn inverse(t: &Pose<f64>) -> Pose<f64> {
+    let rotation = transpose(&t.rotation);
+    let r = mul_vec(&rotation, &t.translation);
+    Pose {
+        rotation,
+        translation: [-r[0], -r[1], -r[2]],
+    }
+}
+
+impl<const N: usize> Plan<N> {
+    /// The plan of `arm` for `shape`, after checking that the arm fits it within
     /// [`GEOMETRY_TOLERANCE`](super::GEOMETRY_TOLERANCE) and that none of its subproblems is
-    /// degenerate for every pose.
-    pub fn new(arm: PoeArm<6>, class: Class) -> Result<Plan, ClassError> {
+    /// degenerate for every pose (a 7R arm at a few values of its free joint).
+    pub fn new(arm: PoeArm<N>, shape: PlanShape) -> Result<Plan<N>, ClassError> {
         let arm = arm.checked().map_err(ClassError::Arm)?;
-        let geometry = Geometry::checked(&arm, class)?;
-        Ok(Plan {
+        let mut map = [0; 6];
+        let joints = (0..N).filter(|&j| Some(j) != shape.free_joint);
+        for (slot, j) in map.iter_mut().zip(joints) {
+            *slot = j;
+        }
+        if shape.reversed {
+            map.reverse();
+        }
+        let mut plan = Plan {
             arm,
-            class,
-            geometry,
-        })
+            shape,
+            map,
+            geometry: None,
+        };
+        match shape.free_joint {
+            None => {
+                let six = plan.six(None).map_err(ClassError::Arm)?;
+                let geometry =
+                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
+                plan.geometry = Some(geometry);
+            }
+            Some(_) => {
+                for value in CHECK_VALUES {
+                    let six = plan.six(Some(value)).map_err(ClassError::Arm)?;
+                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
+                }
+            }
+        }
+        Ok(plan)
     }
 
     /// The plan of a D-H table ([`PoeArm::from_table`]).
     #[cfg(feature = "std")]
-    pub fn from_table(table: &crate::table::ArmTable<6>, class: Class) -> Result<Plan, ClassError> {
-        Plan::new(PoeArm::from_table(table).map_err(ClassError::Arm)?, class)
+    pub fn from_table(
+        table: &crate::table::ArmTable<N>,
+        shape: PlanShape,
+    ) -> Result<Plan<N>, ClassError> {
+        Plan::new(PoeArm::from_table(table).map_err(ClassError::Arm)?, shape)
     }
 
     /// The arm.
-    pub fn arm(&self) -> &PoeArm<6> {
+    pub fn arm(&self) -> &PoeArm<N> {
         &self.arm
     }
 
-    /// The class.
+    /// The shape.
+    pub fn shape(&self) -> PlanShape {
+        self.shape
+    }
+
+    /// The class of the 6R solved.
     pub fn class(&self) -> Class {
-        self.class
+        self.shape.class
+    }
+
+    /// The free joint (0-based) of a 7R arm's plan.
+    pub fn free_joint(&self) -> Option<usize> {
+        self.shape.free_joint
+    }
+
+    /// The 6R solved, with the free joint (if any) at `value`, reversed when the shape is.
+    fn six(&self, value: Option<f64>) -> Result<PoeArm<6>, ArmDataError> {
+        let six = self.arm.six(self.shape.free_joint.zip(value))?;
+        Ok(if self.shape.reversed {
+            six.reversed()
+        } else {
+            six
+        })
     }
 
     /// Every branch of `target` (`world_T_tool`) within the limits: the exact solutions, or,
-    /// for an unreachable pose, the least-squares candidates (`exact` false). `seed` gives a
-    /// free joint's value at a singular pose and the representatives of joints whose limits
-    /// span a turn or more. Errors only for a non-finite target or seed, or a target whose
-    /// rotation is not one.
+    /// for an unreachable pose, the least-squares candidates (`exact` false). `free` is the
+    /// free joint's value (radians, taken modulo 2 pi into its limits) for a 7R plan, `None`
+    /// for a 6R one. `seed` gives a free joint's value at a singular pose and the
+    /// representatives of joints whose limits span a turn or more. Errors only for a
+    /// non-finite target or seed, a target whose rotation is not one, or a free value
+    /// missing, extra or outside its limits.
     pub fn solve(
         &self,
         target: &Pose<f64>,
-        seed: Option<&[f64; 6]>,
-    ) -> Result<IkSolutions<6>, SolveError> {
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+    ) -> Result<IkSolutions<N>, SolveError> {
         check_target(target)?;
         check_seed(seed)?;
-        Ok(solve_checked(&self.arm, &self.geometry, target, seed))
+        let fixed = match (self.shape.free_joint, free) {
+            (None, None) => None,
+            (Some(joint), Some(value)) => Some(
+                angle_in_limits(value, self.arm.limits[joint], seed.map(|s| s[joint]))
+                    .filter(|v| v.is_finite())
+                    .ok_or(SolveError::FixedOutsideLimits { joint, value })?,
+            ),
+            (expected, _) => {
+                return Err(SolveError::FreeValue {
+                    expected: expected.is_some(),
+                });
+            }
+        };
+        let six = self
+            .six(fixed)
+            .map_err(|_| SolveError::FixedOutsideLimits {
+                joint: self.shape.free_joint.unwrap_or(0),
+                value: free.unwrap_or(f64::NAN),
+            })?;
+        let geometry = match self.geometry {
+            Some(g) => g,
+            None => Geometry::of(&six, self.shape.class),
+        };
+        let target = if self.shape.reversed {
+            inverse(target)
+        } else {
+            *target
+        };
+        let seed6 = seed.map(|s| self.map.map(|j| s[j]));
+        let solutions = solve_checked(&six, &geometry, &target, seed6.as_ref());
+        let mut out = IkSolutions::new();
+        for s in &solutions {
+            let mut q = [fixed.unwrap_or(0.0); N];
+            for (k, &j) in self.map.iter().enumerate() {
+                q[j] = s.q[k];
+            }
+            out.push(IkSolution {
+                q,
+                branch: s.branch,
+                exact: s.exact,
+                singular: Singularity {
+                    coupled: s.singular.coupled.renumber(&self.map),
+                    double_root: s.singular.double_root.renumber(&self.map),
+                },
+            });
+        }
+        Ok(out)
     }
 }
 
@@ -225,119 +350,4 @@ fn solve_checked(
         ),
     }
     out
-}
-
-/// The closed-form plan of a 7R arm with one joint fixed (the redundancy parameter, its
-/// value given per solve): the joint is folded into the chain ([`PoeArm::fix_joint`]) and
-/// the 6R left is solved by its [`Class`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RedundantPlan {
-    arm: PoeArm<7>,
-    fixed: usize,
-    class: Class,
-    /// Index in the 6R -> index in the 7R.
-    map: [usize; 6],
-}
-
-/// The fixed values at which [`RedundantPlan::new`] checks the class (it must hold for every
-/// value; these are generic ones).
-const CHECK_VALUES: [f64; 3] = [0.0, 1.137, -2.291];
-
-impl RedundantPlan {
-    /// The plan of `arm` with joint `fixed` (0-based) as the parameter, the other six of
-    /// `class`, checked at a few fixed values.
-    pub fn new(arm: PoeArm<7>, fixed: usize, class: Class) -> Result<RedundantPlan, ClassError> {
-        let arm = arm.checked().map_err(ClassError::Arm)?;
-        let mut map = [0; 6];
-        for (slot, j) in map.iter_mut().zip((0..7).filter(|&j| j != fixed)) {
-            *slot = j;
-        }
-        for value in CHECK_VALUES {
-            let six = arm.fix_joint(fixed, value).map_err(ClassError::Arm)?;
-            Geometry::checked(&six, class).map_err(|e| e.renumber(&map))?;
-        }
-        Ok(RedundantPlan {
-            arm,
-            fixed,
-            class,
-            map,
-        })
-    }
-
-    /// The plan of a D-H table ([`PoeArm::from_table`]).
-    #[cfg(feature = "std")]
-    pub fn from_table(
-        table: &crate::table::ArmTable<7>,
-        fixed: usize,
-        class: Class,
-    ) -> Result<RedundantPlan, ClassError> {
-        RedundantPlan::new(
-            PoeArm::from_table(table).map_err(ClassError::Arm)?,
-            fixed,
-            class,
-        )
-    }
-
-    /// The arm.
-    pub fn arm(&self) -> &PoeArm<7> {
-        &self.arm
-    }
-
-    /// The fixed joint (0-based).
-    pub fn fixed_joint(&self) -> usize {
-        self.fixed
-    }
-
-    /// The class of the six others.
-    pub fn class(&self) -> Class {
-        self.class
-    }
-
-    /// Every branch of `target` with the fixed joint at `value` (radians; taken modulo 2 pi
-    /// into its limits), as [`Plan::solve`]. Singular joints are numbered in the 7R.
-    pub fn solve(
-        &self,
-        target: &Pose<f64>,
-        value: f64,
-        seed: Option<&[f64; 7]>,
-    ) -> Result<IkSolutions<7>, SolveError> {
-        check_target(target)?;
-        check_seed(seed)?;
-        let fixed_value = angle_in_limits(
-            value,
-            self.arm.limits[self.fixed],
-            seed.map(|s| s[self.fixed]),
-        )
-        .filter(|v| v.is_finite())
-        .ok_or(SolveError::FixedOutsideLimits {
-            joint: self.fixed,
-            value,
-        })?;
-        let six = self.arm.fix_joint(self.fixed, fixed_value).map_err(|_| {
-            SolveError::FixedOutsideLimits {
-                joint: self.fixed,
-                value,
-            }
-        })?;
-        let seed6 = seed.map(|s| self.map.map(|j| s[j]));
-        let geometry = Geometry::of(&six, self.class);
-        let solutions = solve_checked(&six, &geometry, target, seed6.as_ref());
-        let mut out = IkSolutions::new();
-        for s in &solutions {
-            let mut q = [fixed_value; 7];
-            for (k, &j) in self.map.iter().enumerate() {
-                q[j] = s.q[k];
-            }
-            out.push(IkSolution {
-                q,
-                branch: s.branch,
-                exact: s.exact,
-                singular: Singularity {
-                    coupled: s.singular.coupled.renumber(&self.map),
-                    double_root: s.singular.double_root.renumber(&self.map),
-                },
-            });
-        }
-        Ok(out)
-    }
 }
