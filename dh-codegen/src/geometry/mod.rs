@@ -10,6 +10,8 @@
 //! - [`Structure`]: the exact relations between axes and the [`IkClass`] (spherical wrist,
 //!   spherical shoulder, three parallel axes; for a 7R arm the joint to fix), with a
 //!   `Display` that says in words what was found or looked for and not found.
+//! - [`PlanSource`]: the plan of a table, from its own structure or, for a calibrated arm
+//!   near a decomposable one, from its idealisation ([`ideal`]).
 //!
 //! # Exact numbers
 //!
@@ -37,6 +39,7 @@
 pub mod chain;
 pub mod exact;
 pub mod frame;
+pub mod ideal;
 pub mod number;
 pub mod structure;
 #[cfg(test)]
@@ -44,6 +47,7 @@ mod tests;
 
 pub use chain::{ChainJoint, JointModel, Motion, Poe, PoeAxis};
 pub use frame::{Frame, Vec3};
+pub use ideal::{PlanSource, Snapped, Tolerance, idealise};
 pub use number::Exact;
 pub use structure::{AxisPair, IkClass, PositionSolve, Relation, Structure};
 

@@ -21,6 +21,11 @@
 //! ([`PoeArm::reversed`]): a spherical shoulder (the Panda with q7 fixed) is the reversed
 //! chain's spherical wrist.
 //!
+//! An arm near a decomposable one (a calibrated description, whose exact structure has no
+//! class) is a [`NearPlan`]: the plan of its idealisation (`dh_codegen::geometry::ideal`)
+//! gives every branch, Newton steps on the real arm polish each, and only branches verified to
+//! [`POLISH_TOLERANCE`] are returned.
+//!
 //! # Results
 //!
 //! [`IkSolutions`] holds up to [`MAX_SOLUTIONS`] (8) solutions in a fixed array. Each has its
@@ -42,6 +47,8 @@ mod class;
 mod linalg;
 mod parallel;
 mod plan;
+#[cfg(feature = "std")]
+mod polish;
 mod solution;
 mod spherical;
 
@@ -51,6 +58,8 @@ pub use class::{
     WRIST_TOLERANCE,
 };
 pub use plan::{Plan, ROTATION_TOLERANCE, SolveError};
+#[cfg(feature = "std")]
+pub use polish::{BESIDE_STEP, NearPlan, POLISH_STEPS, POLISH_TOLERANCE};
 pub use solution::{
     Branch, IkSolution, IkSolutions, Joints, LIMIT_SLACK, MAX_SOLUTIONS, Sign, Singularity,
     angle_in_limits, distance,
