@@ -4,9 +4,11 @@
 //! - the classes are checked: arms that fit are accepted, others refused with a reason;
 //! - for random configurations in the limits, the solution set of `fk(q)` contains `q`
 //!   (modulo 2 pi) unless `q` is near singular, every exact solution reaches the pose within
-//!   1e-9 m and 1e-9 rad, and there are at most 8;
-//! - at exact singularities (PUMA s5 = 0 and the elbow stretched, the UR5's wrist) the
-//!   results are finite, flagged and reach the pose; unreachable poses give no exact solution.
+//!   1e-9 m and 1e-9 rad, and there are at most 8 (the JACO2 and iiwa14 with joint 3 fixed,
+//!   the Panda with joint 7 fixed as the reversed chain);
+//! - at exact singularities (PUMA s5 = 0 and the elbow stretched; the UR5's wrist and
+//!   shoulder; the JACO2's s6 = 0 and s4 = 0) the results are finite, flagged and reach the
+//!   pose; unreachable poses give no exact solution.
 //!
 //! Case counts are modest (`cases(256)`); set `PROPTEST_CASES` for a long run.
 
@@ -436,6 +438,115 @@ proptest! {
         for s in solutions.iter().filter(|s| s.exact && angle_gap(s.q[4], q5) < 1e-9) {
             prop_assert!(s.singular.coupled.contains(5), "{:?} at q5 = {}", s.singular, s.q[4]);
             prop_assert!(angle_gap(s.q[5], seed6) < 1e-12);
+        }
+    }
+}
+
+/// The UR5's wrist point (where axes 5 and 6 meet) at `q`: joints 5 and 6 do not move it.
+fn ur5_wrist_point(arm: &PoeArm<6>, q: &[f64; 6]) -> [f64; 3] {
+    let (h, p) = (&arm.axes, &arm.points);
+    // Axes 5 and 6 meet at q = 0: the point of axis 6 nearest axis 5.
+    let d = [p[5][0] - p[4][0], p[5][1] - p[4][1], p[5][2] - p[4][2]];
+    let along = d[0] * h[4][0] + d[1] * h[4][1] + d[2] * h[4][2];
+    let w0 = [
+        p[4][0] + along * h[4][0],
+        p[4][1] + along * h[4][1],
+        p[4][2] + along * h[4][2],
+    ];
+    // T(q) T(0)^{-1} w0.
+    let (t, t0) = (arm.fk(q), arm.tool);
+    let v = [
+        w0[0] - t0.translation[0],
+        w0[1] - t0.translation[1],
+        w0[2] - t0.translation[2],
+    ];
+    let local: [f64; 3] = core::array::from_fn(|c| (0..3).map(|r| t0.rotation[r][c] * v[r]).sum());
+    core::array::from_fn(|r| {
+        t.translation[r] + (0..3).map(|c| t.rotation[r][c] * local[c]).sum::<f64>()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(128)))]
+
+    /// UR5 at its shoulder singularity: the wrist point's distance from axis 1 equals the
+    /// shoulder offset, so SP4's two roots for joint 1 meet. Finite, flagged, reaching.
+    #[test]
+    fn ur5_shoulder_singularity_is_flagged(
+        q in config_inside_limits::<6>(Ur5::TABLE.limits, 1e-3),
+    ) {
+        let arm = PoeArm::from_table(&Ur5::TABLE).unwrap();
+        // The wrist point's coordinate across the arm's plane, as joint 2 turns: zero there.
+        let across = |q: &[f64; 6]| {
+            let w = ur5_wrist_point(&arm, q);
+            let h = rotate(&arm.axes[0], q[0], &arm.axes[1]);
+            let u = [arm.axes[0][1] * h[2] - arm.axes[0][2] * h[1],
+                     arm.axes[0][2] * h[0] - arm.axes[0][0] * h[2],
+                     arm.axes[0][0] * h[1] - arm.axes[0][1] * h[0]];
+            (w[0] - arm.points[0][0]) * u[0] + (w[1] - arm.points[0][1]) * u[1]
+                + (w[2] - arm.points[0][2]) * u[2]
+        };
+        let mut q = q;
+        // Secant steps on joint 2 from its drawn value.
+        let (mut a, mut b) = (q[1], q[1] + 1e-3);
+        for _ in 0..60 {
+            let (fa, fb) = ({ q[1] = a; across(&q) }, { q[1] = b; across(&q) });
+            if fb.abs() < 1e-15 || fb == fa {
+                break;
+            }
+            (a, b) = (b, b - fb * (b - a) / (fb - fa));
+        }
+        q[1] = b;
+        prop_assume!(across(&q).abs() < 1e-13 && q[1].is_finite());
+        let target = Ur5::fk(&q);
+        let plan = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();
+        let solutions = plan.solve(&target, None, None).unwrap();
+        check_solutions(&solutions, &target, Ur5::fk, &Ur5::TABLE.limits)?;
+        prop_assert!(solutions.iter().any(|s| s.exact));
+        for s in solutions.iter().filter(|s| s.exact) {
+            prop_assert!(s.singular.double_root.contains(0), "{:?}", s.singular);
+        }
+    }
+
+    /// JACO2 (theta3 fixed) at s6 = 0: the wrist axes 5 and 7 in line, joints 5 and 7
+    /// coupled; finite, flagged, reaching.
+    #[test]
+    fn jaco2_wrist_singularity_is_flagged(
+        q in config_inside_limits::<7>(Jaco2::TABLE.limits, 1e-3),
+    ) {
+        let mut q = q;
+        q[5] = PI;
+        let target = Jaco2::fk(&q);
+        let plan = Plan::from_table(&Jaco2::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
+        let solutions = plan.solve(&target, Some(q[2]), Some(&q)).unwrap();
+        check_solutions(&solutions, &target, Jaco2::fk, &Jaco2::TABLE.limits)?;
+        let arm_part = |s: &[f64; 7]| -> [f64; 4] { [s[0], s[1], s[2], s[3]] };
+        let same_arm: Vec<_> = solutions
+            .iter()
+            .filter(|s| config_gap(&arm_part(&s.q), &arm_part(&q)) < 1e-7)
+            .collect();
+        prop_assert_eq!(same_arm.len(), 1, "{:?}", solutions);
+        let s = same_arm[0];
+        prop_assert!(s.exact);
+        prop_assert!(s.singular.coupled.contains(4) && s.singular.coupled.contains(6), "{:?}", s.singular);
+        // Joint 5 from the seed: the seed's own value comes back.
+        prop_assert!(config_gap(&s.q, &q) < 1e-7, "{:?} vs {:?}", s.q, q);
+    }
+
+    /// JACO2 (theta3 fixed) at s4 = 0, the elbow stretched: the elbow's roots meet.
+    #[test]
+    fn jaco2_stretched_elbow_is_flagged(
+        q in config_inside_limits::<7>(Jaco2::TABLE.limits, 1e-3),
+    ) {
+        let mut q = q;
+        q[3] = PI;
+        let target = Jaco2::fk(&q);
+        let plan = Plan::from_table(&Jaco2::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
+        let solutions = plan.solve(&target, Some(q[2]), None).unwrap();
+        check_solutions(&solutions, &target, Jaco2::fk, &Jaco2::TABLE.limits)?;
+        prop_assert!(solutions.iter().any(|s| s.exact));
+        for s in solutions.iter().filter(|s| s.exact) {
+            prop_assert!(s.singular.double_root.contains(3), "{:?}", s.singular);
         }
     }
 }
