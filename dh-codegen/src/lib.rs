@@ -49,6 +49,7 @@
 pub mod derive;
 pub mod emit;
 pub mod geometry;
+pub mod joints;
 pub mod lower;
 pub mod model;
 pub mod parse;

@@ -105,6 +105,9 @@ pub struct Joint {
     pub d: Value,
     /// Angle about z (radians); for a revolute joint, the offset added to `q`.
     pub theta: Value,
+    /// Whether the joint variable enters negated (`theta: -q + offset`, `d: -q + offset`):
+    /// the joint turns (or slides) the other way about (along) z.
+    pub reversed: bool,
     /// Optional position limits.
     pub limits: Option<Limits>,
     /// The span of the joint's name.

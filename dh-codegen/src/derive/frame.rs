@@ -1,5 +1,6 @@
 //! A symbolic coordinate frame walked along the chain.
 
+use crate::joints::Axis;
 use crate::sym::{ExprId, Graph};
 
 /// The current frame: its rotation (row-major, columns are the frame's axes in world
@@ -31,11 +32,6 @@ impl Frame {
         for (row, x) in self.r.iter_mut().zip(v) {
             row[c] = x;
         }
-    }
-
-    /// The frame's z axis.
-    pub(super) fn z(&self) -> [ExprId; 3] {
-        self.col(2)
     }
 
     /// The number of increments recorded: a mark for [`Frame::suffix_sums`].
@@ -75,6 +71,28 @@ impl Frame {
         self.rotate_pair(g, 2, 0, s, c);
     }
 
+    /// The frame's `axis`.
+    pub(super) fn axis(&self, axis: Axis) -> [ExprId; 3] {
+        self.col(axis.index())
+    }
+
+    /// `R <- R R_axis(angle)`.
+    pub(super) fn rot(&mut self, g: &mut Graph, axis: Axis, s: ExprId, c: ExprId) {
+        match axis {
+            Axis::X => self.rot_x(g, s, c),
+            Axis::Y => self.rot_y(g, s, c),
+            Axis::Z => self.rot_z(g, s, c),
+        }
+    }
+
+    /// Moves the origin by `d` along the current `axis`.
+    pub(super) fn shift(&mut self, g: &mut Graph, axis: Axis, d: ExprId) {
+        let zero = g.constant(0.0);
+        let mut t = [zero; 3];
+        t[axis.index()] = d;
+        self.translate(g, t);
+    }
+
     /// Moves the origin by `t` in the current frame's coordinates.
     pub(super) fn translate(&mut self, g: &mut Graph, t: [ExprId; 3]) {
         let rows = self.r;
@@ -82,18 +100,6 @@ impl Frame {
         if inc.iter().any(|&x| !g.is_const(x, 0.0)) {
             self.increments.push(inc);
         }
-    }
-
-    /// Moves the origin by `d` along the current z axis.
-    pub(super) fn translate_z(&mut self, g: &mut Graph, d: ExprId) {
-        let zero = g.constant(0.0);
-        self.translate(g, [zero, zero, d]);
-    }
-
-    /// Moves the origin by `a` along the current x axis.
-    pub(super) fn translate_x(&mut self, g: &mut Graph, a: ExprId) {
-        let zero = g.constant(0.0);
-        self.translate(g, [a, zero, zero]);
     }
 
     /// `S[k] = increments[k] + ... + increments[last]` for every mark `k`, and `S[len] = 0`:

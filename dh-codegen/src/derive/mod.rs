@@ -14,7 +14,8 @@ mod frame;
 pub mod predicates;
 pub mod singular;
 
-use crate::model::{Convention, DhTable, Elementary, JointKind, Value};
+use crate::joints::{Axis, JointChain, Op, OpKind};
+use crate::model::{DhTable, JointKind, Value};
 use crate::sym::{ExprId, Graph};
 use frame::Frame;
 
@@ -74,68 +75,66 @@ impl Derived {
 
 /// Derives the forward kinematics and the Jacobian of `table`.
 pub fn derive(table: &DhTable) -> Derived {
+    derive_chain(&JointChain::from_dh(table))
+}
+
+/// Derives the forward kinematics and the Jacobian of a joint chain.
+pub fn derive_chain(chain: &JointChain) -> Derived {
     let mut g = Graph::new();
-    let (base_r, base_p) = table.base.matrix();
+    let (base_r, base_p) = chain.base.matrix();
     let mut frame = Frame::constant(&mut g, base_r);
     let origin = base_p.map(|v| g.constant(v));
-    let mut marks = Vec::with_capacity(table.dof());
-    let mut zs = Vec::with_capacity(table.dof());
-    let mut joint_terms = Vec::with_capacity(table.dof());
+    let dof = chain.dof();
+    let mut marks = Vec::with_capacity(dof);
+    let mut zs = Vec::with_capacity(dof);
+    let mut joint_terms = Vec::with_capacity(dof);
+    // The axis of the last joint while only shifts along it followed its motion: the point
+    // the lever starts from moves with them (the component along the axis, which the cross
+    // product cancels, is then left out).
+    let mut along: Option<Axis> = None;
 
-    for (i, joint) in table.joints.iter().enumerate() {
-        let q = g.input(i as u32);
-        let (theta, d) = match joint.kind {
-            JointKind::Revolute => (
-                Angle::Variable {
-                    q,
-                    offset: joint.theta,
-                },
-                Length::Fixed(joint.d),
-            ),
-            JointKind::Prismatic => (
-                Angle::Fixed(joint.theta),
-                Length::Variable { q, offset: joint.d },
-            ),
-        };
-        match table.convention {
-            Convention::Standard => {
-                zs.push(frame.z());
-                let (s, c) = theta.sin_cos(&mut g);
-                frame.rot_z(&mut g, s, c);
-                let d = d.expr(&mut g);
-                frame.translate_z(&mut g, d);
-                marks.push(frame.increments());
-                joint_terms.push(joint_term(joint.kind, s, c, d));
-                let a = g.constant(joint.a.value);
-                frame.translate_x(&mut g, a);
-                let (s, c) = const_sin_cos(&mut g, joint.alpha);
-                frame.rot_x(&mut g, s, c);
-            }
-            Convention::Modified => {
-                let (s, c) = const_sin_cos(&mut g, joint.alpha);
-                frame.rot_x(&mut g, s, c);
-                let a = g.constant(joint.a.value);
-                frame.translate_x(&mut g, a);
-                let (s, c) = theta.sin_cos(&mut g);
-                frame.rot_z(&mut g, s, c);
-                let d = d.expr(&mut g);
-                frame.translate_z(&mut g, d);
-                zs.push(frame.z());
-                marks.push(frame.increments());
-                joint_terms.push(joint_term(joint.kind, s, c, d));
-            }
+    for (i, joint) in chain.joints.iter().enumerate() {
+        for op in &joint.fixed {
+            apply(&mut g, &mut frame, op, &mut along, &mut marks);
         }
+        let q = g.input(i as u32);
+        let axis = frame.axis(joint.axis);
+        zs.push(if joint.reversed {
+            axis.map(|x| g.neg(x))
+        } else {
+            axis
+        });
+        let term = match joint.kind {
+            JointKind::Revolute => {
+                let (s, c) = variable_sin_cos(&mut g, q, joint.reversed, joint.offset);
+                frame.rot(&mut g, joint.axis, s, c);
+                JointTerm::Angle(s, c)
+            }
+            JointKind::Prismatic => {
+                let off = g.constant(joint.offset.value);
+                let d = if joint.reversed {
+                    g.sub(off, q)
+                } else {
+                    g.add(q, off)
+                };
+                frame.shift(&mut g, joint.axis, d);
+                JointTerm::Length(d)
+            }
+        };
+        joint_terms.push(term);
+        marks.push(frame.increments());
+        along = Some(joint.axis);
     }
-    for factor in &table.tool.factors {
-        frame.apply(&mut g, factor);
+    for op in &chain.tool {
+        apply(&mut g, &mut frame, op, &mut along, &mut marks);
     }
 
     let suffix = frame.suffix_sums(&mut g);
     let translation = add3(&mut g, origin, suffix[0]);
     let zero = g.constant(0.0);
-    let mut jacobian = Vec::with_capacity(table.dof());
-    let mut axes = Vec::with_capacity(table.dof());
-    for (i, joint) in table.joints.iter().enumerate() {
+    let mut jacobian = Vec::with_capacity(dof);
+    let mut axes = Vec::with_capacity(dof);
+    for (i, joint) in chain.joints.iter().enumerate() {
         let z = zs[i];
         let lever = suffix[marks[i]];
         let col = match joint.kind {
@@ -154,64 +153,59 @@ pub fn derive(table: &DhTable) -> Derived {
         jacobian,
         axes,
         joint_terms,
-        dof: table.dof(),
+        dof,
         graph: g,
     }
 }
 
-fn joint_term(kind: JointKind, s: ExprId, c: ExprId, d: ExprId) -> JointTerm {
-    match kind {
-        JointKind::Revolute => JointTerm::Angle(s, c),
-        JointKind::Prismatic => JointTerm::Length(d),
-    }
-}
-
-/// A D-H angle: the joint variable plus an offset, or a constant.
-enum Angle {
-    Variable { q: ExprId, offset: Value },
-    Fixed(Value),
-}
-
-impl Angle {
-    /// `(sin, cos)`. An offset of `k * pi/2` permutes and negates `sin q` and `cos q` exactly
-    /// instead of adding a constant before the trigonometry.
-    fn sin_cos(&self, g: &mut Graph) -> (ExprId, ExprId) {
-        match *self {
-            Angle::Fixed(v) => const_sin_cos(g, v),
-            Angle::Variable { q, offset } => match offset.quarter_turns() {
-                Some(k) => {
-                    let (s, c) = (g.sin(q), g.cos(q));
-                    match k.rem_euclid(4) {
-                        0 => (s, c),
-                        1 => (c, g.neg(s)),
-                        2 => (g.neg(s), g.neg(c)),
-                        _ => (g.neg(c), s),
-                    }
-                }
-                None => {
-                    let off = g.constant(offset.value);
-                    let th = g.add(q, off);
-                    (g.sin(th), g.cos(th))
-                }
-            },
+/// Applies one constant motion; a shift along the last joint's axis right after its motion
+/// moves that joint's lever mark along.
+fn apply(g: &mut Graph, frame: &mut Frame, op: &Op, along: &mut Option<Axis>, marks: &mut [usize]) {
+    match op.kind {
+        OpKind::Rot(axis, v) => {
+            let (s, c) = const_sin_cos(g, v);
+            frame.rot(g, axis, s, c);
+        }
+        OpKind::Shift(axis, v) => {
+            let d = g.constant(v.value);
+            frame.shift(g, axis, d);
+        }
+        OpKind::Trans(t) => {
+            let t = t.map(|v| g.constant(v.value));
+            frame.translate(g, t);
         }
     }
+    match (op.kind, *along, marks.last_mut()) {
+        (OpKind::Shift(axis, _), Some(joint_axis), Some(mark)) if axis == joint_axis => {
+            *mark = frame.increments();
+        }
+        _ => *along = None,
+    }
 }
 
-/// A D-H length along z: the joint variable plus an offset, or a constant.
-enum Length {
-    Variable { q: ExprId, offset: Value },
-    Fixed(Value),
-}
-
-impl Length {
-    fn expr(&self, g: &mut Graph) -> ExprId {
-        match *self {
-            Length::Fixed(v) => g.constant(v.value),
-            Length::Variable { q, offset } => {
-                let off = g.constant(offset.value);
-                g.add(q, off)
+/// `(sin, cos)` of `±q + offset`. An offset of `k * pi/2` permutes and negates `sin q` and
+/// `cos q` exactly instead of adding a constant before the trigonometry; `-q` negates the
+/// sine.
+fn variable_sin_cos(g: &mut Graph, q: ExprId, reversed: bool, offset: Value) -> (ExprId, ExprId) {
+    match offset.quarter_turns() {
+        Some(k) => {
+            let (s, c) = (g.sin(q), g.cos(q));
+            let s = if reversed { g.neg(s) } else { s };
+            match k.rem_euclid(4) {
+                0 => (s, c),
+                1 => (c, g.neg(s)),
+                2 => (g.neg(s), g.neg(c)),
+                _ => (g.neg(c), s),
             }
+        }
+        None => {
+            let off = g.constant(offset.value);
+            let th = if reversed {
+                g.sub(off, q)
+            } else {
+                g.add(q, off)
+            };
+            (g.sin(th), g.cos(th))
         }
     }
 }
@@ -233,30 +227,6 @@ fn cross(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
         g.sub(p, q)
     };
     [component(1, 2), component(2, 0), component(0, 1)]
-}
-
-/// Applies a fixed elementary motion of a base or tool transform.
-impl Frame {
-    fn apply(&mut self, g: &mut Graph, e: &Elementary) {
-        match *e {
-            Elementary::RotX(v) => {
-                let (s, c) = const_sin_cos(g, v);
-                self.rot_x(g, s, c);
-            }
-            Elementary::RotY(v) => {
-                let (s, c) = const_sin_cos(g, v);
-                self.rot_y(g, s, c);
-            }
-            Elementary::RotZ(v) => {
-                let (s, c) = const_sin_cos(g, v);
-                self.rot_z(g, s, c);
-            }
-            Elementary::Trans(t) => {
-                let t = t.map(|v| g.constant(v.value));
-                self.translate(g, t);
-            }
-        }
-    }
 }
 
 #[cfg(test)]

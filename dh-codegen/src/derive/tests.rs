@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::lower::lower;
-use crate::model::{Joint, Transform};
+use crate::model::{Convention, Elementary, Joint, Transform};
 use crate::sym::eval;
 use proc_macro2::Span;
 
@@ -15,6 +15,7 @@ fn joint(kind: JointKind, alpha: Value, a: f64, d: f64, theta: f64) -> Joint {
         a: Value::number(a),
         d: Value::number(d),
         theta: Value::number(theta),
+        reversed: false,
         limits: None,
         span: Span::call_site(),
     }

@@ -9,7 +9,8 @@
 use super::exact::{self, QResult};
 use super::frame::{Frame, Vec3, scale3, to_f64_3, unit};
 use super::{Exact, GeometryError};
-use crate::model::{Convention, DhTable, Elementary, JointKind, Transform, Value};
+use crate::joints::{JointChain, Op, OpKind};
+use crate::model::{DhTable, Elementary, JointKind, Transform, Value};
 
 /// Whether a joint turns or slides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -78,45 +79,50 @@ impl JointModel {
     /// last row's constant part moves into the tool. Modified: `T_i = Rx(α) Tx(a) Rz(θ) Tz(d)`,
     /// the motion last, so each row's constant part is its own joint's fixed transform.
     pub fn from_dh(table: &DhTable) -> Result<JointModel, GeometryError> {
-        let base = transform(&table.base, "base")?;
-        let tool = transform(&table.tool, "tool")?;
-        let mut joints = Vec::with_capacity(table.joints.len());
-        let mut previous = Frame::identity();
-        for joint in &table.joints {
-            let what = |field: &str| format!("{field} of {}", joint.name);
-            let rz = Frame::rotation_twelfths(2, angle(joint.theta, &what("theta"))?)?;
-            let rx = Frame::rotation_twelfths(0, angle(joint.alpha, &what("alpha"))?)?;
-            let tz = Frame::translation([exact::ZERO, exact::ZERO, exact::length(joint.d)?]);
-            let tx = Frame::translation([exact::length(joint.a)?, exact::ZERO, exact::ZERO]);
-            let motion = match joint.kind {
-                JointKind::Revolute => Motion::Revolute,
-                JointKind::Prismatic => Motion::Prismatic,
-            };
-            // The motion is along or about z, and Rz, Tz commute: only its place moves.
-            let fixed = match table.convention {
-                Convention::Standard => {
-                    let constant = rz.compose(&tz)?.compose(&tx)?.compose(&rx)?;
-                    core::mem::replace(&mut previous, constant)
+        JointModel::from_chain(&JointChain::from_dh(table))
+    }
+
+    /// Lowers a joint chain: each joint's constant motions and the constant part of its own
+    /// motion (the offset: a turn about or shift along its axis, which commutes with the
+    /// motion) compose into the fixed transforms.
+    pub fn from_chain(chain: &JointChain) -> Result<JointModel, GeometryError> {
+        let base = transform(&chain.base, "base")?;
+        let mut joints = Vec::with_capacity(chain.joints.len());
+        // A prismatic joint's offset is a shift along its axis, which commutes with the
+        // slide: it goes after it (into the next fixed transform), so that the joint's point
+        // is the frame origin before the slide, as the generic chain reports it.
+        let mut carried = Frame::identity();
+        for joint in &chain.joints {
+            let axis = joint.axis.index();
+            let (before, after) = match joint.kind {
+                JointKind::Revolute => (
+                    Frame::rotation_twelfths(axis, angle(joint.offset, &joint.offset_what)?)?,
+                    Frame::identity(),
+                ),
+                JointKind::Prismatic => {
+                    let mut t = [exact::ZERO; 3];
+                    t[axis] = exact::length(joint.offset)?;
+                    (Frame::identity(), Frame::translation(t))
                 }
-                Convention::Modified => rx.compose(&tx)?.compose(&rz)?.compose(&tz)?,
             };
+            let fixed = carried.compose(&ops(&joint.fixed)?)?.compose(&before)?;
+            carried = after;
             joints.push(ChainJoint {
                 name: joint.name.clone(),
-                motion,
+                motion: match joint.kind {
+                    JointKind::Revolute => Motion::Revolute,
+                    JointKind::Prismatic => Motion::Prismatic,
+                },
                 fixed,
-                axis: unit(2, false),
+                axis: unit(axis, joint.reversed),
                 limits: joint.limits.map(|l| (l.lower, l.upper)),
             });
         }
-        let tool = match table.convention {
-            Convention::Standard => previous.compose(&tool)?,
-            Convention::Modified => tool,
-        };
         Ok(JointModel {
-            name: table.name.clone(),
+            name: chain.name.clone(),
             base,
             joints,
-            tool,
+            tool: carried.compose(&ops(&chain.tool)?)?,
         })
     }
 
@@ -198,6 +204,28 @@ fn angle(v: Value, what: &str) -> Result<i64, GeometryError> {
         what: what.to_owned(),
         value: v.value,
     })
+}
+
+/// Constant motions, composed exactly.
+fn ops(ops: &[Op]) -> Result<Frame, GeometryError> {
+    let mut out = Frame::identity();
+    for op in ops {
+        let f = match op.kind {
+            OpKind::Rot(axis, v) => Frame::rotation_twelfths(axis.index(), angle(v, &op.what)?)?,
+            OpKind::Shift(axis, v) => {
+                let mut t = [exact::ZERO; 3];
+                t[axis.index()] = exact::length(v)?;
+                Frame::translation(t)
+            }
+            OpKind::Trans(t) => Frame::translation([
+                exact::length(t[0])?,
+                exact::length(t[1])?,
+                exact::length(t[2])?,
+            ]),
+        };
+        out = out.compose(&f)?;
+    }
+    Ok(out)
 }
 
 /// A base or tool transform of the table, exact.

@@ -388,6 +388,7 @@ fn parse_joint(
             a,
             d,
             theta,
+            reversed: false,
             limits,
             span: name_span,
         });

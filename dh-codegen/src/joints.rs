@@ -1,0 +1,183 @@
+//! The general joint model every source lowers to: each joint is a list of constant
+//! elementary motions followed by the joint's own motion about (or along) one axis of its
+//! frame, with the sign of `q` and a constant offset. The symbolic derivation
+//! ([`crate::derive`]) and the exact geometry ([`crate::geometry`]) both walk it, so a D-H
+//! table (standard or modified) and a URDF chain are one thing to them.
+//!
+//! A D-H table lowers with its rows' elementary motions in their own order (so the derivation
+//! builds exactly the expressions it always built); its `theta: -q + offset` (or `d: -q +
+//! offset`) is a reversed joint.
+
+use crate::model::{Convention, DhTable, Elementary, JointKind, Limits, Transform, Value};
+use proc_macro2::Span;
+
+/// A frame axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
+}
+
+impl Axis {
+    /// 0, 1 or 2.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+/// What a constant motion is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum OpKind {
+    /// Rotation about a frame axis by the angle (radians).
+    Rot(Axis, Value),
+    /// Translation along a frame axis (metres).
+    Shift(Axis, Value),
+    /// Translation by `[x, y, z]` (metres).
+    Trans([Value; 3]),
+}
+
+/// One constant elementary motion, with where it came from (for messages: `alpha of j5`,
+/// `tool factor 2 (rot_y)`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Op {
+    /// The motion.
+    pub kind: OpKind,
+    /// Where the value was written.
+    pub what: String,
+}
+
+/// One joint: constant motions, then the joint's motion.
+#[derive(Debug, Clone)]
+pub struct Joint {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// The constant motions from the previous joint's frame (after its motion) or the base.
+    pub fixed: Vec<Op>,
+    /// The frame axis the joint turns about or slides along.
+    pub axis: Axis,
+    /// Whether `q` enters negated: the motion is by `-q + offset`.
+    pub reversed: bool,
+    /// The constant added to `±q` (radians or metres), exact where the source wrote pi.
+    pub offset: Value,
+    /// What the offset is called in the source (`theta of j2`).
+    pub offset_what: String,
+    /// Position limits of `q`.
+    pub limits: Option<Limits>,
+    /// Where the joint was written.
+    pub span: Span,
+}
+
+impl Joint {
+    /// `+1` or `-1`: the sign of `q` in the motion.
+    pub fn sign(&self) -> f64 {
+        if self.reversed { -1.0 } else { 1.0 }
+    }
+}
+
+/// An arm as joints between a base and a tool transform.
+#[derive(Debug, Clone)]
+pub struct JointChain {
+    /// The arm's name (the generated type's).
+    pub name: String,
+    /// World frame to the first joint's constant motions.
+    pub base: Transform,
+    /// The joints, base to tool.
+    pub joints: Vec<Joint>,
+    /// The last joint's frame after its motion to the tool frame.
+    pub tool: Vec<Op>,
+}
+
+impl JointChain {
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Lowers a D-H table.
+    ///
+    /// Standard: row `i` is `Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)` with the motion first (`Rz` of a
+    /// revolute joint, `Tz` of a prismatic one), so a joint's constant motions are the rest of
+    /// row `i - 1` (and `Rz(θ_i)` before a prismatic motion), and the last row's rest goes into
+    /// the tool. Modified: `Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i)`, the motion last once the
+    /// row's other z motion (which commutes with it) goes first. Either way a joint's point
+    /// (its frame's origin at the motion) is the D-H frame origin on its axis that the
+    /// convention defines.
+    pub fn from_dh(table: &DhTable) -> JointChain {
+        let mut joints = Vec::with_capacity(table.joints.len());
+        // Constant motions waiting for the next joint (or the tool).
+        let mut pending: Vec<Op> = Vec::new();
+        for row in &table.joints {
+            let name = &row.name;
+            let op = |kind: OpKind, field: &str| Op {
+                kind,
+                what: format!("{field} of {name}"),
+            };
+            let alpha = op(OpKind::Rot(Axis::X, row.alpha), "alpha");
+            let a = op(OpKind::Shift(Axis::X, row.a), "a");
+            // The row's other z motion: a revolute joint's `Tz(d)` (after the motion in the
+            // row, or before it: they commute) or a prismatic joint's `Rz(theta)` (before).
+            let (offset, offset_what, other) = match row.kind {
+                JointKind::Revolute => (row.theta, "theta", op(OpKind::Shift(Axis::Z, row.d), "d")),
+                JointKind::Prismatic => (row.d, "d", op(OpKind::Rot(Axis::Z, row.theta), "theta")),
+            };
+            let mut fixed = core::mem::take(&mut pending);
+            let other_first = row.kind == JointKind::Prismatic;
+            match table.convention {
+                Convention::Modified => fixed.extend([alpha.clone(), a.clone(), other.clone()]),
+                Convention::Standard if other_first => fixed.push(other.clone()),
+                Convention::Standard => pending.push(other.clone()),
+            }
+            joints.push(Joint {
+                name: name.clone(),
+                kind: row.kind,
+                fixed,
+                axis: Axis::Z,
+                reversed: row.reversed,
+                offset,
+                offset_what: format!("{offset_what} of {name}"),
+                limits: row.limits,
+                span: row.span,
+            });
+            if table.convention == Convention::Standard {
+                pending.extend([a, alpha]);
+            }
+        }
+        pending.extend(ops_of(&table.tool, "tool"));
+        JointChain {
+            name: table.name.clone(),
+            base: table.base.clone(),
+            joints,
+            tool: pending,
+        }
+    }
+}
+
+/// The elementary motions of a base or tool transform as constant motions.
+pub fn ops_of(t: &Transform, which: &str) -> Vec<Op> {
+    t.factors
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let (kind, name) = match *f {
+                Elementary::RotX(v) => (OpKind::Rot(Axis::X, v), "rot_x"),
+                Elementary::RotY(v) => (OpKind::Rot(Axis::Y, v), "rot_y"),
+                Elementary::RotZ(v) => (OpKind::Rot(Axis::Z, v), "rot_z"),
+                Elementary::Trans(t) => (OpKind::Trans(t), "trans"),
+            };
+            Op {
+                kind,
+                what: format!("{which} factor {} ({name})", i + 1),
+            }
+        })
+        .collect()
+}
