@@ -52,9 +52,11 @@ pub enum Command {
     Singularity(SingularityArgs),
     /// Inverse kinematics: joint values that reach a tool pose (analytic or numerical).
     ///
-    /// `--method analytic` is the paper's Algorithm 1 (the closed form searched over theta3,
-    /// minimising the motion from the previous configuration), for arms with the JACO2's
-    /// structure; `--method numeric` is Algorithm 2 (pseudo-inverse iteration) from the seed,
+    /// `--method analytic` is the closed-form plan of the arm's structure (`derive` prints it),
+    /// every branch with `--all`, for every bundled arm and table that has one; a 7-joint arm
+    /// takes its free joint's value with `--free`, or runs the paper's Algorithm 1 (the closed
+    /// form searched over theta3, minimising the motion from the previous configuration) when
+    /// it has the JACO2's structure; `--method numeric` is Algorithm 2 (pseudo-inverse iteration) from the seed,
     /// falling back to damped Levenberg-Marquardt with random restarts when it does not
     /// converge, for every bundled arm and any table file (on the generic chain). A solution
     /// meets 1e-9 m and 1e-9 rad.
@@ -64,6 +66,7 @@ pub enum Command {
     /// figures, summary.md and summary.json in the output folder.
     Reproduce(ReproduceArgs),
     /// Time the generated kinematics against the generic chain on the same inputs, in this
-    /// process; one JSON object a line with --json (the peers harness reads it).
+    /// process; one JSON object a line with --json (the peers harness reads it). With
+    /// --ik-input: the closed-form IK's all-branch solve (metric `ik_all`).
     Bench(BenchArgs),
 }

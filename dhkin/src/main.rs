@@ -6,9 +6,10 @@
 //! `dhkin singularity --arm NAME|--table FILE --deg ..|--rad ..|--input FILE [--threshold X]
 //! [--json]` and
 //! `dhkin ik --arm NAME --method analytic|numeric --pose ..|--input FILE [--seed-deg ..]
-//! [--json]`,
+//! [--all] [--free VALUE] [--json]`,
 //! `dhkin reproduce [--out DIR]` (the main job) and
-//! `dhkin bench [--input FILE] [--reps N] [--json] [--quick]`; see `dhkin help`.
+//! `dhkin bench [--input FILE | --ik-input FILE [--free VALUE]] [--reps N] [--json] [--quick]`;
+//! see `dhkin help`.
 
 mod arms;
 mod batch;
@@ -17,6 +18,7 @@ mod commands;
 mod error;
 mod figures;
 mod output;
+mod plan;
 mod source;
 mod table;
 

@@ -950,14 +950,15 @@ fn ik_refuses_bad_poses_seeds_and_unsupported_arms() {
         ),
         (
             vec![
-                "--arm",
-                "puma560",
+                "--table",
+                SKEW_TABLE,
                 "--method",
                 "analytic",
                 "--pose",
                 "0.4,0.1,0.3,0,0,0",
             ],
-            "--method analytic does not apply to puma560",
+            "--method analytic does not apply to Skew6R: it has no closed-form plan: 6R: no \
+             spherical wrist",
         ),
         (
             vec![
@@ -968,7 +969,45 @@ fn ik_refuses_bad_poses_seeds_and_unsupported_arms() {
                 "--pose",
                 "0.4,0.1,0.3,0,0,0",
             ],
-            "--method analytic does not apply to panda",
+            "--method analytic does not apply to panda without --free",
+        ),
+        (
+            vec![
+                "--arm",
+                "puma560",
+                "--method",
+                "analytic",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+                "--free",
+                "0.5",
+            ],
+            "--free: puma560 has no free joint",
+        ),
+        (
+            vec![
+                "--arm",
+                "iiwa14",
+                "--method",
+                "numeric",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+                "--all",
+            ],
+            "--all and --free apply to --method analytic",
+        ),
+        (
+            vec![
+                "--arm",
+                "iiwa14",
+                "--method",
+                "analytic",
+                "--pose",
+                "0.4,0.1,0.3,0,0,0",
+                "--free",
+                "NaN",
+            ],
+            "--free: `NaN` is not finite",
         ),
         (
             vec![
@@ -1041,7 +1080,7 @@ fn ik_of_a_table_file_runs_on_the_generic_chain() {
         assert_close(&p2, &p, 1e-9);
         assert_close(&r2, &r, 1e-9);
     }
-    // Analytic IK of a table without the JACO2's structure is bad input, said as such.
+    // Analytic IK of a table without a closed-form plan is bad input, said as such.
     let output = dhkin(&[
         "ik",
         "--table",
@@ -1053,10 +1092,318 @@ fn ik_of_a_table_file_runs_on_the_generic_chain() {
     ]);
     assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
     assert!(
-        stderr(&output).contains("it has 4 joints"),
+        stderr(&output).contains("it has no closed-form plan: no exact model"),
         "{}",
         stderr(&output)
     );
+}
+
+const KR_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/kr_like.dh");
+const UR10_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/ur10_like.dh");
+const SKEW_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/skew6r.dh");
+
+/// Whether `a` and `b` are the same configuration, angles modulo 2 pi.
+fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
+    let tau = std::f64::consts::TAU;
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| ((x - y).rem_euclid(tau) + tol) % tau <= 2.0 * tol)
+}
+
+/// `ik --all --json` of the pose of `q` on `source`, checked: ok, every solution within 1e-9 by
+/// `fk` (of the same source), `q` among them; returns the solutions' count.
+fn all_branches_round_trip(source: &[&str], q: &[f64], free: Option<f64>) -> usize {
+    let (p, r, _) = fk_json_of(source, q);
+    let pose = joined(&[p.clone(), r.clone()].concat());
+    let free_text = free.map(|v| v.to_string()).unwrap_or_default();
+    let mut args = [
+        &["ik"][..],
+        source,
+        &["--method", "analytic", "--pose", &pose],
+    ]
+    .concat();
+    if free.is_some() {
+        args.extend(["--free", free_text.as_str()]);
+    }
+    let all = dhkin(&[&args[..], &["--all", "--json"]].concat());
+    assert!(all.status.success(), "{source:?} {q:?}: {}", stderr(&all));
+    let text = stdout(&all);
+    assert_eq!(text.lines().count(), 1, "{text}");
+    let value = json_value(&text);
+    let keys: Vec<&str> = value
+        .as_object()
+        .map(|o| o.keys().map(String::as_str).collect())
+        .unwrap_or_default();
+    assert_eq!(keys, ["error", "ok", "solutions"], "{value}");
+    assert_eq!(value["ok"], true, "{value}");
+    assert!(value["error"].is_null(), "{value}");
+    let solutions = value["solutions"].as_array().cloned().unwrap_or_default();
+    assert!(!solutions.is_empty() && solutions.len() <= 8, "{value}");
+    let mut found = false;
+    for s in &solutions {
+        let mut keys: Vec<&str> = s
+            .as_object()
+            .map(|o| o.keys().map(String::as_str).collect())
+            .unwrap_or_default();
+        keys.sort_unstable();
+        let expected = [
+            "branch",
+            "exact",
+            "orientation_error_rad",
+            "position_error_m",
+            "q",
+        ];
+        assert_eq!(keys, expected, "{s}");
+        assert_eq!(s["exact"], true, "{s}");
+        assert!(
+            s["branch"]
+                .as_str()
+                .is_some_and(|b| b.starts_with("shoulder"))
+        );
+        assert!(f64_of(&s["position_error_m"]) <= 1e-9, "{s}");
+        assert!(f64_of(&s["orientation_error_rad"]) <= 1e-9, "{s}");
+        let solved = f64s(&s["q"]);
+        // The residuals are the fk's: recomputed here by `fk` of the same arm.
+        let (p2, r2, _) = fk_json_of(source, &solved);
+        assert_close(&p2, &p, 1e-9);
+        assert_close(&r2, &r, 1e-9);
+        found |= same_angles(&solved, q, 1e-6);
+    }
+    assert!(found, "{q:?} not among {solutions:?}");
+    // Without --all: one solution, the nearest of them.
+    let one = dhkin(&[&args[..], &["--json"]].concat());
+    assert!(one.status.success(), "{}", stderr(&one));
+    let value = json_value(&stdout(&one));
+    assert_eq!(value["ok"], true, "{value}");
+    assert_eq!(value["solver"], "analytic", "{value}");
+    assert!(value["branch"].is_string(), "{value}");
+    let solved = f64s(&value["q"]);
+    assert!(
+        solutions
+            .iter()
+            .any(|s| same_angles(&f64s(&s["q"]), &solved, 1e-9)),
+        "{value}"
+    );
+    solutions.len()
+}
+
+#[test]
+fn ik_analytic_solves_tables_that_are_not_bundled_interpreted() {
+    // A KUKA KR-like spherical wrist with offsets and base/tool transforms; a UR10-like arm.
+    for (table, configs) in [
+        (
+            KR_TABLE,
+            ["0.3,-0.8,0.6,0.4,0.7,-0.5", "-1.2,-1.9,1.1,-2.0,-1.3,2.5"],
+        ),
+        (
+            UR10_TABLE,
+            ["0.3,-0.8,0.6,0.4,0.7,-0.5", "2.1,-2.4,-1.3,2.9,-2.2,0.7"],
+        ),
+    ] {
+        for config in configs {
+            let n = all_branches_round_trip(&["--table", table], &numbers(config), None);
+            assert!(n >= 2, "{table} {config}: {n}");
+        }
+    }
+}
+
+#[test]
+fn ik_analytic_serves_every_bundled_arm_with_all_and_free() {
+    for (arm, config, free) in [
+        ("puma560", "0.3,0.6,-1.2,0.4,0.7,-0.5", None),
+        ("ur5", "0.3,-0.8,0.6,0.4,0.7,-0.5", None),
+        ("iiwa14", "0.3,-0.8,0.7,1.1,0.7,-0.5,0.2", Some(0.7)),
+        ("panda", "0.3,-0.4,0.2,-2.0,0.1,1.8,0.5", Some(0.5)),
+        ("jaco2", IK_CONFIGS[1], Some(0.5)),
+    ] {
+        all_branches_round_trip(&["--arm", arm], &numbers(config), free);
+    }
+    // The JACO2 without --free: Algorithm 1 chooses theta3, --all gives every branch there.
+    let (p, r, _) = fk_json("jaco2", &numbers(IK_CONFIGS[0]));
+    let pose = joined(&[p, r].concat());
+    let args = [
+        "ik", "--arm", "jaco2", "--method", "analytic", "--pose", &pose,
+    ];
+    let one = json_value(&stdout(&dhkin(&[&args[..], &["--json"]].concat())));
+    let all = dhkin(&[&args[..], &["--json", "--all"]].concat());
+    assert!(all.status.success(), "{}", stderr(&all));
+    let all = json_value(&stdout(&all));
+    let theta3 = f64s(&one["q"])[2];
+    let solutions = all["solutions"].as_array().cloned().unwrap_or_default();
+    assert!(!solutions.is_empty(), "{all}");
+    for s in &solutions {
+        assert!(same_angles(&[f64s(&s["q"])[2]], &[theta3], 1e-12), "{s}");
+    }
+    // The text form: a status line, then one indented line per solution.
+    let text = stdout(&dhkin(&[&args[..], &["--all"]].concat()));
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(format!("ok solutions={}", solutions.len()).as_str())
+    );
+    assert!(
+        lines.all(|l| l.starts_with("  q=") && l.contains(" exact=true ")),
+        "{text}"
+    );
+}
+
+#[test]
+fn ik_all_of_an_unreachable_pose_is_an_empty_failed_list() {
+    let output = dhkin(&[
+        "ik",
+        "--arm",
+        "ur5",
+        "--method",
+        "analytic",
+        "--pose",
+        "3,0,0,0,0,0",
+        "--all",
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(3), "{}", stderr(&output));
+    let value = json_value(&stdout(&output));
+    assert_eq!(value["ok"], false, "{value}");
+    assert_eq!(value["solutions"], serde_json::json!([]), "{value}");
+    assert!(
+        value["error"]
+            .as_str()
+            .is_some_and(|e| e.contains("out of reach"))
+    );
+    // Without --all: the nearest least-squares candidate, as a failed result.
+    let output = dhkin(&[
+        "ik",
+        "--arm",
+        "ur5",
+        "--method",
+        "analytic",
+        "--pose",
+        "3,0,0,0,0,0",
+        "--json",
+    ]);
+    assert_eq!(output.status.code(), Some(3));
+    let value = json_value(&stdout(&output));
+    assert_eq!(value["ok"], false, "{value}");
+    assert!(f64_of(&value["position_error_m"]) > 1.0, "{value}");
+}
+
+#[test]
+fn derive_prints_the_ik_plan_or_why_there_is_none() {
+    let plan = |source: &[&str]| {
+        let output = dhkin(&[&["derive"][..], source, &["--json"]].concat());
+        assert!(output.status.success(), "{}", stderr(&output));
+        json_value(&stdout(&output))["ik"].clone()
+    };
+    let jaco2 = plan(&["--arm", "jaco2"]);
+    assert_eq!(jaco2["class"], "spherical wrist", "{jaco2}");
+    assert_eq!(jaco2["position"], "two intersecting", "{jaco2}");
+    assert_eq!(jaco2["free_joint"], 3, "{jaco2}");
+    assert_eq!(jaco2["reversed"], false, "{jaco2}");
+    let joints: Vec<serde_json::Value> = jaco2["steps"]
+        .as_array()
+        .map(|s| s.iter().map(|s| s["joints"].clone()).collect())
+        .unwrap_or_default();
+    assert_eq!(
+        joints,
+        [
+            serde_json::json!([4]),
+            serde_json::json!([1, 2]),
+            serde_json::json!([5, 6]),
+            serde_json::json!([7])
+        ]
+    );
+    let panda = plan(&["--arm", "panda"]);
+    assert_eq!(
+        (&panda["free_joint"], &panda["reversed"]),
+        (&serde_json::json!(7), &serde_json::json!(true))
+    );
+    let ur5 = plan(&["--arm", "ur5"]);
+    assert_eq!(ur5["class"], "three parallel axes", "{ur5}");
+    assert!(
+        ur5["free_joint"].is_null() && ur5["position"].is_null(),
+        "{ur5}"
+    );
+    let kr = plan(&["--table", KR_TABLE]);
+    assert_eq!(kr["position"], "two parallel", "{kr}");
+    let skew = plan(&["--table", SKEW_TABLE]);
+    assert!(skew["class"].is_null(), "{skew}");
+    assert!(
+        skew["reason"]
+            .as_str()
+            .is_some_and(|r| r.contains("no spherical wrist")),
+        "{skew}"
+    );
+    let text = stdout(&dhkin(&["derive", "--table", SKEW_TABLE]));
+    assert!(text.contains("Closed-form IK: no decomposition"), "{text}");
+    assert!(
+        text.contains("Looked for: a 6R arm with a spherical wrist"),
+        "{text}"
+    );
+    let text = stdout(&dhkin(&["derive", "--arm", "iiwa14"]));
+    assert!(text.contains("free joint: 3"), "{text}");
+    assert!(text.contains("1. SP3 gives joint 4"), "{text}");
+}
+
+#[test]
+fn bench_ik_input_prints_one_ik_all_line() {
+    let (p, r, _) = fk_json("puma560", &numbers("0.3,0.6,-1.2,0.4,0.7,-0.5"));
+    let line = joined(&[p, r].concat());
+    let file = temp_file("ik-poses.csv", &format!("{line}\n{line}\n"));
+    let args = [
+        "bench",
+        "--arm",
+        "puma560",
+        "--ik-input",
+        path_str(&file),
+        "--reps",
+        "2",
+        "--json",
+    ];
+    let output = dhkin(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert_eq!(text.lines().count(), 1, "{text}");
+    let value = json_value(&text);
+    let keys: Vec<&str> = value
+        .as_object()
+        .map(|o| o.keys().map(String::as_str).collect())
+        .unwrap_or_default();
+    let mut expected = [
+        "metric",
+        "median_ns",
+        "min_ns",
+        "reps",
+        "checksum",
+        "solutions_mean",
+    ];
+    expected.sort_unstable();
+    assert_eq!(keys, expected, "{value}");
+    assert_eq!(value["metric"], "ik_all");
+    assert_eq!(value["reps"], 2);
+    assert!(f64_of(&value["median_ns"]) > 0.0, "{value}");
+    // The PUMA reaches this pose on 2 branches within its limits (see the ik test above).
+    assert_eq!(f64_of(&value["solutions_mean"]), 2.0, "{value}");
+    // A 7-joint arm needs --free; with it, it runs.
+    let iiwa = [
+        "bench",
+        "--arm",
+        "iiwa14",
+        "--ik-input",
+        path_str(&file),
+        "--reps",
+        "1",
+        "--json",
+    ];
+    let output = dhkin(&iiwa);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        stderr(&output).contains("--free VALUE is needed: joint 3"),
+        "{}",
+        stderr(&output)
+    );
+    let output = dhkin(&[&iiwa[..], &["--free", "0.7"]].concat());
+    assert!(output.status.success(), "{}", stderr(&output));
+    let _ = std::fs::remove_file(&file);
 }
 
 #[test]

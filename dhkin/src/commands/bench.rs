@@ -37,6 +37,17 @@
 //!   SIMD batch.
 //!
 //! `--quick` (a smoke test): at most 3 repetitions and the first 200 configurations.
+//!
+//! `--ik-input FILE` measures the closed-form IK instead, and only it: the arm's plan (as
+//! `ik --method analytic` solves it), every branch of each pose of FILE (one a line, the `ik`
+//! format: `x,y,z` then `R` row-major, or `x,y,z,a,b,c`), a 7-joint arm's free joint at
+//! `--free VALUE`, no seed. One line, metric `ik_all`, ns per pose, with `solutions_mean` (the
+//! branches returned per pose) after the checksum (the sum of `q_1 + q_N` over every solution
+//! of every loop):
+//!
+//! ```text
+//! {"metric":"ik_all","median_ns":812.500,"min_ns":790.100,"reps":21,"checksum":1.2e3,"solutions_mean":4.120}
+//! ```
 
 use std::f64::consts::PI;
 use std::hint::black_box;
@@ -44,12 +55,15 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use generated_kin::closed_form::{IkSolutions, Plan};
 use generated_kin::rng::XorShift;
 use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Pose, batch};
 
 use crate::arms::ArmName;
 use crate::batch as input;
+use crate::commands::ik::parse_pose;
 use crate::error::Error;
+use crate::{plan, table};
 
 /// Configurations generated without `--input`.
 pub const DEFAULT_CONFIGS: usize = 10_000;
@@ -80,6 +94,18 @@ pub struct BenchArgs {
     /// The bundled arm whose generated code is measured.
     #[arg(long, value_name = "NAME", value_enum, default_value = "jaco2")]
     pub arm: ArmName,
+    /// Poses, one a line in the `ik` format (x,y,z, then R row-major): time the closed-form
+    /// IK's all-branch solve over them instead (one line, metric `ik_all`, ns per pose).
+    #[arg(long, value_name = "FILE", conflicts_with = "input")]
+    pub ik_input: Option<PathBuf>,
+    /// With --ik-input: the value of a 7-joint arm's free joint, radians.
+    #[arg(
+        long,
+        value_name = "VALUE",
+        allow_hyphen_values = true,
+        requires = "ik_input"
+    )]
+    pub free: Option<f64>,
 }
 
 /// One measured function.
@@ -95,6 +121,8 @@ pub struct Measurement {
     pub reps: usize,
     /// Sum of two outputs per configuration over every loop (see the module doc).
     pub checksum: f64,
+    /// `ik_all`: the solutions returned per pose (`None` for the other metrics).
+    pub solutions_mean: Option<f64>,
 }
 
 impl Measurement {
@@ -106,8 +134,12 @@ impl Measurement {
             (true, true) => format!("{x:.3}"),
             (true, false) => format!("{x:e}"),
         };
+        let solutions = match self.solutions_mean {
+            Some(mean) => format!(",\"solutions_mean\":{}", num(mean, true)),
+            None => String::new(),
+        };
         format!(
-            "{{\"metric\":\"{}\",\"median_ns\":{},\"min_ns\":{},\"reps\":{},\"checksum\":{}}}",
+            "{{\"metric\":\"{}\",\"median_ns\":{},\"min_ns\":{},\"reps\":{},\"checksum\":{}{solutions}}}",
             self.metric,
             num(self.median_ns, true),
             num(self.min_ns, true),
@@ -137,8 +169,32 @@ pub fn run(args: &BenchArgs, out: &mut dyn Write) -> Result<(), Error> {
     } else {
         usize::MAX
     };
-    let (results, configs, arm_name) = measure_bundled(args, limit, reps)?;
     let write = |out: &mut dyn Write, text: &str| writeln!(out, "{text}").map_err(Error::stdout);
+    if let Some(path) = &args.ik_input {
+        if let Some(value) = args.free.filter(|v| !v.is_finite()) {
+            return Err(Error::input(format!("--free: `{value}` is not finite")));
+        }
+        let (m, poses) = measure_ik_bundled(args, path, limit, reps)?;
+        return if args.json {
+            write(out, &m.json())
+        } else {
+            write(
+                out,
+                &format!(
+                    "{}: the closed-form IK, every branch, over {poses} poses, median and fastest \
+                     of {} repetitions after a warm-up: {:.1} ns and {:.1} ns per pose, {:.3} \
+                     solutions per pose (checksum {:.15e})",
+                    args.arm.table_path(),
+                    m.reps,
+                    m.median_ns,
+                    m.min_ns,
+                    m.solutions_mean.unwrap_or(f64::NAN),
+                    m.checksum
+                ),
+            )
+        };
+    }
+    let (results, configs, arm_name) = measure_bundled(args, limit, reps)?;
     if args.json {
         for m in &results {
             write(out, &m.json())?;
@@ -174,6 +230,97 @@ macro_rules! bench_bundled {
 }
 
 generated_kin::bundled_arms!(bench_bundled);
+
+/// `--ik-input`: the `ik_all` measurement of the bundled arm of `args` and the number of poses.
+macro_rules! bench_ik_bundled {
+    ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+        fn measure_ik_bundled(
+            args: &BenchArgs,
+            path: &std::path::Path,
+            limit: usize,
+            reps: usize,
+        ) -> Result<(Measurement, usize), Error> {
+            let dh = table::parse(args.arm.table_path(), args.arm.table_text())?;
+            match args.arm {
+                $(ArmName::$arm => {
+                    let plan = plan::of(&dh, &generated_kin::arms::$arm::TABLE).map_err(|why| {
+                        Error::input(format!("{}: no closed-form IK plan: {why}", $name))
+                    })?;
+                    measure_ik($name, &plan, path, args.free, limit, reps)
+                })*
+            }
+        }
+    };
+}
+
+generated_kin::bundled_arms!(bench_ik_bundled);
+
+/// Times `plan`'s all-branch solve over the poses of `path` (at most `limit`), the free joint
+/// at `free`; every pose is solved once while reading, so a bad one is an input error naming
+/// its line.
+fn measure_ik<const N: usize>(
+    name: &str,
+    plan: &Plan<N>,
+    path: &std::path::Path,
+    free: Option<f64>,
+    limit: usize,
+    reps: usize,
+) -> Result<(Measurement, usize), Error> {
+    match (plan.free_joint(), free) {
+        (Some(j), None) => {
+            return Err(Error::input(format!(
+                "--free VALUE is needed: joint {} is the free joint of {name}'s plan",
+                j + 1
+            )));
+        }
+        (None, Some(_)) => {
+            return Err(Error::input(format!(
+                "--free: {name} has no free joint (its plan solves all {N} joints)"
+            )));
+        }
+        _ => {}
+    }
+    let mut poses = Vec::new();
+    input::for_each_line(input::open(path)?, |v| {
+        if poses.len() < limit {
+            let pose = parse_pose(v)?;
+            plan.solve(&pose, free, None)
+                .map_err(|e| Error::input(e.to_string()))?;
+            poses.push(pose);
+        }
+        Ok(())
+    })?;
+    if poses.is_empty() {
+        return Err(Error::input("no poses to measure"));
+    }
+    let n = poses.len();
+    // Outputs written in place, as the batch metrics do; the checks above make every solve Ok.
+    let mut outputs = vec![IkSolutions::<N>::new(); n];
+    let sum = |o: &Vec<IkSolutions<N>>, ()| -> f64 {
+        o.iter()
+            .flat_map(IkSolutions::iter)
+            .map(|s| s.q[0] + s.q[N - 1])
+            .sum()
+    };
+    let mut m = time_batch(
+        "ik_all",
+        n,
+        reps,
+        &mut outputs,
+        |o| {
+            for (slot, pose) in o.iter_mut().zip(black_box(&poses)) {
+                *slot = plan
+                    .solve(black_box(pose), black_box(free), None)
+                    .unwrap_or_default();
+            }
+            black_box(&*o);
+        },
+        sum,
+    );
+    let total: usize = outputs.iter().map(IkSolutions::len).sum();
+    m.solutions_mean = Some(total as f64 / n as f64);
+    Ok((m, n))
+}
 
 /// The configurations: `--input`, or [`DEFAULT_CONFIGS`] generated ones; at most `limit`.
 fn load<const N: usize>(args: &BenchArgs, limit: usize) -> Result<Vec<[f64; N]>, Error> {
@@ -251,6 +398,7 @@ fn time_batch<S, R>(
         min_ns: per.first().copied().unwrap_or(f64::NAN),
         reps,
         checksum: sum,
+        solutions_mean: None,
     }
 }
 
@@ -529,6 +677,8 @@ mod tests {
             json: true,
             quick: true,
             arm,
+            ik_input: None,
+            free: None,
         };
         let mut out = Vec::new();
         run(&args, &mut out).unwrap_or_else(|e| panic!("{e}"));
@@ -602,6 +752,8 @@ mod tests {
             json: false,
             quick: true,
             arm: ArmName::Jaco2,
+            ik_input: None,
+            free: None,
         };
         let mut out = Vec::new();
         run(&args, &mut out).unwrap_or_else(|e| panic!("{e}"));
@@ -636,6 +788,8 @@ mod tests {
                 json: true,
                 quick: true,
                 arm: ArmName::Jaco2,
+                ik_input: None,
+                free: None,
             };
             let e = run(&args, &mut Vec::new())
                 .err()
@@ -650,6 +804,8 @@ mod tests {
             json: true,
             quick: false,
             arm: ArmName::Jaco2,
+            ik_input: None,
+            free: None,
         };
         assert!(run(&zero, &mut Vec::new()).is_err());
     }
@@ -662,11 +818,33 @@ mod tests {
             min_ns: f64::NAN,
             reps: 3,
             checksum: -1234.5,
+            solutions_mean: None,
         };
         assert_eq!(
             m.json(),
             r#"{"metric":"fk","median_ns":12.346,"min_ns":null,"reps":3,"checksum":-1.2345e3}"#
         );
         assert_eq!(random_configs::<7>(3, SEED), random_configs::<7>(3, SEED));
+        let ik = Measurement {
+            metric: "ik_all",
+            solutions_mean: Some(4.0),
+            ..m
+        };
+        assert!(
+            ik.json()
+                .ends_with(r#","checksum":-1.2345e3,"solutions_mean":4.000}"#)
+        );
+    }
+
+    #[test]
+    fn ik_input_parses_with_free_and_refuses_it_without() {
+        let a = parse(&["--arm", "iiwa14", "--ik-input", "p.csv", "--free", "-0.7"])
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(
+            (a.ik_input, a.free),
+            (Some(PathBuf::from("p.csv")), Some(-0.7))
+        );
+        assert!(parse(&["--free", "0.7"]).is_err());
+        assert!(parse(&["--ik-input", "p.csv", "--input", "q.csv"]).is_err());
     }
 }

@@ -5,12 +5,15 @@ use std::io::Write;
 
 use clap::Args;
 
-use dh_codegen::OpCounts;
 use dh_codegen::report::{MinorEntry, Report};
+use dh_codegen::{DhTable, OpCounts};
+use generated_kin::closed_form::{Class, PlanShape, Position};
 use serde_json::{Map, Value, json};
 
 use crate::error::Error;
+use crate::plan;
 use crate::source::ArmSource;
+use crate::table;
 
 /// The long help of the command: formats and exit status.
 pub const DERIVE_FORMATS: &str = "\
@@ -25,11 +28,21 @@ Output:
           factors F1.., the factor/minor table, the position conditions (J11 loses rank) and the
           singular conditions with their classes (boundary, internal, wrist). Without a
           spherical wrist: only det(J J^T), emitted as straight-line code, with its cost.
+          Then the closed-form IK plan (what `ik --method analytic` solves): its class, the
+          free joint of a 7-joint arm, whether the chain is solved reversed (from the tool),
+          the subproblems in order with the joints each gives; or, without a plan, what was
+          looked for and why it was not found.
   --json: one object: arm, dof, spherical_wrist, wrist_centre_frame, frame (null without a
           wrist), factors [{name, text, joints, constant, bound}], minors and full_minors
           [{name, columns, text, identically_zero, reason}], det_j22, det_jjt (its form and
           operation counts), conditions [{factors (texts), class}], position_conditions
-          [{factors}], lengths {name: value}.
+          [{factors}], lengths {name: value}, ik: the plan, {class (\"spherical wrist\" or
+          \"three parallel axes\"), position (spherical wrist: \"two intersecting\" or \"two
+          parallel\", else null), reversed (bool), free_joint (1-based, null for 6 joints),
+          steps [{subproblem (\"SP1\"..\"SP4\", or \"sum\": the last of joints whose sum is
+          known), joints (1-based, the arm's numbering), gives (text)}], reason (the
+          structure, in words)}; without a plan {class: null, reason (what was looked for
+          and why it was not found)}.
 
 Exit status: 0 on success, 2 for a bad table, 1 for I/O errors.";
 
@@ -45,13 +58,254 @@ pub struct DeriveArgs {
 
 /// Runs `derive` with `args`, writing to `out`.
 pub fn run(args: &DeriveArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (_, table) = args.arm.table()?;
+    let (origin, table) = args.arm.table()?;
     let report = Report::new(&dh_codegen::compile(&table));
+    let ik = IkPlan::of(&table, &origin);
     if args.json {
-        serde_json::to_writer(&mut *out, &to_json(&report)).map_err(|e| Error::stdout(e.into()))?;
+        let mut value = to_json(&report);
+        if let Some(map) = value.as_object_mut() {
+            map.insert("ik".to_owned(), ik.json());
+        }
+        serde_json::to_writer(&mut *out, &value).map_err(|e| Error::stdout(e.into()))?;
         out.write_all(b"\n").map_err(Error::stdout)
     } else {
-        write!(out, "{report}").map_err(Error::stdout)
+        write!(out, "{report}").map_err(Error::stdout)?;
+        write!(out, "\n\n{}", ik.text()).map_err(Error::stdout)
+    }
+}
+
+/// The closed-form IK plan of a table as `derive` reports it.
+struct IkPlan {
+    /// The plan's shape, or why there is none.
+    shape: Result<PlanShape, String>,
+    /// The structure in words (what was found).
+    reason: String,
+    /// Joints of the arm.
+    dof: usize,
+}
+
+/// One step of a plan: the subproblem, the joints it gives (positions 1-6 in the 6R solved)
+/// and what it solves for (axes named by their place in that 6R, which the text maps to the
+/// arm's joints).
+#[derive(Clone, Copy)]
+struct Step {
+    subproblem: &'static str,
+    joints: &'static [usize],
+    gives: &'static str,
+}
+
+/// The steps of each class, in the order the plan runs them (`generated_kin::closed_form`).
+fn steps(class: Class) -> &'static [Step] {
+    const fn step(subproblem: &'static str, joints: &'static [usize], gives: &'static str) -> Step {
+        Step {
+            subproblem,
+            joints,
+            gives,
+        }
+    }
+    const ORIENTATION: [Step; 2] = [
+        step(
+            "SP2",
+            &[4, 5],
+            "the wrist's first two joints: the rotation left",
+        ),
+        step("SP1", &[6], "the last joint: the rotation left"),
+    ];
+    const INTERSECTING: [Step; 4] = [
+        step(
+            "SP3",
+            &[3],
+            "the wrist centre's distance from the point where the first two axes meet",
+        ),
+        step("SP2", &[1, 2], "the wrist centre turned onto its target"),
+        ORIENTATION[0],
+        ORIENTATION[1],
+    ];
+    const PARALLEL: [Step; 5] = [
+        step(
+            "SP4",
+            &[1],
+            "the wrist centre's height along the parallel second and third axes",
+        ),
+        step(
+            "SP3",
+            &[3],
+            "the wrist centre's distance from the second axis",
+        ),
+        step("SP1", &[2], "the wrist centre turned onto its target"),
+        ORIENTATION[0],
+        ORIENTATION[1],
+    ];
+    const THREE_PARALLEL: [Step; 7] = [
+        step(
+            "SP4",
+            &[1],
+            "the height, along the parallel axes, of the point where the last two axes meet",
+        ),
+        step(
+            "SP4",
+            &[5],
+            "the direction of the parallel axes seen from the tool",
+        ),
+        step("SP1", &[6], "the rotation left about the last axis"),
+        step("SP1", &[2, 3, 4], "the sum of the parallel joints"),
+        step("SP3", &[3], "the planar 3R's elbow"),
+        step("SP1", &[2], "the planar 3R's first joint"),
+        step("sum", &[4], "the last parallel joint, from the known sum"),
+    ];
+    match class {
+        Class::SphericalWrist {
+            position: Position::TwoIntersecting,
+        } => &INTERSECTING,
+        Class::SphericalWrist {
+            position: Position::TwoParallel,
+        } => &PARALLEL,
+        Class::ThreeParallel => &THREE_PARALLEL,
+    }
+}
+
+/// What the structure detection looks for, in words (the text without a plan).
+const LOOKED_FOR: &str = "a 6R arm with a spherical wrist (three consecutive axes meeting in \
+    one point for every configuration, its centre placed by two meeting or two parallel axes) \
+    or with three consecutive parallel axes whose end axes meet, on the chain or on the reversed \
+    chain; for a 7R arm, the same after fixing one joint, each tried in turn";
+
+impl IkPlan {
+    /// The plan of `table` (`origin` names it): the structure's shape, checked numerically by
+    /// the runtime's plan as `ik --method analytic` builds it.
+    fn of(table: &DhTable, origin: &str) -> IkPlan {
+        let structure = dh_codegen::geometry::Structure::of_table(table);
+        let dof = table.joints.len();
+        let shape = structure.plan_shape().and_then(|shape| {
+            fn check<const N: usize>(
+                table: &DhTable,
+                origin: &str,
+                shape: PlanShape,
+            ) -> Result<PlanShape, String> {
+                let arm = table::to_arm_table::<N>(table, origin).map_err(|e| e.to_string())?;
+                plan::checked(&arm, shape).map(|_| shape)
+            }
+            match dof {
+                6 => check::<6>(table, origin, shape),
+                7 => check::<7>(table, origin, shape),
+                n => Err(format!("{n} joints: plans are for 6R and 7R arms")),
+            }
+        });
+        IkPlan {
+            shape,
+            reason: structure.reason,
+            dof,
+        }
+    }
+
+    /// The steps with the arm's joint numbers (1-based).
+    fn arm_steps(&self, shape: PlanShape) -> Vec<(&'static Step, Vec<usize>)> {
+        let map = plan::joint_map(shape, self.dof);
+        steps(shape.class)
+            .iter()
+            .map(|s| {
+                let joints = s
+                    .joints
+                    .iter()
+                    .map(|&k| map.get(k - 1).map_or(k, |j| j + 1))
+                    .collect();
+                (s, joints)
+            })
+            .collect()
+    }
+
+    /// The `ik` key of the JSON output.
+    fn json(&self) -> Value {
+        let shape = match &self.shape {
+            Ok(shape) => *shape,
+            Err(why) => return json!({ "class": null, "reason": why }),
+        };
+        let position = match shape.class {
+            Class::SphericalWrist {
+                position: Position::TwoIntersecting,
+            } => Some("two intersecting"),
+            Class::SphericalWrist {
+                position: Position::TwoParallel,
+            } => Some("two parallel"),
+            Class::ThreeParallel => None,
+        };
+        let steps: Vec<Value> = self
+            .arm_steps(shape)
+            .iter()
+            .map(|(s, joints)| {
+                json!({ "subproblem": s.subproblem, "joints": joints, "gives": s.gives })
+            })
+            .collect();
+        json!({
+            "class": shape.class.name(),
+            "position": position,
+            "reversed": shape.reversed,
+            "free_joint": shape.free_joint.map(|j| j + 1),
+            "steps": steps,
+            "reason": self.reason,
+        })
+    }
+
+    /// The text section.
+    fn text(&self) -> String {
+        use std::fmt::Write as _;
+        let shape = match &self.shape {
+            Ok(shape) => *shape,
+            Err(why) => {
+                return format!(
+                    "Closed-form IK: no decomposition, so no plan (`ik --method numeric` solves \
+                     this arm).\n  Looked for: {LOOKED_FOR}.\n  Not found: {why}\n"
+                );
+            }
+        };
+        let mut s = String::from("Closed-form IK plan (`ik --method analytic`):\n");
+        let _ = writeln!(s, "  class: {}", shape.class.name());
+        let _ = match shape.free_joint {
+            Some(j) => writeln!(
+                s,
+                "  free joint: {} (the redundancy parameter: its value is given, `ik --free \
+                 VALUE`; the other six are solved)",
+                j + 1
+            ),
+            None => writeln!(s, "  free joint: none"),
+        };
+        let map = plan::joint_map(shape, self.dof);
+        let order: Vec<String> = map.iter().map(|j| (j + 1).to_string()).collect();
+        let _ = if shape.reversed {
+            writeln!(
+                s,
+                "  reversed: yes (solved from the tool towards the base, the target inverted: \
+                 the 6R's joints 1-6 are joints {})",
+                order.join(", ")
+            )
+        } else {
+            writeln!(
+                s,
+                "  reversed: no (joints 1-6 of the 6R are joints {})",
+                order.join(", ")
+            )
+        };
+        let _ = writeln!(s, "  steps, in order (joints numbered as the arm's):");
+        for (i, (step, joints)) in self.arm_steps(shape).iter().enumerate() {
+            let list: Vec<String> = joints.iter().map(ToString::to_string).collect();
+            let what = if joints.len() > 1 && step.subproblem == "SP1" {
+                "the sum of joints"
+            } else if joints.len() > 1 {
+                "joints"
+            } else {
+                "joint"
+            };
+            let _ = writeln!(
+                s,
+                "    {}. {} gives {what} {}: {}",
+                i + 1,
+                step.subproblem,
+                list.join(", "),
+                step.gives
+            );
+        }
+        let _ = writeln!(s, "  structure: {}", self.reason);
+        s
     }
 }
 

@@ -13,16 +13,19 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use dh_codegen::DhTable;
+use generated_kin::closed_form::{self, IkSolutions, Plan};
 use generated_kin::ik::{
-    AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, solve_lm,
-    solve_numeric, validate_target,
+    AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
+    solve_lm, solve_numeric, validate_target,
 };
+use generated_kin::pose_error::pose_residuals;
 use generated_kin::{ArmTable, Chain, JointKind, Kinematics, Pose};
 use serde_json::json;
 
 use crate::arms::ArmName;
 use crate::batch;
 use crate::error::Error;
+use crate::plan;
 use crate::source::{Arm, ArmSource};
 use crate::table;
 
@@ -37,7 +40,17 @@ Poses (--pose, and each line of --input), comma-separated, decided by the count:
   gives position and euler_xyz; note that `fk --input` lines put R first, then p).
 
 Arm: --arm NAME (the generated code) or --table FILE (any table, up to 12 joints, on the generic
-numeric chain; --method analytic needs a 7-joint table of the JACO2's structure).
+numeric chain).
+
+--method analytic: the closed-form plan that the compiler's exact structure detection finds for
+the arm (`dhkin derive` prints it), interpreted, for every bundled arm and every table that has
+one (an arm without one is bad input, with the reason). A 6-joint arm: the branch nearest the
+previous configuration. A 7-joint arm: --free VALUE fixes the plan's free joint (the redundancy
+parameter, radians, taken modulo 2 pi into its limits) and solves the six others; without
+--free, Algorithm 1 (the closed form searched over theta3, minimising the motion from the
+previous configuration) for arms of the JACO2's structure; another 7-joint arm needs --free.
+--all (analytic only): every branch, not only one (see Output). A 7-joint arm without --free
+gives every branch at the free joint's value that Algorithm 1 chose.
 
 Seed: --seed-deg (one value per joint, degrees), else the JACO2's home configuration
 (283.24,162.71,0,43.58,265.23,257.52,288.14 deg), for other arms the middle of each joint's
@@ -56,16 +69,28 @@ Output, one line per pose:
           summed over the fallback), restarts, branch (\"shoulder+ elbow- wrist+\" or null),
           solve_us (wall time of the solve, microseconds).
 
+  --all:  text: a line `ok solutions=K` (`fail solutions=0 error=<message>` when no branch
+          reaches the pose), then one line per solution, indented by two spaces: q=<radians>
+          branch=shoulder+,elbow-,wrist+ exact=true position_error_m=.. orientation_error_rad=..
+          --json: one object a line: ok (bool: some branch reaches the pose), solutions
+          ([{q, branch, exact, position_error_m, orientation_error_rad}]: the branches the plan
+          solved exactly, within the joint limits, nearest the previous configuration first;
+          empty, with ok false, for a pose out of reach), error (null, or why not ok).
+          The next pose starts from the first solution.
+  Residuals are recomputed from q by the arm's forward kinematics (the generated code for
+  --arm, the generic chain for --table); ok needs both within 1e-9.
 Exit status: 0 when every pose was solved, 3 when some pose was not (every line is still
 written: look for `fail` / \"ok\":false), 2 for bad input (a pose line that is not 6 or 12
 finite numbers, a rotation that is not one, a wrong --seed-deg, --method analytic for an arm
-the analytic solver does not support; a bad line stops the run after the output of the lines
+without a closed-form plan, a missing, extra or non-finite --free, --all or --free with --method
+numeric; a bad line stops the run after the output of the lines
 before it; stderr names the line), 1 for I/O errors.";
 
 /// How `ik` solves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum IkMethod {
-    /// Algorithm 1: the closed form, searched over theta3 (JACO2-type arms).
+    /// The closed-form plan of the arm's structure (7 joints: at `--free`, or Algorithm 1's
+    /// search over theta3 for JACO2-type arms).
     Analytic,
     /// Algorithm 2 from the seed, then Levenberg-Marquardt with random restarts (every arm).
     Numeric,
@@ -105,6 +130,13 @@ pub struct IkArgs {
     /// JSON output: one object per pose, one a line.
     #[arg(long)]
     pub json: bool,
+    /// Every branch (`--method analytic`), not only the one nearest the previous configuration.
+    #[arg(long)]
+    pub all: bool,
+    /// The value of a 7-joint arm's free joint (radians; `--method analytic`): the closed-form
+    /// plan at this value instead of Algorithm 1's search.
+    #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+    pub free: Option<f64>,
 }
 /// The exit status when some pose was not solved (every result line is still written).
 pub const EXIT_NOT_SOLVED: u8 = 3;
@@ -112,9 +144,18 @@ pub const EXIT_NOT_SOLVED: u8 = 3;
 /// Runs `ik` with `args`, writing to `out`: exit status 0 when every pose was solved,
 /// [`EXIT_NOT_SOLVED`] otherwise.
 pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
+    if args.method == IkMethod::Numeric && (args.all || args.free.is_some()) {
+        return Err(Error::input(
+            "--all and --free apply to --method analytic (the closed-form plan)",
+        ));
+    }
+    if let Some(value) = args.free.filter(|v| !v.is_finite()) {
+        return Err(Error::input(format!("--free: `{value}` is not finite")));
+    }
+    let (origin, dh) = args.arm.table()?;
     match args.arm.resolve()? {
-        Arm::Bundled(arm) => run_bundled(arm, args, out),
-        Arm::Table(path) => run_table(&table::load(path)?, &path.display().to_string(), args, out),
+        Arm::Bundled(arm) => run_bundled(arm, &dh, args, out),
+        Arm::Table(_) => run_table(&dh, &origin, args, out),
     }
 }
 
@@ -122,40 +163,47 @@ pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
 /// from the JACO2's home configuration for the JACO2 and the middle of the limits otherwise.
 macro_rules! ik_bundled {
     ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
-        fn run_bundled(arm: ArmName, args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
+        fn run_bundled(
+            arm: ArmName,
+            dh: &DhTable,
+            args: &IkArgs,
+            out: &mut impl Write,
+        ) -> Result<ExitCode, Error> {
             let seed = if arm == ArmName::Jaco2 { Seed::Jaco2Home } else { Seed::Middle };
             match arm {
-                $(ArmName::$arm => ik_methods!($dof, $arm, $name, seed, args, out),)*
+                $(ArmName::$arm => {
+                    let kin = generated_kin::arms::$arm;
+                    let table = &generated_kin::arms::$arm::TABLE;
+                    match args.method {
+                        IkMethod::Numeric => run_with(&Numeric(kin), table, seed, args, out),
+                        IkMethod::Analytic => {
+                            let arm = ArmSolve { name: $name, kin, table, dh, seed };
+                            search_then!($dof, arm, args, out)
+                        }
+                    }
+                })*
             }
         }
     };
 }
 
-/// Both methods on the bundled arm `$arm` with `$dof` joints.
-macro_rules! ik_methods {
-    ($dof:tt, $arm:ident, $name:literal, $seed:ident, $args:ident, $out:ident) => {{
-        let table = &generated_kin::arms::$arm::TABLE;
-        match $args.method {
-            IkMethod::Analytic => ik_analytic!($dof, $arm, $name, table, $seed, $args, $out),
-            IkMethod::Numeric => run_with(
-                &Numeric(generated_kin::arms::$arm),
-                table,
-                $seed,
-                $args,
-                $out,
-            ),
+/// `--method analytic` on `$arm` (an [`ArmSolve`] with `$dof` joints): with Algorithm 1 for
+/// 7 joints when the arm admits it, otherwise the plan alone.
+macro_rules! search_then {
+    (7, $arm:ident, $args:ident, $out:ident) => {{
+        let search = algorithm1($arm.kin.clone(), $arm.table);
+        match &search {
+            Ok(s) => run_analytic(&$arm, Ok(s), $args, $out),
+            Err(why) => run_analytic(&$arm, Err(why.clone()), $args, $out),
         }
     }};
-}
-
-/// Algorithm 1 on the bundled arm `$arm`: it needs 7 joints, an error for any other `$dof`.
-macro_rules! ik_analytic {
-    (7, $arm:ident, $name:literal, $table:ident, $seed:ident, $args:ident, $out:ident) => {{
-        let solver = Analytic(analytic($name, generated_kin::arms::$arm, $table)?);
-        run_with(&solver, $table, $seed, $args, $out)
-    }};
-    ($dof:tt, $arm:ident, $name:literal, $table:ident, $seed:ident, $args:ident, $out:ident) => {
-        Err(not_seven_joints($name, $dof))
+    ($dof:tt, $arm:ident, $args:ident, $out:ident) => {
+        run_analytic(
+            &$arm,
+            Err(format!("it has {} joints, not 7", $dof)),
+            $args,
+            $out,
+        )
     };
 }
 
@@ -163,27 +211,34 @@ generated_kin::bundled_arms!(ik_bundled);
 
 /// `ik --table FILE`: the solvers on the generic chain of the table (`origin` names it).
 fn run_table(
-    table: &DhTable,
+    dh: &DhTable,
     origin: &str,
     args: &IkArgs,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
-    let dof = table.joints.len();
-    if args.method == IkMethod::Analytic {
-        if dof != 7 {
-            return Err(not_seven_joints(&table.name, dof));
-        }
-        let table = table::to_arm_table::<7>(table, origin)?;
-        let solver = Analytic(analytic(table.name, Chain::new(&table), &table)?);
-        return run_with(&solver, &table, Seed::Middle, args, out);
-    }
+    let dof = dh.joints.len();
     // Const generics: one monomorphisation per joint count, up to 12.
-    macro_rules! numeric {
-        ($($n:literal)*) => {
+    macro_rules! each_dof {
+        ($($n:tt)*) => {
             match dof {
                 $($n => {
-                    let table = table::to_arm_table::<$n>(table, origin)?;
-                    run_with(&Numeric(Chain::new(&table)), &table, Seed::Middle, args, out)
+                    let table = table::to_arm_table::<$n>(dh, origin)?;
+                    let kin = Chain::new(&table);
+                    match args.method {
+                        IkMethod::Numeric => {
+                            run_with(&Numeric(kin), &table, Seed::Middle, args, out)
+                        }
+                        IkMethod::Analytic => {
+                            let arm = ArmSolve {
+                                name: table.name,
+                                kin,
+                                table: &table,
+                                dh,
+                                seed: Seed::Middle,
+                            };
+                            search_then!($n, arm, args, out)
+                        }
+                    }
                 })*
                 _ => Err(Error::input(format!(
                     "{origin}: `dhkin ik --table` takes arms of 1 to 12 joints; this one has \
@@ -192,37 +247,105 @@ fn run_table(
             }
         };
     }
-    numeric!(1 2 3 4 5 6 7 8 9 10 11 12)
+    each_dof!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
-/// The analytic solver of a 7-joint arm, or the input error saying why it does not apply.
-fn analytic<K: Kinematics<7>>(
-    name: &str,
+/// What `--method analytic` needs of an arm: its kinematics (to verify), its runtime table,
+/// its parsed table (for the structure) and the default seed.
+struct ArmSolve<'a, K, const N: usize> {
+    /// As messages name it (the `--arm` name, or the table's).
+    name: &'a str,
     kin: K,
-    table: &ArmTable<7>,
-) -> Result<AnalyticIk<K>, Error> {
-    AnalyticIk::new(kin, table).map_err(|e| match e {
-        IkError::UnsupportedArm { reason } => unsupported(name, reason),
-        other => unsupported(name, &other.to_string()),
-    })
+    table: &'a ArmTable<N>,
+    dh: &'a DhTable,
+    seed: Seed,
 }
 
-fn unsupported(name: &str, reason: &str) -> Error {
+/// `--method analytic`: the closed-form plan of the arm (at `--free` for 7 joints), or,
+/// for 7 joints without `--free`, Algorithm 1 (`search`; its error says why it does not apply).
+fn run_analytic<K: Kinematics<N>, const N: usize>(
+    arm: &ArmSolve<'_, K, N>,
+    search: Result<&dyn Solver<N>, String>,
+    args: &IkArgs,
+    out: &mut impl Write,
+) -> Result<ExitCode, Error> {
+    let name = arm.name;
+    let plan = plan::of(arm.dh, arm.table);
+    if N == 7 && args.free.is_none() {
+        let search = search.map_err(|why| match &plan {
+            Ok(p) => Error::input(format!(
+                "--method analytic does not apply to {name} without --free: Algorithm 1 (the \
+                 search over theta3) needs a JACO2-type arm ({why}); give the value of its \
+                 free joint, joint {}, with --free VALUE (radians) to solve its closed-form plan",
+                p.free_joint().map_or(0, |j| j + 1)
+            )),
+            Err(reason) => no_plan(name, reason),
+        })?;
+        if !args.all {
+            return run_with(search, arm.table, arm.seed, args, out);
+        }
+        let plan = plan.map_err(|reason| no_plan(name, &reason))?;
+        let solver = Branches {
+            plan,
+            kin: &arm.kin,
+            free: Free::Searched(search),
+        };
+        return run_all(&solver, arm.table, arm.seed, args, out);
+    }
+    let plan = plan.map_err(|reason| no_plan(name, &reason))?;
+    let free = match (plan.free_joint(), args.free) {
+        (Some(j), Some(v)) => {
+            if closed_form::angle_in_limits(v, arm.table.limits[j], None).is_none() {
+                return Err(Error::input(format!(
+                    "--free: {v} rad has no representative modulo 2 pi within the limits of \
+                     joint {} of {name}",
+                    j + 1
+                )));
+            }
+            Free::Given(v)
+        }
+        (None, None) => Free::None,
+        (None, Some(_)) => {
+            return Err(Error::input(format!(
+                "--free: {name} has no free joint (its plan solves all {N} joints)"
+            )));
+        }
+        (Some(j), None) => {
+            // Only for arms of more than 7 joints, which have no plan; said anyway.
+            return Err(Error::input(format!(
+                "--method analytic for {name} needs --free VALUE, the value of joint {}",
+                j + 1
+            )));
+        }
+    };
+    let solver = Branches {
+        plan,
+        kin: &arm.kin,
+        free,
+    };
+    if args.all {
+        run_all(&solver, arm.table, arm.seed, args, out)
+    } else {
+        run_with(&solver, arm.table, arm.seed, args, out)
+    }
+}
+
+/// Algorithm 1 on a 7-joint arm, or why it does not apply.
+fn algorithm1<K: Kinematics<7>>(kin: K, table: &ArmTable<7>) -> Result<Analytic<K>, String> {
+    AnalyticIk::new(kin, table)
+        .map(Analytic)
+        .map_err(|e| match e {
+            IkError::UnsupportedArm { reason } => reason.to_owned(),
+            other => other.to_string(),
+        })
+}
+
+/// Why `--method analytic` does not apply to an arm without a closed-form plan.
+fn no_plan(name: &str, reason: &str) -> Error {
     Error::input(format!(
-        "--method analytic does not apply to {name}: {reason}; it needs a JACO2-type arm \
-         (7 revolute joints, spherical shoulder, an elbow with an offset, spherical wrist). \
+        "--method analytic does not apply to {name}: it has no closed-form plan: {reason}. \
          Use --method numeric"
     ))
-}
-
-/// Why `--method analytic` does not apply to an arm of `dof` joints other than 7.
-fn not_seven_joints(name: &str, dof: usize) -> Error {
-    unsupported(
-        name,
-        &format!(
-            "it has {dof} joints (the solver is for 7-joint arms with theta3 as the redundancy)"
-        ),
-    )
 }
 
 /// The start of the path without `--seed-deg`.
@@ -256,6 +379,8 @@ struct Outcome<const N: usize> {
     candidate: Option<IkSolution<N>>,
     /// Why not, when not ok.
     error: Option<String>,
+    /// The branch of an analytic candidate (`shoulder+ elbow- wrist+`).
+    branch: Option<String>,
     /// Which solver produced `candidate`: `analytic`, `numeric` or `lm`.
     solver: &'static str,
     /// Work done: theta3 samples (analytic), iterations (numeric, summed over the fallback).
@@ -287,6 +412,7 @@ impl<K: Kinematics<7>> Solver<7> for Analytic<K> {
                 ok: true,
                 candidate: Some(s),
                 error: None,
+                branch: s.branch.map(|b| b.to_string()),
                 solver: "analytic",
                 iterations: s.iterations,
                 solve_us,
@@ -295,6 +421,7 @@ impl<K: Kinematics<7>> Solver<7> for Analytic<K> {
                 ok: false,
                 candidate: e.closest().copied(),
                 error: Some(reason(&e)),
+                branch: e.closest().and_then(|c| c.branch).map(|b| b.to_string()),
                 solver: "analytic",
                 iterations: e.closest().map_or(0, |c| c.iterations),
                 solve_us,
@@ -317,6 +444,7 @@ impl<K: Kinematics<N>, const N: usize> Solver<N> for Numeric<K> {
                     ok: true,
                     candidate: Some(s),
                     error: None,
+                    branch: None,
                     solver: "numeric",
                     iterations: s.iterations,
                     solve_us: micros(start),
@@ -331,6 +459,7 @@ impl<K: Kinematics<N>, const N: usize> Solver<N> for Numeric<K> {
                     ok: false,
                     candidate: e.closest().copied(),
                     error: Some(reason(&e)),
+                    branch: None,
                     solver: "numeric",
                     iterations: 0,
                     solve_us: micros(start),
@@ -345,6 +474,7 @@ impl<K: Kinematics<N>, const N: usize> Solver<N> for Numeric<K> {
                 ok: true,
                 candidate: Some(s),
                 error: None,
+                branch: None,
                 solver: "lm",
                 iterations: n1 + s.iterations,
                 solve_us,
@@ -370,6 +500,7 @@ impl<K: Kinematics<N>, const N: usize> Solver<N> for Numeric<K> {
                          Levenberg-Marquardt ({} random restarts) after {n2} iterations",
                         lm_options.max_restarts
                     )),
+                    branch: None,
                     solver,
                     iterations: n1 + n2,
                     solve_us,
@@ -397,13 +528,219 @@ fn reason<const N: usize>(e: &IkError<N>) -> String {
     bare.to_string()
 }
 
+/// The closed-form plan as a [`Solver`]: every branch by [`Plan::solve`], verified by the
+/// arm's forward kinematics.
+struct Branches<'a, K, const N: usize> {
+    plan: Plan<N>,
+    kin: &'a K,
+    free: Free<'a, N>,
+}
+
+/// Where a plan's free joint value comes from.
+enum Free<'a, const N: usize> {
+    /// A 6-joint plan: none.
+    None,
+    /// `--free VALUE`.
+    Given(f64),
+    /// The value Algorithm 1 chose for the pose (7 joints without `--free`).
+    Searched(&'a dyn Solver<N>),
+}
+
+/// One verified branch of a plan.
+struct Verified<const N: usize> {
+    solution: closed_form::IkSolution<N>,
+    position_error_m: f64,
+    orientation_error_rad: f64,
+}
+
+impl<const N: usize> Verified<N> {
+    fn within(&self, tolerance: &Tolerance) -> bool {
+        self.position_error_m <= tolerance.position_m
+            && self.orientation_error_rad <= tolerance.orientation_rad
+    }
+
+    /// As the `ik` module's solution type (one closed-form solve: one iteration).
+    fn report(&self) -> IkSolution<N> {
+        IkSolution {
+            q: self.solution.q,
+            position_error_m: self.position_error_m,
+            orientation_error_rad: self.orientation_error_rad,
+            iterations: 1,
+            restarts: 0,
+            singular_steps: 0,
+            branch: None,
+        }
+    }
+}
+
+impl<K: Kinematics<N>, const N: usize> Branches<'_, K, N> {
+    /// Every branch within the limits of `target` (validated: rotation projected), sorted
+    /// nearest `previous` first, with residuals by the arm's `fk`; or why none was solved (the
+    /// search's outcome when it failed, a solve error).
+    fn branches(
+        &self,
+        target: &Pose<f64>,
+        previous: &[f64; N],
+    ) -> Result<(IkSolutions<N>, Vec<Verified<N>>), Box<Outcome<N>>> {
+        let start = Instant::now();
+        let fail = |error: String| {
+            Box::new(Outcome {
+                ok: false,
+                candidate: None,
+                error: Some(error),
+                branch: None,
+                solver: "analytic",
+                iterations: 0,
+                solve_us: micros(start),
+            })
+        };
+        let target = validate_target::<N>(target).map_err(|e| fail(e.to_string()))?;
+        let free = match &self.free {
+            Free::None => None,
+            Free::Given(v) => Some(*v),
+            Free::Searched(search) => {
+                let found = search.solve(&target, previous);
+                match (&found.candidate, self.plan.free_joint()) {
+                    (Some(c), Some(j)) if found.ok => c.q.get(j).copied(),
+                    _ => return Err(Box::new(found)),
+                }
+            }
+        };
+        let mut solutions = self
+            .plan
+            .solve(&target, free, Some(previous))
+            .map_err(|e| fail(e.to_string()))?;
+        solutions.sort_by_distance(previous);
+        let verified = solutions
+            .iter()
+            .map(|s| {
+                let (position_error_m, orientation_error_rad) =
+                    pose_residuals(&target, &self.kin.fk(&s.q));
+                Verified {
+                    solution: *s,
+                    position_error_m,
+                    orientation_error_rad,
+                }
+            })
+            .collect();
+        Ok((solutions, verified))
+    }
+}
+
+impl<K: Kinematics<N>, const N: usize> Solver<N> for Branches<'_, K, N> {
+    /// The exact branch nearest `previous` when it reaches the pose; else the nearest
+    /// least-squares candidate as a failure.
+    fn solve(&self, target: &Pose<f64>, previous: &[f64; N]) -> Outcome<N> {
+        let start = Instant::now();
+        let (_, verified) = match self.branches(target, previous) {
+            Ok(found) => found,
+            Err(outcome) => return *outcome,
+        };
+        let solve_us = micros(start);
+        // Sorted: exact ones first, nearest first.
+        let Some(best) = verified.first() else {
+            return Outcome {
+                ok: false,
+                candidate: None,
+                error: Some("no branch within the joint limits".to_owned()),
+                branch: None,
+                solver: "analytic",
+                iterations: 1,
+                solve_us,
+            };
+        };
+        let ok = best.solution.exact && best.within(&Tolerance::default());
+        let error = match (best.solution.exact, ok) {
+            (_, true) => None,
+            (false, _) => Some(
+                "the pose is out of reach: no branch within the joint limits reaches it (q: \
+                 the nearest least-squares candidate)"
+                    .to_owned(),
+            ),
+            (true, false) => Some(format!(
+                "the closed form's solution misses the pose by more than {:e} m or {:e} rad",
+                Tolerance::default().position_m,
+                Tolerance::default().orientation_rad
+            )),
+        };
+        Outcome {
+            ok,
+            candidate: Some(best.report()),
+            error,
+            branch: Some(best.solution.branch.to_string()),
+            solver: "analytic",
+            iterations: 1,
+            solve_us,
+        }
+    }
+}
+
 /// Solves every pose of `args` with `solver`, each from the previous solution.
-fn run_with<S: Solver<N>, const N: usize>(
+fn run_with<S: Solver<N> + ?Sized, const N: usize>(
     solver: &S,
     table: &ArmTable<N>,
     seed: Seed,
     args: &IkArgs,
     out: &mut impl Write,
+) -> Result<ExitCode, Error> {
+    run_poses(table, seed, args, out, |target, previous, out| {
+        let outcome = solver.solve(target, previous);
+        write_outcome(out, args.json, &outcome).map_err(Error::stdout)?;
+        Ok(match (outcome.ok, &outcome.candidate) {
+            (true, Some(s)) => Some(s.q),
+            _ => None,
+        })
+    })
+}
+
+/// `--all`: every branch of every pose of `args`, each pose from the first solution of the
+/// previous one.
+fn run_all<K: Kinematics<N>, const N: usize>(
+    solver: &Branches<'_, K, N>,
+    table: &ArmTable<N>,
+    seed: Seed,
+    args: &IkArgs,
+    out: &mut impl Write,
+) -> Result<ExitCode, Error> {
+    let tolerance = Tolerance::default();
+    run_poses(table, seed, args, out, |target, previous, out| {
+        let (solutions, error) = match solver.branches(target, previous) {
+            Ok((_, verified)) => {
+                let exact: Vec<Verified<N>> =
+                    verified.into_iter().filter(|v| v.solution.exact).collect();
+                let error = if exact.iter().any(|v| v.within(&tolerance)) {
+                    None
+                } else if exact.is_empty() {
+                    Some(
+                        "the pose is out of reach: no branch within the joint limits reaches it"
+                            .to_owned(),
+                    )
+                } else {
+                    Some(format!(
+                        "no branch meets {:e} m and {:e} rad",
+                        tolerance.position_m, tolerance.orientation_rad
+                    ))
+                };
+                (exact, error)
+            }
+            Err(outcome) => (Vec::new(), outcome.error.clone()),
+        };
+        write_all(out, args.json, &solutions, error.as_deref()).map_err(Error::stdout)?;
+        Ok(match (&error, solutions.first()) {
+            (None, Some(first)) => Some(first.solution.q),
+            _ => None,
+        })
+    })
+}
+
+/// Runs `solve(target, previous, out)` on every pose of `args` (`previous`: the seed, then the
+/// configuration the last solved pose returned), counting the poses it did not solve.
+fn run_poses<const N: usize, W: Write>(
+    table: &ArmTable<N>,
+    seed: Seed,
+    args: &IkArgs,
+    out: &mut W,
+    mut solve: impl FnMut(&Pose<f64>, &[f64; N], &mut W) -> Result<Option<[f64; N]>, Error>,
 ) -> Result<ExitCode, Error> {
     let mut previous = match &args.seed_deg {
         Some(text) => seed_from_degrees(text, table)?,
@@ -412,12 +749,11 @@ fn run_with<S: Solver<N>, const N: usize>(
     let mut failed = 0u64;
     let mut one = |values: &[f64]| -> Result<(), Error> {
         let target = parse_pose(values)?;
-        let outcome = solver.solve(&target, &previous);
-        match (outcome.ok, &outcome.candidate) {
-            (true, Some(s)) => previous = s.q,
-            _ => failed += 1,
+        match solve(&target, &previous, out)? {
+            Some(q) => previous = q,
+            None => failed += 1,
         }
-        write_outcome(out, args.json, &outcome).map_err(Error::stdout)
+        Ok(())
     };
     match (&args.pose.pose, &args.pose.input) {
         (Some(text), _) => {
@@ -453,7 +789,7 @@ fn seed_from_degrees<const N: usize>(text: &str, table: &ArmTable<N>) -> Result<
 
 /// A pose from 6 numbers (`x,y,z,a,b,c`, x-y-z Euler) or 12 (`x,y,z,r00,..,r22`), checked:
 /// the rotation must be one within the library's tolerance.
-fn parse_pose(values: &[f64]) -> Result<Pose<f64>, Error> {
+pub(crate) fn parse_pose(values: &[f64]) -> Result<Pose<f64>, Error> {
     let pose = match *values {
         [x, y, z, a, b, c] => Pose::from_euler_xyz([a, b, c], [x, y, z]),
         [x, y, z, ref r @ ..] if r.len() == 9 => Pose {
@@ -489,7 +825,7 @@ fn write_outcome<const N: usize>(
             "solver": o.solver,
             "iterations": o.iterations,
             "restarts": c.map_or(0, |c| c.restarts),
-            "branch": c.and_then(|c| c.branch).map(|b| b.to_string()),
+            "branch": o.branch,
             "solve_us": o.solve_us,
         });
         if let (Some(error), Some(map)) = (&o.error, value.as_object_mut()) {
@@ -516,14 +852,64 @@ fn write_outcome<const N: usize>(
         None => write!(out, "none")?,
     }
     write!(out, " solver={} iterations={}", o.solver, o.iterations)?;
-    if let Some(b) = c.and_then(|c| c.branch) {
-        write!(out, " branch={}", b.to_string().replace(' ', ","))?;
+    if let Some(b) = &o.branch {
+        write!(out, " branch={}", b.replace(' ', ","))?;
     }
     write!(out, " solve_us={:.1}", o.solve_us)?;
     if let Some(error) = &o.error {
         write!(out, " error={error}")?;
     }
     out.write_all(b"\n")
+}
+
+/// Writes one `--all` result: the verified exact branches, and why the pose was not solved.
+fn write_all<const N: usize>(
+    out: &mut impl Write,
+    json: bool,
+    solutions: &[Verified<N>],
+    error: Option<&str>,
+) -> io::Result<()> {
+    if json {
+        let list: Vec<serde_json::Value> = solutions
+            .iter()
+            .map(|v| {
+                json!({
+                    "q": v.solution.q.to_vec(),
+                    "branch": v.solution.branch.to_string(),
+                    "exact": v.solution.exact,
+                    "position_error_m": v.position_error_m,
+                    "orientation_error_rad": v.orientation_error_rad,
+                })
+            })
+            .collect();
+        let value = json!({ "ok": error.is_none(), "solutions": list, "error": error });
+        serde_json::to_writer(&mut *out, &value)?;
+        return out.write_all(b"\n");
+    }
+    let status = if error.is_none() { "ok" } else { "fail" };
+    write!(out, "{status} solutions={}", solutions.len())?;
+    if let Some(error) = error {
+        write!(out, " error={error}")?;
+    }
+    out.write_all(b"\n")?;
+    for v in solutions {
+        out.write_all(b"  q=")?;
+        for (i, q) in v.solution.q.iter().enumerate() {
+            if i > 0 {
+                out.write_all(b",")?;
+            }
+            write!(out, "{q}")?;
+        }
+        writeln!(
+            out,
+            " branch={} exact={} position_error_m={:e} orientation_error_rad={:e}",
+            v.solution.branch.to_string().replace(' ', ","),
+            v.solution.exact,
+            v.position_error_m,
+            v.orientation_error_rad
+        )?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
