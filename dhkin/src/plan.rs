@@ -1,22 +1,91 @@
 //! The closed-form IK plan of an arm, as `ik --method analytic`, `bench --ik-input` and `derive`
 //! use it: the compiler's exact structure detection decides the shape
-//! ([`Structure::plan_shape`]), and the runtime's interpreted [`Plan`] solves it.
+//! ([`Structure::plan_shape`]), and the runtime's interpreted [`Plan`] solves it. An arm whose
+//! exact structure has no plan but lies within [`Tolerance::default`] (1e-3 m and rad) of one
+//! that does (a calibrated description) gets the idealised arm's plan, polished on the real
+//! arm ([`NearPlan`]).
 
 use dh_codegen::DhTable;
-use dh_codegen::geometry::Structure;
-use generated_kin::ArmTable;
-use generated_kin::closed_form::{Plan, PlanShape};
+use dh_codegen::geometry::{PlanSource, Snapped, Tolerance};
+use generated_kin::closed_form::{IkSolutions, NearPlan, Plan, PlanShape, SolveError};
+use generated_kin::{ArmTable, Chain, Pose};
 
-/// The plan's shape for `table`, or why there is none (the structure's reason).
-pub fn shape(table: &DhTable) -> Result<PlanShape, String> {
-    Structure::of_table(table).plan_shape()
+use crate::table;
+
+/// A closed-form plan as the commands run it.
+// One per command run: its size does not matter, so no box.
+#[allow(clippy::large_enum_variant)]
+pub enum ArmPlan<const N: usize> {
+    /// The arm's own plan.
+    Exact(Plan<N>),
+    /// The plan of the arm's idealisation, polished on the arm (its generic chain).
+    Near {
+        /// The polished plan.
+        plan: NearPlan<Chain<N>, N>,
+        /// What the idealisation changed.
+        snapped: Vec<Snapped>,
+    },
 }
 
-/// The interpreted plan of an arm: the shape of `dh` (its parsed table), checked numerically
-/// on `table` (the same arm's runtime table). The error says why there is no plan: no shape
-/// found (the structure's reason), or the shape refused by the runtime's check.
-pub fn of<const N: usize>(dh: &DhTable, table: &ArmTable<N>) -> Result<Plan<N>, String> {
-    checked(table, shape(dh)?)
+impl<const N: usize> ArmPlan<N> {
+    /// The plan's shape.
+    pub fn shape(&self) -> PlanShape {
+        match self {
+            ArmPlan::Exact(p) => p.shape(),
+            ArmPlan::Near { plan, .. } => plan.ideal().shape(),
+        }
+    }
+
+    /// What the idealisation changed (empty for the arm's own plan).
+    pub fn snapped(&self) -> &[Snapped] {
+        match self {
+            ArmPlan::Exact(_) => &[],
+            ArmPlan::Near { snapped, .. } => snapped,
+        }
+    }
+
+    /// The free joint (0-based) of a 7R plan.
+    pub fn free_joint(&self) -> Option<usize> {
+        self.shape().free_joint
+    }
+
+    /// Every branch of `target` ([`Plan::solve`], or [`NearPlan::solve`]).
+    pub fn solve(
+        &self,
+        target: &Pose<f64>,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+    ) -> Result<IkSolutions<N>, SolveError> {
+        match self {
+            ArmPlan::Exact(p) => p.solve(target, free, seed),
+            ArmPlan::Near { plan, .. } => plan.solve(target, free, seed),
+        }
+    }
+}
+
+/// The interpreted plan of an arm: the shape of `dh` (its parsed table) or of its
+/// idealisation, checked numerically on `table` (the same arm's runtime table). The error says
+/// why there is no plan: no shape found (the structure's reason), or the shape refused by the
+/// runtime's check.
+pub fn of<const N: usize>(dh: &DhTable, table: &ArmTable<N>) -> Result<ArmPlan<N>, String> {
+    match PlanSource::of_table(dh, Tolerance::default()) {
+        PlanSource::Exact(shape) => checked(table, shape).map(ArmPlan::Exact),
+        PlanSource::Ideal {
+            table: ideal,
+            shape,
+            snapped,
+        } => {
+            let ideal = table::to_arm_table::<N>(&ideal, "the idealised table")
+                .map_err(|e| e.to_string())?;
+            let plan = NearPlan::new(&checked(&ideal, shape)?, Chain::new(table))
+                .map_err(|e| e.to_string())?;
+            Ok(ArmPlan::Near {
+                plan,
+                snapped,
+            })
+        }
+        PlanSource::None(why) => Err(why),
+    }
 }
 
 /// The plan of `shape` on `table`, or why the runtime's numeric check refuses it.
@@ -42,12 +111,16 @@ mod tests {
     use crate::arms::ArmName;
     use crate::table;
     use clap::ValueEnum;
+    use dh_codegen::geometry::Structure;
 
     #[test]
     fn every_bundled_arm_has_a_plan() {
         for arm in ArmName::value_variants() {
             let dh = table::parse(arm.table_path(), arm.table_text());
-            let shape = dh.as_ref().map_err(ToString::to_string).and_then(shape);
+            let shape = dh
+                .as_ref()
+                .map_err(ToString::to_string)
+                .and_then(|dh| Structure::of_table(dh).plan_shape());
             assert!(shape.is_ok(), "{arm:?}: {shape:?}");
         }
     }

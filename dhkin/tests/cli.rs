@@ -1101,6 +1101,10 @@ fn ik_of_a_table_file_runs_on_the_generic_chain() {
 const KR_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/kr_like.dh");
 const UR10_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/ur10_like.dh");
 const SKEW_TABLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/arms/skew6r.dh");
+const KR_CALIBRATED_TABLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/arms/kr_like_calibrated.dh"
+);
 
 /// Whether `a` and `b` are the same configuration, angles modulo 2 pi.
 fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
@@ -1558,4 +1562,36 @@ fn streams_a_100_mb_input() {
         "resident memory reached {peak_kb} kB for a 100 MB input"
     );
     eprintln!("{count} lines streamed, peak resident memory {peak_kb} kB");
+}
+
+#[test]
+fn ik_analytic_solves_a_calibrated_table_by_its_idealisation() {
+    // No exact class (the wrist axes miss by 1e-4 m); within 1e-3 of kr_like.dh, whose plan
+    // solves it after polishing on the real table.
+    let source = ["--table", KR_CALIBRATED_TABLE];
+    for q in [
+        [0.3, -0.8, 0.6, 0.4, 0.7, -0.5],
+        [-1.2, -1.9, 1.1, -2.0, -1.3, 2.5],
+        [0.05, -0.4, 0.2, 1.0, 0.9, 0.1],
+    ] {
+        let n = all_branches_round_trip(&source, &q, None);
+        assert!(n >= 2, "{q:?}: {n} branches");
+    }
+    let derive = dhkin(&["derive", "--table", KR_CALIBRATED_TABLE, "--json"]);
+    assert!(derive.status.success(), "{}", stderr(&derive));
+    let value = json_value(&stdout(&derive));
+    let ik = &value["ik"];
+    assert_eq!(ik["class"], "spherical wrist", "{ik}");
+    let idealised = ik["idealised"].as_array().cloned().unwrap_or_default();
+    assert!(
+        idealised
+            .iter()
+            .any(|v| v["value"] == "alpha of a1" && f64_of(&v["from"]) == -1.5705),
+        "{ik}"
+    );
+    // The nominal table is exact: no idealisation.
+    let nominal = dhkin(&["derive", "--table", KR_TABLE, "--json"]);
+    assert!(json_value(&stdout(&nominal))["ik"]["idealised"].is_null());
+    let text = dhkin(&["derive", "--table", KR_CALIBRATED_TABLE]);
+    assert!(stdout(&text).contains("idealised: the exact structure has no plan"));
 }

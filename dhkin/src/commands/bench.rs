@@ -55,7 +55,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use generated_kin::closed_form::{IkSolutions, Plan};
+use generated_kin::closed_form::IkSolutions;
 use generated_kin::rng::XorShift;
 use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Pose, batch};
 
@@ -63,7 +63,8 @@ use crate::arms::ArmName;
 use crate::batch as input;
 use crate::commands::ik::parse_pose;
 use crate::error::Error;
-use crate::{plan, table};
+use crate::plan::{self, ArmPlan};
+use crate::table;
 
 /// Configurations generated without `--input`.
 pub const DEFAULT_CONFIGS: usize = 10_000;
@@ -260,7 +261,7 @@ generated_kin::bundled_arms!(bench_ik_bundled);
 /// its line.
 fn measure_ik<const N: usize>(
     name: &str,
-    plan: &Plan<N>,
+    plan: &ArmPlan<N>,
     path: &std::path::Path,
     free: Option<f64>,
     limit: usize,

@@ -5,6 +5,7 @@ use std::io::Write;
 
 use clap::Args;
 
+use dh_codegen::geometry::{Snapped, Tolerance};
 use dh_codegen::report::{MinorEntry, Report};
 use dh_codegen::{DhTable, OpCounts};
 use generated_kin::closed_form::{Class, PlanShape, Position};
@@ -78,6 +79,8 @@ pub fn run(args: &DeriveArgs, out: &mut impl Write) -> Result<(), Error> {
 struct IkPlan {
     /// The plan's shape, or why there is none.
     shape: Result<PlanShape, String>,
+    /// What the idealisation changed when the plan is the idealised arm's (else empty).
+    snapped: Vec<Snapped>,
     /// The structure in words (what was found).
     reason: String,
     /// Joints of the arm.
@@ -176,23 +179,25 @@ impl IkPlan {
     fn of(table: &DhTable, origin: &str) -> IkPlan {
         let structure = dh_codegen::geometry::Structure::of_table(table);
         let dof = table.joints.len();
-        let shape = structure.plan_shape().and_then(|shape| {
-            fn check<const N: usize>(
-                table: &DhTable,
-                origin: &str,
-                shape: PlanShape,
-            ) -> Result<PlanShape, String> {
-                let arm = table::to_arm_table::<N>(table, origin).map_err(|e| e.to_string())?;
-                plan::checked(&arm, shape).map(|_| shape)
-            }
-            match dof {
-                6 => check::<6>(table, origin, shape),
-                7 => check::<7>(table, origin, shape),
-                n => Err(format!("{n} joints: plans are for 6R and 7R arms")),
-            }
-        });
+        fn check<const N: usize>(
+            table: &DhTable,
+            origin: &str,
+        ) -> Result<(PlanShape, Vec<Snapped>), String> {
+            let arm = table::to_arm_table::<N>(table, origin).map_err(|e| e.to_string())?;
+            plan::of(table, &arm).map(|p| (p.shape(), p.snapped().to_vec()))
+        }
+        let found = match dof {
+            6 => check::<6>(table, origin),
+            7 => check::<7>(table, origin),
+            n => Err(format!("{n} joints: plans are for 6R and 7R arms")),
+        };
+        let (shape, snapped) = match found {
+            Ok((shape, snapped)) => (Ok(shape), snapped),
+            Err(why) => (Err(why), Vec::new()),
+        };
         IkPlan {
             shape,
+            snapped,
             reason: structure.reason,
             dof,
         }
@@ -236,12 +241,19 @@ impl IkPlan {
                 json!({ "subproblem": s.subproblem, "joints": joints, "gives": s.gives })
             })
             .collect();
+        let idealised = (!self.snapped.is_empty()).then(|| {
+            self.snapped
+                .iter()
+                .map(|v| json!({ "value": v.what, "from": v.from, "to": v.to }))
+                .collect::<Vec<_>>()
+        });
         json!({
             "class": shape.class.name(),
             "position": position,
             "reversed": shape.reversed,
             "free_joint": shape.free_joint.map(|j| j + 1),
             "steps": steps,
+            "idealised": idealised,
             "reason": self.reason,
         })
     }
@@ -305,6 +317,21 @@ impl IkPlan {
             );
         }
         let _ = writeln!(s, "  structure: {}", self.reason);
+        if !self.snapped.is_empty() {
+            let _ = writeln!(
+                s,
+                "  idealised: the exact structure has no plan, but the arm is within {} m and {} \
+                 rad of one that has: the plan solves the idealised arm, and every branch is \
+                 polished by Newton steps on this arm and kept only when it reaches the pose \
+                 within {:e} m and rad. Values changed:",
+                Tolerance::default().metres,
+                Tolerance::default().radians,
+                generated_kin::closed_form::POLISH_TOLERANCE
+            );
+            for v in &self.snapped {
+                let _ = writeln!(s, "    {}: {} -> {}", v.what, v.from, v.to);
+            }
+        }
         s
     }
 }

@@ -13,7 +13,7 @@ use std::time::Instant;
 
 use clap::{Args, ValueEnum};
 use dh_codegen::DhTable;
-use generated_kin::closed_form::{self, IkSolutions, Plan};
+use generated_kin::closed_form::{self, IkSolutions};
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
     solve_lm, solve_numeric, validate_target,
@@ -25,7 +25,7 @@ use serde_json::json;
 use crate::arms::ArmName;
 use crate::batch;
 use crate::error::Error;
-use crate::plan;
+use crate::plan::{self, ArmPlan};
 use crate::source::{Arm, ArmSource};
 use crate::table;
 
@@ -528,10 +528,10 @@ fn reason<const N: usize>(e: &IkError<N>) -> String {
     bare.to_string()
 }
 
-/// The closed-form plan as a [`Solver`]: every branch by [`Plan::solve`], verified by the
+/// The closed-form plan as a [`Solver`]: every branch by [`ArmPlan::solve`], verified by the
 /// arm's forward kinematics.
 struct Branches<'a, K, const N: usize> {
-    plan: Plan<N>,
+    plan: ArmPlan<N>,
     kin: &'a K,
     free: Free<'a, N>,
 }
