@@ -18,6 +18,28 @@ fn ok(src: &str) -> DhTable {
 }
 
 #[test]
+fn q_may_enter_negated() {
+    // A reversed joint: the Robotics Toolbox writes the Kinova Jaco with theta1 = -q1.
+    for (text, offset, reversed) in [
+        ("theta: -q", pi(0, 1), true),
+        ("theta: pi - q", pi(1, 1), true),
+        ("theta: -q + pi/2", pi(1, 2), true),
+        ("theta: -(q - pi/2)", pi(1, 2), true),
+        ("theta: q - pi/2", pi(-1, 2), false),
+    ] {
+        let t = ok(&one(&format!(
+            "j1: revolute {{ alpha: 0, a: 0, d: 0, {text} }}"
+        )));
+        let j = &t.joints[0];
+        assert_eq!((j.theta, j.reversed), (offset, reversed), "{text}");
+    }
+    let t = ok(&one(
+        "j1: prismatic { alpha: 0, a: 0, d: 0.1 - q, theta: 0 }",
+    ));
+    assert_eq!((t.joints[0].d.value, t.joints[0].reversed), (0.1, true));
+}
+
+#[test]
 fn values_are_exact() {
     let t = ok(&one(
         "j1: revolute { alpha: 90*pi/180, a: -(1 + 2) / 4, d: 0.1 + 0.2, theta: q - pi/2 }",
@@ -387,15 +409,6 @@ fn joint_variable() {
             "q*2",
             "`q` cannot be multiplied or divided (`q*2` is not allowed): the joint variable \
              enters as `q + offset`",
-        )],
-    );
-    let src = one("j1: revolute { alpha: 0, a: 0, d: 0, theta: pi - q }");
-    check(
-        &src,
-        &[(
-            "",
-            "pi - q",
-            "`q` must enter with a plus sign: write `q + offset`, `offset + q` or `q - offset`",
         )],
     );
     let src = format!("arm A {{ convention: standard, base: rot_x(q), joints: {{ j1: {REV} }} }}");

@@ -79,10 +79,7 @@ pub fn of<const N: usize>(dh: &DhTable, table: &ArmTable<N>) -> Result<ArmPlan<N
                 .map_err(|e| e.to_string())?;
             let plan = NearPlan::new(&checked(&ideal, shape)?, Chain::new(table))
                 .map_err(|e| e.to_string())?;
-            Ok(ArmPlan::Near {
-                plan,
-                snapped,
-            })
+            Ok(ArmPlan::Near { plan, snapped })
         }
         PlanSource::None(why) => Err(why),
     }

@@ -89,6 +89,7 @@ fn link(joint: &model::Joint) -> Link {
         a: joint.a.value,
         d: joint.d.value,
         theta: joint.theta.value,
+        reversed: joint.reversed,
     }
 }
 

@@ -13,7 +13,8 @@
 //! - Modified (Craig): `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`, row `i` of the
 //!   table storing `alpha_{i-1}` and `a_{i-1}` in its `alpha` and `a` fields; joint `i` turns
 //!   about (or slides along) `z_i` through `o_i`.
-//! - `theta_i = q_i + link.theta` (revolute), `d_i = q_i + link.d` (prismatic).
+//! - `theta_i = q_i + link.theta` (revolute), `d_i = q_i + link.d` (prismatic); `-q_i` for a
+//!   reversed link.
 //!
 //! This is the reference that generated code is verified against and the baseline it is
 //! benchmarked against, so it is deliberately plain. [`Chain`] (joint count known at compile
@@ -66,6 +67,7 @@ fn link_matrix_with_twist(
     (sa, ca): (f64, f64),
     q: f64,
 ) -> Matrix4<f64> {
+    let q = if link.reversed { -q } else { q };
     let (theta, d) = match link.kind {
         JointKind::Revolute => (q + link.theta, link.d),
         JointKind::Prismatic => (link.theta, q + link.d),
@@ -121,7 +123,8 @@ impl<S: AsRef<[Matrix4<f64>]>> Frames<S> {
     /// The axis of joint `j` (0-based, so the table's joint `j + 1`), in world coordinates:
     /// `(point on the axis, unit direction)`, metres. A revolute joint turns about this line,
     /// a prismatic joint slides along the direction. Standard D-H: `(o_j, z_j)` of frame `j`;
-    /// modified D-H: `(o_{j+1}, z_{j+1})` of frame `j + 1`. `None` past the last joint.
+    /// modified D-H: `(o_{j+1}, z_{j+1})` of frame `j + 1`. `None` past the last joint. The
+    /// direction is the frame's `z`: a reversed joint (`-q`) turns about (slides along) `-z`.
     pub fn joint_axis(&self, j: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
         if j >= self.links.as_ref().len() {
             return None;
@@ -194,6 +197,7 @@ fn jacobian_columns<S: AsRef<[Matrix4<f64>]>>(
         .skip(skip);
     for (j, (link, m)) in links.iter().zip(axis_frames).enumerate() {
         let (o, z) = axis_of(m);
+        let z = if link.reversed { -z } else { z };
         let col = match link.kind {
             JointKind::Revolute => {
                 let v = z.cross(&(p_tool - o));

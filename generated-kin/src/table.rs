@@ -20,6 +20,9 @@ pub struct Link {
     pub d: f64,
     /// Angle about z, radians (for a revolute joint: the offset added to `q`).
     pub theta: f64,
+    /// Whether `q` enters negated (`theta = -q + theta`, or `d = -q + d`): the joint turns
+    /// (slides) the other way about (along) z.
+    pub reversed: bool,
 }
 
 /// Position limits of one joint, in the joint's unit (radians or metres), `lower <= upper`.

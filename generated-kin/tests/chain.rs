@@ -25,6 +25,7 @@ fn rev(alpha: f64, a: f64, d: f64, theta: f64) -> Link {
         a,
         d,
         theta,
+        reversed: false,
     }
 }
 
@@ -35,6 +36,7 @@ fn pri(alpha: f64, a: f64, d: f64, theta: f64) -> Link {
         a,
         d,
         theta,
+        reversed: false,
     }
 }
 
@@ -136,6 +138,7 @@ fn random_table<const N: usize>(rng: &mut XorShift, convention: Convention) -> A
             a: rng.uniform(-0.5, 0.5),
             d: rng.uniform(-0.5, 0.5),
             theta: rng.uniform(-PI, PI),
+            reversed: false,
         }
     });
     let base = Pose::from_euler_xyz(rng.uniform_array(-PI, PI), rng.uniform_array(-1.0, 1.0));
@@ -411,6 +414,7 @@ fn link_matrices_are_the_textbook_products() {
                 a,
                 d,
                 theta,
+                reversed: false,
             };
             let (th, dd) = match kind {
                 JointKind::Revolute => (theta + q, d),

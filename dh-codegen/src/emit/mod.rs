@@ -308,7 +308,8 @@ fn table_tokens(table: &DhTable) -> TokenStream {
             f64_lit(j.d.value),
             f64_lit(j.theta.value),
         );
-        quote! { ::generated_kin::Link { kind: #kind, alpha: #alpha, a: #a, d: #d, theta: #theta } }
+        let reversed = j.reversed;
+        quote! { ::generated_kin::Link { kind: #kind, alpha: #alpha, a: #a, d: #d, theta: #theta, reversed: #reversed } }
     });
     let limits = table.joints.iter().map(|j| match &j.limits {
         Some(l) => {

@@ -45,15 +45,16 @@ fn variable_column(kind: JointKind) -> Column {
     }
 }
 
-/// A column's constant (its offset, for the variable's column), checking where `q` appears.
-/// `kind` is `None` when the joint kind was invalid (then only `alpha` and `a` are checked).
+/// A column's constant (its offset, for the variable's column) and whether `q` enters it
+/// negated (`-q + offset`: a reversed joint), checking where `q` appears. `kind` is `None` when
+/// the joint kind was invalid (then only `alpha` and `a` are checked).
 pub(crate) fn column(
     e: &Expr,
     col: Column,
     kind: Option<JointKind>,
     joint: &str,
     errors: &mut Errors,
-) -> Option<Value> {
+) -> Option<(Value, bool)> {
     let (num, q) = e.val?;
     let holds_q = match (kind, col) {
         (_, Column::Alpha | Column::A) => Some(false),
@@ -74,14 +75,7 @@ pub(crate) fn column(
             ));
             None
         }
-        (Some(true), Some(q)) if !q.positive => {
-            errors.push(error_range(
-                e.start,
-                e.end,
-                "`q` must enter with a plus sign: write `q + offset`, `offset + q` or `q - offset`",
-            ));
-            None
-        }
+        (Some(true), Some(q)) => Some((num.to_value(), !q.positive)),
         (Some(false), Some(q)) => {
             let message = match (kind, col) {
                 (Some(k), Column::D | Column::Theta) => format!(
@@ -100,7 +94,7 @@ pub(crate) fn column(
             errors.push(syn::Error::new(q.span, message));
             None
         }
-        _ => Some(num.to_value()),
+        _ => Some((num.to_value(), false)),
     }
 }
 

@@ -381,14 +381,16 @@ fn parse_joint(
     if let (Some(name), Some(kind), [Some(alpha), Some(a), Some(d), Some(theta)], Some(limits)) =
         (name, kind, values, fields.limits_ok())
     {
+        // Only the variable's column can hold `q`, so the flag of `d` and `theta` is its sign.
+        let reversed = d.1 || theta.1;
         joints.push(Joint {
             name,
             kind,
-            alpha,
-            a,
-            d,
-            theta,
-            reversed: false,
+            alpha: alpha.0,
+            a: a.0,
+            d: d.0,
+            theta: theta.0,
+            reversed,
             limits,
             span: name_span,
         });

@@ -91,11 +91,18 @@ impl<const N: usize> PoeArm<N> {
         let frames = chain.frames(&[0.0; N]);
         let mut axes = [[0.0; 3]; N];
         let mut points = [[0.0; 3]; N];
-        for (j, (h, p)) in axes.iter_mut().zip(points.iter_mut()).enumerate() {
+        for (j, ((h, p), link)) in axes
+            .iter_mut()
+            .zip(points.iter_mut())
+            .zip(&table.links)
+            .enumerate()
+        {
             let Some((point, direction)) = frames.joint_axis(j) else {
                 return Err(ArmDataError::NonFinite);
             };
-            *h = [direction.x, direction.y, direction.z];
+            // A reversed joint turns about -z by q.
+            let sign = if link.reversed { -1.0 } else { 1.0 };
+            *h = [sign * direction.x, sign * direction.y, sign * direction.z];
             *p = [point.x, point.y, point.z];
         }
         PoeArm {

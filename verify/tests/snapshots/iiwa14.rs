@@ -36,6 +36,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.36,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -43,6 +44,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -50,6 +52,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.42,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -57,6 +60,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -64,6 +68,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.4,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -71,6 +76,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -78,6 +84,7 @@ impl Iiwa14 {
                 a: 0.0,
                 d: 0.126,
                 theta: 0.0,
+                reversed: false,
             },
         ],
         limits: [

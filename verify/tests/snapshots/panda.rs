@@ -36,6 +36,7 @@ impl Panda {
                 a: 0.0,
                 d: 0.333,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -43,6 +44,7 @@ impl Panda {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -50,6 +52,7 @@ impl Panda {
                 a: 0.0,
                 d: 0.316,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -57,6 +60,7 @@ impl Panda {
                 a: 0.0825,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -64,6 +68,7 @@ impl Panda {
                 a: -0.0825,
                 d: 0.384,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -71,6 +76,7 @@ impl Panda {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -78,6 +84,7 @@ impl Panda {
                 a: 0.088,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
         ],
         limits: [

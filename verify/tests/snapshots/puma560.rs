@@ -36,6 +36,7 @@ impl Puma560 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -43,6 +44,7 @@ impl Puma560 {
                 a: 0.4318,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -50,6 +52,7 @@ impl Puma560 {
                 a: 0.0203,
                 d: 0.15005,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -57,6 +60,7 @@ impl Puma560 {
                 a: 0.0,
                 d: 0.4318,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -64,6 +68,7 @@ impl Puma560 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -71,6 +76,7 @@ impl Puma560 {
                 a: 0.0,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
         ],
         limits: [

@@ -36,6 +36,7 @@ impl Ur5 {
                 a: 0.0,
                 d: 0.089159,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -43,6 +44,7 @@ impl Ur5 {
                 a: -0.425,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -50,6 +52,7 @@ impl Ur5 {
                 a: -0.39225,
                 d: 0.0,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -57,6 +60,7 @@ impl Ur5 {
                 a: 0.0,
                 d: 0.10915,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -64,6 +68,7 @@ impl Ur5 {
                 a: 0.0,
                 d: 0.09465,
                 theta: 0.0,
+                reversed: false,
             },
             ::generated_kin::Link {
                 kind: ::generated_kin::JointKind::Revolute,
@@ -71,6 +76,7 @@ impl Ur5 {
                 a: 0.0,
                 d: 0.0823,
                 theta: 0.0,
+                reversed: false,
             },
         ],
         limits: [
