@@ -21,7 +21,6 @@
 //! analytic solution and the algorithms are documented in `docs/ik.md`.
 
 pub mod analytic;
-mod atan2;
 pub mod error;
 pub mod numeric;
 pub mod options;

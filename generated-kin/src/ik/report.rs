@@ -2,15 +2,14 @@
 
 use core::fmt;
 
-/// One of the two sides of a branch choice.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Sign {
-    /// The `+` root.
-    Plus,
-    /// The `-` root.
-    Minus,
-}
+/// The branch labels are the closed-form plan's ([`crate::closed_form::Branch`]: the root
+/// each two-root subproblem took), one type for both. For the JACO2 with joint 3 free they
+/// coincide with the geometric signs of `docs/ik.md` (`verify/tests/jaco2_plan_agreement.rs`):
+/// `elbow` the sign of `sin theta4`, `shoulder` that of `cos(theta2 - psi)`, `wrist` that of
+/// `sin theta6`.
+pub use crate::closed_form::{Branch, Sign};
 
+// The solvers' helpers on the plan's labels (inherent impls may live anywhere in the crate).
 impl Sign {
     /// `+1.0` or `-1.0`.
     #[inline]
@@ -26,31 +25,6 @@ impl Sign {
     pub fn of(x: f64) -> Sign {
         if x >= 0.0 { Sign::Plus } else { Sign::Minus }
     }
-
-    fn symbol(self) -> char {
-        match self {
-            Sign::Plus => '+',
-            Sign::Minus => '-',
-        }
-    }
-}
-
-/// One of the up to 8 closed-form solutions of the analytic IK at a fixed theta3.
-///
-/// With `theta_i = q_i + offset_i` (see `docs/ik.md` for the geometry):
-/// - `elbow`: the sign of `sin(theta_4)` (`theta_4 = +-acos(..)`);
-/// - `shoulder`: the sign of `cos(theta_2 - psi)`, where `psi` is the angle of the
-///   shoulder-to-wrist vector in frame 2's x-z plane (`theta_2 = psi + beta` with
-///   `beta = asin(..)` for `Plus`, `pi - asin(..)` for `Minus`);
-/// - `wrist`: the sign of `sin(theta_6)` (flipping it turns theta5 and theta7 by pi).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct Branch {
-    /// Shoulder root (joints 1, 2).
-    pub shoulder: Sign,
-    /// Elbow root (joint 4).
-    pub elbow: Sign,
-    /// Wrist root (joints 5, 6, 7).
-    pub wrist: Sign,
 }
 
 impl Branch {
@@ -84,7 +58,8 @@ impl Branch {
         }
     }
 
-    /// `0..8`: bit 2 elbow, bit 1 shoulder, bit 0 wrist (`1` = `Minus`).
+    /// `0..8`: bit 2 elbow, bit 1 shoulder, bit 0 wrist (`1` = `Minus`): the order in which
+    /// the plan returns them.
     #[inline]
     pub fn index(self) -> usize {
         let b = |s: Sign, bit: usize| if s == Sign::Minus { bit } else { 0 };
@@ -94,18 +69,6 @@ impl Branch {
     /// The branch of an index `0..8` ([`Branch::index`]); `None` otherwise.
     pub fn from_index(i: usize) -> Option<Branch> {
         (i < 8).then(|| Branch::from_bits(i))
-    }
-}
-
-impl fmt::Display for Branch {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "shoulder{} elbow{} wrist{}",
-            self.shoulder.symbol(),
-            self.elbow.symbol(),
-            self.wrist.symbol()
-        )
     }
 }
 

@@ -54,15 +54,14 @@
 //! Limitations (it is greedy): a minimum narrower than the coarse grid spacing, or in a feasible
 //! island the coarse layer misses, can be missed.
 
-use core::cmp::Ordering;
 use core::f64::consts::{PI, TAU};
 
-use super::analytic::{AnalyticIk, Candidate, Fallback};
+use super::analytic::{AnalyticIk, Candidate};
 use super::error::IkError;
 use super::numeric::solve_numeric;
-use super::options::{BranchPolicy, NumericOptions, SearchOptions, positive};
+use super::options::{BranchPolicy, NumericOptions, SearchOptions, Tolerance, positive};
 use super::report::{Branch, IkSolution};
-use super::{angle_in_limits, check_seed, wrap_angle};
+use super::{angle_in_limits, check_seed, validate_target, wrap_angle};
 use crate::kinematics::Kinematics;
 use crate::manipulability;
 use crate::pose::Pose;
@@ -194,10 +193,10 @@ struct Closest {
 struct Search<'a, K, C> {
     ik: &'a AnalyticIk<K>,
     cost: &'a C,
-    prepared: super::analytic::Prepared,
+    /// The validated target.
+    target: Pose<f64>,
     previous: Option<&'a [f64; 7]>,
     previous_mapped: Option<[f64; 7]>,
-    fallback: Fallback,
     best: Option<Best>,
     /// Per branch (by [`Branch::index`]).
     closest: [Option<Closest>; 8],
@@ -207,6 +206,8 @@ struct Search<'a, K, C> {
     evaluated: usize,
     /// Whether the last layer improved the best at a sample with both neighbours evaluated.
     interior_best: bool,
+    /// The tolerance a candidate the plan flags inexact must meet to count as feasible.
+    tolerance: Tolerance,
     /// Whether samples are skipped by the cost's lower bound (off only to test that skipping
     /// changes nothing).
     use_bound: bool,
@@ -239,16 +240,15 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             previous: self.previous_mapped.as_ref(),
             limits: self.ik.limits(),
         };
-        let offset3 = self.ik.offset3();
+        let free = self.ik.free_joint();
         let theta3_at = |k: usize| start + step * k as f64;
         let bound_at = |k: usize| {
-            let theta3 = theta3_at(k) + offset3;
             // As `joints_in_limits` maps it, so that the bound's term is the cost's.
-            match self.ik.joint_in_limits(2, theta3, self.previous) {
+            match self.ik.joint_in_limits(free, theta3_at(k), self.previous) {
                 Some(q3) => {
                     let mut q = [0.0; 7];
-                    q[2] = q3;
-                    self.cost.lower_bound(&ctx, &q, 1 << 2)
+                    q[free] = q3;
+                    self.cost.lower_bound(&ctx, &q, 1 << free)
                 }
                 None => f64::NEG_INFINITY,
             }
@@ -267,26 +267,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             }
         }
         let first = first.0;
-        // sin/cos along the grid by rotation (one sin_cos a layer), upwards and downwards from
-        // `first`; the drift over a layer (~k ulp) is far below the verification tolerance of
-        // the final solution.
-        let (sd, cd) = step.sin_cos();
-        let mut up = (theta3_at(first) + offset3).sin_cos();
-        let mut down = up;
         let (mut visited, mut offset) = (0, 0isize);
         while visited < count {
             // offset: 0, 1, -1, 2, -2, ...
-            let (s3, c3) = match offset.cmp(&0) {
-                Ordering::Equal => up,
-                Ordering::Greater => {
-                    up = (up.0 * cd + up.1 * sd, up.1 * cd - up.0 * sd);
-                    up
-                }
-                Ordering::Less => {
-                    down = (down.0 * cd - down.1 * sd, down.1 * cd + down.0 * sd);
-                    down
-                }
-            };
             let index = first as isize + offset;
             offset = if offset > 0 { -offset } else { 1 - offset };
             let k = if periodic {
@@ -306,28 +289,20 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 continue;
             }
             let theta3 = theta3_at(k);
-            let n = self.ik.candidates(
-                &self.prepared,
-                theta3,
-                (s3, c3),
-                mask,
-                &self.fallback,
-                // Before anything is feasible the infeasible candidates are needed for the
-                // error's closest candidate; afterwards they are skipped early.
-                self.best.is_some(),
-                &mut self.buf,
-            );
+            // The target, previous and value were checked: the plan has nothing to refuse.
+            let n = self
+                .ik
+                .candidates(&self.target, theta3, self.previous, mask, &mut self.buf)
+                .unwrap_or(0);
             self.evaluated += 1;
             for c in self.buf.iter().take(n) {
-                let q = if c.exact {
-                    self.ik.joints_in_limits(c, self.previous)
-                } else {
-                    None
-                };
+                let q = self
+                    .ik
+                    .feasible(&self.target, c, self.previous, &self.tolerance);
                 let Some(q) = q else {
                     if self.best.is_none() {
                         let slot = &mut self.closest[c.branch.index()];
-                        track_closest(self.ik, slot, c, theta3, self.previous);
+                        track_closest(self.ik, &self.target, slot, c, theta3, self.previous);
                     }
                     continue;
                 };
@@ -401,6 +376,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
 
 fn track_closest<K: Kinematics<7>>(
     ik: &AnalyticIk<K>,
+    target: &Pose<f64>,
     closest: &mut Option<Closest>,
     c: &Candidate,
     theta3: f64,
@@ -409,7 +385,10 @@ fn track_closest<K: Kinematics<7>>(
     let (score, in_reach) = if c.exact {
         (ik.joints_ignoring_limits(c, previous).1, true)
     } else {
-        (1e6 + c.deficit, false)
+        // A least-squares candidate: how far it misses the pose.
+        let (q, _) = ik.joints_ignoring_limits(c, previous);
+        let s = ik.evaluate(target, q, None, 0);
+        (1e6 + s.position_error_m + s.orientation_error_rad, false)
     };
     if closest.as_ref().is_none_or(|b| score < b.score) {
         *closest = Some(Closest {
@@ -469,7 +448,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         }
         let (lo, hi, periodic) = match options.theta3_interval {
             None => {
-                let c = previous.map_or(0.0, |p| p[2]);
+                let c = previous.map_or(0.0, |p| p[self.free_joint()]);
                 (c - PI, c + PI, true)
             }
             Some((a, b)) => {
@@ -483,7 +462,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                 (a, b, false)
             }
         };
-        let prepared = self.prepare(target)?;
+        let target = validate_target::<7>(target)?;
         let limits = self.limits();
         let previous_mapped = previous.map(|p| {
             core::array::from_fn(|i| angle_in_limits(p[i], limits[i], None).unwrap_or(p[i]))
@@ -491,10 +470,10 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         let mut s = Search {
             ik: self,
             cost,
-            prepared,
+            target,
+            tolerance: options.tolerance,
             previous,
             previous_mapped,
-            fallback: Fallback::new(previous.map(|p| self.theta_of(p)).as_ref()),
             best: None,
             closest: [None; 8],
             samples: 0,
@@ -520,11 +499,6 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         options: &SearchOptions,
     ) -> Result<IkSolution<7>, IkError<7>> {
         let previous = self.previous;
-        if !self.prepared.elbow_reaches {
-            // No theta4 for any theta3: report the clamped closed form at one theta3.
-            self.layer(previous.map_or(0.0, |p| p[2]), 0.0, 1, 0xff, false, false);
-            return Err(self.failure());
-        }
 
         let all = 0xffu8;
         let mut mask = match options.branch {
@@ -569,7 +543,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             return Err(self.failure());
         };
         let mut sol = self.ik.evaluate(
-            &self.prepared.target,
+            &self.target,
             best.q,
             Some(best.branch),
             self.samples,
@@ -613,7 +587,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             max_iterations: 8,
             ..NumericOptions::default()
         };
-        let target = &self.prepared.target;
+        let target = &self.target;
         let limits = self.ik.limits();
         seeds.iter().flatten().find_map(|c| {
             let (seed, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
@@ -647,7 +621,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         };
         let (q, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
         let sol = self.ik.evaluate(
-            &self.prepared.target,
+            &self.target,
             q,
             Some(c.candidate.branch),
             self.samples,
