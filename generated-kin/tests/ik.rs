@@ -571,3 +571,70 @@ fn search_polishes_a_point_like_feasible_set() {
         }
     }
 }
+
+/// `AnalyticIk::with_plan` serves every 7R arm with a plan (the iiwa14 with q3 free, the
+/// Panda with q7 free, solved reversed): on random in-limit configurations, `solve_all` at
+/// the configuration's free value contains it (modulo 2 pi, away from singular ones), and
+/// Algorithm 1 from a nearby previous configuration reaches the pose within the limits,
+/// sweeping the plan's free joint.
+#[test]
+fn with_plan_serves_the_iiwa14_and_the_panda() {
+    use generated_kin::arms::Iiwa14;
+    use generated_kin::closed_form::{Class, Plan, PlanShape, Position, distance};
+    use generated_kin::ik::Tolerance;
+    let wrist = Class::SphericalWrist {
+        position: Position::TwoIntersecting,
+    };
+    let iiwa = PlanShape {
+        class: wrist,
+        reversed: false,
+        free_joint: Some(2),
+    };
+    let panda = PlanShape {
+        class: wrist,
+        reversed: true,
+        free_joint: Some(6),
+    };
+    fn check<K: Kinematics<7> + Copy>(
+        kin: K,
+        table: &generated_kin::ArmTable<7>,
+        shape: PlanShape,
+        free: usize,
+    ) {
+        let plan = Plan::from_table(table, shape).expect("the arm has the plan");
+        let ik = AnalyticIk::with_plan(kin, plan).expect("the plan has a free joint");
+        assert_eq!(ik.free_joint(), free);
+        let mut rng = XorShift::new(0x5eed_0013);
+        let (mut contained, mut searched) = (0, 0);
+        for _ in 0..200 {
+            let q: [f64; 7] = core::array::from_fn(|i| match table.limits[i] {
+                Some(l) => rng.uniform(l.lower + 0.05, l.upper - 0.05),
+                None => rng.uniform(-PI, PI),
+            });
+            let target = kin.fk(&q);
+            let all = ik
+                .solve_all(&target, q[free], None)
+                .expect("fk(q) is reachable");
+            if all.iter().any(|s| distance(&s.q, &q) < 1e-8) {
+                contained += 1;
+            }
+            let previous: [f64; 7] = core::array::from_fn(|i| q[i] + rng.uniform(-0.01, 0.01));
+            let s = ik
+                .search(
+                    &target,
+                    Some(&previous),
+                    &Cost::default(),
+                    &SearchOptions::default(),
+                )
+                .expect("Algorithm 1 finds a solution");
+            assert!(s.within(&Tolerance::default()), "{s}");
+            assert!((0..7).all(|i| table.limits[i].is_none_or(|l| l.contains(s.q[i]))));
+            searched += 1;
+        }
+        // Random configurations are almost never singular.
+        assert!(contained >= 198, "{contained} of 200 contained");
+        assert_eq!(searched, 200);
+    }
+    check(Iiwa14, &Iiwa14::TABLE, iiwa, 2);
+    check(Panda, &Panda::TABLE, panda, 6);
+}

@@ -1,20 +1,22 @@
-//! The JACO2's hand-written closed form (`ik::AnalyticIk::solve_all`) against the interpreted
-//! plan (`closed_form::Plan`, joint 3 free) on many random configurations in the limits
-//! (fixed seed): at `theta3 = q3` both must give the same set of solutions within the limits,
-//! matched one to one under the same branch labels, to 1e-12 rad (modulo 2 pi) wherever the
-//! theta3-fixed problem is well conditioned (smallest singular value of its 6x6 Jacobian at
-//! least 1e-2); closer to a singularity the rounding of both is amplified by the inverse of
-//! that value, and the gap may reach `1e-14 / sigma_min`.
+//! `ik::AnalyticIk::solve_all` (the JACO2's analytic IK, on the interpreted plan since the
+//! analytic closed form was replaced) against `closed_form::Plan` (joint 3 free) called
+//! directly, on many random configurations in the limits (fixed seed): at `theta3 = q3` the
+//! same set of solutions, matched one to one under the same branch labels, to 1e-12 rad
+//! (modulo 2 pi) wherever the theta3-fixed problem is well conditioned (smallest singular
+//! value of its 6x6 Jacobian at least 1e-2), and within `1e-14 / sigma_min` closer to a
+//! singularity. The plan's set: its exact solutions, and those it flags inexact that reach the
+//! pose within 1e-9 by `fk` (which `AnalyticIk` keeps; see its module documentation).
 //!
-//! Measured (release): 4,000 configurations, 22,200 solutions, labels identical, worst gap
+//! This test first compared the analytic closed form with the plan (commit fca2124),
+//! release build: 4,000 configurations, 22,200 solutions, labels identical, worst gap
 //! 3.4e-11 rad (140 gaps above 1e-12, all at sigma_min < 2e-3; gap * sigma_min <= 6.3e-15);
-//! the plan is the closer to the true configuration (6.6e-12 against 3.3e-11). With 200,000:
-//! 7 failures, all within 1e-5 of a singularity: gaps up to 1.2e-9 at sigma_min 5e-5, and
-//! one pose with |sin theta6| = 2.5e-6 where the plan flags two true solutions inexact (its
-//! wrist subproblems' tolerance of 1e-10 against rounding amplified by 1 / |sin theta6|).
+//! the plan was the closer to the true configuration (6.6e-12 against 3.3e-11). With
+//! 200,000: 7 failures, all within 1e-5 of a singularity: gaps up to 1.2e-9 at sigma_min
+//! 5e-5, and one pose with |sin theta6| = 2.5e-6 where the plan flags two true solutions
+//! inexact (its wrist subproblems' tolerance of 1e-10 against rounding amplified by
+//! 1 / |sin theta6|).
 //!
-//! Default 4,000 configurations; `JACO2_PLAN_POSES=N` for a longer run. Prints the figures
-//! (poses, solutions, worst gap, the branch-label correspondence).
+//! Default 4,000 configurations; `JACO2_PLAN_POSES=N` for a longer run. Prints the figures.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -27,6 +29,12 @@ use generated_kin::ik::AnalyticIk;
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 use verify::strategies::config_in_limits;
+
+/// Position (m) and orientation (rad) error of `pose` against `target`.
+fn pose_error(pose: &generated_kin::Pose<f64>, target: &generated_kin::Pose<f64>) -> (f64, f64) {
+    let (p, o) = generated_kin::pose_error::pose_residuals(target, pose);
+    (p, o)
+}
 
 fn angle_gap(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(TAU);
@@ -51,7 +59,7 @@ fn sigma_min6(q: &[f64; 7]) -> f64 {
 }
 
 #[test]
-fn hand_written_and_plan_give_the_same_branches() {
+fn analytic_ik_and_plan_give_the_same_branches() {
     let poses: usize = std::env::var("JACO2_PLAN_POSES")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -86,12 +94,15 @@ fn hand_written_and_plan_give_the_same_branches() {
             .solve(&target, Some(q[2]), None)
             .unwrap()
             .iter()
-            .filter(|s| s.exact)
+            .filter(|s| {
+                let (p, o) = pose_error(&Jaco2::fk(&s.q), &target);
+                s.exact || (p <= 1e-9 && o <= 1e-9)
+            })
             .copied()
             .collect();
         if theirs.len() != ours.len() {
             failures.push(format!(
-                "q {q:?}: {} hand-written, {} plan solutions",
+                "q {q:?}: {} analytic, {} plan solutions",
                 theirs.len(),
                 ours.len()
             ));
@@ -103,7 +114,7 @@ fn hand_written_and_plan_give_the_same_branches() {
         };
         hand_to_true = hand_to_true.max(nearest_true(&mut theirs.iter().map(|s| s.q)));
         plan_to_true = plan_to_true.max(nearest_true(&mut ours.iter().map(|s| s.q)));
-        // One to one: each hand-written solution to its nearest plan solution, none twice.
+        // One to one: each analytic solution to its nearest plan solution, none twice.
         let mut used = vec![false; ours.len()];
         for a in &theirs {
             let Some((k, gap)) = ours
@@ -149,11 +160,11 @@ fn hand_written_and_plan_give_the_same_branches() {
     println!(
         "{poses} poses, {solutions} solutions matched one to one; worst gap {worst:e} rad at \
          {worst_q:?}; {above} gaps above 1e-12, the worst with sigma_min >= 1e-2: \
-         {worst_well:e}; farthest nearest solution from the true q: hand-written \
+         {worst_well:e}; farthest nearest solution from the true q: analytic \
          {hand_to_true:e}, plan {plan_to_true:e}"
     );
     for ((hand, plan), n) in &labels {
-        println!("  hand-written {hand} -> plan {plan}: {n}");
+        println!("  analytic {hand} -> plan {plan}: {n}");
     }
     assert!(
         failures.is_empty(),

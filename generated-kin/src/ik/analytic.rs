@@ -152,7 +152,9 @@ impl Default for AnalyticIk<Jaco2> {
 /// The reason of a plan that does not fit, as a static string.
 fn unsupported(e: &ClassError) -> IkError<7> {
     let reason = match e {
-        ClassError::Arm(_) => "the arm has no product-of-exponentials form (prismatic or not finite)",
+        ClassError::Arm(_) => {
+            "the arm has no product-of-exponentials form (prismatic or not finite)"
+        }
         _ => {
             "the arm lacks the structure of the plan (JACO2 shape: axes 1, 2, 3 meet, axes \
              5, 6, 7 meet, joint 3 free)"
@@ -418,16 +420,25 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
                     // Exact but not within tolerance (rounding at the edge of the
                     // workspace): out of reach, as the least-squares candidates.
                     let base = if c.exact { 1e3 } else { 1e6 };
-                    (base + s.position_error_m + s.orientation_error_rad, (s, false))
+                    (
+                        base + s.position_error_m + s.orientation_error_rad,
+                        (s, false),
+                    )
                 }
                 None if c.exact => {
                     let (q, violation) = self.joints_ignoring_limits(c, reference);
-                    (violation, (self.evaluate(&target, q, Some(c.branch), 1), true))
+                    (
+                        violation,
+                        (self.evaluate(&target, q, Some(c.branch), 1), true),
+                    )
                 }
                 None => {
                     let (q, _) = self.joints_ignoring_limits(c, reference);
                     let s = self.evaluate(&target, q, Some(c.branch), 1);
-                    (1e6 + s.position_error_m + s.orientation_error_rad, (s, false))
+                    (
+                        1e6 + s.position_error_m + s.orientation_error_rad,
+                        (s, false),
+                    )
                 }
             };
             if closest.as_ref().is_none_or(|(best, _, _)| score < *best) {

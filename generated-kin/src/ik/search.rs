@@ -542,12 +542,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
         let Some(best) = self.best else {
             return Err(self.failure());
         };
-        let mut sol = self.ik.evaluate(
-            &self.target,
-            best.q,
-            Some(best.branch),
-            self.samples,
-        );
+        let mut sol = self
+            .ik
+            .evaluate(&self.target, best.q, Some(best.branch), self.samples);
         if sol.within(&options.tolerance) {
             Ok(sol)
         } else {
@@ -620,12 +617,9 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             return IkError::Unreachable { closest: None };
         };
         let (q, _) = self.ik.joints_ignoring_limits(&c.candidate, self.previous);
-        let sol = self.ik.evaluate(
-            &self.target,
-            q,
-            Some(c.candidate.branch),
-            self.samples,
-        );
+        let sol = self
+            .ik
+            .evaluate(&self.target, q, Some(c.candidate.branch), self.samples);
         if c.in_reach {
             IkError::NoSolutionInLimits { closest: Some(sol) }
         } else {
