@@ -410,7 +410,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
     /// the cost's lower bound skipped), `branch` the
     /// chosen branch.
     ///
-    /// Errors: the target's ([`validate_target`](super::validate_target)); a non-finite
+    /// Errors: the target's ([`validate_target`]); a non-finite
     /// `previous`; [`IkError::InvalidParameter`] for `samples < 4`, a non-positive `epsilon`
     /// or tolerance, or an interval that is not finite with `min <= max`;
     /// [`IkError::Unreachable`] / [`IkError::NoSolutionInLimits`] with the closest candidate.
