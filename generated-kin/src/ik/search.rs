@@ -296,9 +296,15 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 .unwrap_or(0);
             self.evaluated += 1;
             for c in self.buf.iter().take(n) {
-                let q = self
-                    .ik
-                    .feasible(&self.target, c, self.previous, &self.tolerance);
+                // Once a sample is feasible, inexact candidates are skipped unverified (an
+                // `fk` each would dominate the search's time); before, they are verified, as
+                // `solve_all` does, and otherwise tracked for the error's closest candidate.
+                let q = if c.exact || self.best.is_none() {
+                    self.ik
+                        .feasible(&self.target, c, self.previous, &self.tolerance)
+                } else {
+                    None
+                };
                 let Some(q) = q else {
                     if self.best.is_none() {
                         let slot = &mut self.closest[c.branch.index()];
