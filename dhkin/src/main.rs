@@ -14,6 +14,7 @@ mod arms;
 mod batch;
 mod cli;
 mod commands;
+mod derived;
 mod error;
 mod figures;
 mod output;

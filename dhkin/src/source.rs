@@ -9,6 +9,7 @@ use dh_codegen::DhTable;
 
 use crate::arms::{ArmName, Model};
 use crate::batch;
+use crate::derived::DerivedTable;
 use crate::error::Error;
 use crate::output::Format;
 use crate::table;
@@ -71,6 +72,19 @@ impl ArmSource {
         Ok(match self.resolve()? {
             Arm::Bundled(arm) => arm.model(),
             Arm::Table(path) => Box::new(table::load_chain(path)?),
+        })
+    }
+
+    /// The arm's generated code, or the table file's generic chain with its singularity
+    /// analysis derived at run time (as `arm!` would derive it): for the commands that report
+    /// the predicates.
+    pub fn derived_model(&self) -> Result<Box<dyn Model>, Error> {
+        Ok(match self.resolve()? {
+            Arm::Bundled(arm) => arm.model(),
+            Arm::Table(_) => {
+                let (origin, table) = self.table()?;
+                Box::new(DerivedTable::new(&table, &origin)?)
+            }
         })
     }
 

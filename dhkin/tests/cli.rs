@@ -678,7 +678,7 @@ fn singularity_batch_stops_at_the_first_bad_line() {
 }
 
 #[test]
-fn singularity_of_a_table_file_gives_det_and_sigma() {
+fn singularity_of_a_table_file_is_the_bundled_arms_report() {
     let arm = dhkin_stdin(&["singularity", "--arm", "jaco2", "--input", "-"], CONFIGS);
     let table = dhkin_stdin(
         &["singularity", "--table", JACO2_TABLE, "--input", "-"],
@@ -689,20 +689,20 @@ fn singularity_of_a_table_file_gives_det_and_sigma() {
     let (arm, table) = (stdout(&arm), stdout(&table));
     assert_eq!(table.lines().count(), 4);
     for (a, t) in arm.lines().zip(table.lines()) {
-        let t = numbers(t);
-        assert_eq!(t.len(), 2, "{t:?}");
-        let a: Vec<f64> = a
-            .split(',')
-            .take(2)
-            .map(|f| f.parse().unwrap_or(f64::NAN))
-            .collect();
-        // The emitted det(J J^T) (sum of squared factored minors) against nalgebra's LU of
-        // J J^T on the generic chain; the SVDs of the two Jacobians.
-        assert!(
-            (a[0] - t[0]).abs() <= 1e-9 * a[0].abs().max(1e-12),
-            "{a:?} vs {t:?}"
-        );
-        assert!((a[1] - t[1]).abs() <= 1e-9, "{a:?} vs {t:?}");
+        // det_jjt, sigma_min, det_j22, minors, factors, three distances, then the classes.
+        let (a, t): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), t.split(',').collect());
+        assert_eq!(a.len(), t.len(), "{a:?} vs {t:?}");
+        assert_eq!(a.last(), t.last(), "the classes near");
+        let number = |f: &str| f.parse::<f64>().unwrap_or(f64::NAN);
+        for (x, y) in a[..a.len() - 1].iter().zip(&t[..t.len() - 1]) {
+            let (x, y) = (number(x), number(y));
+            // The emitted predicates against the interpreted program of the same derivation;
+            // the SVDs of the generated and the generic Jacobians.
+            assert!(
+                x == y || (x - y).abs() <= 1e-9 * x.abs().max(1e-3),
+                "{a:?} vs {t:?}"
+            );
+        }
     }
     let output = dhkin(&[
         "singularity",
@@ -715,8 +715,69 @@ fn singularity_of_a_table_file_gives_det_and_sigma() {
     assert!(output.status.success(), "{}", stderr(&output));
     let value = json_value(&stdout(&output));
     assert_eq!(class_names(&value), Vec::<String>::new());
-    assert_eq!(value["minors"], serde_json::json!([]));
+    assert_eq!(value["minors"].as_array().map(Vec::len), Some(4));
     assert!(f64_of(&value["sigma_min"]) >= 0.1, "{value}");
+}
+
+/// A 6R arm with a spherical wrist and offsets (a shoulder offset `d2`, `a1`, `a3`, a `pi/2`
+/// offset in `theta2`), not bundled: its table is written by the test.
+const OFFSET_6R: &str = "\
+arm Offset6R {
+    convention: standard,
+    joints: {
+        j1: revolute { alpha: pi/2,  a: 0.05, d: 0.4,  theta: q },
+        j2: revolute { alpha: 0,     a: 0.45, d: 0.1,  theta: q + pi/2 },
+        j3: revolute { alpha: pi/2,  a: 0.03, d: 0,    theta: q },
+        j4: revolute { alpha: -pi/2, a: 0,    d: 0.42, theta: q },
+        j5: revolute { alpha: pi/2,  a: 0,    d: 0,    theta: q },
+        j6: revolute { alpha: 0,     a: 0,    d: 0.09, theta: q },
+    },
+}
+";
+
+#[test]
+fn singularity_of_a_new_table_names_its_factors_and_classes() {
+    let path = temp_file("offset6r.dh", OFFSET_6R);
+    let table = path_str(&path);
+    // q5 = 0: the wrist axes 4 and 6 align, as for the PUMA 560 at s5 = 0.
+    let at_wrist = "10,20,30,40,0,60";
+    let value = |arm: &[&str], deg: &str| {
+        let mut args = vec!["singularity"];
+        args.extend(arm);
+        args.extend(["--deg", deg, "--json"]);
+        let output = dhkin(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        json_value(&stdout(&output))
+    };
+    for arm in [["--table", table], ["--arm", "puma560"]] {
+        let v = value(&arm, at_wrist);
+        assert_eq!(class_names(&v), ["wrist"], "{arm:?}: {v}");
+        assert_eq!(v["factors"]["s5"], serde_json::json!(0.0), "{arm:?}: {v}");
+        assert_eq!(v["nearest"]["class"], "wrist", "{arm:?}: {v}");
+        assert!(f64_of(&v["distance"]["wrist"]).abs() < 1e-12, "{v}");
+        assert!(f64_of(&v["sigma_min"]) < 1e-9, "{v}");
+        // Away from every condition: no class.
+        let v = value(&arm, "10,20,30,40,50,60");
+        assert_eq!(class_names(&v), Vec::<String>::new(), "{arm:?}: {v}");
+        assert!(f64_of(&v["sigma_min"]) > 1e-3, "{v}");
+    }
+    // The table's own boundary factor `a3*s3 - c3*d4` (the elbow stretched): q3 with
+    // tan(q3) = d4 / a3.
+    let q3 = (0.42f64 / 0.03).atan().to_degrees();
+    let v = value(&["--table", table], &format!("10,20,{q3},40,50,60"));
+    assert_eq!(v["nearest"]["class"], "boundary", "{v}");
+    assert!(f64_of(&v["factors"]["a3*s3 - c3*d4"]).abs() < 1e-12, "{v}");
+    assert!(f64_of(&v["sigma_min"]) < 1e-9, "{v}");
+    // The text report names the wrist factor and the class.
+    let output = dhkin(&["singularity", "--table", table, "--deg", at_wrist]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("(= -s5, the wrist factor)"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("near") && l.contains("wrist")),
+        "{text}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

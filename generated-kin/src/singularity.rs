@@ -132,10 +132,26 @@ impl SingularityReport {
         factors: &[Dual<N>],
         det_jjt: f64,
     ) -> SingularityReport {
+        SingularityReport::from_gradients(
+            info,
+            |i| factors.get(i).map(|f| (f.re, &f.eps[..])),
+            det_jjt,
+        )
+    }
+
+    /// The report from each factor's value and gradient by the joints, as `factor(i)` gives
+    /// them (`None` for an index out of range: its conditions' distances are NaN): for arms whose
+    /// joint count is known only at run time (a table analysed by the CLI), where the gradients
+    /// come from the derivation instead of dual numbers.
+    pub fn from_gradients<'g>(
+        info: &SingularityInfo,
+        factor: impl Fn(usize) -> Option<(f64, &'g [f64])>,
+        det_jjt: f64,
+    ) -> SingularityReport {
         let mut distance = [f64::INFINITY; 3];
         let mut codimension = [usize::MAX; 3];
         for c in info.conditions {
-            let d = step_length(c.factors, factors);
+            let d = step_length(c.factors, &factor);
             let k = c.class as usize;
             if d < distance[k] {
                 (distance[k], codimension[k]) = (d, c.factors.len());
@@ -178,13 +194,13 @@ impl SingularityReport {
 /// `sqrt(f^T (G G^T)^-1 f)` over the factors `which` (at most a few: conditions are small),
 /// with a tiny relative damping so a vanishing gradient cannot divide by zero; a condition
 /// with more than three factors uses its three largest residuals.
-fn step_length<const N: usize>(which: &[usize], factors: &[Dual<N>]) -> f64 {
-    let mut rows: [Dual<N>; 3] = [Dual::constant(0.0); 3];
+fn step_length<'g>(which: &[usize], factor: &impl Fn(usize) -> Option<(f64, &'g [f64])>) -> f64 {
+    let mut rows: [(f64, &[f64]); 3] = [(0.0, &[]); 3];
     let mut m = 0;
     for &i in which.iter().take(3) {
-        match factors.get(i) {
+        match factor(i) {
             Some(f) => {
-                rows[m] = *f;
+                rows[m] = f;
                 m += 1;
             }
             None => return f64::NAN,
@@ -195,7 +211,7 @@ fn step_length<const N: usize>(which: &[usize], factors: &[Dual<N>]) -> f64 {
     let mut trace = 0.0;
     for r in 0..m {
         for c in 0..m {
-            a[r][c] = (0..N).map(|k| rows[r].eps[k] * rows[c].eps[k]).sum();
+            a[r][c] = rows[r].1.iter().zip(rows[c].1).map(|(x, y)| x * y).sum();
         }
         trace += a[r][r];
     }
@@ -203,7 +219,7 @@ fn step_length<const N: usize>(which: &[usize], factors: &[Dual<N>]) -> f64 {
     for (r, row) in a.iter_mut().enumerate().take(m) {
         row[r] += mu;
     }
-    let b: [f64; 3] = core::array::from_fn(|r| if r < m { rows[r].re } else { 0.0 });
+    let b: [f64; 3] = core::array::from_fn(|r| if r < m { rows[r].0 } else { 0.0 });
     // Solve A x = b by Cholesky (A is symmetric positive definite after damping).
     let mut l = [[0.0f64; 3]; 3];
     for r in 0..m {

@@ -18,8 +18,9 @@ use crate::source::{ArmSource, JointSource};
 
 /// The long help of the command: formats and exit status.
 pub const SINGULARITY_FORMATS: &str = "\
-With --table FILE (the generic chain, no derived predicates) only det_jjt and sigma_min are
-computed: factors and minors are empty and no class is reported.
+With --table FILE the table's singularity analysis is derived at run time, as the `arm!` macro
+derives it for a bundled arm (the same factors, minors, det(J22), conditions and classes; the
+Jacobian from the generic chain), so the report is the one a bundled arm gets.
 
 Output:
   --deg/--rad: the report, as text: det(J J^T), sigma_min, det(J22), the minors of J11, every
@@ -30,7 +31,7 @@ Output:
            of `dhkin derive`), distance_boundary, distance_internal, distance_wrist (`inf` for a
            class the arm has no condition of), then the classes within the threshold, nearest
            first, separated by `;` (an empty last field when none).
-           Without derived predicates (--table, or an arm without a spherical wrist):
+           Without derived predicates (an arm without a spherical wrist):
            det_jjt, sigma_min only.
   --json:  one object per configuration and line: det_jjt, sigma_min, det_j22 (null without a
            spherical wrist), minors [..], factors {text: value}, distance {class: value or
@@ -71,7 +72,7 @@ pub fn run(args: &SingularityArgs, out: &mut impl Write) -> Result<(), Error> {
             "--threshold: {threshold} is not a finite number >= 0"
         )));
     }
-    let model = args.arm.model()?;
+    let model = args.arm.derived_model()?;
     let mut eval = Evaluator {
         model: model.as_ref(),
         info: model.singularity_info(),
@@ -188,10 +189,7 @@ impl Evaluator<'_> {
             sci(v.sigma_min)
         )?;
         let Some((info, report)) = self.analysis(v) else {
-            return writeln!(
-                out,
-                "(no derived predicates: the generic chain of a table file gives only these two)"
-            );
+            return writeln!(out, "(no derived predicates: only these two)");
         };
         if !info.spherical_wrist {
             writeln!(

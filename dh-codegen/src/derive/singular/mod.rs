@@ -8,6 +8,7 @@
 
 mod chain;
 mod conditions;
+mod gradient;
 mod vanishing;
 mod vector;
 mod wrist;
@@ -16,6 +17,7 @@ pub(crate) use wrist::subsets;
 
 pub(crate) use chain::Symbols;
 pub use conditions::{Class, Condition};
+pub use gradient::FactorGradients;
 
 use crate::model::DhTable;
 use crate::poly::{Factorization, Poly, PolyResult, Rational, VarId, factor};
