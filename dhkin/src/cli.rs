@@ -11,6 +11,7 @@ use crate::commands::eval::{EvalArgs, FK_FORMATS, JACOBIAN_FORMATS};
 use crate::commands::ik::{IK_FORMATS, IkArgs};
 use crate::commands::reproduce::ReproduceArgs;
 use crate::commands::singularity::{SINGULARITY_FORMATS, SingularityArgs};
+use crate::commands::verify::{VERIFY_FORMATS, VerifyArgs};
 
 /// dhkin: a kinematics compiler for serial robot arms. Forward kinematics and Jacobians of
 /// the bundled arms (generated code) or of any D-H table file, and the code generated for a
@@ -66,4 +67,11 @@ pub enum Command {
     /// Time the generated kinematics against the generic chain on the same inputs, in this
     /// process; one JSON object a line with --json (the peers harness reads it).
     Bench(BenchArgs),
+    /// Property-check an arm's run-time kinematics, predicates and IK: one line a property.
+    ///
+    /// The generic chain against the D-H product, central differences and dual numbers, the
+    /// derived singularity predicates against the SVD, the closed-form IK round trip where the
+    /// arm has a plan. Exit status 1 when any property fails.
+    #[command(after_long_help = VERIFY_FORMATS)]
+    Verify(VerifyArgs),
 }

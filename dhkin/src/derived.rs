@@ -47,6 +47,29 @@ impl DerivedTable {
             gradients,
         })
     }
+
+    /// The chain (the kinematics of the table).
+    pub fn chain(&self) -> &DynChain {
+        &self.chain
+    }
+
+    /// The derived factors' values at `q` into `values` and their gradients into `gradients`
+    /// (row-major, a row a factor); `false` for wrong lengths or an arm without conditions.
+    pub fn factors(&self, q: &[f64], values: &mut [f64], gradients: &mut [f64]) -> bool {
+        self.gradients
+            .as_ref()
+            .and_then(|g| g.eval(q, values, gradients))
+            .is_some()
+    }
+
+    /// The derived `det(J J^T)` (`det(J^T J)` for fewer than six joints) at `q`; `None` for a
+    /// `q` of another length.
+    pub fn det_jjt(&self, q: &[f64]) -> Option<f64> {
+        if q.len() != Model::dof(self) {
+            return None;
+        }
+        self.program.eval(q).last().copied()
+    }
 }
 
 /// The runtime form of the analysis, as the emitter writes it into an arm's `SINGULARITY`.

@@ -8,7 +8,8 @@
 //! `dhkin ik --arm NAME --method analytic|numeric --pose ..|--input FILE [--seed-deg ..]
 //! [--json]`,
 //! `dhkin reproduce [--out DIR]` (the main job) and
-//! `dhkin bench [--input FILE] [--reps N] [--json] [--quick]`; see `dhkin help`.
+//! `dhkin bench [--input FILE] [--reps N] [--json] [--quick]` and
+//! `dhkin verify --arm NAME|--table FILE [--cases N] [--json]`; see `dhkin help`.
 
 mod arms;
 mod batch;
@@ -28,7 +29,7 @@ use clap::Parser;
 
 use crate::cli::{Cli, Command};
 use crate::commands::eval::Quantity;
-use crate::commands::{bench, derive, emit, eval, ik, reproduce, singularity};
+use crate::commands::{bench, derive, emit, eval, ik, reproduce, singularity, verify};
 use crate::error::Error;
 
 fn main() -> ExitCode {
@@ -61,6 +62,8 @@ fn run(command: &Command, out: &mut impl Write) -> Result<ExitCode, Error> {
         Command::Ik(args) => return ik::run(args, out),
         Command::Reproduce(args) => reproduce::run(args, out),
         Command::Bench(args) => bench::run(args, out),
+        // `verify` exits 1 when a property fails.
+        Command::Verify(args) => return verify::run(args, out),
     };
     done.map(|()| ExitCode::SUCCESS)
 }

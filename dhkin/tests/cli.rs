@@ -781,6 +781,105 @@ fn singularity_of_a_new_table_names_its_factors_and_classes() {
 }
 
 // ---------------------------------------------------------------------------------------------
+// verify
+// ---------------------------------------------------------------------------------------------
+
+/// `dhkin verify ARGS --json`: the exit status and one JSON object a line, each with exactly
+/// the documented keys.
+fn verify_json(args: &[&str]) -> (Option<i32>, Vec<serde_json::Value>) {
+    let mut all = vec!["verify"];
+    all.extend(args);
+    all.extend(["--cases", "20", "--json"]);
+    let output = dhkin(&all);
+    let lines: Vec<serde_json::Value> = stdout(&output).lines().map(json_value).collect();
+    for v in &lines {
+        let keys: Vec<&str> = v
+            .as_object()
+            .map(|o| o.keys().map(String::as_str).collect())
+            .unwrap_or_default();
+        let mut want = vec!["property", "cases", "passed", "worst", "counterexample"];
+        want.sort_unstable();
+        assert_eq!(keys, want, "{v}");
+    }
+    (output.status.code(), lines)
+}
+
+#[test]
+fn verify_passes_on_every_bundled_arm_and_a_new_table() {
+    let path = temp_file("verify-offset6r.dh", OFFSET_6R);
+    for args in [
+        vec!["--arm", "jaco2"],
+        vec!["--arm", "puma560"],
+        vec!["--arm", "panda"],
+        vec!["--arm", "ur5"],
+        vec!["--arm", "iiwa14"],
+        vec!["--table", path_str(&path)],
+    ] {
+        let (code, lines) = verify_json(&args);
+        assert_eq!(code, Some(0), "{args:?}: {lines:?}");
+        let names: Vec<&str> = lines
+            .iter()
+            .filter_map(|v| v["property"].as_str())
+            .collect();
+        for v in &lines {
+            assert_eq!(v["passed"], true, "{args:?}: {v}");
+            assert!(v["cases"].as_u64().is_some_and(|n| n > 0), "{v}");
+            assert!(v["counterexample"].is_null(), "{v}");
+        }
+        for always in [
+            "fk_rotation_orthonormal",
+            "jacobian_equals_central_differences",
+            "jacobian_equals_dual_numbers",
+            "det_jjt_equals_numeric_determinant",
+            "ik_solutions_reach_the_pose",
+        ] {
+            assert!(names.contains(&always), "{args:?}: {names:?}");
+        }
+        // Spherical-wrist arms have conditions to drive to; the generated code is compared
+        // for bundled arms only.
+        let wrist = !matches!(args[1], "panda" | "ur5");
+        assert_eq!(
+            names.contains(&"conditions_lose_rank"),
+            wrist,
+            "{args:?}: {names:?}"
+        );
+        assert_eq!(
+            names.contains(&"generated_equals_generic_chain"),
+            args[0] == "--arm",
+            "{names:?}"
+        );
+    }
+}
+
+#[test]
+fn verify_text_names_each_property_and_a_missing_plan() {
+    // Three parallel axes with no spherical wrist and no plan: a planar 3R.
+    let planar = temp_file(
+        "verify-planar.dh",
+        "arm Planar3 {
+            convention: standard,
+            joints: {
+                j1: revolute { alpha: 0, a: 0.4, d: 0, theta: q },
+                j2: revolute { alpha: 0, a: 0.3, d: 0, theta: q },
+                j3: revolute { alpha: 0, a: 0.2, d: 0, theta: q },
+            },
+        }",
+    );
+    let output = dhkin(&["verify", "--table", path_str(&planar), "--cases", "10"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.starts_with("arm Planar3 (3 joints)\n"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("PASS jacobian_equals_dual_numbers")),
+        "{text}"
+    );
+    assert!(text.contains("(no IK round trip: "), "{text}");
+    let output = dhkin(&["verify", "--arm", "jaco2", "--cases", "0"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+}
+
+// ---------------------------------------------------------------------------------------------
 // ik
 // ---------------------------------------------------------------------------------------------
 

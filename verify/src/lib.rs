@@ -1,6 +1,8 @@
 //! Independent numerics for checking the generated kinematics: proptest strategies, central
-//! differences and forward-mode dual numbers. The tests live in `tests/`.
+//! differences and forward-mode dual numbers, and the property checks of an arm known only at
+//! run time ([`checks`], what `dhkin verify` runs). The tests live in `tests/`.
 
+pub mod checks;
 pub mod numeric;
 pub mod strategies;
 

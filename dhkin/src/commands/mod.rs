@@ -10,3 +10,4 @@ pub mod eval;
 pub mod ik;
 pub mod reproduce;
 pub mod singularity;
+pub mod verify;
