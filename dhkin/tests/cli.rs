@@ -879,6 +879,229 @@ fn verify_text_names_each_property_and_a_missing_plan() {
     assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
 }
 
+const PUMA560_TEXT: &str = include_str!("../../generated-kin/arms/puma560.dh");
+
+/// The bundled PUMA 560 table with `edits` (pattern, replacement) applied, in a file.
+fn puma_variant(name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = PUMA560_TEXT.to_owned();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?} not in the PUMA table");
+        text = text.replacen(from, to, 1);
+    }
+    temp_file(name, &text)
+}
+
+/// `dhkin verify --arm puma560 --against FILE --cases 30 --json`: exit status and object.
+fn against_puma(file: &std::path::Path) -> (Option<i32>, serde_json::Value) {
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        path_str(file),
+        "--cases",
+        "30",
+        "--json",
+    ]);
+    (output.status.code(), json_value(&stdout(&output)))
+}
+
+fn joint_map(value: &serde_json::Value) -> Vec<(f64, f64)> {
+    value["joint_map"]
+        .as_array()
+        .map(|m| {
+            m.iter()
+                .map(|j| (f64_of(&j["sign"]), f64_of(&j["offset"])))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn against_recognises_the_puma_in_modified_dh() {
+    // Craig's PUMA 560 in modified D-H with Corke's lengths.
+    let craig = temp_file(
+        "puma-craig.dh",
+        "arm Puma560Craig {
+            convention: modified,
+            joints: {
+                j1: revolute { alpha: 0,     a: 0,      d: 0,       theta: q },
+                j2: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
+                j3: revolute { alpha: 0,     a: 0.4318, d: 0.15005, theta: q },
+                j4: revolute { alpha: -pi/2, a: 0.0203, d: 0.4318,  theta: q },
+                j5: revolute { alpha: pi/2,  a: 0,      d: 0,       theta: q },
+                j6: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
+            },
+        }",
+    );
+    let (code, v) = against_puma(&craig);
+    assert_eq!(code, Some(0), "{v}");
+    assert_eq!(v["same_arm"], true, "{v}");
+    assert!(f64_of(&v["max_position_error_m"]) < 1e-9, "{v}");
+    assert!(f64_of(&v["max_orientation_error_rad"]) < 1e-9, "{v}");
+    let mut keys: Vec<&str> = v
+        .as_object()
+        .map(|o| o.keys().map(String::as_str).collect())
+        .unwrap_or_default();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "base",
+            "first_different_joint",
+            "joint_map",
+            "max_orientation_error_rad",
+            "max_position_error_m",
+            "reason",
+            "same_arm",
+            "tool"
+        ]
+    );
+    assert_eq!(v["base"].as_array().map(Vec::len), Some(4), "{v}");
+    // Craig's x_1 points the other way: joint 2 is off by half a turn, the base turned about z.
+    let map = joint_map(&v);
+    assert_eq!(map.len(), 6);
+    assert!(
+        (map[1].1.abs() - std::f64::consts::PI).abs() < 1e-9,
+        "{map:?}"
+    );
+    assert!(map.iter().all(|&(sign, _)| sign == 1.0), "{map:?}");
+}
+
+#[test]
+fn against_fits_base_tool_offsets_and_signs() {
+    let moved = puma_variant(
+        "puma-moved.dh",
+        &[
+            (
+                "arm Puma560 {",
+                "arm Moved {\n    base: trans(0.1, -0.2, 0.3) * rot_z(0.7) * rot_x(0.2),\n    \
+                 tool: trans(0, 0, 0.05) * rot_y(0.4),",
+            ),
+            ("d: 0.15005, theta: q,", "d: 0.15005, theta: q + 0.3,"),
+        ],
+    );
+    let (code, v) = against_puma(&moved);
+    assert_eq!(code, Some(0), "{v}");
+    let map = joint_map(&v);
+    assert!((map[2].1 + 0.3).abs() < 1e-9, "{map:?}");
+    for (j, &(sign, offset)) in map.iter().enumerate() {
+        assert_eq!(sign, 1.0, "{map:?}");
+        assert!(j == 2 || offset.abs() < 1e-9, "{map:?}");
+    }
+    // The printed base and tool are table expressions: written into the PUMA's table, they
+    // make it the moved arm up to its joint 3 offset.
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        path_str(&moved),
+        "--cases",
+        "30",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let line = |prefix: &str| match text.lines().find(|l| l.starts_with(prefix)) {
+        Some(l) => l.to_owned(),
+        None => panic!("no {prefix} line in\n{text}"),
+    };
+    let rebuilt = puma_variant(
+        "puma-rebuilt.dh",
+        &[(
+            "arm Puma560 {",
+            &format!(
+                "arm Puma560 {{\n    {}\n    {}",
+                line("base:"),
+                line("tool:")
+            ),
+        )],
+    );
+    let output = dhkin(&[
+        "verify",
+        "--table",
+        path_str(&rebuilt),
+        "--against",
+        path_str(&moved),
+        "--cases",
+        "30",
+        "--json",
+    ]);
+    let v = json_value(&stdout(&output));
+    assert_eq!(output.status.code(), Some(0), "{v}");
+    let identity = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    for key in ["base", "tool"] {
+        for (r, row) in identity.iter().enumerate() {
+            for (c, want) in row.iter().enumerate() {
+                let got = f64_of(&v[key][r][c]);
+                assert!((got - want).abs() < 1e-9, "{key}: {v}");
+            }
+        }
+    }
+    // Joint 3's axis turned over (z_2 flipped: alpha2 + pi, alpha3 + pi, d3 negated): the
+    // same arm with q3 -> -q3.
+    let flipped = puma_variant(
+        "puma-flipped.dh",
+        &[
+            ("j2: revolute { alpha: 0, ", "j2: revolute { alpha: pi,"),
+            (
+                "j3: revolute { alpha: -pi/2, a: 0.0203, d: 0.15005,",
+                "j3: revolute { alpha: pi/2, a: 0.0203, d: -0.15005,",
+            ),
+        ],
+    );
+    let (code, v) = against_puma(&flipped);
+    assert_eq!(code, Some(0), "{v}");
+    let signs: Vec<f64> = joint_map(&v).iter().map(|m| m.0).collect();
+    assert_eq!(signs, [1.0, 1.0, -1.0, 1.0, 1.0, 1.0], "{v}");
+}
+
+#[test]
+fn against_rejects_a_wrong_length_and_another_arm() {
+    let wrong = puma_variant(
+        "puma-wrong.dh",
+        &[(
+            "a: 0.4318, d: 0,       theta: q",
+            "a: 0.45, d: 0,       theta: q",
+        )],
+    );
+    let (code, v) = against_puma(&wrong);
+    assert_eq!(code, Some(1), "{v}");
+    assert_eq!(v["same_arm"], false, "{v}");
+    assert!(f64_of(&v["max_position_error_m"]) > 1e-3, "{v}");
+    // a2 places joint 3's axis.
+    assert_eq!(v["first_different_joint"]["joint"], 3, "{v}");
+    assert_eq!(
+        v["first_different_joint"]["source_axis"]["direction"]
+            .as_array()
+            .map(Vec::len),
+        Some(3),
+        "{v}"
+    );
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        JACO2_TABLE,
+        "--cases",
+        "12",
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("same arm        no"), "{text}");
+    assert!(text.contains("6 joints against 7"), "{text}");
+    let urdf = temp_file("arm.urdf", "<robot name=\"r\"/>");
+    let output = dhkin(&["verify", "--arm", "puma560", "--against", path_str(&urdf)]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(stderr(&output).contains("URDF"), "{}", stderr(&output));
+}
+
 // ---------------------------------------------------------------------------------------------
 // ik
 // ---------------------------------------------------------------------------------------------

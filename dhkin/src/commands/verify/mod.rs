@@ -1,7 +1,11 @@
 //! `dhkin verify`: the run-time property checks of one arm ([`verify::checks`]), one line a
-//! property, exit status 1 when any fails.
+//! property, exit status 1 when any fails; with `--against FILE`, whether two descriptions are
+//! the same arm ([`against`]).
+
+mod against;
 
 use std::io::Write;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
@@ -52,6 +56,21 @@ Output:
   --json: one object a line: {\"property\": \"...\", \"cases\": n, \"passed\": bool,
           \"worst\": x, \"counterexample\": [...] or null} (worst null if a case gave NaN).
 
+With --against FILE (a .dh table; URDF input does not exist yet): whether the two describe the
+same arm: equal joint counts and kinds, and fk_against(sign * q + offset) = base * fk(q) * tool
+for fitted constant base and tool transforms and per-joint signs and offsets (least squares on
+12 configurations, then every one of max(--cases, 12) checked to 1e-9 m and rad). The first
+joint's offset is the base's and the last joint's the tool's, so both are reported as 0.
+  text:   same arm yes/no, the fitted `base:` and `tool:` as table expressions, the largest
+          errors, the joint map (j2: q + 1.5707963267948966, j3: -q ...), and when they differ
+          the first joint whose axes differ (both in the other arm's base frame).
+  --json: one object: {\"same_arm\": bool, \"base\": [[4x4]], \"tool\": [[4x4]],
+          \"max_position_error_m\": x, \"max_orientation_error_rad\": x, \"joint_map\":
+          [{\"sign\": 1 or -1, \"offset\": x}, ..], \"first_different_joint\": null or
+          {\"joint\": n, \"source_axis\": {\"point\", \"direction\"}, \"against_axis\": ..},
+          \"reason\": null or why no fit was tried (joint counts or kinds differ)}.
+  Exit status 0 for the same arm, 1 otherwise.
+
 Exit status: 0 when every property passes, 1 when any fails (or for I/O errors), 2 for bad
 input.";
 
@@ -66,6 +85,10 @@ pub struct VerifyArgs {
     /// JSON output: one object a property, one a line.
     #[arg(long)]
     pub json: bool,
+    /// Instead of the properties: whether this `.dh` table describes the same arm (up to
+    /// base and tool transforms, joint signs and offsets), on --cases configurations.
+    #[arg(long, value_name = "FILE")]
+    pub against: Option<PathBuf>,
 }
 
 /// Runs `verify` with `args`, writing to `out`.
@@ -74,6 +97,9 @@ pub fn run(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
         return Err(Error::input("--cases: give at least 1"));
     }
     let (origin, table) = args.arm.table()?;
+    if let Some(other) = &args.against {
+        return against::run(&table, &origin, other, args.cases, args.json, out);
+    }
     let generated = match args.arm.resolve()? {
         Arm::Bundled(arm) => Some(arm.model()),
         Arm::Table(_) => None,
