@@ -313,7 +313,8 @@ fn predicates(subject: &dyn Subject, configs: &[Vec<f64>], singular: &[Vec<f64>]
 }
 
 /// The closed-form IK round trip: every exact solution of `fk(q)` reaches it, and one of them
-/// is `q` (modulo `2 pi`).
+/// is `q` (modulo `2 pi`), at configurations at least [`crate::suite::IK_SIGMA_MIN`] from
+/// singular.
 fn ik_round_trip(subject: &dyn Subject, configs: &[Vec<f64>]) -> Vec<Outcome> {
     let chain = subject.chain();
     let mut reach = Tally::new("ik_solutions_reach_the_pose", Bound::AtMost(1e-9));
@@ -322,6 +323,10 @@ fn ik_round_trip(subject: &dyn Subject, configs: &[Vec<f64>]) -> Vec<Outcome> {
         let Ok(target) = chain.fk(q) else {
             continue;
         };
+        // Near a singularity the plans snap to it and the solutions are a continuum.
+        if singular_values(chain, q).is_none_or(|(s, _)| s < crate::suite::IK_SIGMA_MIN) {
+            continue;
+        }
         let solutions = match subject.ik(&target, q) {
             None => return Vec::new(),
             Some(Ok(s)) => s,

@@ -47,6 +47,7 @@ Properties (worst: the largest error, unless said otherwise):
                                        condition within 1e-3                   >= 1e-6
   ik_solutions_reach_the_pose          pose error (m, rad) of every solution   <= 1e-9
   ik_recovers_the_configuration        distance of the nearest solution        <= 1e-6
+                                       (both where sigma_min >= 1e-3)
 The condition properties need a spherical wrist, the IK ones a closed-form plan; properties
 that do not apply are left out (the text output says why for the IK).
 
