@@ -17,7 +17,7 @@ pub use generated_kin::dual::Dual;
 pub use proptest as __proptest;
 
 /// The property suite of a generated arm, in one line of a test file: a module of tests (named
-/// `suite`, or `module = NAME`) checking [`suite`]'s properties, each on `cases` configurations
+/// `suite`, or `module = NAME`) checking [`suite`](mod@crate::suite)'s properties, each on `cases` configurations
 /// (default 64, or `PROPTEST_CASES`), minus those named in `skip`.
 ///
 /// ```ignore

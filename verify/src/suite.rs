@@ -1,4 +1,4 @@
-//! The property suite of one generated arm, as a library: [`suite!`](crate::suite) expands to a
+//! The property suite of one generated arm, as a library: [`suite!`](macro@crate::suite) expands to a
 //! test module whose properties call the functions here. Each returns a proptest failure that
 //! names the property and the configuration (proptest then shrinks it and prints the smallest
 //! failing one).
