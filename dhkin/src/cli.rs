@@ -11,6 +11,7 @@ use crate::commands::eval::{EvalArgs, FK_FORMATS, JACOBIAN_FORMATS};
 use crate::commands::ik::{IK_FORMATS, IkArgs};
 use crate::commands::reproduce::ReproduceArgs;
 use crate::commands::singularity::{SINGULARITY_FORMATS, SingularityArgs};
+use crate::commands::verify::{VERIFY_FORMATS, VerifyArgs};
 
 /// dhkin: a kinematics compiler for serial robot arms. Forward kinematics and Jacobians of
 /// the bundled arms (generated code) or of any D-H table file, and the code generated for a
@@ -69,4 +70,11 @@ pub enum Command {
     /// process; one JSON object a line with --json (the peers harness reads it). With
     /// --ik-input: the closed-form IK's all-branch solve (metric `ik_all`).
     Bench(BenchArgs),
+    /// Property-check an arm's run-time kinematics, predicates and IK: one line a property.
+    ///
+    /// The generic chain against the D-H product, central differences and dual numbers, the
+    /// derived singularity predicates against the SVD, the closed-form IK round trip where the
+    /// arm has a plan. Exit status 1 when any property fails.
+    #[command(after_long_help = VERIFY_FORMATS)]
+    Verify(VerifyArgs),
 }

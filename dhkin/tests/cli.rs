@@ -678,7 +678,7 @@ fn singularity_batch_stops_at_the_first_bad_line() {
 }
 
 #[test]
-fn singularity_of_a_table_file_gives_det_and_sigma() {
+fn singularity_of_a_table_file_is_the_bundled_arms_report() {
     let arm = dhkin_stdin(&["singularity", "--arm", "jaco2", "--input", "-"], CONFIGS);
     let table = dhkin_stdin(
         &["singularity", "--table", JACO2_TABLE, "--input", "-"],
@@ -689,20 +689,20 @@ fn singularity_of_a_table_file_gives_det_and_sigma() {
     let (arm, table) = (stdout(&arm), stdout(&table));
     assert_eq!(table.lines().count(), 4);
     for (a, t) in arm.lines().zip(table.lines()) {
-        let t = numbers(t);
-        assert_eq!(t.len(), 2, "{t:?}");
-        let a: Vec<f64> = a
-            .split(',')
-            .take(2)
-            .map(|f| f.parse().unwrap_or(f64::NAN))
-            .collect();
-        // The emitted det(J J^T) (sum of squared factored minors) against nalgebra's LU of
-        // J J^T on the generic chain; the SVDs of the two Jacobians.
-        assert!(
-            (a[0] - t[0]).abs() <= 1e-9 * a[0].abs().max(1e-12),
-            "{a:?} vs {t:?}"
-        );
-        assert!((a[1] - t[1]).abs() <= 1e-9, "{a:?} vs {t:?}");
+        // det_jjt, sigma_min, det_j22, minors, factors, three distances, then the classes.
+        let (a, t): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), t.split(',').collect());
+        assert_eq!(a.len(), t.len(), "{a:?} vs {t:?}");
+        assert_eq!(a.last(), t.last(), "the classes near");
+        let number = |f: &str| f.parse::<f64>().unwrap_or(f64::NAN);
+        for (x, y) in a[..a.len() - 1].iter().zip(&t[..t.len() - 1]) {
+            let (x, y) = (number(x), number(y));
+            // The emitted predicates against the interpreted program of the same derivation;
+            // the SVDs of the generated and the generic Jacobians.
+            assert!(
+                x == y || (x - y).abs() <= 1e-9 * x.abs().max(1e-3),
+                "{a:?} vs {t:?}"
+            );
+        }
     }
     let output = dhkin(&[
         "singularity",
@@ -715,8 +715,391 @@ fn singularity_of_a_table_file_gives_det_and_sigma() {
     assert!(output.status.success(), "{}", stderr(&output));
     let value = json_value(&stdout(&output));
     assert_eq!(class_names(&value), Vec::<String>::new());
-    assert_eq!(value["minors"], serde_json::json!([]));
+    assert_eq!(value["minors"].as_array().map(Vec::len), Some(4));
     assert!(f64_of(&value["sigma_min"]) >= 0.1, "{value}");
+}
+
+/// A 6R arm with a spherical wrist and offsets (a shoulder offset `d2`, `a1`, `a3`, a `pi/2`
+/// offset in `theta2`), not bundled: its table is written by the test.
+const OFFSET_6R: &str = "\
+arm Offset6R {
+    convention: standard,
+    joints: {
+        j1: revolute { alpha: pi/2,  a: 0.05, d: 0.4,  theta: q },
+        j2: revolute { alpha: 0,     a: 0.45, d: 0.1,  theta: q + pi/2 },
+        j3: revolute { alpha: pi/2,  a: 0.03, d: 0,    theta: q },
+        j4: revolute { alpha: -pi/2, a: 0,    d: 0.42, theta: q },
+        j5: revolute { alpha: pi/2,  a: 0,    d: 0,    theta: q },
+        j6: revolute { alpha: 0,     a: 0,    d: 0.09, theta: q },
+    },
+}
+";
+
+#[test]
+fn singularity_of_a_new_table_names_its_factors_and_classes() {
+    let path = temp_file("offset6r.dh", OFFSET_6R);
+    let table = path_str(&path);
+    // q5 = 0: the wrist axes 4 and 6 align, as for the PUMA 560 at s5 = 0.
+    let at_wrist = "10,20,30,40,0,60";
+    let value = |arm: &[&str], deg: &str| {
+        let mut args = vec!["singularity"];
+        args.extend(arm);
+        args.extend(["--deg", deg, "--json"]);
+        let output = dhkin(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        json_value(&stdout(&output))
+    };
+    for arm in [["--table", table], ["--arm", "puma560"]] {
+        let v = value(&arm, at_wrist);
+        assert_eq!(class_names(&v), ["wrist"], "{arm:?}: {v}");
+        assert_eq!(v["factors"]["s5"], serde_json::json!(0.0), "{arm:?}: {v}");
+        assert_eq!(v["nearest"]["class"], "wrist", "{arm:?}: {v}");
+        assert!(f64_of(&v["distance"]["wrist"]).abs() < 1e-12, "{v}");
+        assert!(f64_of(&v["sigma_min"]) < 1e-9, "{v}");
+        // Away from every condition: no class.
+        let v = value(&arm, "10,20,30,40,50,60");
+        assert_eq!(class_names(&v), Vec::<String>::new(), "{arm:?}: {v}");
+        assert!(f64_of(&v["sigma_min"]) > 1e-3, "{v}");
+    }
+    // The table's own boundary factor `a3*s3 - c3*d4` (the elbow stretched): q3 with
+    // tan(q3) = d4 / a3.
+    let q3 = (0.42f64 / 0.03).atan().to_degrees();
+    let v = value(&["--table", table], &format!("10,20,{q3},40,50,60"));
+    assert_eq!(v["nearest"]["class"], "boundary", "{v}");
+    assert!(f64_of(&v["factors"]["a3*s3 - c3*d4"]).abs() < 1e-12, "{v}");
+    assert!(f64_of(&v["sigma_min"]) < 1e-9, "{v}");
+    // The text report names the wrist factor and the class.
+    let output = dhkin(&["singularity", "--table", table, "--deg", at_wrist]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("(= -s5, the wrist factor)"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("near") && l.contains("wrist")),
+        "{text}"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// verify
+// ---------------------------------------------------------------------------------------------
+
+/// `dhkin verify ARGS --json`: the exit status and one JSON object a line, each with exactly
+/// the documented keys.
+fn verify_json(args: &[&str]) -> (Option<i32>, Vec<serde_json::Value>) {
+    let mut all = vec!["verify"];
+    all.extend(args);
+    all.extend(["--cases", "20", "--json"]);
+    let output = dhkin(&all);
+    let lines: Vec<serde_json::Value> = stdout(&output).lines().map(json_value).collect();
+    for v in &lines {
+        let keys: Vec<&str> = v
+            .as_object()
+            .map(|o| o.keys().map(String::as_str).collect())
+            .unwrap_or_default();
+        let mut want = vec!["property", "cases", "passed", "worst", "counterexample"];
+        want.sort_unstable();
+        assert_eq!(keys, want, "{v}");
+    }
+    (output.status.code(), lines)
+}
+
+#[test]
+fn verify_passes_on_every_bundled_arm_and_a_new_table() {
+    let path = temp_file("verify-offset6r.dh", OFFSET_6R);
+    for args in [
+        vec!["--arm", "jaco2"],
+        vec!["--arm", "puma560"],
+        vec!["--arm", "panda"],
+        vec!["--arm", "ur5"],
+        vec!["--arm", "iiwa14"],
+        vec!["--table", path_str(&path)],
+    ] {
+        let (code, lines) = verify_json(&args);
+        assert_eq!(code, Some(0), "{args:?}: {lines:?}");
+        let names: Vec<&str> = lines
+            .iter()
+            .filter_map(|v| v["property"].as_str())
+            .collect();
+        for v in &lines {
+            assert_eq!(v["passed"], true, "{args:?}: {v}");
+            assert!(v["cases"].as_u64().is_some_and(|n| n > 0), "{v}");
+            assert!(v["counterexample"].is_null(), "{v}");
+        }
+        for always in [
+            "fk_rotation_orthonormal",
+            "jacobian_equals_central_differences",
+            "jacobian_equals_dual_numbers",
+            "det_jjt_equals_numeric_determinant",
+            "ik_solutions_reach_the_pose",
+        ] {
+            assert!(names.contains(&always), "{args:?}: {names:?}");
+        }
+        // Spherical-wrist arms have conditions to drive to; the generated code is compared
+        // for bundled arms only.
+        let wrist = !matches!(args[1], "panda" | "ur5");
+        assert_eq!(
+            names.contains(&"conditions_lose_rank"),
+            wrist,
+            "{args:?}: {names:?}"
+        );
+        assert_eq!(
+            names.contains(&"generated_equals_generic_chain"),
+            args[0] == "--arm",
+            "{names:?}"
+        );
+    }
+}
+
+#[test]
+fn verify_text_names_each_property_and_a_missing_plan() {
+    // Three parallel axes with no spherical wrist and no plan: a planar 3R.
+    let planar = temp_file(
+        "verify-planar.dh",
+        "arm Planar3 {
+            convention: standard,
+            joints: {
+                j1: revolute { alpha: 0, a: 0.4, d: 0, theta: q },
+                j2: revolute { alpha: 0, a: 0.3, d: 0, theta: q },
+                j3: revolute { alpha: 0, a: 0.2, d: 0, theta: q },
+            },
+        }",
+    );
+    let output = dhkin(&["verify", "--table", path_str(&planar), "--cases", "10"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.starts_with("arm Planar3 (3 joints)\n"), "{text}");
+    assert!(
+        text.lines()
+            .any(|l| l.starts_with("PASS jacobian_equals_dual_numbers")),
+        "{text}"
+    );
+    assert!(text.contains("(no IK round trip: "), "{text}");
+    let output = dhkin(&["verify", "--arm", "jaco2", "--cases", "0"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+}
+
+const PUMA560_TEXT: &str = include_str!("../../generated-kin/arms/puma560.dh");
+
+/// The bundled PUMA 560 table with `edits` (pattern, replacement) applied, in a file.
+fn puma_variant(name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = PUMA560_TEXT.to_owned();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?} not in the PUMA table");
+        text = text.replacen(from, to, 1);
+    }
+    temp_file(name, &text)
+}
+
+/// `dhkin verify --arm puma560 --against FILE --cases 30 --json`: exit status and object.
+fn against_puma(file: &std::path::Path) -> (Option<i32>, serde_json::Value) {
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        path_str(file),
+        "--cases",
+        "30",
+        "--json",
+    ]);
+    (output.status.code(), json_value(&stdout(&output)))
+}
+
+fn joint_map(value: &serde_json::Value) -> Vec<(f64, f64)> {
+    value["joint_map"]
+        .as_array()
+        .map(|m| {
+            m.iter()
+                .map(|j| (f64_of(&j["sign"]), f64_of(&j["offset"])))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn against_recognises_the_puma_in_modified_dh() {
+    // Craig's PUMA 560 in modified D-H with Corke's lengths.
+    let craig = temp_file(
+        "puma-craig.dh",
+        "arm Puma560Craig {
+            convention: modified,
+            joints: {
+                j1: revolute { alpha: 0,     a: 0,      d: 0,       theta: q },
+                j2: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
+                j3: revolute { alpha: 0,     a: 0.4318, d: 0.15005, theta: q },
+                j4: revolute { alpha: -pi/2, a: 0.0203, d: 0.4318,  theta: q },
+                j5: revolute { alpha: pi/2,  a: 0,      d: 0,       theta: q },
+                j6: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
+            },
+        }",
+    );
+    let (code, v) = against_puma(&craig);
+    assert_eq!(code, Some(0), "{v}");
+    assert_eq!(v["same_arm"], true, "{v}");
+    assert!(f64_of(&v["max_position_error_m"]) < 1e-9, "{v}");
+    assert!(f64_of(&v["max_orientation_error_rad"]) < 1e-9, "{v}");
+    let mut keys: Vec<&str> = v
+        .as_object()
+        .map(|o| o.keys().map(String::as_str).collect())
+        .unwrap_or_default();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "base",
+            "first_different_joint",
+            "joint_map",
+            "max_orientation_error_rad",
+            "max_position_error_m",
+            "reason",
+            "same_arm",
+            "tool"
+        ]
+    );
+    assert_eq!(v["base"].as_array().map(Vec::len), Some(4), "{v}");
+    // Craig's x_1 points the other way: joint 2 is off by half a turn, the base turned about z.
+    let map = joint_map(&v);
+    assert_eq!(map.len(), 6);
+    assert!(
+        (map[1].1.abs() - std::f64::consts::PI).abs() < 1e-9,
+        "{map:?}"
+    );
+    assert!(map.iter().all(|&(sign, _)| sign == 1.0), "{map:?}");
+}
+
+#[test]
+fn against_fits_base_tool_offsets_and_signs() {
+    let moved = puma_variant(
+        "puma-moved.dh",
+        &[
+            (
+                "arm Puma560 {",
+                "arm Moved {\n    base: trans(0.1, -0.2, 0.3) * rot_z(0.7) * rot_x(0.2),\n    \
+                 tool: trans(0, 0, 0.05) * rot_y(0.4),",
+            ),
+            ("d: 0.15005, theta: q,", "d: 0.15005, theta: q + 0.3,"),
+        ],
+    );
+    let (code, v) = against_puma(&moved);
+    assert_eq!(code, Some(0), "{v}");
+    let map = joint_map(&v);
+    assert!((map[2].1 + 0.3).abs() < 1e-9, "{map:?}");
+    for (j, &(sign, offset)) in map.iter().enumerate() {
+        assert_eq!(sign, 1.0, "{map:?}");
+        assert!(j == 2 || offset.abs() < 1e-9, "{map:?}");
+    }
+    // The printed base and tool are table expressions: written into the PUMA's table, they
+    // make it the moved arm up to its joint 3 offset.
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        path_str(&moved),
+        "--cases",
+        "30",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    let line = |prefix: &str| match text.lines().find(|l| l.starts_with(prefix)) {
+        Some(l) => l.to_owned(),
+        None => panic!("no {prefix} line in\n{text}"),
+    };
+    let rebuilt = puma_variant(
+        "puma-rebuilt.dh",
+        &[(
+            "arm Puma560 {",
+            &format!(
+                "arm Puma560 {{\n    {}\n    {}",
+                line("base:"),
+                line("tool:")
+            ),
+        )],
+    );
+    let output = dhkin(&[
+        "verify",
+        "--table",
+        path_str(&rebuilt),
+        "--against",
+        path_str(&moved),
+        "--cases",
+        "30",
+        "--json",
+    ]);
+    let v = json_value(&stdout(&output));
+    assert_eq!(output.status.code(), Some(0), "{v}");
+    let identity = [
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 1.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
+    for key in ["base", "tool"] {
+        for (r, row) in identity.iter().enumerate() {
+            for (c, want) in row.iter().enumerate() {
+                let got = f64_of(&v[key][r][c]);
+                assert!((got - want).abs() < 1e-9, "{key}: {v}");
+            }
+        }
+    }
+    // Joint 3's axis turned over (z_2 flipped: alpha2 + pi, alpha3 + pi, d3 negated): the
+    // same arm with q3 -> -q3.
+    let flipped = puma_variant(
+        "puma-flipped.dh",
+        &[
+            ("j2: revolute { alpha: 0, ", "j2: revolute { alpha: pi,"),
+            (
+                "j3: revolute { alpha: -pi/2, a: 0.0203, d: 0.15005,",
+                "j3: revolute { alpha: pi/2, a: 0.0203, d: -0.15005,",
+            ),
+        ],
+    );
+    let (code, v) = against_puma(&flipped);
+    assert_eq!(code, Some(0), "{v}");
+    let signs: Vec<f64> = joint_map(&v).iter().map(|m| m.0).collect();
+    assert_eq!(signs, [1.0, 1.0, -1.0, 1.0, 1.0, 1.0], "{v}");
+}
+
+#[test]
+fn against_rejects_a_wrong_length_and_another_arm() {
+    let wrong = puma_variant(
+        "puma-wrong.dh",
+        &[(
+            "a: 0.4318, d: 0,       theta: q",
+            "a: 0.45, d: 0,       theta: q",
+        )],
+    );
+    let (code, v) = against_puma(&wrong);
+    assert_eq!(code, Some(1), "{v}");
+    assert_eq!(v["same_arm"], false, "{v}");
+    assert!(f64_of(&v["max_position_error_m"]) > 1e-3, "{v}");
+    // a2 places joint 3's axis.
+    assert_eq!(v["first_different_joint"]["joint"], 3, "{v}");
+    assert_eq!(
+        v["first_different_joint"]["source_axis"]["direction"]
+            .as_array()
+            .map(Vec::len),
+        Some(3),
+        "{v}"
+    );
+    let output = dhkin(&[
+        "verify",
+        "--arm",
+        "puma560",
+        "--against",
+        JACO2_TABLE,
+        "--cases",
+        "12",
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(text.contains("same arm        no"), "{text}");
+    assert!(text.contains("6 joints against 7"), "{text}");
+    let urdf = temp_file("arm.urdf", "<robot name=\"r\"/>");
+    let output = dhkin(&["verify", "--arm", "puma560", "--against", path_str(&urdf)]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(stderr(&output).contains("URDF"), "{}", stderr(&output));
 }
 
 // ---------------------------------------------------------------------------------------------
