@@ -13,31 +13,9 @@ use proptest::prelude::*;
 use verify::strategies::{any_config, cases};
 
 /// The PUMA 560 with joints 2, 4 and 6 turning the other way, joints 4 and 6 offset.
-const REVERSED: &str = "arm PumaReversed {
-    convention: standard,
-    joints: {
-        j1: revolute { alpha: pi/2,  a: 0,      d: 0,       theta: q },
-        j2: revolute { alpha: 0,     a: 0.4318, d: 0,       theta: -q },
-        j3: revolute { alpha: -pi/2, a: 0.0203, d: 0.15005, theta: q },
-        j4: revolute { alpha: pi/2,  a: 0,      d: 0.4318,  theta: pi/2 - q },
-        j5: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
-        j6: revolute { alpha: 0,     a: 0,      d: 0,       theta: -q + pi/6 },
-    },
-}";
+const REVERSED: &str = include_str!("../arms/puma560_reversed.dh");
 
-generated_kin::arm! {
-    arm PumaReversed {
-        convention: standard,
-        joints: {
-            j1: revolute { alpha: pi/2,  a: 0,      d: 0,       theta: q },
-            j2: revolute { alpha: 0,     a: 0.4318, d: 0,       theta: -q },
-            j3: revolute { alpha: -pi/2, a: 0.0203, d: 0.15005, theta: q },
-            j4: revolute { alpha: pi/2,  a: 0,      d: 0.4318,  theta: pi/2 - q },
-            j5: revolute { alpha: -pi/2, a: 0,      d: 0,       theta: q },
-            j6: revolute { alpha: 0,     a: 0,      d: 0,       theta: -q + pi/6 },
-        },
-    }
-}
+generated_kin::arm!(file = "arms/puma560_reversed.dh");
 
 generated_kin::arm! {
     arm PumaForward {
