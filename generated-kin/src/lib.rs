@@ -28,6 +28,7 @@
 extern crate self as generated_kin;
 
 pub mod arms;
+mod atan2;
 pub mod closed_form;
 pub mod dual;
 pub mod kinematics;

@@ -85,7 +85,12 @@ pub fn t_mul(a: &Mat3, b: &Mat3) -> Mat3 {
 /// `R(k, t)` for a unit `k` (Rodrigues).
 #[inline(always)]
 pub fn rotation(k: &Vec3, t: f64) -> Mat3 {
-    let (s, c) = math::sin_cos(t);
+    rotation_sc(k, math::sin_cos(t))
+}
+
+/// `R(k, t)` for a unit `k` from `(sin t, cos t)` (Rodrigues).
+#[inline(always)]
+pub fn rotation_sc(k: &Vec3, (s, c): (f64, f64)) -> Mat3 {
     let v = 1.0 - c;
     let [x, y, z] = *k;
     [

@@ -1,15 +1,18 @@
 //! The plan of a 6R arm with three parallel axes (2, 3, 4) and axes 5, 6 meeting (the UR
 //! family): SP4 for joint 1, SP4 for joint 5, SP1 for joint 6, SP1 for the sum of joints 2-4,
 //! then the planar 3R: SP3 for joint 3, SP1 for joint 2, joint 4 from the sum.
+//!
+//! As in the spherical wrist's plan, later steps rotate by the subproblems' `(sin, cos)`
+//! pairs ([`Turn`]); the angles are taken once, for the output and joint 4's sum.
 
 use super::arm::PoeArm;
 use super::class::WRIST_TOLERANCE;
-use super::linalg::{add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation, sc, sub, t_mul};
-use super::plan::{Displacement, Raw};
-use super::solution::{Branch, Joints, Sign, Singularity, double_root, seed_of};
-use crate::subproblem::{
-    Vec3, rotate, sp1, sp1_with_tolerance, sp3, sp4, sp4_with_tolerance, wrap_angle,
+use super::linalg::{
+    add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation_sc, sc, sub, t_mul,
 };
+use super::plan::{Displacement, Raw};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use crate::subproblem::{EXACT_TOLERANCE, Turn, Vec3, sp1_turn, sp3_turns, sp4_turns, wrap_angle};
 
 /// The points the plan needs (see `Geometry::ThreeParallel`).
 pub(super) struct Points {
@@ -39,13 +42,14 @@ pub(super) fn solve(
     let w0 = &points.wrist;
     let w = g.apply(w0);
     let w1 = sub(&w, &p[0]);
-    let shoulders = sp4(dir, &h[0], &w1, dot(dir, &sub(w0, &p[0])));
-    let mut roots = [0.0; 2];
+    let shoulders = sp4_turns(dir, &h[0], &w1, dot(dir, &sub(w0, &p[0])), EXACT_TOLERANCE);
+    let mut roots = [Turn::new(1.0, 0.0); 2];
     let mut base = Singularity::default();
     let count = if shoulders.is_degenerate() {
         // The wrist point on axis 1: joint 1 free (from the seed).
         base.coupled = Joints::of(&[0]);
-        roots[0] = -seed_of(seed, 0);
+        let (s, c) = sc(-seed_of(seed, 0));
+        roots[0] = Turn::new(c, s);
         1
     } else {
         if double_root(shoulders.len(), shoulders.is_exact(), false) {
@@ -60,9 +64,13 @@ pub(super) fn solve(
     let p2_3 = sub(&p[1], &p[2]);
     let w0_4 = sub(w0, &p[3]);
     for (i1, &t1) in roots.iter().take(count).enumerate() {
-        let q1 = -t1;
-        let m = t_mul(&rotation(&h[0], q1), &g.rotation);
-        let wrists = sp4_with_tolerance(
+        let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
+        // A joint outside its limits drops the branch: skip what follows it.
+        if !in_limits(&arm.limits, seed, 0, &[q1]) {
+            continue;
+        }
+        let m = t_mul(&rotation_sc(&h[0], neg(sc_t1)), &g.rotation);
+        let wrists = sp4_turns(
             dir,
             &h[4],
             &h[5],
@@ -73,35 +81,46 @@ pub(super) fn solve(
         if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
             singular1.double_root = singular1.double_root.with(4);
         }
-        let y = add(&rotate(&h[0], t1, &w1), &p[0]);
+        let y = add(&rotate_sc(&h[0], sc_t1, &w1), &p[0]);
         let mt_dir = mul_t_vec(&m, dir);
-        for (i5, &q5) in wrists.as_slice().iter().enumerate() {
+        for (i5, &t5) in wrists.as_slice().iter().enumerate() {
             let mut singular = singular1;
-            let back5 = neg(sc(q5));
+            let (q5, back5) = (t5.angle(), neg(t5.sin_cos()));
+            if !in_limits(&arm.limits, seed, 4, &[q5]) {
+                continue;
+            }
             let lifted = rotate_sc(&h[4], back5, dir);
-            let sixes = sp1_with_tolerance(&h[5], &lifted, &mt_dir, WRIST_TOLERANCE);
-            let q6 = if sixes.is_degenerate() {
+            let sixes = sp1_turn(&h[5], &lifted, &mt_dir, WRIST_TOLERANCE);
+            // `back6` is `(sin, cos)` of `-q6`.
+            let (q6, back6) = if sixes.is_degenerate() {
                 // Axis 6 parallel to the others (the wrist singularity): joint 6 and the sum
                 // of joints 2-4 couple; joint 6 from the seed.
                 singular.coupled = singular.coupled.with(5).with(1).with(2).with(3);
-                seed_of(seed, 5)
+                let q6 = seed_of(seed, 5);
+                (q6, sc(-q6))
             } else {
                 // SP1 turns R_5^T h onto M^T h by -q6.
-                -sixes.first().unwrap_or(0.0)
+                let t6 = sixes.first().unwrap_or(Turn::new(1.0, 0.0));
+                (-t6.angle(), t6.sin_cos())
             };
-            let u = rotate_sc(&h[5], neg(sc(q6)), &rotate_sc(&h[4], back5, &points.across));
-            let sum = sp1_with_tolerance(dir, &points.across, &mul_vec(&m, &u), WRIST_TOLERANCE);
-            let theta = sum.first().unwrap_or(0.0);
-            let z = sub(&y, &rotate(dir, theta, &w0_4));
+            if !in_limits(&arm.limits, seed, 5, &[q6]) {
+                continue;
+            }
+            let u = rotate_sc(&h[5], back6, &rotate_sc(&h[4], back5, &points.across));
+            let sum = sp1_turn(dir, &points.across, &mul_vec(&m, &u), WRIST_TOLERANCE);
+            let t_sum = sum.first().unwrap_or(Turn::new(1.0, 0.0));
+            let theta = t_sum.angle();
+            let z = sub(&y, &rotate_sc(dir, t_sum.sin_cos(), &w0_4));
             let z2 = sub(&z, &p[1]);
-            let elbows = sp3(&h[2], &p4_3, &p2_3, norm(&z2));
+            let elbows = sp3_turns(&h[2], &p4_3, &p2_3, norm(&z2), EXACT_TOLERANCE);
             if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
                 singular.double_root = singular.double_root.with(2);
             }
-            for (i3, &q3) in elbows.as_slice().iter().enumerate() {
-                let v = sub(&add(&rotate(&h[2], q3, &p4_3), &p[2]), &p[1]);
-                let q2 = sp1(dir, &v, &z2);
-                let q2v = q2.first().unwrap_or(0.0);
+            for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+                let q3 = e3.angle();
+                let v = sub(&add(&rotate_sc(&h[2], e3.sin_cos(), &p4_3), &p[2]), &p[1]);
+                let q2 = sp1_turn(dir, &v, &z2, EXACT_TOLERANCE);
+                let q2v = q2.first().map_or(0.0, Turn::angle);
                 let q4 = points.sign4 * wrap_angle(theta - q2v - points.sign3 * q3);
                 let exact = shoulders.is_exact()
                     && wrists.is_exact()

@@ -267,9 +267,9 @@ impl<const N: usize> Plan<N> {
             *target
         };
         let seed6 = seed.map(|s| self.map.map(|j| s[j]));
-        let solutions = solve_checked(&six, &geometry, &target, seed6.as_ref());
         let mut out = IkSolutions::new();
-        for s in &solutions {
+        // Each branch straight into the arm's numbering (no intermediate set of the six).
+        solve_checked(&six, &geometry, &target, seed6.as_ref(), |s| {
             let mut q = [fixed.unwrap_or(0.0); N];
             for (k, &j) in self.map.iter().enumerate() {
                 q[j] = s.q[k];
@@ -283,21 +283,22 @@ impl<const N: usize> Plan<N> {
                     double_root: s.singular.double_root.renumber(&self.map),
                 },
             });
-        }
+        });
         Ok(out)
     }
 }
 
-/// The solutions of a checked target: the class's solver, then each branch's joints into the
-/// limits (branches without a representative dropped).
+/// The solutions of a checked target, each given to `push`: the class's solver, then each
+/// branch's joints into the limits (branches without a representative dropped).
+#[inline(always)]
 fn solve_checked(
     arm: &PoeArm<6>,
     geometry: &Geometry,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
-) -> IkSolutions<6> {
+    mut push: impl FnMut(IkSolution<6>),
+) {
     let g = Displacement::new(target, &arm.tool);
-    let mut out = IkSolutions::new();
     let mut emit = |raw: Raw| {
         let mut q = [0.0; 6];
         for (j, slot) in q.iter_mut().enumerate() {
@@ -306,7 +307,7 @@ fn solve_checked(
                 None => return,
             }
         }
-        out.push(IkSolution {
+        push(IkSolution {
             q,
             branch: raw.branch,
             exact: raw.exact,
@@ -349,5 +350,4 @@ fn solve_checked(
             &mut emit,
         ),
     }
-    out
 }

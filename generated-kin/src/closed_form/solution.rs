@@ -98,6 +98,10 @@ impl Joints {
 
     /// Joint indices moved through `map` (index in `self` -> index in the result).
     pub(super) fn renumber(self, map: &[usize]) -> Joints {
+        if self.is_empty() {
+            // The common case: nothing to move.
+            return self;
+        }
         self.iter()
             .filter_map(|j| map.get(j).copied())
             .fold(Joints::EMPTY, Joints::with)
@@ -302,6 +306,25 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
         return Some(lim.upper);
     }
     None
+}
+
+/// Whether joints `first..` (as many as `values`) of a 6R branch have representatives within
+/// their limits, by the output's own test ([`angle_in_limits`] with the seed's reference): a
+/// branch with one outside is dropped at the output, so the plans stop it as soon as the
+/// joint is known and skip the subproblems after it.
+#[inline(always)]
+pub(super) fn in_limits(
+    limits: &[Option<JointLimits>; 6],
+    seed: Option<&[f64; 6]>,
+    first: usize,
+    values: &[f64],
+) -> bool {
+    values.iter().enumerate().all(|(k, &x)| {
+        let j = first + k;
+        limits
+            .get(j)
+            .is_none_or(|&lim| angle_in_limits(x, lim, seed.map(|s| s[j])).is_some())
+    })
 }
 
 /// The seed's value of joint `j`, 0 without a seed: a free joint's value at a singular pose.

@@ -1,13 +1,19 @@
 //! The plan of a 6R arm with a spherical wrist: the wrist centre from the target, joints 1-3
 //! placing it (SP3 + SP2, or SP4 + SP3 + SP1), then the wrist's orientation (SP2 + SP1).
+//!
+//! The subproblems' angles stay `(sin, cos)` pairs ([`Turn`]) wherever a later step rotates by
+//! them: no `sin_cos` runs on the common path, and each joint's `atan2` only once, for the
+//! output.
 
 use super::arm::PoeArm;
 use super::class::Position;
 use super::class::WRIST_TOLERANCE;
-use super::linalg::{add, mul_vec, neg, norm, rotate_sc, sc, sub};
+use super::linalg::{add, cross, dot, mul_vec, neg, norm, rotate_sc, sc, sub};
 use super::plan::{Displacement, Raw};
-use super::solution::{Branch, Joints, Sign, Singularity, double_root, seed_of};
-use crate::subproblem::{Vec3, rotate, sp1, sp1_with_tolerance, sp2, sp2_with_tolerance, sp3, sp4};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use crate::subproblem::{
+    EXACT_TOLERANCE, Turn, Vec3, rotate, sp1, sp1_turn, sp2_turns, sp3_turns, sp4_turns,
+};
 
 /// The points the plan needs (see `Geometry::SphericalWrist`).
 pub(super) struct Points {
@@ -21,6 +27,8 @@ pub(super) struct Points {
 #[derive(Clone, Copy)]
 struct Arm3 {
     q: [f64; 3],
+    /// `(sin, cos)` of each of `q`.
+    sc: [(f64, f64); 3],
     shoulder: Sign,
     elbow: Sign,
     exact: bool,
@@ -42,7 +50,12 @@ pub(super) fn solve(
     }
     let goal6 = mul_vec(&g.rotation, &arm.axes[5]);
     let goal_across = mul_vec(&g.rotation, &points.across6);
-    for a in first.iter().flatten() {
+    // Branches with joints 1-3 outside the limits are dropped before their wrist.
+    let kept = first
+        .iter()
+        .flatten()
+        .filter(|a| in_limits(&arm.limits, seed, 0, &a.q));
+    for a in kept {
         wrist(arm, points, &goal6, &goal_across, a, seed, emit);
     }
 }
@@ -60,12 +73,13 @@ fn intersecting(
     let s = &points.shoulder;
     let x = sub(c, s);
     let c3 = sub(&points.centre, &p[2]);
-    let elbows = sp3(&h[2], &c3, &sub(s, &p[2]), norm(&x));
+    let elbows = sp3_turns(&h[2], &c3, &sub(s, &p[2]), norm(&x), EXACT_TOLERANCE);
     let elbow_root = double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate());
     let mut n = 0;
-    for (i3, &q3) in elbows.as_slice().iter().enumerate() {
-        let v = sub(&add(&rotate(&h[2], q3, &c3), &p[2]), s);
-        let pairs = sp2(&h[0], &x, &h[1], &v);
+    for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+        let (q3, sc3) = (e3.angle(), e3.sin_cos());
+        let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), s);
+        let pairs = sp2_turns(&h[0], &x, &h[1], &v, EXACT_TOLERANCE);
         let mut singular = Singularity::default();
         if elbow_root {
             singular.double_root = singular.double_root.with(2);
@@ -73,9 +87,7 @@ fn intersecting(
         if pairs.is_degenerate() {
             // The centre on axis 1 (joint 1 free) or on axis 2 (joint 2 free): the free one
             // from the seed, the other by SP1.
-            let (q1, q2, free) = if norm(&super::linalg::cross(&h[0], &x))
-                <= norm(&super::linalg::cross(&h[1], &v))
-            {
+            let (q1, q2, free) = if norm(&cross(&h[0], &x)) <= norm(&cross(&h[1], &v)) {
                 let q1 = seed_of(seed, 0);
                 let q2 = sp1(&h[1], &v, &rotate(&h[0], -q1, &x));
                 (q1, q2.first().unwrap_or(0.0), 0)
@@ -88,6 +100,7 @@ fn intersecting(
             if let Some(slot) = out.get_mut(n) {
                 *slot = Some(Arm3 {
                     q: [q1, q2, q3],
+                    sc: [sc(q1), sc(q2), sc3],
                     shoulder: Sign::Plus,
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
@@ -100,10 +113,11 @@ fn intersecting(
         if double_root(pairs.len(), pairs.is_exact(), false) {
             singular.double_root = singular.double_root.with(0).with(1);
         }
-        for (i12, &[t1, q2]) in pairs.as_slice().iter().enumerate() {
+        for (i12, &[t1, t2]) in pairs.as_slice().iter().enumerate() {
             if let Some(slot) = out.get_mut(n) {
                 *slot = Some(Arm3 {
-                    q: [-t1, q2, q3],
+                    q: [-t1.angle(), t2.angle(), q3],
+                    sc: [neg(t1.sin_cos()), t2.sin_cos(), sc3],
                     shoulder: Sign::of_index(i12),
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
@@ -127,17 +141,18 @@ fn parallel(
 ) {
     let (h, p) = (&arm.axes, &arm.points);
     let c1 = sub(c, &p[0]);
-    let height = super::linalg::dot(&h[1], &sub(&points.centre, &p[0]));
-    let shoulders = sp4(&h[1], &h[0], &c1, height);
+    let height = dot(&h[1], &sub(&points.centre, &p[0]));
+    let shoulders = sp4_turns(&h[1], &h[0], &c1, height, EXACT_TOLERANCE);
     let c3 = sub(&points.centre, &p[2]);
     let p23 = sub(&p[1], &p[2]);
     let mut n = 0;
     let mut singular1 = Singularity::default();
-    let mut roots = [0.0; 2];
+    let mut roots = [Turn::new(1.0, 0.0); 2];
     let count = if shoulders.is_degenerate() {
         // The centre on axis 1: joint 1 free.
         singular1.coupled = Joints::of(&[0]);
-        roots[0] = -seed_of(seed, 0);
+        let (s, c) = sc(-seed_of(seed, 0));
+        roots[0] = Turn::new(c, s);
         1
     } else {
         if double_root(shoulders.len(), shoulders.is_exact(), false) {
@@ -149,20 +164,23 @@ fn parallel(
         shoulders.len()
     };
     for (i1, &t1) in roots.iter().take(count).enumerate() {
-        let q1 = -t1;
-        let y = add(&rotate(&h[0], t1, &c1), &p[0]);
+        let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
+        let y = add(&rotate_sc(&h[0], sc_t1, &c1), &p[0]);
         let y2 = sub(&y, &p[1]);
-        let elbows = sp3(&h[2], &c3, &p23, norm(&y2));
+        let elbows = sp3_turns(&h[2], &c3, &p23, norm(&y2), EXACT_TOLERANCE);
         let mut singular = singular1;
         if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
             singular.double_root = singular.double_root.with(2);
         }
-        for (i3, &q3) in elbows.as_slice().iter().enumerate() {
-            let v = sub(&add(&rotate(&h[2], q3, &c3), &p[2]), &p[1]);
-            let q2 = sp1(&h[1], &v, &y2);
+        for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+            let sc3 = e3.sin_cos();
+            let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), &p[1]);
+            let q2 = sp1_turn(&h[1], &v, &y2, EXACT_TOLERANCE);
+            let t2 = q2.first().unwrap_or(Turn::new(1.0, 0.0));
             if let Some(slot) = out.get_mut(n) {
                 *slot = Some(Arm3 {
-                    q: [q1, q2.first().unwrap_or(0.0), q3],
+                    q: [q1, t2.angle(), e3.angle()],
+                    sc: [neg(sc_t1), t2.sin_cos(), sc3],
                     shoulder: Sign::of_index(i1),
                     elbow: Sign::of_index(i3),
                     exact: shoulders.is_exact() && elbows.is_exact() && q2.is_exact(),
@@ -188,20 +206,33 @@ fn wrist(
 ) {
     let h = &arm.axes;
     // R_w v = R(h3, -q3) R(h2, -q2) R(h1, -q1) R_G v.
-    let (s1, s2, s3) = (neg(sc(a.q[0])), neg(sc(a.q[1])), neg(sc(a.q[2])));
+    let (s1, s2, s3) = (neg(a.sc[0]), neg(a.sc[1]), neg(a.sc[2]));
     let turn = |v: &Vec3| rotate_sc(&h[2], s3, &rotate_sc(&h[1], s2, &rotate_sc(&h[0], s1, v)));
     let target6 = turn(goal6);
     let target_across = turn(goal_across);
-    let pairs = sp2_with_tolerance(&h[3], &target6, &h[4], &h[5], WRIST_TOLERANCE);
-    let mut one = |q4: f64, q5: f64, wrist: Sign, exact45: bool, singular: Singularity| {
-        let back = rotate_sc(
-            &h[4],
-            neg(sc(q5)),
-            &rotate_sc(&h[3], neg(sc(q4)), &target_across),
-        );
-        let q6 = sp1_with_tolerance(&h[5], &points.across6, &back, WRIST_TOLERANCE);
+    let pairs = sp2_turns(&h[3], &target6, &h[4], &h[5], WRIST_TOLERANCE);
+    // `back4` and `back5` are `(sin, cos)` of `-q4` and `-q5`.
+    let mut one = |q4: f64,
+                   back4: (f64, f64),
+                   q5: f64,
+                   back5: (f64, f64),
+                   wrist: Sign,
+                   exact45: bool,
+                   singular: Singularity| {
+        if !in_limits(&arm.limits, seed, 3, &[q4, q5]) {
+            return;
+        }
+        let back = rotate_sc(&h[4], back5, &rotate_sc(&h[3], back4, &target_across));
+        let q6 = sp1_turn(&h[5], &points.across6, &back, WRIST_TOLERANCE);
         emit(Raw {
-            q: [a.q[0], a.q[1], a.q[2], q4, q5, q6.first().unwrap_or(0.0)],
+            q: [
+                a.q[0],
+                a.q[1],
+                a.q[2],
+                q4,
+                q5,
+                q6.first().map_or(0.0, Turn::angle),
+            ],
             branch: Branch {
                 shoulder: a.shoulder,
                 elbow: a.elbow,
@@ -215,12 +246,21 @@ fn wrist(
         // Axis 6 turned onto axis 4 (s5 = 0 on a PUMA): only a combination of joints 4 and 6
         // is defined; joint 4 from the seed, joint 5 by SP1, joint 6 from the rest.
         let q4 = seed_of(seed, 3);
-        let q5 = sp1_with_tolerance(&h[4], &h[5], &rotate(&h[3], -q4, &target6), WRIST_TOLERANCE);
+        let back4 = sc(-q4);
+        let q5 = sp1_turn(
+            &h[4],
+            &h[5],
+            &rotate_sc(&h[3], back4, &target6),
+            WRIST_TOLERANCE,
+        );
+        let t5 = q5.first().unwrap_or(Turn::new(1.0, 0.0));
         let mut singular = a.singular;
         singular.coupled = singular.coupled.with(3).with(5);
         one(
             q4,
-            q5.first().unwrap_or(0.0),
+            back4,
+            t5.angle(),
+            neg(t5.sin_cos()),
             Sign::Plus,
             pairs.is_exact() && q5.is_exact(),
             singular,
@@ -231,7 +271,15 @@ fn wrist(
     if double_root(pairs.len(), pairs.is_exact(), false) {
         singular.double_root = singular.double_root.with(3).with(4);
     }
-    for (i, &[t4, q5]) in pairs.as_slice().iter().enumerate() {
-        one(-t4, q5, Sign::of_index(i), pairs.is_exact(), singular);
+    for (i, &[t4, t5]) in pairs.as_slice().iter().enumerate() {
+        one(
+            -t4.angle(),
+            t4.sin_cos(),
+            t5.angle(),
+            neg(t5.sin_cos()),
+            Sign::of_index(i),
+            pairs.is_exact(),
+            singular,
+        );
     }
 }

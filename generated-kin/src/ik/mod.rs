@@ -21,7 +21,10 @@
 //! analytic solution and the algorithms are documented in `docs/ik.md`.
 
 pub mod analytic;
-mod atan2;
+/// The fast `atan2`, one copy for the whole crate (`crate::atan2`).
+mod atan2 {
+    pub(crate) use crate::atan2::atan2;
+}
 pub mod error;
 pub mod numeric;
 pub mod options;

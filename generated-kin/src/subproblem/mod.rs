@@ -66,6 +66,7 @@ mod sp1;
 mod sp2;
 mod sp3;
 mod sp4;
+mod turn;
 pub(crate) mod vector;
 
 #[cfg(test)]
@@ -77,6 +78,13 @@ pub use sp2::{sp2, sp2_with_tolerance};
 pub use sp3::{sp3, sp3_with_tolerance};
 pub use sp4::{sp4, sp4_with_tolerance};
 pub use vector::{Vec3, rotate, wrap_angle};
+// The forms with angles as `Turn`s, for the plans (`closed_form`): they rotate by the pairs
+// and take the angles only for their output.
+pub(crate) use sp1::sp1_turn;
+pub(crate) use sp2::sp2_turns;
+pub(crate) use sp3::sp3_turns;
+pub(crate) use sp4::sp4_turns;
+pub(crate) use turn::Turn;
 
 /// The default relative tolerance for "exact" and for double roots (see the module doc).
 pub const EXACT_TOLERANCE: f64 = 1e-12;

@@ -19,6 +19,21 @@ pub type Angles = Solutions<f64, 2>;
 pub type AnglePairs = Solutions<[f64; 2], 2>;
 
 impl<T: Copy, const N: usize> Solutions<T, N> {
+    /// The same set with each value mapped by `f` (the flags kept).
+    #[inline(always)]
+    pub(crate) fn map<U: Copy>(&self, fill: U, f: impl Fn(T) -> U) -> Solutions<U, N> {
+        let mut values = [fill; N];
+        for (slot, &v) in values.iter_mut().zip(self.as_slice()) {
+            *slot = f(v);
+        }
+        Solutions {
+            values,
+            len: self.len,
+            exact: self.exact,
+            degenerate: self.degenerate,
+        }
+    }
+
     /// No values: the result of an invalid input. `fill` pads the unused slots.
     pub(super) const fn invalid(fill: T) -> Self {
         Solutions {

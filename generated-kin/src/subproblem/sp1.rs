@@ -1,5 +1,6 @@
 //! SP1: the rotation about one axis that takes one point onto another.
 
+use super::turn::Turn;
 use super::vector::{
     Vec3, abs, cross, dot, max_abs, max_or_nan, norm, scale_factor, scaled, unit_axis,
 };
@@ -11,17 +12,14 @@ use crate::math;
 /// With `p = (k · p) k + p_perp`, `R(k, t) p = (k · p) k + cos t p_perp + sin t (k × p)`, so
 /// `p2 · R(k, t) p1 = (k · p1)(k · p2) + a cos t + b sin t` with `a = p1_perp · p2_perp` and
 /// `b = k · (p1 × p2)`: the distance `|R(k, t) p1 - p2|` is least at `t = atan2(b, a)` and
-/// greatest at the opposite angle, and runs between `d_min` and `d_max` (below).
+/// greatest at the opposite angle, and runs between [`AboutAxis::d_min`] and
+/// [`AboutAxis::d_max`] (methods: SP1 needs neither square root on its common path).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct AboutAxis {
     /// `(k × p1) · (k × p2)`: `p1_perp · p2_perp`.
     pub a: f64,
     /// `(k × p1) · p2`: `k · (p1 × p2)`.
     pub b: f64,
-    /// `sqrt((k·p1 - k·p2)^2 + (|p1_perp| - |p2_perp|)^2)`: the least distance.
-    pub d_min: f64,
-    /// `sqrt((k·p1 - k·p2)^2 + (|p1_perp| + |p2_perp|)^2)`: the greatest distance.
-    pub d_max: f64,
     /// `|p1_perp|`, `|p2_perp|` and `k · p1 - k · p2`.
     pub r1: f64,
     pub r2: f64,
@@ -36,12 +34,9 @@ impl AboutAxis {
         let r1 = norm(&u1);
         let r2 = norm(&u2);
         let dz = dot(k, p1) - dot(k, p2);
-        let (lo, hi) = (r1 - r2, r1 + r2);
         AboutAxis {
             a: dot(&u1, &u2),
             b: dot(&u1, p2),
-            d_min: math::sqrt(dz * dz + lo * lo),
-            d_max: math::sqrt(dz * dz + hi * hi),
             r1,
             r2,
             dz,
@@ -50,22 +45,49 @@ impl AboutAxis {
 
     /// The angle of least distance, `atan2(b, a)` (0 when both are 0).
     #[inline(always)]
-    pub fn closest(&self) -> f64 {
-        math::atan2(self.b, self.a)
+    pub fn closest(&self) -> Turn {
+        Turn::new(self.a, self.b)
     }
 
     /// The angle of greatest distance.
     #[inline(always)]
-    pub fn farthest(&self) -> f64 {
-        math::atan2(-self.b, -self.a)
+    pub fn farthest(&self) -> Turn {
+        Turn::new(-self.a, -self.b)
+    }
+
+    /// `sqrt((k·p1 - k·p2)^2 + (|p1_perp| - |p2_perp|)^2)`: the least distance.
+    #[inline(always)]
+    pub fn d_min(&self) -> f64 {
+        let lo = self.r1 - self.r2;
+        math::sqrt(self.dz * self.dz + lo * lo)
+    }
+
+    /// `sqrt((k·p1 - k·p2)^2 + (|p1_perp| + |p2_perp|)^2)`: the greatest distance.
+    #[inline(always)]
+    pub fn d_max(&self) -> f64 {
+        let hi = self.r1 + self.r2;
+        math::sqrt(self.dz * self.dz + hi * hi)
+    }
+
+    /// The least distance is within `tol_abs` (compared squared: no square root).
+    #[inline(always)]
+    pub fn closest_within(&self, tol_abs: f64) -> bool {
+        let lo = self.r1 - self.r2;
+        self.dz * self.dz + lo * lo <= tol_abs * tol_abs
     }
 
     /// The distance does not depend on the angle within `tol_abs`: `d_max - d_min` is
-    /// `4 r1 r2 / (d_max + d_min)`, formed so to keep its relative accuracy.
+    /// `4 r1 r2 / (d_max + d_min)`, formed so to keep its relative accuracy. Since
+    /// `d_max + d_min <= 2 (|dz| + r1 + r2)`, a product `r1 r2` above
+    /// `tol_abs (|dz| + r1 + r2)` is not free, which settles the common case without the
+    /// two square roots.
     #[inline(always)]
     pub fn is_free(&self, tol_abs: f64) -> bool {
-        let sum = self.d_max + self.d_min;
-        4.0 * self.r1 * self.r2 <= 2.0 * tol_abs * sum
+        let product = 4.0 * self.r1 * self.r2;
+        if product > 4.0 * tol_abs * (abs(self.dz) + self.r1 + self.r2) {
+            return false;
+        }
+        product <= 2.0 * tol_abs * (self.d_max() + self.d_min())
     }
 }
 
@@ -98,15 +120,21 @@ pub fn sp1(k: &Vec3, p1: &Vec3, p2: &Vec3) -> Solutions<f64, 1> {
 
 /// [`sp1`] with a relative tolerance `tol` in place of [`EXACT_TOLERANCE`].
 pub fn sp1_with_tolerance(k: &Vec3, p1: &Vec3, p2: &Vec3, tol: f64) -> Solutions<f64, 1> {
+    sp1_turn(k, p1, p2, tol).map(0.0, Turn::angle)
+}
+
+/// [`sp1_with_tolerance`] with its angle as a [`Turn`].
+#[inline(always)]
+pub(crate) fn sp1_turn(k: &Vec3, p1: &Vec3, p2: &Vec3, tol: f64) -> Solutions<Turn, 1> {
     let (Some(k), Some((p1, p2, _, scale))) = (unit_axis(k), prepare(p1, p2, 0.0)) else {
-        return Solutions::invalid(0.0);
+        return Solutions::invalid(Turn::new(1.0, 0.0));
     };
     let geometry = AboutAxis::new(&k, &p1, &p2);
     let tol_abs = tol * scale;
     Solutions::from_values(
         &[geometry.closest()],
-        0.0,
-        geometry.d_min <= tol_abs,
+        Turn::new(1.0, 0.0),
+        geometry.closest_within(tol_abs),
         geometry.is_free(tol_abs),
     )
 }

@@ -1,6 +1,7 @@
 //! SP2: rotations about two axes through one point that bring two points together.
 
 use super::sp1::{AboutAxis, prepare};
+use super::turn::Turn;
 use super::vector::{Vec3, abs, combine, cross, dot, norm, scaled, unit_axis};
 use super::{AnglePairs, EXACT_TOLERANCE, Solutions};
 use crate::math;
@@ -39,16 +40,30 @@ pub fn sp2(k1: &Vec3, p1: &Vec3, k2: &Vec3, p2: &Vec3) -> AnglePairs {
 
 /// [`sp2`] with a relative tolerance `tol` in place of [`EXACT_TOLERANCE`].
 pub fn sp2_with_tolerance(k1: &Vec3, p1: &Vec3, k2: &Vec3, p2: &Vec3, tol: f64) -> AnglePairs {
+    sp2_turns(k1, p1, k2, p2, tol).map([0.0; 2], |[t1, t2]| [t1.angle(), t2.angle()])
+}
+
+/// The pairs of SP2 as [`Turn`]s.
+pub(crate) type TurnPairs = Solutions<[Turn; 2], 2>;
+
+/// [`sp2_with_tolerance`] with its angles as [`Turn`]s.
+#[inline(always)]
+pub(crate) fn sp2_turns(k1: &Vec3, p1: &Vec3, k2: &Vec3, p2: &Vec3, tol: f64) -> TurnPairs {
     let (Some(k1), Some(k2), Some((p1, p2, _, scale))) =
         (unit_axis(k1), unit_axis(k2), prepare(p1, p2, 0.0))
     else {
-        return Solutions::invalid([0.0; 2]);
+        return Solutions::invalid([Turn::new(1.0, 0.0); 2]);
     };
     let tol_abs = tol * scale;
     let (n1, n2) = (norm(&p1), norm(&p2));
     if n1 <= tol_abs || n2 <= tol_abs {
         let both = n1 <= tol_abs && n2 <= tol_abs;
-        return Solutions::from_values(&[[0.0; 2]], [0.0; 2], both, true);
+        return Solutions::from_values(
+            &[[Turn::new(1.0, 0.0); 2]],
+            [Turn::new(1.0, 0.0); 2],
+            both,
+            true,
+        );
     }
     let w = cross(&k1, &k2);
     let s2 = dot(&w, &w);
@@ -63,34 +78,42 @@ pub fn sp2_with_tolerance(k1: &Vec3, p1: &Vec3, k2: &Vec3, p2: &Vec3, tol: f64) 
     let beta = (a2 - c * a1) / s2;
     let g = 1.0 - alpha * a1 - beta * a2;
     // Points on their axes: the angle is free (the cone is a line).
-    let free = norm(&cross(&k1, &u1)) <= tol || norm(&cross(&k2, &u2)) <= tol;
+    // |k x u| <= tol, compared squared.
+    let (c1, c2) = (cross(&k1, &u1), cross(&k2, &u2));
+    let free = dot(&c1, &c1) <= tol * tol || dot(&c2, &c2) <= tol * tol;
     // Two meeting directions `2 sqrt(g)` apart; closer than the tolerance is a double root.
     if g > 0.25 * tol * tol {
         let gamma = math::sqrt(g / s2);
         let v = combine(alpha, &k1, beta, &k2);
-        let mut pairs = [[0.0; 2]; 2];
+        let mut pairs = [[Turn::new(1.0, 0.0); 2]; 2];
         for (pair, sign) in pairs.iter_mut().zip([1.0, -1.0]) {
             let x = combine(1.0, &v, sign * gamma, &w);
             *pair = [turn(&k1, &u1, &x), turn(&k2, &u2, &x)];
         }
         let exact = abs(n1 - n2) <= tol_abs;
-        return Solutions::from_values(&pairs, [0.0; 2], exact, free);
+        return Solutions::from_values(&pairs, [Turn::new(1.0, 0.0); 2], exact, free);
     }
     nearest_in_plane(&k1, &u1, n1, &k2, &u2, n2, c, s2, tol_abs, free)
 }
 
 /// The SP1 angle turning the direction `u` onto the direction `x` about `k`.
 #[inline(always)]
-fn turn(k: &Vec3, u: &Vec3, x: &Vec3) -> f64 {
+fn turn(k: &Vec3, u: &Vec3, x: &Vec3) -> Turn {
     let kxu = cross(k, u);
-    math::atan2(dot(&kxu, x), dot(&kxu, &cross(k, x)))
+    Turn::new(dot(&kxu, &cross(k, x)), dot(&kxu, x))
 }
 
 /// Parallel axes: `t2 = 0` and `t1` from SP1 about `k1`.
 #[cold]
-fn parallel(k1: &Vec3, p1: &Vec3, p2: &Vec3, tol_abs: f64) -> AnglePairs {
+fn parallel(k1: &Vec3, p1: &Vec3, p2: &Vec3, tol_abs: f64) -> TurnPairs {
     let g = AboutAxis::new(k1, p1, p2);
-    Solutions::from_values(&[[g.closest(), 0.0]], [0.0; 2], g.d_min <= tol_abs, true)
+    let pair = [g.closest(), Turn::new(1.0, 0.0)];
+    Solutions::from_values(
+        &[pair],
+        [Turn::new(1.0, 0.0); 2],
+        g.closest_within(tol_abs),
+        true,
+    )
 }
 
 /// The least-squares pair of two cones that do not meet: the closest of the four pairs of
@@ -111,7 +134,7 @@ fn nearest_in_plane(
     s2: f64,
     tol_abs: f64,
     free: bool,
-) -> AnglePairs {
+) -> TurnPairs {
     let s = math::sqrt(s2);
     // In-plane frame: e1 = k1, e2 = the unit part of k2 across k1; k2 = (c, s).
     let e2 = scaled(&combine(1.0, k2, -c, k1), 1.0 / s);
@@ -138,5 +161,5 @@ fn nearest_in_plane(
     let x1 = combine(x1[0], k1, x1[1], &e2);
     let x2 = combine(x2[0], k1, x2[1], &e2);
     let pair = [turn(k1, u1, &x1), turn(k2, u2, &x2)];
-    Solutions::from_values(&[pair], [0.0; 2], residual <= tol_abs, free)
+    Solutions::from_values(&[pair], [Turn::new(1.0, 0.0); 2], residual <= tol_abs, free)
 }

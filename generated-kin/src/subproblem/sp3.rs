@@ -1,6 +1,7 @@
 //! SP3: the rotation about one axis that puts a point at a given distance from another.
 
 use super::sp1::{AboutAxis, prepare};
+use super::turn::Turn;
 use super::vector::{Vec3, unit_axis};
 use super::{Angles, EXACT_TOLERANCE, Solutions};
 use crate::math;
@@ -30,28 +31,37 @@ pub fn sp3(k: &Vec3, p1: &Vec3, p2: &Vec3, d: f64) -> Angles {
 
 /// [`sp3`] with a relative tolerance `tol` in place of [`EXACT_TOLERANCE`].
 pub fn sp3_with_tolerance(k: &Vec3, p1: &Vec3, p2: &Vec3, d: f64, tol: f64) -> Angles {
+    sp3_turns(k, p1, p2, d, tol).map(0.0, Turn::angle)
+}
+
+/// [`sp3_with_tolerance`] with its angles as [`Turn`]s.
+#[inline(always)]
+pub(crate) fn sp3_turns(k: &Vec3, p1: &Vec3, p2: &Vec3, d: f64, tol: f64) -> Solutions<Turn, 2> {
     let (Some(k), Some((p1, p2, d, scale))) = (unit_axis(k), prepare(p1, p2, d)) else {
-        return Solutions::invalid(0.0);
+        return Solutions::invalid(Turn::new(1.0, 0.0));
     };
     let g = AboutAxis::new(&k, &p1, &p2);
     let tol_abs = tol * scale;
-    let one = |t: f64, exact: bool, free: bool| Solutions::from_values(&[t], 0.0, exact, free);
+    let one = |t: Turn, exact: bool, free: bool| {
+        Solutions::from_values(&[t], Turn::new(1.0, 0.0), exact, free)
+    };
+    let (d_min, d_max) = (g.d_min(), g.d_max());
     if g.is_free(tol_abs) {
-        let reached = d >= g.d_min - tol_abs && d <= g.d_max + tol_abs;
+        let reached = d >= d_min - tol_abs && d <= d_max + tol_abs;
         return one(g.closest(), reached, true);
     }
-    if d <= g.d_min + tol_abs {
-        return one(g.closest(), d >= g.d_min - tol_abs, false);
+    if d <= d_min + tol_abs {
+        return one(g.closest(), d >= d_min - tol_abs, false);
     }
-    if d >= g.d_max - tol_abs {
-        return one(g.farthest(), d <= g.d_max + tol_abs, false);
+    if d >= d_max - tol_abs {
+        return one(g.farthest(), d <= d_max + tol_abs, false);
     }
     // Strictly inside the range: (cos, sin) of t = phi ± psi is (a, b) turned by ±psi,
     // scaled by r^2, so each root is one atan2 of unnormalised sums.
     let c = 0.5 * (g.r1 * g.r1 + g.r2 * g.r2 + g.dz * g.dz - d * d);
-    let w = 0.5 * math::sqrt((d - g.d_min) * (d + g.d_min) * ((g.d_max - d) * (g.d_max + d)));
+    let w = 0.5 * math::sqrt((d - d_min) * (d + d_min) * ((d_max - d) * (d_max + d)));
     let (a, b) = (g.a, g.b);
-    let plus = math::atan2(b * c + a * w, a * c - b * w);
-    let minus = math::atan2(b * c - a * w, a * c + b * w);
-    Solutions::from_values(&[plus, minus], 0.0, true, false)
+    let plus = Turn::new(a * c - b * w, b * c + a * w);
+    let minus = Turn::new(a * c + b * w, b * c - a * w);
+    Solutions::from_values(&[plus, minus], Turn::new(1.0, 0.0), true, false)
 }

@@ -1,6 +1,7 @@
 //! SP4: the rotation about one axis that puts a point at a given height along a direction.
 
 use super::sp1::prepare;
+use super::turn::Turn;
 use super::vector::{Vec3, cross, dot, unit_axis};
 use super::{Angles, EXACT_TOLERANCE, Solutions};
 use crate::math;
@@ -29,10 +30,16 @@ pub fn sp4(h: &Vec3, k: &Vec3, p: &Vec3, d: f64) -> Angles {
 
 /// [`sp4`] with a relative tolerance `tol` in place of [`EXACT_TOLERANCE`].
 pub fn sp4_with_tolerance(h: &Vec3, k: &Vec3, p: &Vec3, d: f64, tol: f64) -> Angles {
+    sp4_turns(h, k, p, d, tol).map(0.0, Turn::angle)
+}
+
+/// [`sp4_with_tolerance`] with its angles as [`Turn`]s.
+#[inline(always)]
+pub(crate) fn sp4_turns(h: &Vec3, k: &Vec3, p: &Vec3, d: f64, tol: f64) -> Solutions<Turn, 2> {
     let (Some(h), Some(k), Some((p, _, d, scale))) =
         (unit_axis(h), unit_axis(k), prepare(p, &[0.0; 3], d))
     else {
-        return Solutions::invalid(0.0);
+        return Solutions::invalid(Turn::new(1.0, 0.0));
     };
     let kxp = cross(&k, &p);
     let kxh = cross(&k, &h);
@@ -41,22 +48,20 @@ pub fn sp4_with_tolerance(h: &Vec3, k: &Vec3, p: &Vec3, d: f64, tol: f64) -> Ang
     let c = d - dot(&k, &p) * dot(&k, &h);
     let r = math::sqrt(a * a + b * b);
     let tol_abs = tol * scale;
-    let one = |t: f64, exact: bool, free: bool| Solutions::from_values(&[t], 0.0, exact, free);
+    let one = |t: Turn, exact: bool, free: bool| {
+        Solutions::from_values(&[t], Turn::new(1.0, 0.0), exact, free)
+    };
     if r <= tol_abs {
-        return one(
-            math::atan2(b, a),
-            c <= r + tol_abs && c >= -r - tol_abs,
-            true,
-        );
+        return one(Turn::new(a, b), c <= r + tol_abs && c >= -r - tol_abs, true);
     }
     if c >= r - tol_abs {
-        return one(math::atan2(b, a), c <= r + tol_abs, false);
+        return one(Turn::new(a, b), c <= r + tol_abs, false);
     }
     if c <= -r + tol_abs {
-        return one(math::atan2(-b, -a), c >= -r - tol_abs, false);
+        return one(Turn::new(-a, -b), c >= -r - tol_abs, false);
     }
     let w = math::sqrt((r - c) * (r + c));
-    let plus = math::atan2(b * c + a * w, a * c - b * w);
-    let minus = math::atan2(b * c - a * w, a * c + b * w);
-    Solutions::from_values(&[plus, minus], 0.0, true, false)
+    let plus = Turn::new(a * c - b * w, b * c + a * w);
+    let minus = Turn::new(a * c + b * w, b * c - a * w);
+    Solutions::from_values(&[plus, minus], Turn::new(1.0, 0.0), true, false)
 }

@@ -1,6 +1,8 @@
-//! `atan2` for the closed form's angles: about a third of libm's instructions (glibc's
-//! `atan2` is a correctly rounded multi-stage algorithm, ~140 instructions a call, and
-//! Algorithm 1 calls it five times a theta3 sample), within 2 ulp of it (unit tests below).
+//! `atan2` for the closed forms' angles (the subproblems, the plans of `closed_form`, and
+//! `ik::analytic`): about a third of libm's instructions (glibc's `atan2` is a correctly
+//! rounded multi-stage algorithm, ~140 instructions a call, and Algorithm 1 calls it five
+//! times a theta3 sample), within 2 ulp of it (unit tests below). No `std`: the fallback for
+//! zeros, infinities and NaN is `crate::math::atan2` (the standard library's, or libm's).
 //!
 //! Method: with `m = min(|x|, |y|)` and `M = max(|x|, |y|)`, `atan(m / M)` in `[0, pi/4]` is
 //! reduced to `|z| <= tan(pi/8)` by `atan(t) = pi/4 + atan((m - M) / (m + M))` when
@@ -80,7 +82,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     // NaN from 0/0 or inf/inf (or a NaN input): the standard library's value. One infinity
     // alone gives z = 0 and the right multiple of pi/2.
     if r.is_nan() {
-        return y.atan2(x);
+        return crate::math::atan2(y, x);
     }
     r.copysign(y)
 }
@@ -88,8 +90,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::atan2;
-    // The restarts' seeding, so that the draws are the ones this test was measured with.
-    use crate::ik::numeric::restart_rng;
+    use crate::rng::XorShift;
 
     /// Distance in units in the last place (both finite, same sign or zero).
     fn ulps(a: f64, b: f64) -> u64 {
@@ -102,7 +103,7 @@ mod tests {
 
     #[test]
     fn within_two_ulp_of_std() {
-        let mut rng = restart_rng(11);
+        let mut rng = XorShift::new(11);
         let mut worst = (0, 0.0, 0.0);
         let mut check = |y: f64, x: f64| {
             let (a, b) = (atan2(y, x), y.atan2(x));
