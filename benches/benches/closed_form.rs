@@ -1,9 +1,10 @@
 //! The closed-form IK, every branch of a pose (`closed_form::Plan::solve`), for the PUMA 560,
 //! the UR5, the iiwa14 with q3 fixed and the JACO2 with theta3 fixed, on 1,000 poses each:
 //! the forward kinematics of fixed-seed configurations (joints uniform in `[-pi, pi]`; the
-//! fixed joint's value is the configuration's own). The arm's generated `fk` on the same
-//! configurations is the reference of the ratio table: a baseline every run has, so the
-//! ratios compare across machines.
+//! fixed joint's value is the configuration's own). `plan_solve` is the interpreted plan
+//! built at run time (`Plan::from_table`), `emitted_ik` the arm's emitted `ik` (its constant
+//! `IK_PLAN`). The arm's generated `fk` on the same configurations is the reference of the
+//! ratio table: a baseline every run has, so the ratios compare across machines.
 //!
 //!     cargo bench -p benches --bench closed_form
 
@@ -12,15 +13,11 @@ use std::hint::black_box;
 use benches::{N_INPUTS, SEED, random_configs};
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::{Iiwa14, Jaco2, Puma560, Ur5};
-use generated_kin::closed_form::{Class, Plan, PlanShape, Position};
+use generated_kin::closed_form::{IkSolutions, Plan, PlanShape, SolveError};
 use generated_kin::{ArmTable, Pose};
 
 const GROUPS: [&str; 4] = ["puma560", "ur5", "iiwa14", "jaco2"];
-const FUNCTIONS: [&str; 2] = ["fk", "plan_solve"];
-
-const WRIST: Class = Class::SphericalWrist {
-    position: Position::TwoIntersecting,
-};
+const FUNCTIONS: [&str; 3] = ["fk", "plan_solve", "emitted_ik"];
 
 /// One arm's benchmark: `fk` of the configurations, then the all-branch solve of their poses
 /// (`free`: the index of the fixed joint, whose value each configuration gives).
@@ -29,6 +26,7 @@ fn bench_arm<const M: usize>(
     name: &str,
     table: &ArmTable<M>,
     fk: fn(&[f64; M]) -> Pose<f64>,
+    emitted: fn(&Pose<f64>, Option<f64>) -> Result<IkSolutions<M>, SolveError>,
     shape: PlanShape,
 ) {
     let qs = random_configs::<M>(N_INPUTS, SEED);
@@ -60,24 +58,51 @@ fn bench_arm<const M: usize>(
             }
         })
     });
+    g.bench_function("emitted_ik", |b| {
+        b.iter(|| {
+            for (q, t) in black_box(&qs).iter().zip(black_box(&targets)) {
+                black_box(emitted(t, free(q))).ok();
+            }
+        })
+    });
     g.finish();
 }
 
 fn bench_closed_form(c: &mut Criterion) {
-    let six = |class| PlanShape {
-        class,
-        reversed: false,
-        free_joint: None,
-    };
-    let third_fixed = PlanShape {
-        class: WRIST,
-        reversed: false,
-        free_joint: Some(2),
-    };
-    bench_arm(c, "puma560", &Puma560::TABLE, Puma560::fk, six(WRIST));
-    bench_arm(c, "ur5", &Ur5::TABLE, Ur5::fk, six(Class::ThreeParallel));
-    bench_arm(c, "iiwa14", &Iiwa14::TABLE, Iiwa14::fk, third_fixed);
-    bench_arm(c, "jaco2", &Jaco2::TABLE, Jaco2::fk, third_fixed);
+    // The shapes the compiler emitted (the free joint: joint 3 of the iiwa14 and the JACO2).
+    let shape = |s: Option<PlanShape>| s.expect("a bundled arm with a plan");
+    bench_arm(
+        c,
+        "puma560",
+        &Puma560::TABLE,
+        Puma560::fk,
+        |t, _| Puma560::ik(t, None),
+        shape(Puma560::IK_SHAPE),
+    );
+    bench_arm(
+        c,
+        "ur5",
+        &Ur5::TABLE,
+        Ur5::fk,
+        |t, _| Ur5::ik(t, None),
+        shape(Ur5::IK_SHAPE),
+    );
+    bench_arm(
+        c,
+        "iiwa14",
+        &Iiwa14::TABLE,
+        Iiwa14::fk,
+        |t, free| Iiwa14::ik(t, free.unwrap_or(0.0), None),
+        shape(Iiwa14::IK_SHAPE),
+    );
+    bench_arm(
+        c,
+        "jaco2",
+        &Jaco2::TABLE,
+        Jaco2::fk,
+        |t, free| Jaco2::ik(t, free.unwrap_or(0.0), None),
+        shape(Jaco2::IK_SHAPE),
+    );
 }
 
 criterion_group! {

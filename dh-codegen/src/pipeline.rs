@@ -44,7 +44,13 @@ impl Compiled {
     /// The items `arm!` generates: the arm type, its inherent functions and constants, and
     /// its trait implementations.
     pub fn tokens(&self) -> TokenStream {
-        emit::arm_items(&self.table, &self.programs, self.analysis.as_ref())
+        let structure = crate::geometry::Structure::of_table(&self.table);
+        emit::arm_items(
+            &self.table,
+            &self.programs,
+            self.analysis.as_ref(),
+            &structure,
+        )
     }
 
     /// [`Compiled::tokens`] as formatted Rust source (what `dhkin emit` prints and the

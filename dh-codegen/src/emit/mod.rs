@@ -2,8 +2,10 @@
 //! (`::generated_kin::...`), so the output works wherever the macro is invoked.
 
 mod expr;
+mod ik;
 
 use crate::derive::singular::Analysis;
+use crate::geometry::Structure;
 use crate::lower::{ArmPrograms, OpCounts};
 use crate::model::{Convention, DhTable, JointKind, Transform};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -15,10 +17,12 @@ pub fn arm_items(
     table: &DhTable,
     programs: &ArmPrograms,
     analysis: Option<&Analysis>,
+    structure: &Structure,
 ) -> TokenStream {
     let name = Ident::new(&table.name, table.name_span);
     let n = table.dof();
     let n_lit = Literal::usize_unsuffixed(n);
+    let (ik_doc, ik_items) = ik::ik_items(table, structure);
     let doc = arm_doc(table, programs);
 
     let fk_body = expr::body(&programs.fk, pose);
@@ -50,6 +54,8 @@ pub fn arm_items(
 
     quote! {
         #[doc = #doc]
+        #[doc = ""]
+        #[doc = #ik_doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
         pub struct #name;
 
@@ -75,6 +81,8 @@ pub fn arm_items(
             pub const SINGULARITY_OPS: ::generated_kin::OpCounts = #sing_ops;
             /// The derived singularity analysis: factors, minors, conditions and classes.
             pub const SINGULARITY: ::generated_kin::SingularityInfo = #sing_info;
+
+            #ik_items
 
             /// The singularity predicates at `q`: the value of every factor of
             /// [`Self::SINGULARITY`], the minors of `J11`, `det(J22)` and `det(J J^T)`.

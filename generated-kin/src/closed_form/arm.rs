@@ -184,25 +184,47 @@ impl<const N: usize> PoeArm<N> {
     }
 }
 
+impl<const N: usize> PoeArm<N> {
+    /// The first six joints (all of them for a 6R arm) and the tool, in `const`.
+    pub(super) const fn first_six(&self) -> PoeArm<6> {
+        let mut out = PoeArm {
+            axes: [[0.0; 3]; 6],
+            points: [[0.0; 3]; 6],
+            tool: self.tool,
+            limits: [None; 6],
+        };
+        let mut k = 0;
+        while k < 6 && k < N {
+            out.axes[k] = self.axes[k];
+            out.points[k] = self.points[k];
+            out.limits[k] = self.limits[k];
+            k += 1;
+        }
+        out
+    }
+}
+
 impl PoeArm<6> {
     /// The reversed chain, from the tool to the base: `T(q)^{-1} = E'_1(q_6) ... E'_6(q_1)
     /// T_0^{-1}` with `E'_k` the motion of joint `7 - k` seen from the tool frame at `q = 0`
     /// and turning the other way (axis `-R_0^T h`, point `R_0^T (p - t_0)`), so the joint
     /// values stay the same, only their order is reversed (and so are the limits).
-    pub fn reversed(&self) -> PoeArm<6> {
+    /// `const` (an emitted arm's plan is built at compile time, [`super::Plan::exact`]).
+    pub const fn reversed(&self) -> PoeArm<6> {
         let r0 = &self.tool.rotation;
         let t0 = &self.tool.translation;
-        let back = |v: &Vec3| mul_t_vec(r0, v);
         let mut out = *self;
-        for k in 0..6 {
+        let mut k = 0;
+        while k < 6 {
             let i = 5 - k;
-            out.axes[k] = scale(&back(&self.axes[i]), -1.0);
-            out.points[k] = back(&sub(&self.points[i], t0));
+            out.axes[k] = scale(&mul_t_vec(r0, &self.axes[i]), -1.0);
+            out.points[k] = mul_t_vec(r0, &sub(&self.points[i], t0));
             out.limits[k] = self.limits[i];
+            k += 1;
         }
         out.tool = Pose {
             rotation: transpose(r0),
-            translation: scale(&back(t0), -1.0),
+            translation: scale(&mul_t_vec(r0, t0), -1.0),
         };
         out
     }

@@ -118,11 +118,13 @@ impl ClassError {
     }
 }
 
-/// The closest points of two lines, `None` when they are parallel within the margin.
-fn closest_points(p: &Vec3, h: &Vec3, q: &Vec3, k: &Vec3) -> Option<(Vec3, Vec3)> {
+/// The closest points of two lines, `None` when they are parallel within the margin
+/// (`|h x k|` compared squared: `const`, for [`Geometry::of`]).
+const fn closest_points(p: &Vec3, h: &Vec3, q: &Vec3, k: &Vec3) -> Option<(Vec3, Vec3)> {
     let b = dot(h, k);
     let denominator = 1.0 - b * b;
-    if norm(&cross(h, k)) <= NONDEGENERATE_MARGIN {
+    let hxk = cross(h, k);
+    if dot(&hxk, &hxk) <= NONDEGENERATE_MARGIN * NONDEGENERATE_MARGIN {
         return None;
     }
     let w = sub(p, q);
@@ -132,12 +134,29 @@ fn closest_points(p: &Vec3, h: &Vec3, q: &Vec3, k: &Vec3) -> Option<(Vec3, Vec3)
     Some((add(p, &scale(h, s)), add(q, &scale(k, t))))
 }
 
-/// The meeting point of axes `i` and `j` (the midpoint of the closest points) and the
-/// distance between them; distance infinite when parallel.
+/// The meeting point of axes `i` and `j`: the midpoint of the closest points (axis `i`'s
+/// point when they are parallel).
+const fn meeting_point(arm: &PoeArm<6>, i: usize, j: usize) -> Vec3 {
+    match closest_points(&arm.points[i], &arm.axes[i], &arm.points[j], &arm.axes[j]) {
+        Some((a, b)) => scale(&add(&a, &b), 0.5),
+        None => arm.points[i],
+    }
+}
+
+/// [`meeting_point`] and the distance between the lines; distance infinite when parallel.
 fn meeting(arm: &PoeArm<6>, i: usize, j: usize) -> (Vec3, f64) {
     match closest_points(&arm.points[i], &arm.axes[i], &arm.points[j], &arm.axes[j]) {
-        Some((a, b)) => (scale(&add(&a, &b), 0.5), norm(&sub(&a, &b))),
+        Some((a, b)) => (meeting_point(arm, i, j), norm(&sub(&a, &b))),
         None => (arm.points[i], f64::INFINITY),
+    }
+}
+
+/// `1` when axis `j` points along `h`, `-1` when against it.
+const fn sign_along(h: &Vec3, arm: &PoeArm<6>, j: usize) -> f64 {
+    if dot(h, &arm.axes[j]) >= 0.0 {
+        1.0
+    } else {
+        -1.0
     }
 }
 
@@ -182,10 +201,11 @@ fn must_be_off_axis(
     Ok(())
 }
 
-/// The points and directions a class's plan uses, computed from the arm.
+/// The points and directions a class's plan uses, computed from the arm (the vectors across
+/// an axis are not normalised: see [`perpendicular`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Geometry {
-    /// Spherical wrist: the centre at `q = 0`, a unit vector across axis 6, and for
+    /// Spherical wrist: the centre at `q = 0`, a vector across axis 6, and for
     /// [`Position::TwoIntersecting`] the meeting point of axes 1, 2.
     SphericalWrist {
         position: Position,
@@ -194,7 +214,7 @@ pub(super) enum Geometry {
         across6: Vec3,
     },
     /// Three parallel axes: the meeting point of axes 5, 6, the direction `h` of the parallel
-    /// axes (axis 2's), the signs of axes 3 and 4 along it, and a unit vector across `h`.
+    /// axes (axis 2's), the signs of axes 3 and 4 along it, and a vector across `h`.
     ThreeParallel {
         wrist: Vec3,
         sign3: f64,
@@ -205,27 +225,21 @@ pub(super) enum Geometry {
 
 impl Geometry {
     /// The plan's points, without the checks (a 7R plan recomputes them per fixed value).
-    pub(super) fn of(arm: &PoeArm<6>, class: Class) -> Geometry {
+    /// `const`: an emitted arm's plan is built at compile time ([`super::Plan::exact`]).
+    pub(super) const fn of(arm: &PoeArm<6>, class: Class) -> Geometry {
         match class {
             Class::SphericalWrist { position } => Geometry::SphericalWrist {
                 position,
-                centre: meeting(arm, 3, 4).0,
-                shoulder: meeting(arm, 0, 1).0,
+                centre: meeting_point(arm, 3, 4),
+                shoulder: meeting_point(arm, 0, 1),
                 across6: perpendicular(&arm.axes[5]),
             },
             Class::ThreeParallel => {
                 let h = &arm.axes[1];
-                let sign = |j: usize| {
-                    if dot(h, &arm.axes[j]) >= 0.0 {
-                        1.0
-                    } else {
-                        -1.0
-                    }
-                };
                 Geometry::ThreeParallel {
-                    wrist: meeting(arm, 4, 5).0,
-                    sign3: sign(2),
-                    sign4: sign(3),
+                    wrist: meeting_point(arm, 4, 5),
+                    sign3: sign_along(h, arm, 2),
+                    sign4: sign_along(h, arm, 3),
                     across: perpendicular(h),
                 }
             }

@@ -9,24 +9,24 @@ pub(crate) use crate::subproblem::vector::{abs, cross, dot, norm, scaled as scal
 pub type Mat3 = [[f64; 3]; 3];
 
 #[inline(always)]
-pub fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
+pub const fn sub(a: &Vec3, b: &Vec3) -> Vec3 {
     [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
 }
 
 #[inline(always)]
-pub fn add(a: &Vec3, b: &Vec3) -> Vec3 {
+pub const fn add(a: &Vec3, b: &Vec3) -> Vec3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 
 /// `m v`.
 #[inline(always)]
-pub fn mul_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+pub const fn mul_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     [dot(&m[0], v), dot(&m[1], v), dot(&m[2], v)]
 }
 
 /// `m^T v`.
 #[inline(always)]
-pub fn mul_t_vec(m: &Mat3, v: &Vec3) -> Vec3 {
+pub const fn mul_t_vec(m: &Mat3, v: &Vec3) -> Vec3 {
     [
         m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2],
         m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
@@ -38,7 +38,7 @@ pub fn mul_t_vec(m: &Mat3, v: &Vec3) -> Vec3 {
 pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 /// `m^T`.
-pub fn transpose(m: &Mat3) -> Mat3 {
+pub const fn transpose(m: &Mat3) -> Mat3 {
     [
         [m[0][0], m[1][0], m[2][0]],
         [m[0][1], m[1][1], m[2][1]],
@@ -116,8 +116,10 @@ pub fn rotation_defect(r: &Mat3) -> f64 {
     worst
 }
 
-/// A unit vector across `h` (unit).
-pub fn perpendicular(h: &Vec3) -> Vec3 {
+/// A vector across `h` (unit), of length between `sqrt(2/3)` and 1: not normalised (the
+/// plans use it as a reference point of SP1, which takes any length), so that it is
+/// computed in `const` (without a square root).
+pub const fn perpendicular(h: &Vec3) -> Vec3 {
     // Cross with the coordinate axis least aligned with h.
     let e = if abs(h[0]) <= abs(h[1]) && abs(h[0]) <= abs(h[2]) {
         [1.0, 0.0, 0.0]
@@ -126,8 +128,7 @@ pub fn perpendicular(h: &Vec3) -> Vec3 {
     } else {
         [0.0, 0.0, 1.0]
     };
-    let v = cross(h, &e);
-    scale(&v, 1.0 / norm(&v))
+    cross(h, &e)
 }
 
 /// `R(k, t) p` for a unit `k` from `(sin t, cos t)` (Rodrigues), so that one angle's

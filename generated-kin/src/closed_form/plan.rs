@@ -153,35 +153,55 @@ impl<const N: usize> Plan<N> {
     /// degenerate for every pose (a 7R arm at a few values of its free joint).
     pub fn new(arm: PoeArm<N>, shape: PlanShape) -> Result<Plan<N>, ClassError> {
         let arm = arm.checked().map_err(ClassError::Arm)?;
+        let plan = Plan::exact(arm, shape);
+        let values: &[Option<f64>] = match shape.free_joint {
+            None => &[None],
+            Some(_) => &[
+                Some(CHECK_VALUES[0]),
+                Some(CHECK_VALUES[1]),
+                Some(CHECK_VALUES[2]),
+            ],
+        };
+        for &value in values {
+            let six = plan.six(value).map_err(ClassError::Arm)?;
+            Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&plan.map))?;
+        }
+        Ok(plan)
+    }
+
+    /// The plan of `arm` for `shape` without [`Plan::new`]'s numeric checks, in `const`: for
+    /// data whose class is proved exactly, as `arm!` emits it (the compiler's exact structure
+    /// detection, `dh_codegen::geometry`, chose the shape; each arm's `IK_PLAN` is this,
+    /// evaluated at compile time). The axes must be unit. The points the class's subproblems
+    /// need are computed here, by the same code as in [`Plan::new`], for a 6R plan; a 7R plan
+    /// computes them per solve, for the free joint's value. Data that does not fit the shape
+    /// gives wrong solutions, not an error: use [`Plan::new`] for data read at run time.
+    pub const fn exact(arm: PoeArm<N>, shape: PlanShape) -> Plan<N> {
+        // The 6R's joints in the arm's numbering, in solve order.
         let mut map = [0; 6];
-        let joints = (0..N).filter(|&j| Some(j) != shape.free_joint);
-        for (slot, j) in map.iter_mut().zip(joints) {
-            *slot = j;
+        let (mut j, mut k) = (0, 0);
+        while j < N && k < 6 {
+            let free = matches!(shape.free_joint, Some(f) if f == j);
+            if !free {
+                map[if shape.reversed { 5 - k } else { k }] = j;
+                k += 1;
+            }
+            j += 1;
         }
-        if shape.reversed {
-            map.reverse();
-        }
-        let mut plan = Plan {
+        let geometry = match shape.free_joint {
+            None if N == 6 => {
+                let six = arm.first_six();
+                let six = if shape.reversed { six.reversed() } else { six };
+                Some(Geometry::of(&six, shape.class))
+            }
+            _ => None,
+        };
+        Plan {
             arm,
             shape,
             map,
-            geometry: None,
-        };
-        match shape.free_joint {
-            None => {
-                let six = plan.six(None).map_err(ClassError::Arm)?;
-                let geometry =
-                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
-                plan.geometry = Some(geometry);
-            }
-            Some(_) => {
-                for value in CHECK_VALUES {
-                    let six = plan.six(Some(value)).map_err(ClassError::Arm)?;
-                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
-                }
-            }
+            geometry,
         }
-        Ok(plan)
     }
 
     /// The plan of a D-H table ([`PoeArm::from_table`]).

@@ -9,12 +9,12 @@ use crate::math;
 pub type Vec3 = [f64; 3];
 
 #[inline(always)]
-pub(crate) fn dot(a: &Vec3, b: &Vec3) -> f64 {
+pub(crate) const fn dot(a: &Vec3, b: &Vec3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 #[inline(always)]
-pub(crate) fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
+pub(crate) const fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -28,7 +28,7 @@ pub(crate) fn norm(a: &Vec3) -> f64 {
 }
 
 #[inline(always)]
-pub(crate) fn scaled(a: &Vec3, f: f64) -> Vec3 {
+pub(crate) const fn scaled(a: &Vec3, f: f64) -> Vec3 {
     [a[0] * f, a[1] * f, a[2] * f]
 }
 
@@ -44,7 +44,7 @@ pub(super) fn combine(x: f64, a: &Vec3, y: f64, b: &Vec3) -> Vec3 {
 
 /// `|x|` (by the sign bit: no `std` needed).
 #[inline(always)]
-pub(crate) fn abs(x: f64) -> f64 {
+pub(crate) const fn abs(x: f64) -> f64 {
     f64::from_bits(x.to_bits() & !(1u64 << 63))
 }
 

@@ -13,6 +13,8 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 | `jacobian` | 42 | 84 | 10 | 0 | 6 |
 | `fk_jacobian` | 54 | 102 | 13 | 0 | 7 |
 */
+///
+/// Closed-form IK: [`Self::ik`], every branch at a given value of joint 3 (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Jaco2;
 #[allow(
@@ -247,6 +249,70 @@ impl Jaco2 {
             },
         ],
     };
+    /// The closed-form IK's plan shape (the class of the 6R solved, whether from the tool,
+    /// the free joint of a 7R arm), from the exact structure detection.
+    pub const IK_SHAPE: ::core::option::Option<
+        ::generated_kin::closed_form::PlanShape,
+    > = ::core::option::Option::Some(::generated_kin::closed_form::PlanShape {
+        class: ::generated_kin::closed_form::Class::SphericalWrist {
+            position: ::generated_kin::closed_form::Position::TwoIntersecting,
+        },
+        reversed: false,
+        free_joint: ::core::option::Option::Some(2),
+    });
+    /// The arm in product-of-exponentials form: unit axes and points at `q = 0` and the
+    /// tool pose, from the exact geometry rounded once to `f64`.
+    pub const POE: ::generated_kin::closed_form::PoeArm<7> = ::generated_kin::closed_form::PoeArm {
+        axes: [
+            [0.0, 0.0, -1.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ],
+        points: [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.2755],
+            [0.0, 0.0, 0.2755],
+            [0.0, 0.0, -0.1345],
+            [0.0, -0.0098, -0.1345],
+            [0.0, -0.0098, 0.1766],
+            [0.0, -0.0098, 0.1766],
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+            translation: [0.0, -0.0098, -0.0872],
+        },
+        limits: Self::TABLE.limits,
+    };
+    /// The closed-form plan of [`Self::ik`], evaluated at compile time
+    /// (`closed_form::Plan::exact`: the class proved exactly, no checks at run time).
+    pub const IK_PLAN: ::generated_kin::closed_form::Plan<7> = ::generated_kin::closed_form::Plan::exact(
+        Self::POE,
+        ::generated_kin::closed_form::PlanShape {
+            class: ::generated_kin::closed_form::Class::SphericalWrist {
+                position: ::generated_kin::closed_form::Position::TwoIntersecting,
+            },
+            reversed: false,
+            free_joint: ::core::option::Option::Some(2),
+        },
+    );
+    /// Every branch of `target` (`world_T_tool`) by the closed form: spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1. The plan is the constant [`Self::IK_PLAN`], built at compile time from the exact geometry; the solve is `closed_form::Plan::solve` run over that constant data: one compiled solver per class and joint count, shared by the arms (its subproblems inlined into it, each branch without a loop over a plan), not code emitted per arm. `seed` gives a free angle at a singular pose and the representatives of joints whose limits span a turn or more. See `closed_form::Plan::solve` for the results and errors.
+    ///
+    /// `free` is the value (radians, taken modulo 2 pi into its limits) of joint 3 (`j3`), the redundancy parameter: fixing it leaves a 6R that the subproblems solve (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1). The compiler's exact structure detection chose it (`dh_codegen::geometry::Structure::free_joint`; the other joints whose fixing leaves a class it knows: 5, 6, 7, 2, 1).
+    #[inline]
+    pub fn ik(
+        target: &::generated_kin::Pose<f64>,
+        free: f64,
+        seed: ::core::option::Option<&[f64; 7]>,
+    ) -> ::core::result::Result<
+        ::generated_kin::closed_form::IkSolutions<7>,
+        ::generated_kin::closed_form::SolveError,
+    > {
+        Self::IK_PLAN.solve(target, ::core::option::Option::Some(free), seed)
+    }
     /// The singularity predicates at `q`: the value of every factor of
     /// [`Self::SINGULARITY`], the minors of `J11`, `det(J22)` and `det(J J^T)`.
     ///

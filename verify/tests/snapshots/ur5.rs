@@ -13,6 +13,8 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 | `jacobian` | 32 | 65 | 10 | 0 | 5 |
 | `fk_jacobian` | 42 | 82 | 12 | 0 | 6 |
 */
+///
+/// Closed-form IK: [`Self::ik`], every branch (three parallel axes: SP4, SP4, SP1, SP1, SP3, SP1).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
 pub struct Ur5;
 #[allow(
@@ -158,6 +160,61 @@ impl Ur5 {
         det_j22: "1",
         conditions: &[],
     };
+    /// The closed-form IK's plan shape (the class of the 6R solved, whether from the tool,
+    /// the free joint of a 7R arm), from the exact structure detection.
+    pub const IK_SHAPE: ::core::option::Option<
+        ::generated_kin::closed_form::PlanShape,
+    > = ::core::option::Option::Some(::generated_kin::closed_form::PlanShape {
+        class: ::generated_kin::closed_form::Class::ThreeParallel,
+        reversed: false,
+        free_joint: ::core::option::Option::None,
+    });
+    /// The arm in product-of-exponentials form: unit axes and points at `q = 0` and the
+    /// tool pose, from the exact geometry rounded once to `f64`.
+    pub const POE: ::generated_kin::closed_form::PoeArm<6> = ::generated_kin::closed_form::PoeArm {
+        axes: [
+            [0.0, 0.0, 1.0],
+            [0.0, -1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, -1.0],
+            [0.0, -1.0, 0.0],
+        ],
+        points: [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.089159],
+            [-0.425, 0.0, 0.089159],
+            [-0.81725, 0.0, 0.089159],
+            [-0.81725, -0.10915, 0.089159],
+            [-0.81725, -0.10915, -0.005491],
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+            translation: [-0.81725, -0.19145, -0.005491],
+        },
+        limits: Self::TABLE.limits,
+    };
+    /// The closed-form plan of [`Self::ik`], evaluated at compile time
+    /// (`closed_form::Plan::exact`: the class proved exactly, no checks at run time).
+    pub const IK_PLAN: ::generated_kin::closed_form::Plan<6> = ::generated_kin::closed_form::Plan::exact(
+        Self::POE,
+        ::generated_kin::closed_form::PlanShape {
+            class: ::generated_kin::closed_form::Class::ThreeParallel,
+            reversed: false,
+            free_joint: ::core::option::Option::None,
+        },
+    );
+    /// Every branch of `target` (`world_T_tool`) by the closed form: three parallel axes: SP4, SP4, SP1, SP1, SP3, SP1. The plan is the constant [`Self::IK_PLAN`], built at compile time from the exact geometry; the solve is `closed_form::Plan::solve` run over that constant data: one compiled solver per class and joint count, shared by the arms (its subproblems inlined into it, each branch without a loop over a plan), not code emitted per arm. `seed` gives a free angle at a singular pose and the representatives of joints whose limits span a turn or more. See `closed_form::Plan::solve` for the results and errors.
+    #[inline]
+    pub fn ik(
+        target: &::generated_kin::Pose<f64>,
+        seed: ::core::option::Option<&[f64; 6]>,
+    ) -> ::core::result::Result<
+        ::generated_kin::closed_form::IkSolutions<6>,
+        ::generated_kin::closed_form::SolveError,
+    > {
+        Self::IK_PLAN.solve(target, ::core::option::Option::None, seed)
+    }
     /// The singularity predicates at `q`: the value of every factor of
     /// [`Self::SINGULARITY`], the minors of `J11`, `det(J22)` and `det(J J^T)`.
     ///
