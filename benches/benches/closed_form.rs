@@ -27,11 +27,15 @@ fn bench_arm<const M: usize>(
     table: &ArmTable<M>,
     fk: fn(&[f64; M]) -> Pose<f64>,
     emitted: fn(&Pose<f64>, Option<f64>) -> Result<IkSolutions<M>, SolveError>,
-    shape: PlanShape,
+    shape: Option<PlanShape>,
 ) {
     let qs = random_configs::<M>(N_INPUTS, SEED);
     let targets: Vec<Pose<f64>> = qs.iter().map(fk).collect();
-    let plan = Plan::from_table(table, shape).expect("the bundled arm fits its plan");
+    let Some((shape, plan)) = shape.and_then(|s| Some((s, Plan::from_table(table, s).ok()?)))
+    else {
+        println!("{name}: no closed-form plan (not benchmarked)");
+        return;
+    };
     let free = |q: &[f64; M]| shape.free_joint.map(|j| q[j]);
     let solutions: usize = qs
         .iter()
@@ -70,14 +74,13 @@ fn bench_arm<const M: usize>(
 
 fn bench_closed_form(c: &mut Criterion) {
     // The shapes the compiler emitted (the free joint: joint 3 of the iiwa14 and the JACO2).
-    let shape = |s: Option<PlanShape>| s.expect("a bundled arm with a plan");
     bench_arm(
         c,
         "puma560",
         &Puma560::TABLE,
         Puma560::fk,
         |t, _| Puma560::ik(t, None),
-        shape(Puma560::IK_SHAPE),
+        Puma560::IK_SHAPE,
     );
     bench_arm(
         c,
@@ -85,7 +88,7 @@ fn bench_closed_form(c: &mut Criterion) {
         &Ur5::TABLE,
         Ur5::fk,
         |t, _| Ur5::ik(t, None),
-        shape(Ur5::IK_SHAPE),
+        Ur5::IK_SHAPE,
     );
     bench_arm(
         c,
@@ -93,7 +96,7 @@ fn bench_closed_form(c: &mut Criterion) {
         &Iiwa14::TABLE,
         Iiwa14::fk,
         |t, free| Iiwa14::ik(t, free.unwrap_or(0.0), None),
-        shape(Iiwa14::IK_SHAPE),
+        Iiwa14::IK_SHAPE,
     );
     bench_arm(
         c,
@@ -101,7 +104,7 @@ fn bench_closed_form(c: &mut Criterion) {
         &Jaco2::TABLE,
         Jaco2::fk,
         |t, free| Jaco2::ik(t, free.unwrap_or(0.0), None),
-        shape(Jaco2::IK_SHAPE),
+        Jaco2::IK_SHAPE,
     );
 }
 

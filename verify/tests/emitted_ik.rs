@@ -157,3 +157,19 @@ fn emitted_ik_errors_are_values() {
         Err(SolveError::FixedOutsideLimits { joint: 2, .. })
     ));
 }
+
+/// An arm without a plan (here a 6R whose wrist axes do not meet, as the UR5's but with a
+/// wrist offset `a5`) gets no `ik`, `IK_SHAPE = None` and a doc line with the reason.
+#[test]
+fn an_arm_without_a_plan_gets_no_ik_and_says_why() {
+    let text = Ur5::TABLE_TEXT.replace("a: 0,        d: 0.09465", "a: 0.03,     d: 0.09465");
+    assert_ne!(text, Ur5::TABLE_TEXT, "the edit applies");
+    let table = parse_text(&text).unwrap();
+    let reason = Structure::of_table(&table).plan_shape().unwrap_err();
+    let source = dh_codegen::compile(&table).source().unwrap();
+    assert!(!source.contains("pub fn ik("), "{source}");
+    assert!(source.contains("IK_SHAPE"), "{source}");
+    assert!(source.contains("Closed-form IK: none"), "{source}");
+    let first_words: String = reason.chars().take(30).collect();
+    assert!(source.contains(&first_words), "{reason} not in the docs");
+}

@@ -1,6 +1,16 @@
-//! Closed-form inverse kinematics by subproblems, every branch, interpreted from numeric
-//! product-of-exponentials data: the plan that the compiler will emit as straight-line code,
-//! run here on an arm read at run time.
+//! Closed-form inverse kinematics by subproblems, every branch, from numeric
+//! product-of-exponentials data: for an arm read at run time ([`Plan::new`],
+//! [`Plan::from_table`], checked), and for the arms `arm!` generates, whose exact structure has
+//! a plan: each gets `IK_SHAPE`, `POE` (the exact geometry rounded once), `IK_PLAN =
+//! Plan::exact(POE, shape)` evaluated at compile time, and `ik`. What is "compiled" there is
+//! the plan's data, not per-arm code: `ik` runs [`Plan::solve`], one solver per class and
+//! joint count with its subproblems inlined, over the constant plan (a branch is a fixed
+//! sequence of subproblem calls, no plan interpreted step by step), so the emitted and the
+//! run-time plan give the same results (verify's `emitted_ik` test) at the same speed.
+//!
+//! The subproblems give their angles as `(x, y)` pairs; a later step rotates by their
+//! `(sin, cos)` without trigonometry, and each angle's `atan2` is taken once, for the output.
+//! A branch with a joint outside its limits stops as soon as that joint is known.
 //!
 //! An arm is a [`PoeArm`]: unit axes `h_i` and points `p_i` at `q = 0` and the tool pose
 //! `T_0`, so that `T(q) = E_1(q_1) ... E_N(q_N) T_0` ([`PoeArm::from_table`] builds it from any
