@@ -185,20 +185,24 @@ impl<const N: usize> PoeArm<N> {
 }
 
 impl<const N: usize> PoeArm<N> {
-    /// The first six joints (all of them for a 6R arm) and the tool, in `const`.
-    pub(super) const fn first_six(&self) -> PoeArm<6> {
+    /// The first six joints other than `skip` (`skip >= N`: none skipped) and the tool, in
+    /// `const`: [`PoeArm::six`] with the skipped joint at 0.
+    pub(super) const fn without(&self, skip: usize) -> PoeArm<6> {
         let mut out = PoeArm {
             axes: [[0.0; 3]; 6],
             points: [[0.0; 3]; 6],
             tool: self.tool,
             limits: [None; 6],
         };
-        let mut k = 0;
-        while k < 6 && k < N {
-            out.axes[k] = self.axes[k];
-            out.points[k] = self.points[k];
-            out.limits[k] = self.limits[k];
-            k += 1;
+        let (mut j, mut k) = (0, 0);
+        while j < N && k < 6 {
+            if j != skip {
+                out.axes[k] = self.axes[j];
+                out.points[k] = self.points[j];
+                out.limits[k] = self.limits[j];
+                k += 1;
+            }
+            j += 1;
         }
         out
     }

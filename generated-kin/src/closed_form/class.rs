@@ -2,7 +2,7 @@
 //! each class's plan precomputes.
 
 use super::arm::{PoeArm, distance_to_line};
-use super::linalg::{add, cross, dot, norm, perpendicular, scale, sub};
+use super::linalg::{Mat3, add, cross, dot, mul_vec, norm, perpendicular, scale, sub};
 use crate::subproblem::Vec3;
 
 /// How far (metres, and sine of angles) the data may be from the class's exact relations.
@@ -244,6 +244,47 @@ impl Geometry {
                 }
             }
         }
+    }
+
+    /// The points after the motion `x -> r x + t` of the 6R's joints `split..` (a 7R's free
+    /// joint, see `Plan::solve`): a point of axes all moved is moved, of axes all before
+    /// `split` kept; `None` when a point's axes lie both sides (then [`Geometry::of`]).
+    pub(super) fn moved(&self, split: usize, r: &Mat3, t: &Vec3) -> Option<Geometry> {
+        let point = |x: &Vec3, first: usize, last: usize| {
+            if split <= first {
+                Some(add(&mul_vec(r, x), t))
+            } else if split > last {
+                Some(*x)
+            } else {
+                None
+            }
+        };
+        let direction = |x: &Vec3, axis: usize| if split <= axis { mul_vec(r, x) } else { *x };
+        Some(match *self {
+            Geometry::SphericalWrist {
+                position,
+                centre,
+                shoulder,
+                across6,
+            } => Geometry::SphericalWrist {
+                position,
+                centre: point(&centre, 3, 4)?,
+                shoulder: point(&shoulder, 0, 1)?,
+                across6: direction(&across6, 5),
+            },
+            Geometry::ThreeParallel {
+                wrist,
+                sign3,
+                sign4,
+                across,
+            } => Geometry::ThreeParallel {
+                wrist: point(&wrist, 4, 5)?,
+                // Parallel axes stay parallel, so their relative signs do not change.
+                sign3,
+                sign4,
+                across: direction(&across, 1),
+            },
+        })
     }
 
     /// Checks that `arm` fits `class` within [`GEOMETRY_TOLERANCE`] and that no subproblem of

@@ -1,9 +1,11 @@
 //! The interpreted plan: an arm in product-of-exponentials form, its class checked, solved
 //! for every branch of a target pose.
 
-use super::arm::{ArmDataError, PoeArm};
+use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
-use super::linalg::{Mat3, mul_t, mul_vec, rotation_defect, sub, transpose};
+use super::linalg::{
+    Mat3, add, mul, mul_t, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
+};
 use super::solution::{Branch, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::{parallel, spherical};
 use crate::pose::Pose;
@@ -111,8 +113,16 @@ pub struct Plan<const N: usize> {
     shape: PlanShape,
     /// Joint `k` of the 6R solved (after reversing) is joint `map[k]` of the arm.
     map: [usize; 6],
-    /// The 6R's points, when they do not depend on a free joint's value.
-    geometry: Option<Geometry>,
+    /// The 6R solved (reversed when the shape is; a 7R's free joint at 0) and its class's
+    /// points.
+    solved: PoeArm<6>,
+    geometry: Geometry,
+    /// A 7R plan's free joint in the solved frame (axis, point) and the first joint of the
+    /// solved 6R its motion carries (it carries the tool too): per solve, the 6R and the
+    /// points at the free value are `solved` and `geometry` moved by it, without recomputing.
+    free_motion: Option<(Vec3, Vec3, usize)>,
+    /// Whether the shape fits `N` (a 6R without a free joint, a 7R with one).
+    fits: bool,
 }
 
 /// The free values at which [`Plan::new`] checks a 7R arm's class (it must hold for every
@@ -188,19 +198,39 @@ impl<const N: usize> Plan<N> {
             }
             j += 1;
         }
-        let geometry = match shape.free_joint {
-            None if N == 6 => {
-                let six = arm.first_six();
-                let six = if shape.reversed { six.reversed() } else { six };
-                Some(Geometry::of(&six, shape.class))
-            }
+        let (fits, skip) = match shape.free_joint {
+            None => (N == 6, N),
+            Some(f) => (N == 7 && f < N, f),
+        };
+        let dropped = arm.without(skip);
+        let solved = if shape.reversed {
+            dropped.reversed()
+        } else {
+            dropped
+        };
+        let free_motion = match shape.free_joint {
+            Some(f) if fits => Some(if shape.reversed {
+                // The free joint seen from the tool (as `PoeArm::reversed` turns an axis);
+                // its motion carries the joints before it, which come last reversed.
+                let (r0, t0) = (&arm.tool.rotation, &arm.tool.translation);
+                (
+                    scale(&mul_t_vec(r0, &arm.axes[f]), -1.0),
+                    mul_t_vec(r0, &sub(&arm.points[f], t0)),
+                    6 - f,
+                )
+            } else {
+                (arm.axes[f], arm.points[f], f)
+            }),
             _ => None,
         };
         Plan {
             arm,
             shape,
             map,
-            geometry,
+            solved,
+            geometry: Geometry::of(&solved, shape.class),
+            free_motion,
+            fits,
         }
     }
 
@@ -271,15 +301,33 @@ impl<const N: usize> Plan<N> {
                 });
             }
         };
-        let six = self
-            .six(fixed)
-            .map_err(|_| SolveError::FixedOutsideLimits {
+        if !self.fits {
+            return Err(SolveError::FixedOutsideLimits {
                 joint: self.shape.free_joint.unwrap_or(0),
                 value: free.unwrap_or(f64::NAN),
-            })?;
-        let geometry = match self.geometry {
-            Some(g) => g,
-            None => Geometry::of(&six, self.shape.class),
+            });
+        }
+        let (six, geometry) = match (self.free_motion, fixed) {
+            (Some((axis, point, split)), Some(value)) => {
+                // The free joint's motion E(value) carries joints split.. and the tool
+                // (`PoeArm::six`, and for a reversed plan its mirror image).
+                let (r, t) = joint_motion(&axis, &point, value);
+                let mut six = self.solved;
+                for k in split..6 {
+                    six.axes[k] = mul_vec(&r, &six.axes[k]);
+                    six.points[k] = add(&mul_vec(&r, &six.points[k]), &t);
+                }
+                six.tool = Pose {
+                    rotation: mul(&r, &six.tool.rotation),
+                    translation: add(&mul_vec(&r, &six.tool.translation), &t),
+                };
+                let geometry = self
+                    .geometry
+                    .moved(split, &r, &t)
+                    .unwrap_or_else(|| Geometry::of(&six, self.shape.class));
+                (six, geometry)
+            }
+            _ => (self.solved, self.geometry),
         };
         let target = if self.shape.reversed {
             inverse(target)
