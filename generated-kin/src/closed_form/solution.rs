@@ -261,7 +261,22 @@ pub const LIMIT_SLACK: f64 = 1e-11;
 
 /// The representative of `x` modulo `2 pi` for a joint with `limits` (see
 /// [`IkSolution::q`]), `None` when none lies within them.
+#[inline]
 pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -> Option<f64> {
+    // The common case inline (every joint of every branch comes here): an angle of the plan
+    // already within limits that span less than a turn, or with no reference to prefer
+    // another representative.
+    if let Some(lim) = limits
+        && lim.contains(x)
+        && (reference.is_none() || lim.upper - lim.lower < TAU)
+    {
+        return Some(x);
+    }
+    representative(x, limits, reference)
+}
+
+/// [`angle_in_limits`] past its common case.
+fn representative(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -> Option<f64> {
     let Some(lim) = limits else {
         if reference.is_none() && x > -PI && x <= PI {
             return Some(x);
