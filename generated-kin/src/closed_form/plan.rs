@@ -1,9 +1,11 @@
 //! The interpreted plan: an arm in product-of-exponentials form, its class checked, solved
 //! for every branch of a target pose.
 
-use super::arm::{ArmDataError, PoeArm};
+use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
-use super::linalg::{Mat3, mul_t, mul_vec, rotation_defect, sub, transpose};
+use super::linalg::{
+    Mat3, add, mul, mul_t, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
+};
 use super::solution::{Branch, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::{parallel, spherical};
 use crate::pose::Pose;
@@ -111,8 +113,16 @@ pub struct Plan<const N: usize> {
     shape: PlanShape,
     /// Joint `k` of the 6R solved (after reversing) is joint `map[k]` of the arm.
     map: [usize; 6],
-    /// The 6R's points, when they do not depend on a free joint's value.
-    geometry: Option<Geometry>,
+    /// The 6R solved (reversed when the shape is; a 7R's free joint at 0) and its class's
+    /// points.
+    solved: PoeArm<6>,
+    geometry: Geometry,
+    /// A 7R plan's free joint in the solved frame (axis, point) and the first joint of the
+    /// solved 6R its motion carries (it carries the tool too): per solve, the 6R and the
+    /// points at the free value are `solved` and `geometry` moved by it, without recomputing.
+    free_motion: Option<(Vec3, Vec3, usize)>,
+    /// Whether the shape fits `N` (a 6R without a free joint, a 7R with one).
+    fits: bool,
 }
 
 /// The free values at which [`Plan::new`] checks a 7R arm's class (it must hold for every
@@ -153,35 +163,75 @@ impl<const N: usize> Plan<N> {
     /// degenerate for every pose (a 7R arm at a few values of its free joint).
     pub fn new(arm: PoeArm<N>, shape: PlanShape) -> Result<Plan<N>, ClassError> {
         let arm = arm.checked().map_err(ClassError::Arm)?;
+        let plan = Plan::exact(arm, shape);
+        let values: &[Option<f64>] = match shape.free_joint {
+            None => &[None],
+            Some(_) => &[
+                Some(CHECK_VALUES[0]),
+                Some(CHECK_VALUES[1]),
+                Some(CHECK_VALUES[2]),
+            ],
+        };
+        for &value in values {
+            let six = plan.six(value).map_err(ClassError::Arm)?;
+            Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&plan.map))?;
+        }
+        Ok(plan)
+    }
+
+    /// The plan of `arm` for `shape` without [`Plan::new`]'s numeric checks, in `const`: for
+    /// data whose class is proved exactly, as `arm!` emits it (the compiler's exact structure
+    /// detection, `dh_codegen::geometry`, chose the shape; each arm's `IK_PLAN` is this,
+    /// evaluated at compile time). The axes must be unit. The points the class's subproblems
+    /// need are computed here, by the same code as in [`Plan::new`], for a 6R plan; a 7R plan
+    /// computes them per solve, for the free joint's value. Data that does not fit the shape
+    /// gives wrong solutions, not an error: use [`Plan::new`] for data read at run time.
+    pub const fn exact(arm: PoeArm<N>, shape: PlanShape) -> Plan<N> {
+        // The 6R's joints in the arm's numbering, in solve order.
         let mut map = [0; 6];
-        let joints = (0..N).filter(|&j| Some(j) != shape.free_joint);
-        for (slot, j) in map.iter_mut().zip(joints) {
-            *slot = j;
+        let (mut j, mut k) = (0, 0);
+        while j < N && k < 6 {
+            let free = matches!(shape.free_joint, Some(f) if f == j);
+            if !free {
+                map[if shape.reversed { 5 - k } else { k }] = j;
+                k += 1;
+            }
+            j += 1;
         }
-        if shape.reversed {
-            map.reverse();
-        }
-        let mut plan = Plan {
+        let (fits, skip) = match shape.free_joint {
+            None => (N == 6, N),
+            Some(f) => (N == 7 && f < N, f),
+        };
+        let dropped = arm.without(skip);
+        let solved = if shape.reversed {
+            dropped.reversed()
+        } else {
+            dropped
+        };
+        let free_motion = match shape.free_joint {
+            Some(f) if fits => Some(if shape.reversed {
+                // The free joint seen from the tool (as `PoeArm::reversed` turns an axis);
+                // its motion carries the joints before it, which come last reversed.
+                let (r0, t0) = (&arm.tool.rotation, &arm.tool.translation);
+                (
+                    scale(&mul_t_vec(r0, &arm.axes[f]), -1.0),
+                    mul_t_vec(r0, &sub(&arm.points[f], t0)),
+                    6 - f,
+                )
+            } else {
+                (arm.axes[f], arm.points[f], f)
+            }),
+            _ => None,
+        };
+        Plan {
             arm,
             shape,
             map,
-            geometry: None,
-        };
-        match shape.free_joint {
-            None => {
-                let six = plan.six(None).map_err(ClassError::Arm)?;
-                let geometry =
-                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
-                plan.geometry = Some(geometry);
-            }
-            Some(_) => {
-                for value in CHECK_VALUES {
-                    let six = plan.six(Some(value)).map_err(ClassError::Arm)?;
-                    Geometry::checked(&six, shape.class).map_err(|e| e.renumber(&map))?;
-                }
-            }
+            solved,
+            geometry: Geometry::of(&solved, shape.class),
+            free_motion,
+            fits,
         }
-        Ok(plan)
     }
 
     /// The plan of a D-H table ([`PoeArm::from_table`]).
@@ -251,15 +301,33 @@ impl<const N: usize> Plan<N> {
                 });
             }
         };
-        let six = self
-            .six(fixed)
-            .map_err(|_| SolveError::FixedOutsideLimits {
+        if !self.fits {
+            return Err(SolveError::FixedOutsideLimits {
                 joint: self.shape.free_joint.unwrap_or(0),
                 value: free.unwrap_or(f64::NAN),
-            })?;
-        let geometry = match self.geometry {
-            Some(g) => g,
-            None => Geometry::of(&six, self.shape.class),
+            });
+        }
+        let (six, geometry) = match (self.free_motion, fixed) {
+            (Some((axis, point, split)), Some(value)) => {
+                // The free joint's motion E(value) carries joints split.. and the tool
+                // (`PoeArm::six`, and for a reversed plan its mirror image).
+                let (r, t) = joint_motion(&axis, &point, value);
+                let mut six = self.solved;
+                for k in split..6 {
+                    six.axes[k] = mul_vec(&r, &six.axes[k]);
+                    six.points[k] = add(&mul_vec(&r, &six.points[k]), &t);
+                }
+                six.tool = Pose {
+                    rotation: mul(&r, &six.tool.rotation),
+                    translation: add(&mul_vec(&r, &six.tool.translation), &t),
+                };
+                let geometry = self
+                    .geometry
+                    .moved(split, &r, &t)
+                    .unwrap_or_else(|| Geometry::of(&six, self.shape.class));
+                (six, geometry)
+            }
+            _ => (self.solved, self.geometry),
         };
         let target = if self.shape.reversed {
             inverse(target)
@@ -267,9 +335,9 @@ impl<const N: usize> Plan<N> {
             *target
         };
         let seed6 = seed.map(|s| self.map.map(|j| s[j]));
-        let solutions = solve_checked(&six, &geometry, &target, seed6.as_ref());
         let mut out = IkSolutions::new();
-        for s in &solutions {
+        // Each branch straight into the arm's numbering (no intermediate set of the six).
+        solve_checked(&six, &geometry, &target, seed6.as_ref(), |s| {
             let mut q = [fixed.unwrap_or(0.0); N];
             for (k, &j) in self.map.iter().enumerate() {
                 q[j] = s.q[k];
@@ -283,21 +351,22 @@ impl<const N: usize> Plan<N> {
                     double_root: s.singular.double_root.renumber(&self.map),
                 },
             });
-        }
+        });
         Ok(out)
     }
 }
 
-/// The solutions of a checked target: the class's solver, then each branch's joints into the
-/// limits (branches without a representative dropped).
+/// The solutions of a checked target, each given to `push`: the class's solver, then each
+/// branch's joints into the limits (branches without a representative dropped).
+#[inline(always)]
 fn solve_checked(
     arm: &PoeArm<6>,
     geometry: &Geometry,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
-) -> IkSolutions<6> {
+    mut push: impl FnMut(IkSolution<6>),
+) {
     let g = Displacement::new(target, &arm.tool);
-    let mut out = IkSolutions::new();
     let mut emit = |raw: Raw| {
         let mut q = [0.0; 6];
         for (j, slot) in q.iter_mut().enumerate() {
@@ -306,7 +375,7 @@ fn solve_checked(
                 None => return,
             }
         }
-        out.push(IkSolution {
+        push(IkSolution {
             q,
             branch: raw.branch,
             exact: raw.exact,
@@ -349,5 +418,4 @@ fn solve_checked(
             &mut emit,
         ),
     }
-    out
 }
