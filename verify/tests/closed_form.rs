@@ -442,6 +442,38 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+
+    /// Near (not at) the UR5's wrist singularity and the PUMA's stretched elbow the two roots
+    /// of SP4 or SP3 are distinct, and both come back exact: q itself among them, not a root
+    /// snapped onto the double one (a tolerance on the residual would snap roots up to 1e-5
+    /// rad apart).
+    #[test]
+    fn near_double_roots_keep_both_roots(
+        q in config_inside_limits::<6>(Ur5::TABLE.limits, 1e-3),
+        offset in 1e-6..1e-4f64,
+        sign in prop_oneof![Just(1.0), Just(-1.0)],
+    ) {
+        let mut q = q;
+        q[4] = sign * offset;
+        let plan = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();
+        let target = Ur5::fk(&q);
+        let solutions = plan.solve(&target, None, None).unwrap();
+        check_solutions(&solutions, &target, Ur5::fk, &Ur5::TABLE.limits)?;
+        let found = solutions.iter().any(|s| s.exact && config_gap(&s.q, &q) < 1e-6);
+        prop_assert!(found, "q5 = {:e}: {:?}", q[4], solutions);
+
+        let mut p = q;
+        p[2] = puma_stretched_q3() + sign * offset;
+        prop_assume!(Puma560::TABLE.limits[2].unwrap().contains(p[2]));
+        let puma = puma_plan(WRIST_TWO_AXES);
+        let target = Puma560::fk(&p);
+        let solutions = puma.solve(&target, None, None).unwrap();
+        check_solutions(&solutions, &target, Puma560::fk, &Puma560::TABLE.limits)?;
+    }
+}
+
 /// The UR5's wrist point (where axes 5 and 6 meet) at `q`: joints 5 and 6 do not move it.
 fn ur5_wrist_point(arm: &PoeArm<6>, q: &[f64; 6]) -> [f64; 3] {
     let (h, p) = (&arm.axes, &arm.points);

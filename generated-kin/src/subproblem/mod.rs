@@ -40,9 +40,11 @@
 //!
 //! "Within the tolerance" is relative: the residual is at most `tol · scale`, with `scale` the
 //! largest absolute coordinate of the points (and `|d|`) of the call, and `tol` =
-//! [`EXACT_TOLERANCE`] (`1e-12`) unless given (the `*_with_tolerance` forms). The same
-//! tolerance decides double roots: a distance or height within `tol · scale` of the end of its
-//! range gives one (double) root at the end, flagged exact.
+//! [`EXACT_TOLERANCE`] (`1e-12`) unless given (the `*_with_tolerance` forms). A distance or
+//! height beyond the end of its range by at most `tol · scale` gives one (double) root at the
+//! end, flagged exact; inside the range, two roots closer than [`DOUBLE_ROOT_SINE`] (in the sine
+//! of their half-distance) are one double root. (Inside, the angle decides, not the residual:
+//! a residual tolerance would snap roots up to `sqrt(2 tol)` rad apart onto one.)
 //!
 //! # Numerics
 //!
@@ -85,6 +87,13 @@ pub(crate) use sp2::sp2_turns;
 pub(crate) use sp3::sp3_turns;
 pub(crate) use sp4::sp4_turns;
 pub(crate) use turn::Turn;
+
+/// Two roots of SP3 or SP4 whose half-distance has a sine below this are one double root. The
+/// rounding of the equation's coefficients alone moves a true double root's two roots apart by
+/// about `1e-8` rad, so this is well above it; a tolerance on the equation's residual instead
+/// would be one on the square of the angle, snapping roots up to `sqrt(2 tol)` (1.4e-5 rad for
+/// the plans' wrist tolerance) onto one.
+pub const DOUBLE_ROOT_SINE: f64 = 1e-7;
 
 /// The default relative tolerance for "exact" and for double roots (see the module doc).
 pub const EXACT_TOLERANCE: f64 = 1e-12;

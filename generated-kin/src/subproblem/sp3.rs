@@ -3,7 +3,7 @@
 use super::sp1::{AboutAxis, prepare};
 use super::turn::Turn;
 use super::vector::{Vec3, unit_axis};
-use super::{Angles, EXACT_TOLERANCE, Solutions};
+use super::{Angles, DOUBLE_ROOT_SINE, EXACT_TOLERANCE, Solutions};
 use crate::math;
 
 /// SP3: `t` with `|R(k, t) p1 - p2| = d`, `k` a unit axis through the origin (the elbow: `p1`
@@ -17,8 +17,8 @@ use crate::math;
 ///   given by `cos psi = c / r`, `r = |k × p1| |k × p2|`,
 ///   `c = (|k×p1|^2 + |k×p2|^2 + (k·p1 - k·p2)^2 - d^2) / 2`, its sine from
 ///   `r^2 - c^2 = (d^2 - d_min^2)(d_max^2 - d^2) / 4` (factored, so exact near the ends).
-/// - `d` within the tolerance of `d_min` (or of `d_max`): one double root, `phi` (or
-///   `phi + pi`), exact.
+/// - `d` below `d_min` (or above `d_max`) by at most the tolerance, or inside with the two
+///   roots closer than [`DOUBLE_ROOT_SINE`]: one double root, `phi` (or `phi + pi`), exact.
 /// - `d` outside `[d_min, d_max]` by more: no solution; the least-squares candidate is the end
 ///   nearer `d`, which minimises `| |R(k, t) p1 - p2| - d |` (and `| |..|^2 - d^2 |`).
 ///
@@ -50,16 +50,24 @@ pub(crate) fn sp3_turns(k: &Vec3, p1: &Vec3, p2: &Vec3, d: f64, tol: f64) -> Sol
         let reached = d >= d_min - tol_abs && d <= d_max + tol_abs;
         return one(g.closest(), reached, true);
     }
-    if d <= d_min + tol_abs {
+    if d <= d_min {
         return one(g.closest(), d >= d_min - tol_abs, false);
     }
-    if d >= d_max - tol_abs {
+    if d >= d_max {
         return one(g.farthest(), d <= d_max + tol_abs, false);
     }
     // Strictly inside the range: (cos, sin) of t = phi ± psi is (a, b) turned by ±psi,
     // scaled by r^2, so each root is one atan2 of unnormalised sums.
     let c = 0.5 * (g.r1 * g.r1 + g.r2 * g.r2 + g.dz * g.dz - d * d);
     let w = 0.5 * math::sqrt((d - d_min) * (d + d_min) * ((d_max - d) * (d_max + d)));
+    if w <= DOUBLE_ROOT_SINE * g.r1 * g.r2 {
+        let end = if d - d_min <= d_max - d {
+            g.closest()
+        } else {
+            g.farthest()
+        };
+        return one(end, true, false);
+    }
     let (a, b) = (g.a, g.b);
     let plus = Turn::new(a * c - b * w, b * c + a * w);
     let minus = Turn::new(a * c + b * w, b * c - a * w);

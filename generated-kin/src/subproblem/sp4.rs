@@ -3,7 +3,7 @@
 use super::sp1::prepare;
 use super::turn::Turn;
 use super::vector::{Vec3, cross, dot, unit_axis};
-use super::{Angles, EXACT_TOLERANCE, Solutions};
+use super::{Angles, DOUBLE_ROOT_SINE, EXACT_TOLERANCE, Solutions};
 use crate::math;
 
 /// SP4: `t` with `h^T R(k, t) p = d`, `k` a unit axis through the origin, `h` a direction
@@ -17,7 +17,9 @@ use crate::math;
 /// `phi = atan2(b, a)`. With `c = d - e`:
 /// - `|c| < r`: two solutions, `phi + psi` then `phi - psi`, `cos psi = c / r`, the sine
 ///   from `sqrt((r - c)(r + c))`.
-/// - `c` within the tolerance of `r` (or `-r`): one double root, `phi` (or `phi + pi`), exact.
+/// - `c` beyond `r` (or `-r`) by at most the tolerance, or inside with the two roots closer
+///   than [`DOUBLE_ROOT_SINE`] (`sin psi` below it): one double root, `phi` (or `phi + pi`),
+///   exact.
 /// - `|c| > r` by more: the least-squares candidate is the end nearer `d`, which minimises
 ///   `|h^T R(k, t) p - d|`.
 ///
@@ -54,13 +56,17 @@ pub(crate) fn sp4_turns(h: &Vec3, k: &Vec3, p: &Vec3, d: f64, tol: f64) -> Solut
     if r <= tol_abs {
         return one(Turn::new(a, b), c <= r + tol_abs && c >= -r - tol_abs, true);
     }
-    if c >= r - tol_abs {
+    if c >= r {
         return one(Turn::new(a, b), c <= r + tol_abs, false);
     }
-    if c <= -r + tol_abs {
+    if c <= -r {
         return one(Turn::new(-a, -b), c >= -r - tol_abs, false);
     }
     let w = math::sqrt((r - c) * (r + c));
+    if w <= DOUBLE_ROOT_SINE * r {
+        let top = if c > 0.0 { 1.0 } else { -1.0 };
+        return one(Turn::new(top * a, top * b), true, false);
+    }
     let plus = Turn::new(a * c - b * w, b * c + a * w);
     let minus = Turn::new(a * c + b * w, b * c - a * w);
     Solutions::from_values(&[plus, minus], Turn::new(1.0, 0.0), true, false)
