@@ -1346,17 +1346,6 @@ fn ik_refuses_bad_poses_seeds_and_unsupported_arms() {
         (
             vec![
                 "--arm",
-                "panda",
-                "--method",
-                "analytic",
-                "--pose",
-                "0.4,0.1,0.3,0,0,0",
-            ],
-            "--method analytic does not apply to panda without --free",
-        ),
-        (
-            vec![
-                "--arm",
                 "puma560",
                 "--method",
                 "analytic",
@@ -1410,6 +1399,27 @@ fn ik_refuses_bad_poses_seeds_and_unsupported_arms() {
         assert_eq!(output.status.code(), Some(2), "{args:?}");
         assert_eq!(stdout(&output), "", "{args:?}");
         assert!(stderr(&output).contains(expect), "{}", stderr(&output));
+    }
+}
+
+#[test]
+fn ik_analytic_runs_algorithm1_for_every_7r_arm_without_free() {
+    // The search over the plan's free joint: joint 3 of the iiwa14, joint 7 of the Panda.
+    for (arm, q) in [
+        ("panda", "0.3,-0.4,0.2,-2.0,0.1,1.8,0.5"),
+        ("iiwa14", "0.3,0.6,-1.2,0.4,0.7,-0.5,0.2"),
+    ] {
+        let q = numbers(q);
+        let (p, _, euler) = fk_json(arm, &q);
+        let pose = joined(&[p.clone(), euler].concat());
+        let output = dhkin(&[
+            "ik", "--arm", arm, "--method", "analytic", "--pose", &pose, "--json",
+        ]);
+        assert!(output.status.success(), "{arm}: {}", stderr(&output));
+        let value = json_value(&stdout(&output));
+        assert_eq!(value["ok"], true, "{arm}: {value}");
+        assert!(f64_of(&value["position_error_m"]) <= 1e-9, "{value}");
+        assert!(f64_of(&value["orientation_error_rad"]) <= 1e-9, "{value}");
     }
 }
 

@@ -90,7 +90,7 @@ before it; stderr names the line), 1 for I/O errors.";
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum IkMethod {
     /// The closed-form plan of the arm's structure (7 joints: at `--free`, or Algorithm 1's
-    /// search over theta3 for JACO2-type arms).
+    /// search over the plan's free joint).
     Analytic,
     /// Algorithm 2 from the seed, then Levenberg-Marquardt with random restarts (every arm).
     Numeric,
@@ -191,7 +191,7 @@ macro_rules! ik_bundled {
 /// 7 joints when the arm admits it, otherwise the plan alone.
 macro_rules! search_then {
     (7, $arm:ident, $args:ident, $out:ident) => {{
-        let search = algorithm1($arm.kin.clone(), $arm.table);
+        let search = algorithm1($arm.kin.clone(), $arm.dh, $arm.table);
         match &search {
             Ok(s) => run_analytic(&$arm, Ok(s), $args, $out),
             Err(why) => run_analytic(&$arm, Err(why.clone()), $args, $out),
@@ -275,7 +275,7 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
         let search = search.map_err(|why| match &plan {
             Ok(p) => Error::input(format!(
                 "--method analytic does not apply to {name} without --free: Algorithm 1 (the \
-                 search over theta3) needs a JACO2-type arm ({why}); give the value of its \
+                 search over the free joint) does not apply ({why}); give the value of its \
                  free joint, joint {}, with --free VALUE (radians) to solve its closed-form plan",
                 p.free_joint().map_or(0, |j| j + 1)
             )),
@@ -330,14 +330,27 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
     }
 }
 
-/// Algorithm 1 on a 7-joint arm, or why it does not apply.
-fn algorithm1<K: Kinematics<7>>(kin: K, table: &ArmTable<7>) -> Result<Analytic<K>, String> {
-    AnalyticIk::new(kin, table)
-        .map(Analytic)
-        .map_err(|e| match e {
-            IkError::UnsupportedArm { reason } => reason.to_owned(),
-            other => other.to_string(),
-        })
+/// Algorithm 1 on a 7-joint arm (the search over its plan's free joint), or why it does not
+/// apply: no plan, or only an idealised one (which the search does not polish).
+fn algorithm1<K: Kinematics<7>>(
+    kin: K,
+    dh: &DhTable,
+    table: &ArmTable<7>,
+) -> Result<Analytic<K>, String> {
+    match plan::of(dh, table)? {
+        ArmPlan::Exact(plan) => {
+            AnalyticIk::with_plan(kin, plan)
+                .map(Analytic)
+                .map_err(|e| match e {
+                    IkError::UnsupportedArm { reason } => reason.to_owned(),
+                    other => other.to_string(),
+                })
+        }
+        ArmPlan::Near { .. } => Err(
+            "the arm's plan is that of its idealisation, which the search does not polish"
+                .to_owned(),
+        ),
+    }
 }
 
 /// Why `--method analytic` does not apply to an arm without a closed-form plan.
