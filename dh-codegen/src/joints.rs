@@ -1,8 +1,8 @@
 //! The general joint model every source lowers to: each joint is a list of constant
 //! elementary motions followed by the joint's own motion about (or along) one axis of its
 //! frame, with the sign of `q` and a constant offset. The symbolic derivation
-//! ([`crate::derive`]) and the exact geometry ([`crate::geometry`]) both walk it, so a D-H
-//! table (standard or modified) and a URDF chain are one thing to them.
+//! ([`crate::derive`](mod@crate::derive)) and the exact geometry ([`crate::geometry`]) both
+//! walk it, so a D-H table (standard or modified) and a URDF chain are one thing to them.
 //!
 //! A D-H table lowers with its rows' elementary motions in their own order (so the derivation
 //! builds exactly the expressions it always built); its `theta: -q + offset` (or `d: -q +

@@ -1,6 +1,7 @@
 //! The closed-form IK plan of an arm, as `ik --method analytic`, `bench --ik-input` and `derive`
 //! use it: the compiler's exact structure detection decides the shape
-//! ([`Structure::plan_shape`]), and the runtime's interpreted [`Plan`] solves it. An arm whose
+//! ([`Structure::plan_shape`](dh_codegen::geometry::Structure::plan_shape)), and the runtime's
+//! interpreted [`Plan`] solves it. An arm whose
 //! exact structure has no plan but lies within [`Tolerance::default`] (1e-3 m and rad) of one
 //! that does (a calibrated description) gets the idealised arm's plan, polished on the real
 //! arm ([`NearPlan`]).
