@@ -35,6 +35,7 @@ pub(super) fn solve(
     points: &Points,
     g: &Displacement,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     emit: &mut impl FnMut(Raw),
 ) {
     let (h, p) = (&arm.axes, &arm.points);
@@ -64,6 +65,11 @@ pub(super) fn solve(
     let p2_3 = sub(&p[1], &p[2]);
     let w0_4 = sub(w0, &p[3]);
     for (i1, &t1) in roots.iter().take(count).enumerate() {
+        // A branch not asked for is dropped as soon as its root is known.
+        let mask = mask & Sign::of_index(i1).shoulders();
+        if mask == 0 {
+            continue;
+        }
         let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
         // A joint outside its limits drops the branch: skip what follows it.
         if !in_limits(&arm.limits, seed, 0, &[q1]) {
@@ -84,6 +90,10 @@ pub(super) fn solve(
         let y = add(&rotate_sc(&h[0], sc_t1, &w1), &p[0]);
         let mt_dir = mul_t_vec(&m, dir);
         for (i5, &t5) in wrists.as_slice().iter().enumerate() {
+            let mask = mask & Sign::of_index(i5).wrists();
+            if mask == 0 {
+                continue;
+            }
             let mut singular = singular1;
             let (q5, back5) = (t5.angle(), neg(t5.sin_cos()));
             if !in_limits(&arm.limits, seed, 4, &[q5]) {
@@ -117,6 +127,9 @@ pub(super) fn solve(
                 singular.double_root = singular.double_root.with(2);
             }
             for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+                if mask & Sign::of_index(i3).elbows() == 0 {
+                    continue;
+                }
                 let q3 = e3.angle();
                 let v = sub(&add(&rotate_sc(&h[2], e3.sin_cos(), &p4_3), &p[2]), &p[1]);
                 let q2 = sp1_turn(dir, &v, &z2, EXACT_TOLERANCE);

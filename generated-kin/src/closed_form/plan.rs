@@ -6,7 +6,9 @@ use super::class::{Class, ClassError, Geometry, PlanShape};
 use super::linalg::{
     Mat3, add, mul, mul_t, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
 };
-use super::solution::{Branch, IkSolution, IkSolutions, Singularity, angle_in_limits};
+use super::solution::{
+    ALL_BRANCHES, Branch, IkSolution, IkSolutions, Singularity, angle_in_limits,
+};
 use super::{parallel, spherical};
 use crate::pose::Pose;
 use crate::subproblem::Vec3;
@@ -288,6 +290,28 @@ impl<const N: usize> Plan<N> {
     ) -> Result<IkSolutions<N>, SolveError> {
         check_target(target)?;
         check_seed(seed)?;
+        let mut out = IkSolutions::new();
+        self.solve_branches(target, free, seed, ALL_BRANCHES, |s| out.push(s))?;
+        Ok(out)
+    }
+
+    /// [`Plan::solve`] for a target and seed already checked (finite, the rotation within
+    /// [`ROTATION_TOLERANCE`]: neither is checked again), each solution given to `push`, and
+    /// only the branches whose bit (`1 << Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0
+    /// wrist, `1` for `Minus`) is set in `mask`. A branch left out is stopped as soon as the
+    /// root that excludes it is known (the shoulder and elbow roots before the wrist), and
+    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order:
+    /// Algorithm 1 (`ik::AnalyticIk::search`) calls it per sample, for the one branch it
+    /// follows, with the target it validated once. Errors: the free value's, as
+    /// [`Plan::solve`].
+    pub(crate) fn solve_branches(
+        &self,
+        target: &Pose<f64>,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+        mask: u8,
+        mut push: impl FnMut(IkSolution<N>),
+    ) -> Result<(), SolveError> {
         let fixed = match (self.shape.free_joint, free) {
             (None, None) => None,
             (Some(joint), Some(value)) => Some(
@@ -335,14 +359,13 @@ impl<const N: usize> Plan<N> {
             *target
         };
         let seed6 = seed.map(|s| self.map.map(|j| s[j]));
-        let mut out = IkSolutions::new();
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(&six, &geometry, &target, seed6.as_ref(), |s| {
+        solve_checked(&six, &geometry, &target, seed6.as_ref(), mask, |s| {
             let mut q = [fixed.unwrap_or(0.0); N];
             for (k, &j) in self.map.iter().enumerate() {
                 q[j] = s.q[k];
             }
-            out.push(IkSolution {
+            push(IkSolution {
                 q,
                 branch: s.branch,
                 exact: s.exact,
@@ -352,7 +375,7 @@ impl<const N: usize> Plan<N> {
                 },
             });
         });
-        Ok(out)
+        Ok(())
     }
 }
 
@@ -364,6 +387,7 @@ fn solve_checked(
     geometry: &Geometry,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     mut push: impl FnMut(IkSolution<6>),
 ) {
     let g = Displacement::new(target, &arm.tool);
@@ -398,6 +422,7 @@ fn solve_checked(
             },
             &g,
             seed,
+            mask,
             &mut emit,
         ),
         Geometry::ThreeParallel {
@@ -415,6 +440,7 @@ fn solve_checked(
             },
             &g,
             seed,
+            mask,
             &mut emit,
         ),
     }

@@ -59,6 +59,27 @@ impl core::fmt::Display for Branch {
     }
 }
 
+/// Every branch, as a mask of [`Plan::solve_branches`](super::Plan::solve_branches)
+/// (bit `Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0 wrist, `1` for `Minus`).
+pub(crate) const ALL_BRANCHES: u8 = 0xff;
+
+impl Sign {
+    /// The branches (as a mask, see [`ALL_BRANCHES`]) whose shoulder root is `self`.
+    pub(super) fn shoulders(self) -> u8 {
+        if self == Sign::Plus { 0x33 } else { 0xcc }
+    }
+
+    /// The branches whose elbow root is `self`.
+    pub(super) fn elbows(self) -> u8 {
+        if self == Sign::Plus { 0x0f } else { 0xf0 }
+    }
+
+    /// The branches whose wrist root is `self`.
+    pub(super) fn wrists(self) -> u8 {
+        if self == Sign::Plus { 0x55 } else { 0xaa }
+    }
+}
+
 /// A set of joints (0-based indices of the arm's own joints, up to 16).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Joints(u16);

@@ -33,6 +33,9 @@ struct Arm3 {
     elbow: Sign,
     exact: bool,
     singular: Singularity,
+    /// The branches asked for with these shoulder and elbow roots (a mask of
+    /// `Plan::solve_branches`, never empty).
+    branches: u8,
 }
 
 pub(super) fn solve(
@@ -40,13 +43,14 @@ pub(super) fn solve(
     points: &Points,
     g: &Displacement,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     emit: &mut impl FnMut(Raw),
 ) {
     let c = g.apply(&points.centre);
     let mut first = [None; 4];
     match points.position {
-        Position::TwoIntersecting => intersecting(arm, points, &c, seed, &mut first),
-        Position::TwoParallel => parallel(arm, points, &c, seed, &mut first),
+        Position::TwoIntersecting => intersecting(arm, points, &c, seed, mask, &mut first),
+        Position::TwoParallel => parallel(arm, points, &c, seed, mask, &mut first),
     }
     let goal6 = mul_vec(&g.rotation, &arm.axes[5]);
     let goal_across = mul_vec(&g.rotation, &points.across6);
@@ -67,6 +71,7 @@ fn intersecting(
     points: &Points,
     c: &Vec3,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     out: &mut [Option<Arm3>; 4],
 ) {
     let (h, p) = (&arm.axes, &arm.points);
@@ -77,6 +82,10 @@ fn intersecting(
     let elbow_root = double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate());
     let mut n = 0;
     for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+        let mask = mask & Sign::of_index(i3).elbows();
+        if mask == 0 {
+            continue;
+        }
         let (q3, sc3) = (e3.angle(), e3.sin_cos());
         let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), s);
         let pairs = sp2_turns(&h[0], &x, &h[1], &v, EXACT_TOLERANCE);
@@ -97,6 +106,9 @@ fn intersecting(
                 (-t1.first().unwrap_or(0.0), q2, 1)
             };
             singular.coupled = Joints::of(&[free]);
+            if mask & Sign::Plus.shoulders() == 0 {
+                continue;
+            }
             if let Some(slot) = out.get_mut(n) {
                 *slot = Some(Arm3 {
                     q: [q1, q2, q3],
@@ -105,6 +117,7 @@ fn intersecting(
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
                     singular,
+                    branches: mask & Sign::Plus.shoulders(),
                 });
                 n += 1;
             }
@@ -114,6 +127,9 @@ fn intersecting(
             singular.double_root = singular.double_root.with(0).with(1);
         }
         for (i12, &[t1, t2]) in pairs.as_slice().iter().enumerate() {
+            if mask & Sign::of_index(i12).shoulders() == 0 {
+                continue;
+            }
             if let Some(slot) = out.get_mut(n) {
                 *slot = Some(Arm3 {
                     q: [-t1.angle(), t2.angle(), q3],
@@ -122,6 +138,7 @@ fn intersecting(
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
                     singular,
+                    branches: mask & Sign::of_index(i12).shoulders(),
                 });
                 n += 1;
             }
@@ -137,6 +154,7 @@ fn parallel(
     points: &Points,
     c: &Vec3,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     out: &mut [Option<Arm3>; 4],
 ) {
     let (h, p) = (&arm.axes, &arm.points);
@@ -164,6 +182,10 @@ fn parallel(
         shoulders.len()
     };
     for (i1, &t1) in roots.iter().take(count).enumerate() {
+        let mask = mask & Sign::of_index(i1).shoulders();
+        if mask == 0 {
+            continue;
+        }
         let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
         let y = add(&rotate_sc(&h[0], sc_t1, &c1), &p[0]);
         let y2 = sub(&y, &p[1]);
@@ -173,6 +195,9 @@ fn parallel(
             singular.double_root = singular.double_root.with(2);
         }
         for (i3, &e3) in elbows.as_slice().iter().enumerate() {
+            if mask & Sign::of_index(i3).elbows() == 0 {
+                continue;
+            }
             let sc3 = e3.sin_cos();
             let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), &p[1]);
             let q2 = sp1_turn(&h[1], &v, &y2, EXACT_TOLERANCE);
@@ -185,6 +210,7 @@ fn parallel(
                     elbow: Sign::of_index(i3),
                     exact: shoulders.is_exact() && elbows.is_exact() && q2.is_exact(),
                     singular,
+                    branches: mask & Sign::of_index(i3).elbows(),
                 });
                 n += 1;
             }
@@ -219,7 +245,7 @@ fn wrist(
                    wrist: Sign,
                    exact45: bool,
                    singular: Singularity| {
-        if !in_limits(&arm.limits, seed, 3, &[q4, q5]) {
+        if a.branches & wrist.wrists() == 0 || !in_limits(&arm.limits, seed, 3, &[q4, q5]) {
             return;
         }
         let back = rotate_sc(&h[4], back5, &rotate_sc(&h[3], back4, &target_across));

@@ -231,7 +231,8 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
 
     /// The plan's candidates with the free joint at `value`, for the branches whose bit
     /// (`1 << Branch::index`) is set in `mask`, written to `out`; returns how many. `target`
-    /// has been validated; `reference` has been checked finite.
+    /// has been validated; `reference` has been checked finite: neither is checked again, and
+    /// the branches outside `mask` are not computed (Algorithm 1 calls this per sample).
     pub(crate) fn candidates(
         &self,
         target: &Pose<f64>,
@@ -240,21 +241,19 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         mask: u8,
         out: &mut [Candidate; 8],
     ) -> Result<usize, IkError<7>> {
-        let all = self
-            .plan
-            .solve(target, Some(value), reference)
-            .map_err(solve_error)?;
         let mut n = 0;
-        for s in all.iter().filter(|s| mask & (1 << s.branch.index()) != 0) {
-            if let Some(slot) = out.get_mut(n) {
-                *slot = Candidate {
-                    q: s.q,
-                    branch: s.branch,
-                    exact: s.exact,
-                };
-                n += 1;
-            }
-        }
+        self.plan
+            .solve_branches(target, Some(value), reference, mask, |s| {
+                if let Some(slot) = out.get_mut(n) {
+                    *slot = Candidate {
+                        q: s.q,
+                        branch: s.branch,
+                        exact: s.exact,
+                    };
+                    n += 1;
+                }
+            })
+            .map_err(solve_error)?;
         Ok(n)
     }
 
