@@ -331,36 +331,53 @@ impl<const N: usize> Plan<N> {
                 value: free.unwrap_or(f64::NAN),
             });
         }
+        // Built in place (no copy of the solved 6R per solve: Algorithm 1 solves per sample).
+        let moved;
         let (six, geometry) = match (self.free_motion, fixed) {
             (Some((axis, point, split)), Some(value)) => {
                 // The free joint's motion E(value) carries joints split.. and the tool
                 // (`PoeArm::six`, and for a reversed plan its mirror image).
                 let (r, t) = joint_motion(&axis, &point, value);
-                let mut six = self.solved;
-                for k in split..6 {
-                    six.axes[k] = mul_vec(&r, &six.axes[k]);
-                    six.points[k] = add(&mul_vec(&r, &six.points[k]), &t);
-                }
-                six.tool = Pose {
-                    rotation: mul(&r, &six.tool.rotation),
-                    translation: add(&mul_vec(&r, &six.tool.translation), &t),
+                let solved = &self.solved;
+                moved = PoeArm {
+                    axes: core::array::from_fn(|k| {
+                        if k >= split {
+                            mul_vec(&r, &solved.axes[k])
+                        } else {
+                            solved.axes[k]
+                        }
+                    }),
+                    points: core::array::from_fn(|k| {
+                        if k >= split {
+                            add(&mul_vec(&r, &solved.points[k]), &t)
+                        } else {
+                            solved.points[k]
+                        }
+                    }),
+                    tool: Pose {
+                        rotation: mul(&r, &solved.tool.rotation),
+                        translation: add(&mul_vec(&r, &solved.tool.translation), &t),
+                    },
+                    limits: solved.limits,
                 };
                 let geometry = self
                     .geometry
                     .moved(split, &r, &t)
-                    .unwrap_or_else(|| Geometry::of(&six, self.shape.class));
-                (six, geometry)
+                    .unwrap_or_else(|| Geometry::of(&moved, self.shape.class));
+                (&moved, geometry)
             }
-            _ => (self.solved, self.geometry),
+            _ => (&self.solved, self.geometry),
         };
+        let inverted;
         let target = if self.shape.reversed {
-            inverse(target)
+            inverted = inverse(target);
+            &inverted
         } else {
-            *target
+            target
         };
         let seed6 = seed.map(|s| self.map.map(|j| s[j]));
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(&six, &geometry, &target, seed6.as_ref(), mask, |s| {
+        solve_checked(six, &geometry, target, seed6.as_ref(), mask, |s| {
             let mut q = [fixed.unwrap_or(0.0); N];
             for (k, &j) in self.map.iter().enumerate() {
                 q[j] = s.q[k];

@@ -293,6 +293,13 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
     {
         return Some(x);
     }
+    // No limits and a reference: the representative nearest it, as `representative` gives
+    // it (Algorithm 1 solves an unlimited plan with the previous configuration as the seed).
+    if limits.is_none()
+        && let Some(r) = reference
+    {
+        return Some(r + wrap_angle(x - r));
+    }
     representative(x, limits, reference)
 }
 
