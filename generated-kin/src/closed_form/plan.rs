@@ -462,3 +462,79 @@ fn solve_checked(
         ),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arms::{Iiwa14, Jaco2, Panda, Puma560, Ur5};
+    use crate::kinematics::Kinematics;
+    use crate::rng::XorShift;
+
+    /// `solve_branches` with a mask gives exactly (bit for bit, in the same order) the
+    /// solutions of `solve` on those branches, for every class (and a reversed and two 7R
+    /// plans), on reachable poses, singular ones (a joint at 0 or pi) and unreachable ones.
+    fn masked_equals_filtered<const N: usize>(
+        plan: &Plan<N>,
+        fk: impl Fn(&[f64; N]) -> Pose<f64>,
+        rng: &mut XorShift,
+    ) {
+        let mut compared = 0;
+        for trial in 0..200 {
+            let mut q: [f64; N] = rng.uniform_array(-3.0, 3.0);
+            if trial % 4 == 1 {
+                q[trial % N] = 0.0;
+            }
+            let mut target = fk(&q);
+            if trial % 7 == 3 {
+                target.translation = target.translation.map(|x| 3.0 * x);
+            }
+            let seed: [f64; N] = core::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
+            let free = plan.free_joint().map(|j| q[j]);
+            for seed in [None, Some(&seed)] {
+                let all = match plan.solve(&target, free, seed) {
+                    Ok(all) => all,
+                    Err(e) => {
+                        // A free value outside the limits: refused alike.
+                        let masked = plan.solve_branches(&target, free, seed, 0xff, |_| {});
+                        assert_eq!(masked, Err(e), "trial {trial}");
+                        continue;
+                    }
+                };
+                for mask in 0..=255u8 {
+                    let mut masked = IkSolutions::new();
+                    plan.solve_branches(&target, free, seed, mask, |s| masked.push(s))
+                        .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                    let mut filtered = IkSolutions::new();
+                    for s in all.iter().filter(|s| mask & (1 << s.branch.index()) != 0) {
+                        filtered.push(*s);
+                    }
+                    assert_eq!(masked, filtered, "trial {trial}, mask {mask:#x}");
+                    compared += masked.len();
+                }
+            }
+        }
+        assert!(compared > 0);
+    }
+
+    #[test]
+    fn masked_branches_are_the_full_solve_filtered() {
+        let mut rng = XorShift::new(0x5eed);
+        masked_equals_filtered(&Puma560::IK_PLAN, |q| Puma560.fk(q), &mut rng);
+        masked_equals_filtered(&Ur5::IK_PLAN, |q| Ur5.fk(q), &mut rng);
+        masked_equals_filtered(&Jaco2::IK_PLAN, |q| Jaco2.fk(q), &mut rng);
+        masked_equals_filtered(&Iiwa14::IK_PLAN, |q| Iiwa14.fk(q), &mut rng);
+        masked_equals_filtered(&Panda::IK_PLAN, |q| Panda.fk(q), &mut rng);
+        // The PUMA's other position class (axes 2, 3 parallel).
+        let parallel = PlanShape {
+            class: Class::SphericalWrist {
+                position: super::super::Position::TwoParallel,
+            },
+            reversed: false,
+            free_joint: None,
+        };
+        let Ok(puma) = Plan::from_table(&Puma560::TABLE, parallel) else {
+            panic!("the PUMA 560 has axes 2, 3 parallel");
+        };
+        masked_equals_filtered(&puma, |q| Puma560.fk(q), &mut rng);
+    }
+}
