@@ -298,6 +298,10 @@ fn wrist(
         singular.double_root = singular.double_root.with(3).with(4);
     }
     for (i, &[t4, t5]) in pairs.as_slice().iter().enumerate() {
+        // A wrist root not asked for: skipped before its angles.
+        if a.branches & Sign::of_index(i).wrists() == 0 {
+            continue;
+        }
         one(
             -t4.angle(),
             t4.sin_cos(),

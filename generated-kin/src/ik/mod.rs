@@ -136,6 +136,20 @@ pub const LIMIT_SLACK: f64 = 1e-11;
 /// - without limits: the representative nearest `reference`, or `x` wrapped into `(-pi, pi]`.
 #[inline]
 pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -> Option<f64> {
+    // The common cases inline (Algorithm 1 maps every joint of every sample): no limits, or
+    // limits spanning less than a turn that contain `x`; the rest out of line.
+    match limits {
+        None => Some(match reference {
+            Some(r) => r + wrap_angle(x - r),
+            None => wrap_angle(x),
+        }),
+        Some(lim) if lim.upper - lim.lower < TAU && lim.contains(x) => Some(x),
+        _ => representative(x, limits, reference),
+    }
+}
+
+/// [`angle_in_limits`] past its common cases.
+fn representative(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -> Option<f64> {
     let Some(lim) = limits else {
         return Some(match reference {
             Some(r) => r + wrap_angle(x - r),
