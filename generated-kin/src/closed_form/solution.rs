@@ -364,9 +364,10 @@ pub(super) fn in_limits(
 ) -> bool {
     values.iter().enumerate().all(|(k, &x)| {
         let j = first + k;
-        limits
-            .get(j)
-            .is_none_or(|&lim| angle_in_limits(x, lim, seed.map(|s| s[j])).is_some())
+        // A joint without limits always has a representative.
+        limits.get(j).is_none_or(|&lim| {
+            lim.is_none() || angle_in_limits(x, lim, seed.map(|s| s[j])).is_some()
+        })
     })
 }
 

@@ -259,7 +259,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
 
     /// Joint values of a candidate mapped into the limits (free joints: nearest `reference`,
     /// else in `(-pi, pi]`); `None` if some joint has no representative in its limits.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joints_in_limits(
         &self,
         c: &Candidate,
@@ -273,7 +273,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
     }
 
     /// The value `x` of joint `i` mapped as by [`joints_in_limits`](Self::joints_in_limits).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn joint_in_limits(
         &self,
         i: usize,
