@@ -132,10 +132,11 @@ impl Default for Cost {
 fn motion<K>(weights: &[f64; 7], ctx: &CostContext<'_, K>, q: &[f64; 7], known: u8) -> f64 {
     let Some(prev) = ctx.previous else { return 0.0 };
     let mut sum = 0.0;
-    for i in 0..7 {
-        if known & (1 << i) == 0 {
-            continue;
-        }
+    // The joints of `known` in ascending order (one for the bound, all seven for the cost).
+    let mut rest = known & 0x7f;
+    while rest != 0 {
+        let i = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
         let d = q[i] - prev[i];
         let d = match ctx.limits[i] {
             Some(l) if l.upper - l.lower < TAU => d,
