@@ -6,7 +6,9 @@ use super::class::{Class, ClassError, Geometry, PlanShape};
 use super::linalg::{
     Mat3, add, mul, mul_t, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
 };
-use super::solution::{Branch, IkSolution, IkSolutions, Singularity, angle_in_limits};
+use super::solution::{
+    ALL_BRANCHES, Branch, IkSolution, IkSolutions, Singularity, angle_in_limits,
+};
 use super::{parallel, spherical};
 use crate::pose::Pose;
 use crate::subproblem::Vec3;
@@ -288,6 +290,28 @@ impl<const N: usize> Plan<N> {
     ) -> Result<IkSolutions<N>, SolveError> {
         check_target(target)?;
         check_seed(seed)?;
+        let mut out = IkSolutions::new();
+        self.solve_branches(target, free, seed, ALL_BRANCHES, |s| out.push(s))?;
+        Ok(out)
+    }
+
+    /// [`Plan::solve`] for a target and seed already checked (finite, the rotation within
+    /// [`ROTATION_TOLERANCE`]: neither is checked again), each solution given to `push`, and
+    /// only the branches whose bit (`1 << Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0
+    /// wrist, `1` for `Minus`) is set in `mask`. A branch left out is stopped as soon as the
+    /// root that excludes it is known (the shoulder and elbow roots before the wrist), and
+    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order:
+    /// Algorithm 1 (`ik::AnalyticIk::search`) calls it per sample, for the one branch it
+    /// follows, with the target it validated once. Errors: the free value's, as
+    /// [`Plan::solve`].
+    pub(crate) fn solve_branches(
+        &self,
+        target: &Pose<f64>,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+        mask: u8,
+        mut push: impl FnMut(IkSolution<N>),
+    ) -> Result<(), SolveError> {
         let fixed = match (self.shape.free_joint, free) {
             (None, None) => None,
             (Some(joint), Some(value)) => Some(
@@ -307,42 +331,58 @@ impl<const N: usize> Plan<N> {
                 value: free.unwrap_or(f64::NAN),
             });
         }
+        // Built in place (no copy of the solved 6R per solve: Algorithm 1 solves per sample).
+        let moved;
         let (six, geometry) = match (self.free_motion, fixed) {
             (Some((axis, point, split)), Some(value)) => {
                 // The free joint's motion E(value) carries joints split.. and the tool
                 // (`PoeArm::six`, and for a reversed plan its mirror image).
                 let (r, t) = joint_motion(&axis, &point, value);
-                let mut six = self.solved;
-                for k in split..6 {
-                    six.axes[k] = mul_vec(&r, &six.axes[k]);
-                    six.points[k] = add(&mul_vec(&r, &six.points[k]), &t);
-                }
-                six.tool = Pose {
-                    rotation: mul(&r, &six.tool.rotation),
-                    translation: add(&mul_vec(&r, &six.tool.translation), &t),
+                let solved = &self.solved;
+                moved = PoeArm {
+                    axes: core::array::from_fn(|k| {
+                        if k >= split {
+                            mul_vec(&r, &solved.axes[k])
+                        } else {
+                            solved.axes[k]
+                        }
+                    }),
+                    points: core::array::from_fn(|k| {
+                        if k >= split {
+                            add(&mul_vec(&r, &solved.points[k]), &t)
+                        } else {
+                            solved.points[k]
+                        }
+                    }),
+                    tool: Pose {
+                        rotation: mul(&r, &solved.tool.rotation),
+                        translation: add(&mul_vec(&r, &solved.tool.translation), &t),
+                    },
+                    limits: solved.limits,
                 };
                 let geometry = self
                     .geometry
                     .moved(split, &r, &t)
-                    .unwrap_or_else(|| Geometry::of(&six, self.shape.class));
-                (six, geometry)
+                    .unwrap_or_else(|| Geometry::of(&moved, self.shape.class));
+                (&moved, geometry)
             }
-            _ => (self.solved, self.geometry),
+            _ => (&self.solved, self.geometry),
         };
+        let inverted;
         let target = if self.shape.reversed {
-            inverse(target)
+            inverted = inverse(target);
+            &inverted
         } else {
-            *target
+            target
         };
         let seed6 = seed.map(|s| self.map.map(|j| s[j]));
-        let mut out = IkSolutions::new();
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(&six, &geometry, &target, seed6.as_ref(), |s| {
+        solve_checked(six, &geometry, target, seed6.as_ref(), mask, |s| {
             let mut q = [fixed.unwrap_or(0.0); N];
             for (k, &j) in self.map.iter().enumerate() {
                 q[j] = s.q[k];
             }
-            out.push(IkSolution {
+            push(IkSolution {
                 q,
                 branch: s.branch,
                 exact: s.exact,
@@ -352,7 +392,7 @@ impl<const N: usize> Plan<N> {
                 },
             });
         });
-        Ok(out)
+        Ok(())
     }
 }
 
@@ -364,6 +404,7 @@ fn solve_checked(
     geometry: &Geometry,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
+    mask: u8,
     mut push: impl FnMut(IkSolution<6>),
 ) {
     let g = Displacement::new(target, &arm.tool);
@@ -398,6 +439,7 @@ fn solve_checked(
             },
             &g,
             seed,
+            mask,
             &mut emit,
         ),
         Geometry::ThreeParallel {
@@ -415,7 +457,84 @@ fn solve_checked(
             },
             &g,
             seed,
+            mask,
             &mut emit,
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arms::{Iiwa14, Jaco2, Panda, Puma560, Ur5};
+    use crate::kinematics::Kinematics;
+    use crate::rng::XorShift;
+
+    /// `solve_branches` with a mask gives exactly (bit for bit, in the same order) the
+    /// solutions of `solve` on those branches, for every class (and a reversed and two 7R
+    /// plans), on reachable poses, singular ones (a joint at 0 or pi) and unreachable ones.
+    fn masked_equals_filtered<const N: usize>(
+        plan: &Plan<N>,
+        fk: impl Fn(&[f64; N]) -> Pose<f64>,
+        rng: &mut XorShift,
+    ) {
+        let mut compared = 0;
+        for trial in 0..200 {
+            let mut q: [f64; N] = rng.uniform_array(-3.0, 3.0);
+            if trial % 4 == 1 {
+                q[trial % N] = 0.0;
+            }
+            let mut target = fk(&q);
+            if trial % 7 == 3 {
+                target.translation = target.translation.map(|x| 3.0 * x);
+            }
+            let seed: [f64; N] = core::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
+            let free = plan.free_joint().map(|j| q[j]);
+            for seed in [None, Some(&seed)] {
+                let all = match plan.solve(&target, free, seed) {
+                    Ok(all) => all,
+                    Err(e) => {
+                        // A free value outside the limits: refused alike.
+                        let masked = plan.solve_branches(&target, free, seed, 0xff, |_| {});
+                        assert_eq!(masked, Err(e), "trial {trial}");
+                        continue;
+                    }
+                };
+                for mask in 0..=255u8 {
+                    let mut masked = IkSolutions::new();
+                    plan.solve_branches(&target, free, seed, mask, |s| masked.push(s))
+                        .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                    let mut filtered = IkSolutions::new();
+                    for s in all.iter().filter(|s| mask & (1 << s.branch.index()) != 0) {
+                        filtered.push(*s);
+                    }
+                    assert_eq!(masked, filtered, "trial {trial}, mask {mask:#x}");
+                    compared += masked.len();
+                }
+            }
+        }
+        assert!(compared > 0);
+    }
+
+    #[test]
+    fn masked_branches_are_the_full_solve_filtered() {
+        let mut rng = XorShift::new(0x5eed);
+        masked_equals_filtered(&Puma560::IK_PLAN, |q| Puma560.fk(q), &mut rng);
+        masked_equals_filtered(&Ur5::IK_PLAN, |q| Ur5.fk(q), &mut rng);
+        masked_equals_filtered(&Jaco2::IK_PLAN, |q| Jaco2.fk(q), &mut rng);
+        masked_equals_filtered(&Iiwa14::IK_PLAN, |q| Iiwa14.fk(q), &mut rng);
+        masked_equals_filtered(&Panda::IK_PLAN, |q| Panda.fk(q), &mut rng);
+        // The PUMA's other position class (axes 2, 3 parallel).
+        let parallel = PlanShape {
+            class: Class::SphericalWrist {
+                position: super::super::Position::TwoParallel,
+            },
+            reversed: false,
+            free_joint: None,
+        };
+        let Ok(puma) = Plan::from_table(&Puma560::TABLE, parallel) else {
+            panic!("the PUMA 560 has axes 2, 3 parallel");
+        };
+        masked_equals_filtered(&puma, |q| Puma560.fk(q), &mut rng);
     }
 }

@@ -59,6 +59,27 @@ impl core::fmt::Display for Branch {
     }
 }
 
+/// Every branch, as a mask of [`Plan::solve_branches`](super::Plan::solve_branches)
+/// (bit `Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0 wrist, `1` for `Minus`).
+pub(crate) const ALL_BRANCHES: u8 = 0xff;
+
+impl Sign {
+    /// The branches (as a mask, see [`ALL_BRANCHES`]) whose shoulder root is `self`.
+    pub(super) fn shoulders(self) -> u8 {
+        if self == Sign::Plus { 0x33 } else { 0xcc }
+    }
+
+    /// The branches whose elbow root is `self`.
+    pub(super) fn elbows(self) -> u8 {
+        if self == Sign::Plus { 0x0f } else { 0xf0 }
+    }
+
+    /// The branches whose wrist root is `self`.
+    pub(super) fn wrists(self) -> u8 {
+        if self == Sign::Plus { 0x55 } else { 0xaa }
+    }
+}
+
 /// A set of joints (0-based indices of the arm's own joints, up to 16).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub struct Joints(u16);
@@ -272,6 +293,13 @@ pub fn angle_in_limits(x: f64, limits: Option<JointLimits>, reference: Option<f6
     {
         return Some(x);
     }
+    // No limits and a reference: the representative nearest it, as `representative` gives
+    // it (Algorithm 1 solves an unlimited plan with the previous configuration as the seed).
+    if limits.is_none()
+        && let Some(r) = reference
+    {
+        return Some(r + wrap_angle(x - r));
+    }
     representative(x, limits, reference)
 }
 
@@ -336,9 +364,10 @@ pub(super) fn in_limits(
 ) -> bool {
     values.iter().enumerate().all(|(k, &x)| {
         let j = first + k;
-        limits
-            .get(j)
-            .is_none_or(|&lim| angle_in_limits(x, lim, seed.map(|s| s[j])).is_some())
+        // A joint without limits always has a representative.
+        limits.get(j).is_none_or(|&lim| {
+            lim.is_none() || angle_in_limits(x, lim, seed.map(|s| s[j])).is_some()
+        })
     })
 }
 
