@@ -597,6 +597,14 @@ fn bad_input_is_an_error_value() {
         plan.solve(&target, None, Some(&[f64::INFINITY; 6]))
             .is_err()
     );
+    // A seed of 1e74 rad (found by the fuzz target): its free angle at a singular pose would be
+    // turned by one value and reported as another; refused by name.
+    let mut seed = [0.1; 6];
+    seed[3] = 1.1e74;
+    assert!(matches!(
+        plan.solve(&target, None, Some(&seed)),
+        Err(generated_kin::closed_form::SolveError::SeedOutOfRange { joint: 3, .. })
+    ));
     let iiwa = Plan::from_table(&Iiwa14::TABLE, fixed(2, WRIST_TWO_AXES)).unwrap();
     let target = Iiwa14::fk(&[0.1; 7]);
     // 3.0 rad is outside joint 3's +-170 deg.

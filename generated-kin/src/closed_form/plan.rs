@@ -17,6 +17,12 @@ use crate::subproblem::Vec3;
 /// `|R R^T - I|`, and `|det R - 1|`); it is used as given, not projected.
 pub const ROTATION_TOLERANCE: f64 = 1e-6;
 
+/// The largest seed entry (radians) a plan accepts. A free angle at a singular pose is taken
+/// from the seed and turned by, while the value reported is its representative within the
+/// limits; the two agree modulo `2 pi` only while `|seed| * eps` is far below the tolerance
+/// (here `2e-12` rad). A seed of many turns is a caller's bug, refused by name.
+pub const SEED_LIMIT: f64 = 1e4;
+
 /// Why a target (or seed, or fixed value) cannot be solved for; never an unreachable pose,
 /// which gives least-squares candidates instead.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +36,13 @@ pub enum SolveError {
     },
     /// A seed entry is NaN or infinite.
     NonFiniteSeed,
+    /// A seed entry's magnitude exceeds [`SEED_LIMIT`].
+    SeedOutOfRange {
+        /// The joint (0-based).
+        joint: usize,
+        /// Its seed value.
+        value: f64,
+    },
     /// A 7R plan was given no free value, or a 6R plan one.
     FreeValue {
         /// Whether the plan has a free joint (and so needs the value).
@@ -53,6 +66,12 @@ impl core::fmt::Display for SolveError {
                 "the target's rotation is not orthonormal (defect {defect:e} > {ROTATION_TOLERANCE:e})"
             ),
             SolveError::NonFiniteSeed => write!(f, "the seed has a NaN or infinite entry"),
+            SolveError::SeedOutOfRange { joint, value } => write!(
+                f,
+                "the seed of joint {} is {value:e} rad, beyond {SEED_LIMIT:e} rad (angles of so \
+                 many turns lose their precision modulo 2 pi)",
+                joint + 1
+            ),
             SolveError::FreeValue { expected: true } => {
                 write!(f, "the plan has a free joint: its value must be given")
             }
@@ -145,7 +164,14 @@ fn check_target(target: &Pose<f64>) -> Result<(), SolveError> {
 fn check_seed<const N: usize>(seed: Option<&[f64; N]>) -> Result<(), SolveError> {
     match seed {
         Some(s) if !s.iter().all(|x| x.is_finite()) => Err(SolveError::NonFiniteSeed),
-        _ => Ok(()),
+        Some(s) => match s.iter().position(|x| x.abs() > SEED_LIMIT) {
+            Some(joint) => Err(SolveError::SeedOutOfRange {
+                joint,
+                value: s[joint],
+            }),
+            None => Ok(()),
+        },
+        None => Ok(()),
     }
 }
 

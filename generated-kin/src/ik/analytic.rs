@@ -491,6 +491,10 @@ fn solve_error(e: SolveError) -> IkError<7> {
             name: "theta3",
             value,
         },
+        SolveError::SeedOutOfRange { value, .. } => IkError::InvalidParameter {
+            name: "previous",
+            value,
+        },
         _ => IkError::UnsupportedArm {
             reason: "the plan refused a validated target, seed or free value",
         },
