@@ -112,18 +112,18 @@ fn distance_exactly_at_the_ends_is_one_double_root() {
     let far = sp3(&Z, &p1, &p2, 9.25f64.sqrt());
     assert!(far.len() == 1 && far.is_exact());
     assert!((wrap_angle(far.first().unwrap()).abs() - PI).abs() < 1e-15);
-    // One ulp inside: still the double root (the roots' half-distance is below
-    // DOUBLE_ROOT_SINE, at the level of the coefficients' rounding).
-    let inside = sp3(&Z, &p1, &p2, 9.25f64.sqrt() * (1.0 - f64::EPSILON));
+    // 1e-14 inside: still the double root (the roots' half-distance, 6e-7, is below
+    // DOUBLE_ROOT_SINE).
+    let inside = sp3(&Z, &p1, &p2, 9.25f64.sqrt() * (1.0 - 1e-14));
     assert!(inside.len() == 1 && inside.is_exact());
-    // 1e-14 inside: two true roots 6e-7 rad apart, not one snapped (a residual tolerance
+    // 1e-12 inside: two true roots 6e-6 rad apart, not one snapped (a residual tolerance
     // would have snapped them).
-    let near_two = sp3(&Z, &p1, &p2, 9.25f64.sqrt() * (1.0 - 1e-14));
+    let near_two = sp3(&Z, &p1, &p2, 9.25f64.sqrt() * (1.0 - 1e-12));
     assert!(near_two.len() == 2 && near_two.is_exact());
     for &t in near_two.as_slice() {
-        let gap = distance(&rotate(&Z, t, &p1), &p2) - 9.25f64.sqrt() * (1.0 - 1e-14);
+        let gap = distance(&rotate(&Z, t, &p1), &p2) - 9.25f64.sqrt() * (1.0 - 1e-12);
         assert!(gap.abs() < 1e-14, "{gap:e}");
-        assert!((wrap_angle(t).abs() - PI).abs() < 1e-6);
+        assert!((wrap_angle(t).abs() - PI).abs() < 1e-4);
     }
     // Beyond the tolerance inside: two roots; beyond it outside: least squares.
     let two = sp3(&Z, &p1, &p2, 9.25f64.sqrt() * (1.0 - 1e-9));

@@ -355,7 +355,9 @@ seven_dof_properties!(
 );
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(cases(256)))]
+    // Generous on rejects: the UR5 wrist property keeps the elbow away from stretched, which
+    // rejects about a third of its draws (a long run has thousands).
+    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 20, ..ProptestConfig::with_cases(cases(256)) })]
 
     /// PUMA at s5 = 0: joints 4 and 6 turn about one line; one solution per arm branch,
     /// flagged, joint 4 from the seed, reaching the pose.
@@ -447,14 +449,17 @@ proptest! {
 
     /// Near (not at) the UR5's wrist singularity and the PUMA's stretched elbow the two roots
     /// of SP4 or SP3 are distinct, and both come back exact: q itself among them, not a root
-    /// snapped onto the double one (a tolerance on the residual would snap roots up to 1e-5
-    /// rad apart).
+    /// snapped onto the double one (a tolerance on the residual would snap roots up to 1.4e-5
+    /// rad apart; below `DOUBLE_ROOT_SINE`, 1e-6, they are one by design).
     #[test]
     fn near_double_roots_keep_both_roots(
         q in config_inside_limits::<6>(Ur5::TABLE.limits, 1e-3),
-        offset in 1e-6..1e-4f64,
+        offset in 1e-5..1e-3f64,
         sign in prop_oneof![Just(1.0), Just(-1.0)],
     ) {
+        // Away from the UR5's other singularities (the elbow stretched, the wrist point over
+        // the shoulder), which would compound with this one.
+        prop_assume!(q[2].sin().abs() > 0.1);
         let mut q = q;
         q[4] = sign * offset;
         let plan = Plan::from_table(&Ur5::TABLE, six(Class::ThreeParallel)).unwrap();

@@ -17,6 +17,12 @@ use crate::subproblem::Vec3;
 /// `|R R^T - I|`, and `|det R - 1|`); it is used as given, not projected.
 pub const ROTATION_TOLERANCE: f64 = 1e-6;
 
+/// A branch the subproblems flag inexact is exact all the same when the arm's product of
+/// exponentials puts the tool within this of the target (metres, and radians):
+/// near a singular pose their residual tests see rounding amplified by `1 / sin` of the angle
+/// from it (the UR5 at `q5 = 2e-6`), while the solution itself is accurate.
+pub const REACH_TOLERANCE: f64 = 5e-10;
+
 /// The largest seed entry (radians) a plan accepts. A free angle at a singular pose is taken
 /// from the seed and turned by, while the value reported is its representative within the
 /// limits; the two agree modulo `2 pi` only while `|seed| * eps` is far below the tolerance
@@ -422,6 +428,21 @@ impl<const N: usize> Plan<N> {
     }
 }
 
+/// Whether the 6R at `q` puts the tool within [`REACH_TOLERANCE`] of `target`: the position's
+/// distance, and the angle of `R_target^T R` (its sine from the skew part, the cosine's sign
+/// from the trace, so a half-turn is not mistaken for none).
+fn reaches(arm: &PoeArm<6>, q: &[f64; 6], target: &Pose<f64>) -> bool {
+    let pose = arm.fk(q);
+    let d = sub(&pose.translation, &target.translation);
+    let e = super::linalg::t_mul(&target.rotation, &pose.rotation);
+    let w = [e[2][1] - e[1][2], e[0][2] - e[2][0], e[1][0] - e[0][1]];
+    let sine = 0.5 * crate::math::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    let trace = e[0][0] + e[1][1] + e[2][2];
+    crate::math::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) <= REACH_TOLERANCE
+        && sine <= REACH_TOLERANCE
+        && trace > 1.0
+}
+
 /// The solutions of a checked target, each given to `push`: the class's solver, then each
 /// branch's joints into the limits (branches without a representative dropped).
 #[inline(always)]
@@ -442,10 +463,11 @@ fn solve_checked(
                 None => return,
             }
         }
+        let exact = raw.exact || reaches(arm, &q, target);
         push(IkSolution {
             q,
             branch: raw.branch,
-            exact: raw.exact,
+            exact,
             singular: raw.singular,
         });
     };

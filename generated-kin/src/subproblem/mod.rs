@@ -88,12 +88,13 @@ pub(crate) use sp3::sp3_turns;
 pub(crate) use sp4::sp4_turns;
 pub(crate) use turn::Turn;
 
-/// Two roots of SP3 or SP4 whose half-distance has a sine below this are one double root. The
-/// rounding of the equation's coefficients alone moves a true double root's two roots apart by
-/// about `1e-8` rad, so this is well above it; a tolerance on the equation's residual instead
-/// would be one on the square of the angle, snapping roots up to `sqrt(2 tol)` (1.4e-5 rad for
-/// the plans' wrist tolerance) onto one.
-pub const DOUBLE_ROOT_SINE: f64 = 1e-7;
+/// Two roots of SP3 or SP4 whose half-distance has a sine below this are one double root. Near a
+/// double root a root's rounding error is about `eps / sin` of that half-distance, so above
+/// this the two roots are accurate to about `1e-10` rad and both are returned; below it they are
+/// one. (A tolerance on the equation's residual instead would be one on the square of the
+/// angle, snapping roots up to `sqrt(2 tol)` apart onto one: 1.4e-5 rad for the plans' wrist
+/// tolerance.)
+pub const DOUBLE_ROOT_SINE: f64 = 1e-6;
 
 /// The default relative tolerance for "exact" and for double roots (see the module doc).
 pub const EXACT_TOLERANCE: f64 = 1e-12;
