@@ -61,6 +61,7 @@ mod plan;
 mod polish;
 mod solution;
 mod spherical;
+mod target;
 
 pub use arm::{ArmDataError, PoeArm};
 pub use class::{

@@ -10,8 +10,8 @@ use super::class::WRIST_TOLERANCE;
 use super::linalg::{
     add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation_sc, sc, sub, t_mul,
 };
-use super::plan::{Displacement, Raw};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use super::target::{Displacement, Raw};
 use crate::subproblem::{EXACT_TOLERANCE, Turn, Vec3, sp1_turn, sp3_turns, sp4_turns, wrap_angle};
 
 /// The points the plan needs (see `Geometry::ThreeParallel`).

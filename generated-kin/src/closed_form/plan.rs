@@ -3,12 +3,9 @@
 
 use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
-use super::linalg::{
-    Mat3, add, mul, mul_t, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
-};
-use super::solution::{
-    ALL_BRANCHES, Branch, IkSolution, IkSolutions, Singularity, angle_in_limits,
-};
+use super::linalg::{add, mul, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose};
+use super::solution::{ALL_BRANCHES, IkSolution, IkSolutions, Singularity, angle_in_limits};
+use super::target::{Displacement, Raw};
 use super::{parallel, spherical};
 use crate::pose::Pose;
 use crate::subproblem::Vec3;
@@ -90,43 +87,6 @@ impl core::fmt::Display for SolveError {
                 joint + 1
             ),
         }
-    }
-}
-
-/// What the class solvers produce for each branch before the limits: `q`, the branch, the
-/// exact flag and the singularity.
-pub(super) struct Raw {
-    pub q: [f64; 6],
-    pub branch: Branch,
-    pub exact: bool,
-    pub singular: Singularity,
-}
-
-/// The displacement `G = T_target T_0^{-1}` that the joints' motions make: `E_1 ... E_6 = G`.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Displacement {
-    pub rotation: Mat3,
-    pub translation: Vec3,
-}
-
-impl Displacement {
-    fn new(target: &Pose<f64>, tool: &Pose<f64>) -> Displacement {
-        let rotation = mul_t(&target.rotation, &tool.rotation);
-        let translation = sub(&target.translation, &mul_vec(&rotation, &tool.translation));
-        Displacement {
-            rotation,
-            translation,
-        }
-    }
-
-    /// `G x`.
-    pub fn apply(&self, x: &Vec3) -> Vec3 {
-        let r = mul_vec(&self.rotation, x);
-        [
-            r[0] + self.translation[0],
-            r[1] + self.translation[1],
-            r[2] + self.translation[2],
-        ]
     }
 }
 

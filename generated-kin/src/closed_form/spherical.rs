@@ -9,8 +9,8 @@ use super::arm::PoeArm;
 use super::class::Position;
 use super::class::WRIST_TOLERANCE;
 use super::linalg::{add, cross, dot, mul_vec, neg, norm, rotate_sc, sc, sub};
-use super::plan::{Displacement, Raw};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use super::target::{Displacement, Raw};
 use crate::subproblem::{
     EXACT_TOLERANCE, Turn, Vec3, rotate, sp1, sp1_turn, sp2_turns, sp3_turns, sp4_turns,
 };
