@@ -210,7 +210,7 @@ proptest! {
     /// On a JACO2-like table with joint offsets, another alpha7, another d4, a translated and
     /// rotated base and a tool with an offset (no limits), the closed form follows: 4 or 8
     /// branches at q's theta3 (the other elbow root changes whether the shoulder reaches), q
-    /// among them (1e-9 rad, or `1e-14 / sigma_min` where the theta3-fixed problem is
+    /// among them (1e-9 rad, or `1e-13 / sigma_min` where the theta3-fixed problem is
     /// ill-conditioned, as for the JACO2: a 10,000-case run found q = `[0, 0.266, -2.239, -1.100,
     /// 0, 0, 0]`, two elbow roots 6e-5 rad apart, recovered to 1.3e-9 rad), each reaching the
     /// target by the generic chain (1e-10 m and rad).
@@ -228,7 +228,10 @@ proptest! {
         prop_assert!(sols.is_ok(), "{:?}", sols.err());
         let Ok(sols) = sols else { unreachable!() };
         prop_assert!(sols.len() == 4 || sols.len() == 8, "{} branches", sols.len());
-        let recovery = 1e-9f64.max(1e-14 / sigma_min_theta3_fixed(&chain, &q));
+        // Since the solve runs on the subproblem plan, 1e-13 / sigma_min: at q = [0, 0, 0,
+        // 1.483, 0, 2.242, 0] (sigma_min 4.0e-6) the nearest branch is 5.7e-9 rad from q, joint
+        // error x sigma_min = 2.3e-14, reaching the pose to 3.6e-12 rad.
+        let recovery = 1e-9f64.max(1e-13 / sigma_min_theta3_fixed(&chain, &q));
         prop_assert!(sols.iter().any(|s| angle_distance(&s.q, &q) < recovery), "q = {q:?} not among {:?}", sols.as_slice());
         for s in &sols {
             let (p, o) = pose_residuals(&target, &chain.fk(&s.q));
