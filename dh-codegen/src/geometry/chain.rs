@@ -9,8 +9,8 @@
 use super::exact::{self, QResult};
 use super::frame::{Frame, Vec3, scale3, to_f64_3, unit};
 use super::{Exact, GeometryError};
-use crate::joints::{JointChain, Op, OpKind};
-use crate::model::{DhTable, Elementary, JointKind, Transform, Value};
+use crate::joints::{JointChain, Op, OpKind, ops_of};
+use crate::model::{DhTable, JointKind, Value};
 
 /// Whether a joint turns or slides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -86,7 +86,7 @@ impl JointModel {
     /// motion (the offset: a turn about or shift along its axis, which commutes with the
     /// motion) compose into the fixed transforms.
     pub fn from_chain(chain: &JointChain) -> Result<JointModel, GeometryError> {
-        let base = transform(&chain.base, "base")?;
+        let base = ops(&ops_of(&chain.base, "base"))?;
         let mut joints = Vec::with_capacity(chain.joints.len());
         // A prismatic joint's offset is a shift along its axis, which commutes with the
         // slide: it goes after it (into the next fixed transform), so that the joint's point
@@ -218,26 +218,6 @@ fn ops(ops: &[Op]) -> Result<Frame, GeometryError> {
                 Frame::translation(t)
             }
             OpKind::Trans(t) => Frame::translation([
-                exact::length(t[0])?,
-                exact::length(t[1])?,
-                exact::length(t[2])?,
-            ]),
-        };
-        out = out.compose(&f)?;
-    }
-    Ok(out)
-}
-
-/// A base or tool transform of the table, exact.
-fn transform(t: &Transform, what: &str) -> Result<Frame, GeometryError> {
-    let mut out = Frame::identity();
-    for (i, factor) in t.factors.iter().enumerate() {
-        let name = |axis: &str| format!("{what} factor {} (rot_{axis})", i + 1);
-        let f = match *factor {
-            Elementary::RotX(v) => Frame::rotation_twelfths(0, angle(v, &name("x"))?)?,
-            Elementary::RotY(v) => Frame::rotation_twelfths(1, angle(v, &name("y"))?)?,
-            Elementary::RotZ(v) => Frame::rotation_twelfths(2, angle(v, &name("z"))?)?,
-            Elementary::Trans(t) => Frame::translation([
                 exact::length(t[0])?,
                 exact::length(t[1])?,
                 exact::length(t[2])?,

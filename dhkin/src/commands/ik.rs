@@ -850,12 +850,7 @@ fn write_outcome<const N: usize>(
     write!(out, "{} q=", if o.ok { "ok" } else { "fail" })?;
     match c {
         Some(c) => {
-            for (i, q) in c.q.iter().enumerate() {
-                if i > 0 {
-                    out.write_all(b",")?;
-                }
-                write!(out, "{q}")?;
-            }
+            write_joints(out, &c.q)?;
             write!(
                 out,
                 " position_error_m={:e} orientation_error_rad={:e}",
@@ -873,6 +868,17 @@ fn write_outcome<const N: usize>(
         write!(out, " error={error}")?;
     }
     out.write_all(b"\n")
+}
+
+/// Joint values, comma-separated.
+fn write_joints(out: &mut impl Write, q: &[f64]) -> io::Result<()> {
+    for (i, q) in q.iter().enumerate() {
+        if i > 0 {
+            out.write_all(b",")?;
+        }
+        write!(out, "{q}")?;
+    }
+    Ok(())
 }
 
 /// Writes one `--all` result: the verified exact branches, and why the pose was not solved.
@@ -907,12 +913,7 @@ fn write_all<const N: usize>(
     out.write_all(b"\n")?;
     for v in solutions {
         out.write_all(b"  q=")?;
-        for (i, q) in v.solution.q.iter().enumerate() {
-            if i > 0 {
-                out.write_all(b",")?;
-            }
-            write!(out, "{q}")?;
-        }
+        write_joints(out, &v.solution.q)?;
         writeln!(
             out,
             " branch={} exact={} position_error_m={:e} orientation_error_rad={:e}",

@@ -122,7 +122,8 @@ impl<K: Kinematics<N>, const N: usize> NearPlan<K, N> {
         let jacobian = self.real.jacobian(q);
         let j6 = SMatrix::<f64, 6, 6>::from_fn(|r, c| jacobian[r][moving[c]]);
         let svd = j6.svd(false, true);
-        let (Some(v_t), Some(weakest)) = (svd.v_t, svd.singular_values.argmin().0.into()) else {
+        let weakest = svd.singular_values.argmin().0;
+        let Some(v_t) = svd.v_t else {
             return [None, None];
         };
         let side = |sign: f64| {
