@@ -77,13 +77,6 @@ pub struct Joint {
     pub span: Span,
 }
 
-impl Joint {
-    /// `+1` or `-1`: the sign of `q` in the motion.
-    pub fn sign(&self) -> f64 {
-        if self.reversed { -1.0 } else { 1.0 }
-    }
-}
-
 /// An arm as joints between a base and a tool transform.
 #[derive(Debug, Clone)]
 pub struct JointChain {
