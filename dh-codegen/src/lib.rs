@@ -19,6 +19,9 @@
 //! [`compile`] runs stages 3 and 4 for one table and returns them as a [`Compiled`], whose
 //! [`Compiled::tokens`] runs stage 5; [`expand`] is the macro's whole job (parse, compile,
 //! emit). [`report`] only formats a [`Compiled`]'s analysis as text and data (`dhkin derive`).
+//! [`urdf`] is the second source of arms: a URDF's chain between two links, read into the same
+//! general joint model ([`joints::JointChain`]) as a D-H table.
+//!
 //! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run
 //! time.
 //!
@@ -57,6 +60,7 @@ mod pipeline;
 pub mod poly;
 pub mod report;
 pub mod sym;
+pub mod urdf;
 
 pub use derive::{Derived, derive};
 pub use lower::{ArmCounts, ArmPrograms, OpCounts, Program};
