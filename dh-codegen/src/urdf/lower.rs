@@ -208,8 +208,10 @@ impl Lowering {
                 what,
             }),
         }
-        for (i, component) in [(2, "yaw"), (1, "pitch"), (0, "roll")] {
-            let angle = self.angle(def, def.rpy[i], component);
+        // Snapped (and listed) in the file's order, applied yaw first.
+        let angles = [(0, "roll"), (1, "pitch"), (2, "yaw")]
+            .map(|(i, component)| (i, component, self.angle(def, def.rpy[i], component)));
+        for &(i, component, angle) in angles.iter().rev() {
             if !angle.is_zero() {
                 out.push(Op {
                     kind: OpKind::Rot(AXES[i], angle),
