@@ -35,7 +35,8 @@
 //! root; `tip` to the single leaf below `base` when that subtree is a chain (otherwise the
 //! error lists its leaves). Fixed joints on the path fold into constant motions (of the next
 //! moving joint, or the tool); revolute and continuous joints (continuous: no limits) turn,
-//! prismatic joints slide, each with its `<limit lower upper>` as position limits. Joints off
+//! prismatic joints slide, each with its `<limit lower upper>` as position limits (a missing
+//! bound is 0, as URDF says; no `<limit>`, no limits; `lower > upper` is an error). Joints off
 //! the path are not looked at beyond their syntax, so a gripper's `<mimic>` fingers or a
 //! mobile base's `floating` joint do not stop an arm below them.
 //!
