@@ -22,7 +22,7 @@
 use std::hint::black_box;
 use std::time::{Duration, SystemTime};
 
-use benches::{N, N_INPUTS, criterion_home, jaco2_inputs, jacobian_diff, pose_diff, ratio_table};
+use benches::{N, N_INPUTS, criterion_home, inputs, jacobian_diff, pose_diff, ratio_table};
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use generated_kin::batch::{self, FkJacobianLanes};
@@ -106,7 +106,7 @@ fn check(qs: &[[f64; N]]) {
 }
 
 fn bench_small(c: &mut Criterion) {
-    let qs = jaco2_inputs(N_INPUTS);
+    let qs = inputs::<N>(N_INPUTS);
     check(&qs);
     let qs = &qs[..];
     let chain = Chain::new(&Jaco2::TABLE);
@@ -272,7 +272,7 @@ fn fk_jacobian_functions(
 
 /// 100,000 configurations (the inputs repeated): where rayon has chunks to share out.
 fn bench_large(c: &mut Criterion) {
-    let qs: Vec<[f64; N]> = jaco2_inputs(N_INPUTS)
+    let qs: Vec<[f64; N]> = inputs::<N>(N_INPUTS)
         .into_iter()
         .cycle()
         .take(LARGE)

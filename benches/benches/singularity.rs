@@ -5,7 +5,7 @@
 
 use std::hint::black_box;
 
-use benches::{N, N_INPUTS, jaco2_inputs};
+use benches::{N, N_INPUTS, inputs};
 use criterion::{Criterion, Throughput, criterion_group};
 use generated_kin::arms::Jaco2;
 use nalgebra::SMatrix;
@@ -14,7 +14,7 @@ const GROUPS: [&str; 1] = ["singularity"];
 const FUNCTIONS: [&str; 3] = ["predicates", "jacobian", "svd"];
 
 fn bench_singularity(c: &mut Criterion) {
-    let qs = jaco2_inputs(N_INPUTS);
+    let qs = inputs::<N>(N_INPUTS);
     let jacobians: Vec<SMatrix<f64, 6, N>> = qs
         .iter()
         .map(|q| {

@@ -1,13 +1,38 @@
-//! Shared inputs for the criterion benchmarks in `benches/`.
+//! Benchmarks of generated kinematics against the generic chain and the `k` crate, for any arm.
 //!
-//! - [`jaco2_inputs`]: a fixed-seed set of JACO2 configurations, uniform in `[-pi, pi]`.
+//! - [`compare`]: one call in a criterion bench measures a generated arm's `fk`, `jacobian`,
+//!   `fk_jacobian`, predicates and closed-form IK against the generic chain and the `k` crate on
+//!   the same inputs, after checking that they agree, and prints the ratio table
+//!   ([`any_arm`] has the pieces, which the JACO2's own benches use too).
+//! - [`inputs`]: a fixed-seed set of configurations, uniform in `[-pi, pi]`.
 //! - [`KChain`]: an arm table rebuilt as a `k` crate chain (the external baseline), with
 //!   [`KChain::fk`], [`KChain::jacobian`] and [`KChain::fk_jacobian`] in this crate's types.
-//! - [`check_jaco2_agreement`]: the generated JACO2, the generic chain and the `k` chain agree
-//!   on a set of inputs (run before any timing, and by the unit tests).
-//! - [`ik_cases`]: the random reachable poses of the inverse-kinematics benchmark.
+//! - [`check_agreement`]: a generated arm, its generic chain and its `k` chain agree on a set of
+//!   inputs (run before any timing, and by the unit tests).
+//! - [`ik_cases`]: the random reachable poses of the inverse-kinematics benchmarks.
 //! - [`read_estimates`] and [`ratio_table`]: the per-element times criterion wrote in this run,
 //!   and the ratio table printed after it.
+//!
+//! ```no_run
+//! // benches/compare.rs of your crate, with `harness = false` for it in Cargo.toml:
+//! generated_kin::arm! {
+//!     arm Planar3 {
+//!         convention: standard,
+//!         joints: {
+//!             j1: revolute { alpha: 0, a: 0.4, d: 0, theta: q },
+//!             j2: revolute { alpha: 0, a: 0.3, d: 0, theta: q },
+//!             j3: revolute { alpha: 0, a: 0.1, d: 0, theta: q },
+//!         },
+//!     }
+//! }
+//!
+//! fn compare(c: &mut benches::criterion::Criterion) {
+//!     benches::compare::<Planar3, 3>(c);
+//! }
+//!
+//! benches::criterion::criterion_group!(arm, compare);
+//! benches::criterion::criterion_main!(arm);
+//! ```
 
 use std::f64::consts::PI;
 use std::fmt;
@@ -16,10 +41,18 @@ use std::time::SystemTime;
 
 use generated_kin::arms::Jaco2;
 use generated_kin::rng::XorShift;
-use generated_kin::{ArmTable, Chain, Convention, Jacobian, JointKind, Kinematics, Pose};
+use generated_kin::{
+    ArmTable, Chain, Convention, GeneratedArm, Jacobian, JointKind, Kinematics, Pose,
+};
 use k::nalgebra as kna;
 
+pub mod any_arm;
 pub mod ik_cases;
+
+pub use any_arm::compare;
+/// The criterion this crate is built with: a bench calling [`compare`] can take its
+/// `criterion_group!` and `criterion_main!` from here, so its versions match.
+pub use criterion;
 
 /// Number of JACO2 joints.
 pub const N: usize = 7;
@@ -27,7 +60,7 @@ pub const N: usize = 7;
 /// Default number of benchmark inputs.
 pub const N_INPUTS: usize = 1000;
 
-/// The seed of [`jaco2_inputs`].
+/// The seed of [`inputs`].
 pub const SEED: u64 = 0x9E37_79B9_7F4A_7C15;
 
 /// Tolerance of the agreement check on the pose (rotation entries and metres).
@@ -43,8 +76,9 @@ pub fn random_configs<const M: usize>(n: usize, seed: u64) -> Vec<[f64; M]> {
     (0..n).map(|_| rng.uniform_array(-PI, PI)).collect()
 }
 
-/// The benchmark inputs: `n` JACO2 configurations uniform in `[-pi, pi]`, seed [`SEED`].
-pub fn jaco2_inputs(n: usize) -> Vec<[f64; N]> {
+/// The benchmark inputs of an `M`-joint arm: `n` configurations uniform in `[-pi, pi]`, seed
+/// [`SEED`] (for the JACO2, the inputs of every earlier run).
+pub fn inputs<const M: usize>(n: usize) -> Vec<[f64; M]> {
     random_configs(n, SEED)
 }
 
@@ -64,7 +98,7 @@ fn trans(t: [f64; 3]) -> kna::Isometry3<f64> {
     iso(kna::UnitQuaternion::identity(), t)
 }
 
-fn pose_to_iso(pose: &Pose<f64>) -> kna::Isometry3<f64> {
+pub(crate) fn pose_to_iso(pose: &Pose<f64>) -> kna::Isometry3<f64> {
     let r = &pose.rotation;
     let m = kna::Matrix3::new(
         r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
@@ -217,7 +251,7 @@ pub fn jacobian_diff<const M: usize>(a: &Jacobian<f64, M>, b: &Jacobian<f64, M>)
     max_abs_diff(a.iter().flatten(), b.iter().flatten())
 }
 
-/// The largest disagreements found by [`check_jaco2_agreement`].
+/// The largest disagreements found by [`check_agreement`].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Agreement {
     /// Inputs checked.
@@ -244,19 +278,25 @@ impl fmt::Display for Agreement {
 }
 
 /// Checks `pairs` of `(what, difference, slot)` against `tol`, and records each difference in
-/// `worst[slot]` (`None`: checked, not recorded).
-fn record(
+/// `worst[slot]` (`None`: checked, not recorded). `Err` names the arm, the pair, the input and
+/// the configuration.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one call site; the names say it all"
+)]
+fn record<const M: usize>(
+    arm: &str,
     pairs: &[(&str, f64, Option<usize>)],
     against: &str,
     tol: f64,
     input: usize,
-    q: &[f64; N],
+    q: &[f64; M],
     mut worst: [&mut f64; 2],
 ) -> Result<(), String> {
     for &(what, d, slot) in pairs {
         if d > tol {
             return Err(format!(
-                "JACO2 baseline disagrees: {what} differs from generated {against} by {d:.3e} \
+                "{arm} baseline disagrees: {what} differs from generated {against} by {d:.3e} \
                  (tol {tol:.0e}) at input {input}, q = {q:?}"
             ));
         }
@@ -267,23 +307,24 @@ fn record(
     Ok(())
 }
 
-/// Checks that the generated JACO2 (`fk`, `jacobian`, `fk_jacobian`), the generic chain and the
-/// `k` chain agree on every input: poses to [`FK_TOL`], Jacobians to [`JAC_TOL`]. The `k`
+/// Checks that the generated arm `A` (`fk`, `jacobian`, `fk_jacobian`), the generic chain and
+/// the `k` chain agree on every input: poses to [`FK_TOL`], Jacobians to [`JAC_TOL`]. The `k`
 /// Jacobian is the world-frame geometric Jacobian of the end node's origin, rows `[v; w]`, the
-/// same quantity as the others'. `Err` names the first input and pair that disagree.
-pub fn check_jaco2_agreement(
-    inputs: &[[f64; N]],
-    chain: &Chain<N>,
+/// same quantity as the others'. `Err` names the arm, the first input and the pair that disagree.
+pub fn check_agreement<A: GeneratedArm<M>, const M: usize>(
+    inputs: &[[f64; M]],
+    chain: &Chain<M>,
     kc: &KChain,
 ) -> Result<Agreement, String> {
+    let name = A::TABLE.name;
     let mut a = Agreement {
         inputs: inputs.len(),
         ..Agreement::default()
     };
     for (i, q) in inputs.iter().enumerate() {
-        let g_pose = Jaco2::fk(q);
-        let g_jac = Jaco2::jacobian(q);
-        let (gb_pose, gb_jac) = Jaco2::fk_jacobian(q);
+        let g_pose = A::fk_in(q);
+        let g_jac = A::jacobian_in(q);
+        let (gb_pose, gb_jac) = A::fk_jacobian_in(q);
         let (c_pose, c_jac) = chain.fk_jacobian(q);
         let c_fk = chain.fk(q);
         let c_j = chain.jacobian(q);
@@ -329,9 +370,17 @@ pub fn check_jaco2_agreement(
             ),
         ];
         let (fk_chain, fk_k) = (&mut a.fk_chain, &mut a.fk_k);
-        record(&fk_pairs, "fk", FK_TOL, i, q, [fk_chain, fk_k])?;
+        record(name, &fk_pairs, "fk", FK_TOL, i, q, [fk_chain, fk_k])?;
         let (jac_chain, jac_k) = (&mut a.jac_chain, &mut a.jac_k);
-        record(&jac_pairs, "jacobian", JAC_TOL, i, q, [jac_chain, jac_k])?;
+        record(
+            name,
+            &jac_pairs,
+            "jacobian",
+            JAC_TOL,
+            i,
+            q,
+            [jac_chain, jac_k],
+        )?;
     }
     Ok(a)
 }
@@ -452,10 +501,23 @@ pub fn ratio_table(
     elements: usize,
     since: SystemTime,
 ) -> String {
+    let rows: Vec<(&str, &str)> = groups.iter().map(|g| (*g, *g)).collect();
+    labelled_ratio_table(home, &rows, functions, elements, since)
+}
+
+/// [`ratio_table`] with each row's label apart from its criterion group: `rows` are
+/// `(label, group)` (so that [`compare`]'s rows read `fk`, not `MyArm_fk`).
+pub fn labelled_ratio_table(
+    home: &Path,
+    rows: &[(&str, &str)],
+    functions: &[&str],
+    elements: usize,
+    since: SystemTime,
+) -> String {
     use std::fmt::Write;
-    let estimates: Vec<Vec<Option<Estimate>>> = groups
+    let estimates: Vec<Vec<Option<Estimate>>> = rows
         .iter()
-        .map(|g| {
+        .map(|(_, g)| {
             functions
                 .iter()
                 .map(|f| read_estimates(home, g, f, since))
@@ -479,7 +541,7 @@ pub fn ratio_table(
             let _ = write!(s, " {:>26}", format!("ratio {f}/{reference}"));
         }
         let _ = writeln!(s);
-        for (g, row) in groups.iter().zip(&estimates) {
+        for ((g, _), row) in rows.iter().zip(&estimates) {
             let times: Vec<Option<f64>> = row
                 .iter()
                 .map(|e| e.as_ref().and_then(|e| stat.of(e)))
@@ -518,6 +580,14 @@ pub fn criterion_config(samples: usize) -> criterion::Criterion {
         .sample_size(samples)
 }
 
+/// Whether criterion is measuring in this process (`cargo bench`), not only listing or testing
+/// the benchmarks (`--list`, `--test`, `cargo test --benches`): only then are there estimates
+/// for a ratio table.
+pub fn benchmarking() -> bool {
+    let args: Vec<String> = std::env::args().collect();
+    args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test")
+}
+
 /// The `main` of a bench file: runs its criterion `groups`, prints criterion's summary, then the
 /// ratios of this run's measurements (the first function of `functions` is the reference), unless
 /// criterion was only listing or testing the benchmarks. `elements` is the number of inputs per
@@ -533,10 +603,7 @@ pub fn run_and_report(
     groups();
     let criterion = criterion::Criterion::default().configure_from_args();
     criterion.final_summary();
-    let args: Vec<String> = std::env::args().collect();
-    let benchmarking =
-        args.iter().any(|a| a == "--bench") && !args.iter().any(|a| a == "--list" || a == "--test");
-    if benchmarking {
+    if benchmarking() {
         println!(
             "{}",
             ratio_table(&criterion_home(), group_names, functions, elements, start)
@@ -550,8 +617,8 @@ mod tests {
 
     #[test]
     fn inputs_are_fixed_and_in_range() {
-        let a = jaco2_inputs(N_INPUTS);
-        let b = jaco2_inputs(N_INPUTS);
+        let a = inputs::<N>(N_INPUTS);
+        let b = inputs::<N>(N_INPUTS);
         assert_eq!(a, b);
         assert_eq!(a.len(), N_INPUTS);
         assert!(a.iter().flatten().all(|x| (-PI..=PI).contains(x)));
@@ -565,8 +632,8 @@ mod tests {
         let chain = Chain::new(&Jaco2::TABLE);
         let kc = KChain::jaco2();
         assert_eq!(kc.chain.dof(), N);
-        let inputs = jaco2_inputs(100);
-        match check_jaco2_agreement(&inputs, &chain, &kc) {
+        let inputs = inputs::<N>(100);
+        match check_agreement::<Jaco2, N>(&inputs, &chain, &kc) {
             Ok(a) => println!("{a}"),
             Err(e) => panic!("{e}"),
         }
@@ -594,7 +661,7 @@ mod tests {
     fn k_jacobian_is_world_frame_of_tool_origin() {
         let kc = KChain::jaco2();
         let h = 1e-6;
-        for q in jaco2_inputs(10) {
+        for q in inputs::<N>(10) {
             let j = kc.jacobian(&q);
             for c in 0..N {
                 let (mut qp, mut qm) = (q, q);
