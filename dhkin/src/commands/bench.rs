@@ -742,11 +742,107 @@ mod tests {
         }
     }
 
+    /// Every bundled arm has every metric, in the same order, with finite figures, and the
+    /// five fk_jacobian metrics agree (the same outputs, so the same checksum).
     #[test]
-    fn quick_runs_other_arms_and_the_table() {
-        for arm in [ArmName::Puma560, ArmName::Panda] {
-            assert!(quick_json(None, arm).len() >= REQUIRED.len());
+    fn every_bundled_arm_has_every_metric() {
+        let metrics = |records: &[serde_json::Value]| -> Vec<String> {
+            records
+                .iter()
+                .filter_map(|r| Some(r.get("metric")?.as_str()?.to_owned()))
+                .collect()
+        };
+        let jaco2 = metrics(&quick_json(None, ArmName::Jaco2));
+        for name in REQUIRED {
+            assert!(jaco2.iter().any(|m| m == name), "{name} missing");
         }
+        for &arm in <ArmName as clap::ValueEnum>::value_variants() {
+            let records = quick_json(None, arm);
+            assert_eq!(metrics(&records), jaco2, "{arm:?}");
+            let value = |r: &serde_json::Value, key: &str| {
+                r.get(key)
+                    .and_then(serde_json::Value::as_f64)
+                    .filter(|v| v.is_finite())
+                    .unwrap_or_else(|| panic!("{arm:?}: {key} of {r}"))
+            };
+            let fkjac: Vec<f64> = records
+                .iter()
+                .filter(|r| r["metric"].as_str().is_some_and(|m| m.contains("fkjac")))
+                .map(|r| value(r, "checksum"))
+                .collect();
+            assert_eq!(fkjac.len(), 5, "{arm:?}");
+            for r in &records {
+                assert!(value(r, "median_ns") > 0.0, "{arm:?}: {r}");
+            }
+            for c in &fkjac {
+                assert!(
+                    (c - fkjac[0]).abs() <= 1e-9 * (1.0 + fkjac[0].abs()),
+                    "{arm:?}: {fkjac:?}"
+                );
+            }
+        }
+    }
+
+    /// `--ik-input` times every bundled arm's closed-form IK (each has a plan), a 7-joint arm's
+    /// with `--free`.
+    #[test]
+    fn every_bundled_arm_times_its_closed_form_ik() {
+        macro_rules! ik_inputs {
+            ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+                [$({
+                    use generated_kin::arms::$arm;
+                    // Near the middle of the limits: reachable, within them, not singular.
+                    let q: Vec<f64> = $arm::TABLE
+                        .limits
+                        .iter()
+                        .map(|l| l.map_or(0.3, |l| 0.5 * (l.lower + l.upper) + 0.3))
+                        .collect();
+                    let free = $arm::IK_SHAPE.and_then(|s| s.free_joint).map(|j| q[j]);
+                    (ArmName::$arm, q, free, $arm::IK_SHAPE.is_some())
+                }),*]
+            };
+        }
+        let dir = std::env::temp_dir().join(format!("dhkin-bench-ik-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        for (arm, q, free, has_plan) in generated_kin::bundled_arms!(ik_inputs) {
+            assert!(has_plan, "{arm:?}");
+            let pose = arm
+                .model()
+                .fk(&q)
+                .unwrap_or_else(|e| panic!("{arm:?}: {e}"));
+            let r = pose.rotation;
+            let line: Vec<String> = pose
+                .translation
+                .iter()
+                .chain(r.iter().flatten())
+                .map(|x| format!("{x:.17e}"))
+                .collect();
+            let file = dir.join(format!("{arm:?}.csv"));
+            std::fs::write(&file, line.join(",") + "\n").unwrap_or_else(|e| panic!("{e}"));
+            let args = BenchArgs {
+                input: None,
+                reps: 2,
+                json: true,
+                quick: false,
+                arm,
+                ik_input: Some(file),
+                free,
+            };
+            let mut out = Vec::new();
+            run(&args, &mut out).unwrap_or_else(|e| panic!("{arm:?}: {e}"));
+            let text = String::from_utf8(out).unwrap_or_default();
+            let v: serde_json::Value =
+                serde_json::from_str(text.trim()).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert_eq!(v["metric"], "ik_all", "{arm:?}: {v}");
+            // q itself is among the solutions.
+            let solutions = v["solutions_mean"].as_f64().unwrap_or(0.0);
+            assert!(solutions >= 1.0, "{arm:?}: {v}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn quick_runs_the_table() {
         let args = BenchArgs {
             input: None,
             reps: 1,
