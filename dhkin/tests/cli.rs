@@ -1061,6 +1061,33 @@ fn against_fits_base_tool_offsets_and_signs() {
     assert_eq!(signs, [1.0, 1.0, -1.0, 1.0, 1.0, 1.0], "{v}");
 }
 
+/// Joints written to turn the other way (`-q`) at the parallel axes 2 and 3: the same arm, with
+/// those joints' signs flipped (joint 2 alone with an offset; joints 2 and 3 together).
+#[test]
+fn against_recognises_reversed_joints_at_parallel_axes() {
+    let j2 = (
+        "a: 0.4318, d: 0,       theta: q,",
+        "a: 0.4318, d: 0,       theta: -q + 0.2,",
+    );
+    let (code, v) = against_puma(&puma_variant("puma-reversed-q2.dh", &[j2]));
+    assert_eq!(code, Some(0), "{v}");
+    let map = joint_map(&v);
+    let signs: Vec<f64> = map.iter().map(|m| m.0).collect();
+    assert_eq!(signs, [1.0, -1.0, 1.0, 1.0, 1.0, 1.0], "{v}");
+    assert!((map[1].1 - 0.2).abs() < 1e-9, "{map:?}");
+    let both = [
+        (
+            "a: 0.4318, d: 0,       theta: q,",
+            "a: 0.4318, d: 0,       theta: -q,",
+        ),
+        ("d: 0.15005, theta: q,", "d: 0.15005, theta: -q,"),
+    ];
+    let (code, v) = against_puma(&puma_variant("puma-reversed-q23.dh", &both));
+    assert_eq!(code, Some(0), "{v}");
+    let signs: Vec<f64> = joint_map(&v).iter().map(|m| m.0).collect();
+    assert_eq!(signs, [1.0, -1.0, -1.0, 1.0, 1.0, 1.0], "{v}");
+}
+
 #[test]
 fn against_rejects_a_wrong_length_and_another_arm() {
     let wrong = puma_variant(

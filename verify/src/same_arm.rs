@@ -110,7 +110,8 @@ pub fn compare(source: &DynChain, against: &DynChain, samples: usize, seed: u64)
     // Every sign vector gets its coarse offsets; fewer sign flips first (a table rarely
     // reverses a joint, and a flipped description can fit as well: the PUMA with base and
     // joint 1 turned over), then by the measure blind to base and tool; up to four are fitted
-    // in full, until one fits.
+    // in full, until one fits, then up to four more of the rest by that measure alone (two
+    // reversed joints come after every single one).
     let mut starts: Vec<(f64, Vec<f64>, Vec<f64>)> = sign_candidates(source, against)
         .into_iter()
         .map(|signs| {
@@ -124,8 +125,11 @@ pub fn compare(source: &DynChain, against: &DynChain, samples: usize, seed: u64)
             .partial_cmp(&(flips(&b.1), b.0))
             .unwrap_or(core::cmp::Ordering::Equal)
     });
+    let mut rest = starts.split_off(starts.len().min(4));
+    rest.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(core::cmp::Ordering::Equal));
+    starts.extend(rest.into_iter().take(4));
     let mut best: Option<Fit> = None;
-    for (_, signs, offsets) in starts.into_iter().take(4) {
+    for (_, signs, offsets) in starts {
         let fit = Fit::new(source, against, signs, offsets, fitting);
         let done = fit.cost < 1e-24;
         if best.as_ref().is_none_or(|b| fit.cost < b.cost) {
@@ -172,10 +176,18 @@ pub fn compare(source: &DynChain, against: &DynChain, samples: usize, seed: u64)
 /// both ways (at most 64 candidates, all-positive first).
 fn sign_candidates(source: &DynChain, against: &DynChain) -> Vec<Vec<f64>> {
     let n = source.dof();
+    // The directions the joints turn about: a reversed joint (`-q`) turns about `-z`.
     let directions = |c: &DynChain| -> Vec<Vector3<f64>> {
         match c.frames(&vec![0.0; n]) {
             Ok(f) => (0..n)
-                .map(|j| f.joint_axis(j).map_or(Vector3::zeros(), |(_, d)| d))
+                .map(|j| {
+                    let turn = if c.links().get(j).is_some_and(|l| l.reversed) {
+                        -1.0
+                    } else {
+                        1.0
+                    };
+                    f.joint_axis(j).map_or(Vector3::zeros(), |(_, d)| d * turn)
+                })
                 .collect(),
             Err(_) => vec![Vector3::zeros(); n],
         }
