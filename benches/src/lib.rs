@@ -3,7 +3,8 @@
 //! - [`compare`]: one call in a criterion bench measures a generated arm's `fk`, `jacobian`,
 //!   `fk_jacobian`, predicates and closed-form IK against the generic chain and the `k` crate on
 //!   the same inputs, after checking that they agree, and prints the ratio table
-//!   ([`any_arm`] has the pieces, which the JACO2's own benches use too).
+//!   ([`any_arm`] has the pieces, which the JACO2's own benches use too); its documentation
+//!   shows the bench file.
 //! - [`inputs`]: a fixed-seed set of configurations, uniform in `[-pi, pi]`.
 //! - [`KChain`]: an arm table rebuilt as a `k` crate chain (the external baseline), with
 //!   [`KChain::fk`], [`KChain::jacobian`] and [`KChain::fk_jacobian`] in this crate's types.
@@ -12,27 +13,6 @@
 //! - [`ik_cases`]: the random reachable poses of the inverse-kinematics benchmarks.
 //! - [`read_estimates`] and [`ratio_table`]: the per-element times criterion wrote in this run,
 //!   and the ratio table printed after it.
-//!
-//! ```no_run
-//! // benches/compare.rs of your crate, with `harness = false` for it in Cargo.toml:
-//! generated_kin::arm! {
-//!     arm Planar3 {
-//!         convention: standard,
-//!         joints: {
-//!             j1: revolute { alpha: 0, a: 0.4, d: 0, theta: q },
-//!             j2: revolute { alpha: 0, a: 0.3, d: 0, theta: q },
-//!             j3: revolute { alpha: 0, a: 0.1, d: 0, theta: q },
-//!         },
-//!     }
-//! }
-//!
-//! fn compare(c: &mut benches::criterion::Criterion) {
-//!     benches::compare::<Planar3, 3>(c);
-//! }
-//!
-//! benches::criterion::criterion_group!(arm, compare);
-//! benches::criterion::criterion_main!(arm);
-//! ```
 
 use std::f64::consts::PI;
 use std::fmt;

@@ -20,10 +20,20 @@ pub use proptest as __proptest;
 /// `suite`, or `module = NAME`) checking [`suite`](mod@crate::suite)'s properties, each on `cases` configurations
 /// (default 64, or `PROPTEST_CASES`), minus those named in `skip`.
 ///
-/// ```ignore
-/// generated_kin::arm!(file = "arms/my_arm.dh");
-/// verify::suite!(MyArm);
-/// verify::suite!(MyArm, module = my_arm_short, cases = 16, skip = [ik_round_trip]);
+/// ```
+/// // tests/properties.rs of your crate (the path is relative to its Cargo.toml):
+/// generated_kin::arm!(file = "arms/scara.dh");
+///
+/// verify::suite!(Scara);
+/// verify::suite!(Scara, module = scara_short, cases = 16, skip = [ik_round_trip]);
+///
+/// // `cargo test` runs the modules' tests; each property is also a function of
+/// // `verify::suite`, callable on one configuration (this example is not built as a test, so
+/// // it calls one):
+/// # fn main() {
+/// let q = [0.3, -0.4, 0.05, 1.2];
+/// assert!(verify::suite::jacobian_equals_dual_numbers::<Scara, 4>(&q).is_ok());
+/// # }
 /// ```
 ///
 /// Configurations: anywhere (`|q| <= 4 pi`), within and at the joint limits, and on the

@@ -3,10 +3,11 @@
 //! names the property and the configuration (proptest then shrinks it and prints the smallest
 //! failing one).
 //!
-//! ```ignore
-//! generated_kin::arm!(file = "arms/my_arm.dh");
-//! verify::suite!(MyArm);                              // every property, default case counts
-//! verify::suite!(MyArm, module = my_arm_quick, cases = 16, skip = [f32_agrees_with_f64]);
+//! ```
+//! generated_kin::arm!(file = "arms/scara.dh");        // relative to the crate's Cargo.toml
+//! verify::suite!(Scara);                              // every property, default case counts
+//! verify::suite!(Scara, module = scara_quick, cases = 16, skip = [f32_agrees_with_f64]);
+//! # fn main() {}
 //! ```
 //!
 //! Properties (the names `skip` takes): [`PROPERTIES`].
