@@ -106,53 +106,118 @@ impl JointChain {
     /// (its frame's origin at the motion) is the D-H frame origin on its axis that the
     /// convention defines.
     pub fn from_dh(table: &DhTable) -> JointChain {
-        let mut joints = Vec::with_capacity(table.joints.len());
-        // Constant motions waiting for the next joint (or the tool).
-        let mut pending: Vec<Op> = Vec::new();
-        for row in &table.joints {
-            let name = &row.name;
-            let op = |kind: OpKind, field: &str| Op {
+        lower_dh(table).0
+    }
+}
+
+/// Which entry of a D-H row a constant motion of a lowered table holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum DhField {
+    /// The twist `alpha`.
+    Alpha,
+    /// The length `a`.
+    A,
+    /// The offset `d` along z.
+    D,
+    /// The angle `theta` about z.
+    Theta,
+}
+
+/// Where a constant motion of a lowered table came from: the entry and its row (1-based). The
+/// singularity analysis names its symbols after them (`alpha2`, `d3`), as the D-H literature
+/// does, and numbers its frames by the rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct DhTag {
+    /// The entry.
+    pub field: DhField,
+    /// The row, 1-based.
+    pub row: usize,
+}
+
+/// The tags of a lowered table, in the chain's shape: one per constant motion of each joint,
+/// then one per constant motion of the tool (`None` for the tool transform's own factors).
+#[derive(Debug, Clone)]
+pub(crate) struct DhTags {
+    /// The convention of the table.
+    pub convention: Convention,
+    /// Per joint, per constant motion.
+    pub joints: Vec<Vec<DhTag>>,
+    /// Per constant motion of the tool.
+    pub tool: Vec<Option<DhTag>>,
+}
+
+/// [`JointChain::from_dh`], with where each constant motion came from.
+pub(crate) fn lower_dh(table: &DhTable) -> (JointChain, DhTags) {
+    let mut joints = Vec::with_capacity(table.joints.len());
+    let mut tags = Vec::with_capacity(table.joints.len());
+    // Constant motions waiting for the next joint (or the tool).
+    let mut pending: Vec<(Op, DhTag)> = Vec::new();
+    for (k, row) in table.joints.iter().enumerate() {
+        let name = &row.name;
+        let op = |kind: OpKind, field: DhField, label: &str| {
+            let op = Op {
                 kind,
-                what: format!("{field} of {name}"),
+                what: format!("{label} of {name}"),
             };
-            let alpha = op(OpKind::Rot(Axis::X, row.alpha), "alpha");
-            let a = op(OpKind::Shift(Axis::X, row.a), "a");
-            // The row's other z motion: a revolute joint's `Tz(d)` (after the motion in the
-            // row, or before it: they commute) or a prismatic joint's `Rz(theta)` (before).
-            let (offset, offset_what, other) = match row.kind {
-                JointKind::Revolute => (row.theta, "theta", op(OpKind::Shift(Axis::Z, row.d), "d")),
-                JointKind::Prismatic => (row.d, "d", op(OpKind::Rot(Axis::Z, row.theta), "theta")),
-            };
-            let mut fixed = core::mem::take(&mut pending);
-            let other_first = row.kind == JointKind::Prismatic;
-            match table.convention {
-                Convention::Modified => fixed.extend([alpha.clone(), a.clone(), other.clone()]),
-                Convention::Standard if other_first => fixed.push(other.clone()),
-                Convention::Standard => pending.push(other.clone()),
-            }
-            joints.push(Joint {
-                name: name.clone(),
-                kind: row.kind,
-                fixed,
-                axis: Axis::Z,
-                reversed: row.reversed,
-                offset,
-                offset_what: format!("{offset_what} of {name}"),
-                limits: row.limits,
-                span: row.span,
-            });
-            if table.convention == Convention::Standard {
-                pending.extend([a, alpha]);
-            }
+            (op, DhTag { field, row: k + 1 })
+        };
+        let alpha = op(OpKind::Rot(Axis::X, row.alpha), DhField::Alpha, "alpha");
+        let a = op(OpKind::Shift(Axis::X, row.a), DhField::A, "a");
+        // The row's other z motion: a revolute joint's `Tz(d)` (after the motion in the
+        // row, or before it: they commute) or a prismatic joint's `Rz(theta)` (before).
+        let (offset, offset_what, other) = match row.kind {
+            JointKind::Revolute => (
+                row.theta,
+                "theta",
+                op(OpKind::Shift(Axis::Z, row.d), DhField::D, "d"),
+            ),
+            JointKind::Prismatic => (
+                row.d,
+                "d",
+                op(OpKind::Rot(Axis::Z, row.theta), DhField::Theta, "theta"),
+            ),
+        };
+        let mut fixed = core::mem::take(&mut pending);
+        let other_first = row.kind == JointKind::Prismatic;
+        match table.convention {
+            Convention::Modified => fixed.extend([alpha.clone(), a.clone(), other.clone()]),
+            Convention::Standard if other_first => fixed.push(other.clone()),
+            Convention::Standard => pending.push(other.clone()),
         }
-        pending.extend(ops_of(&table.tool, "tool"));
-        JointChain {
-            name: table.name.clone(),
-            base: table.base.clone(),
-            joints,
-            tool: pending,
+        let (fixed, joint_tags): (Vec<Op>, Vec<DhTag>) = fixed.into_iter().unzip();
+        tags.push(joint_tags);
+        joints.push(Joint {
+            name: name.clone(),
+            kind: row.kind,
+            fixed,
+            axis: Axis::Z,
+            reversed: row.reversed,
+            offset,
+            offset_what: format!("{offset_what} of {name}"),
+            limits: row.limits,
+            span: row.span,
+        });
+        if table.convention == Convention::Standard {
+            pending.extend([a, alpha]);
         }
     }
+    let mut tool_tags: Vec<Option<DhTag>> = pending.iter().map(|(_, t)| Some(*t)).collect();
+    let mut tool: Vec<Op> = pending.into_iter().map(|(op, _)| op).collect();
+    let factors = ops_of(&table.tool, "tool");
+    tool_tags.extend(factors.iter().map(|_| None));
+    tool.extend(factors);
+    let chain = JointChain {
+        name: table.name.clone(),
+        base: table.base.clone(),
+        joints,
+        tool,
+    };
+    let tags = DhTags {
+        convention: table.convention,
+        joints: tags,
+        tool: tool_tags,
+    };
+    (chain, tags)
 }
 
 /// The elementary motions of a base or tool transform as constant motions.

@@ -31,7 +31,7 @@ impl DerivedTable {
         let compiled = dh_codegen::compile(table);
         let analysis = compiled.analysis.as_ref();
         let gradients = match analysis {
-            Some(a) if !a.conditions.is_empty() => a.factor_gradients(table).map_err(|e| {
+            Some(a) if !a.conditions.is_empty() => a.factor_gradients().map_err(|e| {
                 Error::input(format!(
                     "{origin}: the factors' gradients overflowed the exact arithmetic ({e:?})"
                 ))

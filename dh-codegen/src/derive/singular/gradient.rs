@@ -1,9 +1,9 @@
 //! The analysis's factors as functions of the joint values, with their exact gradients: what an
 //! emitted arm's `singularity_report` gets from dual numbers through its predicates, for a table
-//! analysed at run time (the CLI's `--table`), where no code is compiled.
+//! or chain analysed at run time (the CLI's `--table`), where no code is compiled.
 
-use super::Analysis;
-use crate::model::{DhTable, JointKind};
+use super::{Analysis, JointMotion};
+use crate::model::JointKind;
 use crate::poly::{Poly, PolyResult, VarId};
 
 /// The factors of an [`Analysis`] and their partial derivatives, ready to evaluate at joint
@@ -21,51 +21,44 @@ pub struct FactorGradients {
     factors: Vec<(Poly, Vec<Vec<Poly>>)>,
 }
 
-/// A joint's variables: `[s, c]` of `theta = q + offset` (revolute) or `[d]`, `d = q + offset`
-/// (prismatic).
+/// A joint's variables: `[s, c]` of `theta = ±q + offset` (revolute) or `[d]`,
+/// `d = ±q + offset` (prismatic).
 #[derive(Debug, Clone)]
 struct JointInput {
-    kind: JointKind,
-    offset: f64,
+    motion: JointMotion,
     vars: Vec<VarId>,
 }
 
 impl Analysis {
-    /// The factors of this analysis of `table` (the table it was derived from) as functions of
-    /// the joint values, with their gradients. `None` when the table is not the analysed one
-    /// (another joint count) or a variable has no value; an `Err` when differentiating
-    /// overflowed the exact arithmetic.
-    pub fn factor_gradients(&self, table: &DhTable) -> PolyResult<Option<FactorGradients>> {
+    /// The factors of this analysis as functions of the joint values (each joint's sign and
+    /// offset as the analysed chain has them), with their gradients. `None` when a variable
+    /// has no value; an `Err` when differentiating overflowed the exact arithmetic.
+    pub fn factor_gradients(&self) -> PolyResult<Option<FactorGradients>> {
         let symbols = &self.symbols;
-        if symbols.joint_vars.len() != table.joints.len() {
-            return Ok(None);
-        }
-        let joints: Vec<JointInput> = table
-            .joints
+        let joints: Vec<JointInput> = symbols
+            .motions
             .iter()
             .zip(&symbols.joint_vars)
-            .map(|(joint, vars)| JointInput {
-                kind: joint.kind,
-                offset: match joint.kind {
-                    JointKind::Revolute => joint.theta.value,
-                    JointKind::Prismatic => joint.d.value,
-                },
+            .map(|(&motion, vars)| JointInput {
+                motion,
                 vars: vars.clone(),
             })
             .collect();
         let var_count = symbols.vars.len();
         let covered =
             |v: VarId| symbols.joint_of(v).is_some() || symbols.constant_value(v).is_some();
-        if joints.iter().any(|j| {
-            j.vars.len()
-                != match j.kind {
-                    JointKind::Revolute => 2,
-                    JointKind::Prismatic => 1,
-                }
-        }) || self
-            .factors
-            .iter()
-            .any(|f| f.poly.variables().iter().any(|&v| !covered(v)))
+        if joints.len() != symbols.joint_vars.len()
+            || joints.iter().any(|j| {
+                j.vars.len()
+                    != match j.motion.kind {
+                        JointKind::Revolute => 2,
+                        JointKind::Prismatic => 1,
+                    }
+            })
+            || self
+                .factors
+                .iter()
+                .any(|f| f.poly.variables().iter().any(|&v| !covered(v)))
         {
             return Ok(None);
         }
@@ -118,13 +111,13 @@ impl FactorGradients {
             point[v.index()] = x;
         }
         for (joint, &qi) in self.joints.iter().zip(q) {
-            match (joint.kind, joint.vars.as_slice()) {
+            match (joint.motion.kind, joint.vars.as_slice()) {
                 (JointKind::Revolute, &[s, c]) => {
-                    let (sv, cv) = (qi + joint.offset).sin_cos();
+                    let (sv, cv) = joint.motion.at(qi).sin_cos();
                     point[s.index()] = sv;
                     point[c.index()] = cv;
                 }
-                (JointKind::Prismatic, &[d]) => point[d.index()] = qi + joint.offset,
+                (JointKind::Prismatic, &[d]) => point[d.index()] = joint.motion.at(qi),
                 _ => return None,
             }
         }
@@ -132,15 +125,16 @@ impl FactorGradients {
         for (i, (f, partials)) in self.factors.iter().enumerate() {
             values[i] = at(f);
             for (k, (joint, by_var)) in self.joints.iter().zip(partials).enumerate() {
-                // d/dq of f(s, c) with s = sin(theta), c = cos(theta): f_s c - f_c s.
-                gradients[i * n + k] = match (joint.kind, by_var.as_slice(), joint.vars.as_slice())
-                {
+                // d/dq of f(s, c) with s = sin(theta), c = cos(theta), theta = ±q + offset:
+                // ±(f_s c - f_c s).
+                let by_angle = match (joint.motion.kind, by_var.as_slice(), joint.vars.as_slice()) {
                     (JointKind::Revolute, [ds, dc], &[s, c]) => {
                         at(ds) * point[c.index()] - at(dc) * point[s.index()]
                     }
                     (_, [dd], _) => at(dd),
                     _ => return None,
                 };
+                gradients[i * n + k] = joint.motion.sign() * by_angle;
             }
         }
         Some(())
@@ -158,7 +152,7 @@ mod tests {
             convention: modified,
             joints: {
                 j1: revolute { alpha: 0, a: 0, d: 0.3, theta: q + 0.4 },
-                j2: revolute { alpha: -pi/2, a: 0.1, d: 0, theta: q - pi/2 },
+                j2: revolute { alpha: -pi/2, a: 0.1, d: 0, theta: -q - pi/2 },
                 j3: prismatic { alpha: pi/2, a: 0.05, d: q + 0.2, theta: 0 },
                 j4: revolute { alpha: 0, a: 0, d: 0.25, theta: q },
                 j5: revolute { alpha: -pi/2, a: 0, d: 0, theta: q + 1.0 },
@@ -168,7 +162,7 @@ mod tests {
         let table = parse_text(text).expect("table parses");
         let analysis = analyse(&table).expect("analysis");
         let g = analysis
-            .factor_gradients(&table)
+            .factor_gradients()
             .expect("no overflow")
             .expect("every variable has a value");
         assert!(!g.is_empty());

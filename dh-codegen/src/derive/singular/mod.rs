@@ -15,10 +15,11 @@ mod wrist;
 
 pub(crate) use wrist::subsets;
 
-pub(crate) use chain::Symbols;
+pub(crate) use chain::{JointMotion, Symbols};
 pub use conditions::{Class, Condition};
 pub use gradient::FactorGradients;
 
+use crate::joints::{JointChain, lower_dh};
 use crate::model::DhTable;
 use crate::poly::{Factorization, Poly, PolyResult, Rational, VarId, factor};
 use std::collections::BTreeSet;
@@ -86,7 +87,9 @@ pub enum Vanishing {
 /// The wrist-centre analysis of an arm whose last three axes meet in one point.
 #[derive(Debug, Clone)]
 pub struct Wrist {
-    /// The frame whose origin is the wrist centre (0 = base, `i` = after row `i`).
+    /// The frame whose origin is the wrist centre: 0 = the chain's start (after the base
+    /// transform), `i` = after D-H row `i` for a table ([`analyse`]), after joint `i`'s
+    /// motion for a general chain ([`analyse_chain`]).
     pub centre_frame: usize,
     /// The frame the blocks are expressed in (the one that makes them simplest).
     pub frame: usize,
@@ -150,12 +153,28 @@ impl Analysis {
     }
 }
 
-/// Analyses `table`. An `Err` means the exact arithmetic overflowed; callers then go without
-/// symbolic predicates.
+/// Analyses `table`, with the D-H literature's names for its constants (`alpha2`, `d3`) and
+/// its frames (frame `i` after row `i`). An `Err` means the exact arithmetic overflowed;
+/// callers then go without symbolic predicates.
 pub fn analyse(table: &DhTable) -> PolyResult<Analysis> {
-    let (symbols, links) = chain::links(table)?;
+    let (chain, tags) = lower_dh(table);
+    analyse_with(&chain, chain::Naming::Dh(&tags))
+}
+
+/// Analyses a general joint chain (a URDF's, or any chain built directly): its constants are
+/// named joint by joint (`x3`, `z3`, `rx3` for joint 3's constant lengths and angles) and its
+/// frames are the joints' frames after their motions (frame `k` after joint `k`, 0 the chain's
+/// start). The wrist centre is found among the origins of the last frames. An `Err` means the
+/// exact arithmetic overflowed.
+pub fn analyse_chain(chain: &JointChain) -> PolyResult<Analysis> {
+    analyse_with(chain, chain::Naming::General)
+}
+
+fn analyse_with(chain: &JointChain, naming: chain::Naming<'_>) -> PolyResult<Analysis> {
+    let poly = chain::poly_chain(chain, naming)?;
     let mut factors = Vec::new();
-    let wrist = wrist::analyse(table, &symbols, &links, &mut factors)?;
+    let wrist = wrist::analyse(&poly, &mut factors)?;
+    let symbols = poly.symbols;
     let (conditions, position_conditions) = match &wrist {
         Some(w) => conditions::derive(&symbols, &factors, w),
         None => (Vec::new(), Vec::new()),

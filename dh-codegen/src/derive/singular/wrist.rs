@@ -1,20 +1,10 @@
 //! Spherical-wrist detection and the blocks of the wrist-centre Jacobian.
 
-use super::chain::{PFrame, Symbols, frames_in};
+use super::chain::{PFrame, PolyChain, frames_in};
 use super::vector::{cross, sub};
 use super::{Factor, Minor, Wrist, file_factors, vanishing};
-use crate::model::{Convention, DhTable, JointKind};
+use crate::model::JointKind;
 use crate::poly::{Poly, PolyResult, VarSet, determinant};
-
-/// The axis of joint `j` (0-based) in the given frames: `(direction, a point on it)`.
-/// Standard D-H: joint `j+1` turns about `z_j` through `o_j`; modified: about `z_{j+1}`.
-fn axis(frames: &[PFrame], convention: Convention, j: usize) -> ([Poly; 3], [Poly; 3]) {
-    let f = match convention {
-        Convention::Standard => &frames[j],
-        Convention::Modified => &frames[j + 1],
-    };
-    (f.axis(2), f.p.clone())
-}
 
 /// Whether `w` lies on the axis `(z, o)` for every configuration: `(w - o) x z == 0`
 /// identically, decided on the exact normal forms.
@@ -22,33 +12,32 @@ fn on_axis(w: &[Poly; 3], z: &[Poly; 3], o: &[Poly; 3], vars: &VarSet) -> PolyRe
     Ok(cross(&sub(w, o)?, z, vars)?.iter().all(Poly::is_zero))
 }
 
-/// The spherical wrist of `table`, if its last three axes meet in one point for every `q`
-/// and are not parallel (`det(J22)` not identically zero), with the blocks, minors and
-/// determinants. Factors found are filed into `factors`.
-pub(super) fn analyse(
-    table: &DhTable,
-    symbols: &Symbols,
-    links: &[PFrame],
-    factors: &mut Vec<Factor>,
-) -> PolyResult<Option<Wrist>> {
-    let n = links.len();
+/// The spherical wrist of `chain`, if its last three axes meet in one point for every `q`
+/// (the origin of one of its last frames) and are not parallel (`det(J22)` not identically
+/// zero), with the blocks, minors and determinants. Factors found are filed into `factors`.
+pub(super) fn analyse(chain: &PolyChain, factors: &mut Vec<Factor>) -> PolyResult<Option<Wrist>> {
+    let n = chain.joints.len();
+    // The frames are 0..=m.
+    let m = chain.links.len();
     // A spherical wrist is three revolute joints.
     if n < 6
-        || table.joints[n - 3..]
+        || chain.joints[n - 3..]
             .iter()
             .any(|j| j.kind != JointKind::Revolute)
     {
         // J11 needs three arm columns for its 3x3 minors.
         return Ok(None);
     }
+    let symbols = &chain.symbols;
     let vars = &symbols.vars;
+    let links = &chain.links;
     let base_frames = frames_in(links, 0, vars)?;
-    let wrist_axes: Vec<_> = (n - 3..n)
-        .map(|j| axis(&base_frames, table.convention, j))
-        .collect();
+    let wrist_axes = (n - 3..n)
+        .map(|j| chain.axis(&base_frames, j, vars))
+        .collect::<PolyResult<Vec<_>>>()?;
     // The candidate centres: the frame origins around the wrist.
     let mut centre = None;
-    for c in n.saturating_sub(4)..=n {
+    for c in m.saturating_sub(4)..=m {
         let w = &base_frames[c].p;
         let mut all = true;
         for (z, o) in &wrist_axes {
@@ -65,12 +54,12 @@ pub(super) fn analyse(
 
     // Express the blocks in the frame that makes J11 simplest; minors do not depend on it.
     let mut best: Option<(usize, usize, Vec<PFrame>)> = None;
-    for k in 0..=n {
+    for k in 0..=m {
         let frames = frames_in(links, k, vars)?;
         let w = frames[centre].p.clone();
         let mut size = 0;
         for j in 0..n - 3 {
-            let (z, o) = axis(&frames, table.convention, j);
+            let (z, o) = chain.axis(&frames, j, vars)?;
             size += cross(&z, &sub(&w, &o)?, vars)?
                 .iter()
                 .map(Poly::len)
@@ -87,8 +76,8 @@ pub(super) fn analyse(
     let mut j11 = Vec::with_capacity(n - 3);
     let mut j21 = Vec::with_capacity(n - 3);
     for j in 0..n - 3 {
-        let (z, o) = axis(&frames, table.convention, j);
-        match table.joints[j].kind {
+        let (z, o) = chain.axis(&frames, j, vars)?;
+        match chain.joints[j].kind {
             JointKind::Revolute => {
                 j11.push(cross(&z, &sub(&w, &o)?, vars)?);
                 j21.push(z);
@@ -100,7 +89,11 @@ pub(super) fn analyse(
             }
         }
     }
-    let j22 = [0, 1, 2].map(|i| axis(&frames, table.convention, n - 3 + i).0);
+    let j22 = [
+        chain.axis(&frames, n - 3, vars)?.0,
+        chain.axis(&frames, n - 2, vars)?.0,
+        chain.axis(&frames, n - 1, vars)?.0,
+    ];
 
     let det_j22 = determinant(&columns_to_rows(&j22), vars)?;
     if det_j22.is_zero() {
