@@ -239,3 +239,90 @@ pub fn ops_of(t: &Transform, which: &str) -> Vec<Op> {
         })
         .collect()
 }
+
+/// The product of constant motions as a rotation (row-major) and translation, exact where the
+/// angles are multiples of pi/2.
+pub fn ops_matrix(ops: &[Op]) -> ([[f64; 3]; 3], [f64; 3]) {
+    let factors = ops
+        .iter()
+        .map(|op| match op.kind {
+            OpKind::Rot(Axis::X, v) => Elementary::RotX(v),
+            OpKind::Rot(Axis::Y, v) => Elementary::RotY(v),
+            OpKind::Rot(Axis::Z, v) => Elementary::RotZ(v),
+            OpKind::Shift(axis, v) => {
+                let mut t = [Value::ZERO; 3];
+                t[axis.index()] = v;
+                Elementary::Trans(t)
+            }
+            OpKind::Trans(t) => Elementary::Trans(t),
+        })
+        .collect();
+    Transform { factors }.matrix()
+}
+
+/// A rigid transform in numbers: the rotation (row-major) and the translation (metres).
+pub type NumericPose = ([[f64; 3]; 3], [f64; 3]);
+
+/// One joint of a chain in numbers, as the runtime's general chain holds it
+/// (`generated_kin::ChainJoint`): its fixed transform, the unit axis of its motion in its own
+/// frame, the sign and offset of `q`, its limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumericJoint {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// The previous joint's frame after its motion (or the base frame) to this joint's frame.
+    pub fixed: NumericPose,
+    /// The unit axis of the motion.
+    pub axis: [f64; 3],
+    /// Whether `q` enters negated.
+    pub reversed: bool,
+    /// The constant added to `±q`, radians or metres.
+    pub offset: f64,
+    /// `(lower, upper)` of `q`, if limited.
+    pub limits: Option<(f64, f64)>,
+}
+
+/// A chain in numbers: what the macro emits as `Arm::CHAIN` and what the CLI builds its run-time
+/// chain (`generated_kin::DynChain`) from, computed here once for both.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumericChain {
+    /// The arm's name.
+    pub name: String,
+    /// World frame to the first joint's fixed transform.
+    pub base: NumericPose,
+    /// The joints, base to tool.
+    pub joints: Vec<NumericJoint>,
+    /// The last joint's frame after its motion to the tool frame.
+    pub tool: NumericPose,
+}
+
+impl JointChain {
+    /// The chain in numbers: each joint's constant motions composed (exact where the angles
+    /// are multiples of pi/2, so `cos(pi/2)` is 0, not `6.1e-17`).
+    pub fn numeric(&self) -> NumericChain {
+        NumericChain {
+            name: self.name.clone(),
+            base: self.base.matrix(),
+            joints: self
+                .joints
+                .iter()
+                .map(|j| {
+                    let mut axis = [0.0; 3];
+                    axis[j.axis.index()] = 1.0;
+                    NumericJoint {
+                        name: j.name.clone(),
+                        kind: j.kind,
+                        fixed: ops_matrix(&j.fixed),
+                        axis,
+                        reversed: j.reversed,
+                        offset: j.offset.value,
+                        limits: j.limits.map(|l| (l.lower, l.upper)),
+                    }
+                })
+                .collect(),
+            tool: ops_matrix(&self.tool),
+        }
+    }
+}

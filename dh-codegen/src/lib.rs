@@ -16,8 +16,9 @@
 //! parallel, and the arm's closed-form IK class): the front of the IK compiler, written so that
 //! any source of a chain (a D-H table today, a URDF next) lowers to it.
 //!
-//! [`compile`] runs stages 3 and 4 for one table and returns them as a [`Compiled`], whose
-//! [`Compiled::tokens`] runs stage 5; [`expand`] is the macro's whole job (parse, compile,
+//! [`compile`] runs stages 3 and 4 for one table (through its general joint chain,
+//! [`joints::JointChain`]) and returns them as a [`Compiled`], whose [`Compiled::tokens`] runs
+//! stage 5; [`compile_chain`] does the same for a chain that no table wrote (a URDF's); [`expand`] is the macro's whole job (parse, compile,
 //! emit). [`report`] only formats a [`Compiled`]'s analysis as text and data (`dhkin derive`).
 //! Nothing here needs a compiler in the loop: the CLI derives and emits for any table at run
 //! time.
@@ -61,4 +62,4 @@ pub mod sym;
 pub use derive::{Derived, derive};
 pub use lower::{ArmCounts, ArmPrograms, OpCounts, Program};
 pub use model::DhTable;
-pub use pipeline::{Compiled, compile, expand};
+pub use pipeline::{Compiled, compile, compile_chain, expand};

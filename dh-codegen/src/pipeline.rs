@@ -1,20 +1,25 @@
-//! The compiler's front door: one table through every stage ([`compile`]), and the macro's
-//! token-to-token wrapper around it ([`expand`]).
+//! The compiler's front door: one arm through every stage, from a D-H table ([`compile`]) or
+//! from any general joint chain ([`compile_chain`], a URDF's), and the macro's token-to-token
+//! wrapper around it ([`expand`]).
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
 use crate::derive::singular::{self, Analysis};
-use crate::derive::{derive, predicates};
+use crate::derive::{derive_chain, predicates};
+use crate::joints::JointChain;
 use crate::lower::{ArmCounts, ArmPrograms};
 use crate::model::DhTable;
 use crate::{emit, parse};
 
-/// One table, compiled: what `arm!` emits for it, before it is turned into tokens.
+/// One arm, compiled: what `arm!` emits for it, before it is turned into tokens.
 #[derive(Debug, Clone)]
 pub struct Compiled {
-    /// The table compiled.
-    pub table: DhTable,
+    /// The general joint chain compiled (a table's lowering, or the chain given).
+    pub chain: JointChain,
+    /// The D-H table, when the arm came from one: emitted as `TABLE` beside `CHAIN`, and the
+    /// analysis names its constants and frames as the D-H literature does.
+    pub table: Option<DhTable>,
     /// The singularity analysis; `None` when its exact arithmetic overflowed (`det(J J^T)` is
     /// then derived numerically, without factored predicates).
     pub analysis: Option<Analysis>,
@@ -22,14 +27,28 @@ pub struct Compiled {
     pub programs: ArmPrograms,
 }
 
-/// Derives, analyses and lowers `table`. Total: every validated table compiles.
+/// Derives, analyses and lowers `table` (through its general chain). Total: every validated
+/// table compiles.
 pub fn compile(table: &DhTable) -> Compiled {
-    let mut derived = derive(table);
+    let chain = JointChain::from_dh(table);
     let analysis = singular::analyse(table).ok();
+    finish(chain, Some(table.clone()), analysis)
+}
+
+/// Derives, analyses and lowers a general joint chain (one that no D-H table wrote: a URDF's,
+/// or one built directly), as [`compile`] does a table's. Total.
+pub fn compile_chain(chain: &JointChain) -> Compiled {
+    let analysis = singular::analyse_chain(chain).ok();
+    finish(chain.clone(), None, analysis)
+}
+
+fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>) -> Compiled {
+    let mut derived = derive_chain(&chain);
     let predicates = predicates::build(&mut derived, analysis.as_ref());
     let programs = ArmPrograms::new(&derived, &predicates);
     Compiled {
-        table: table.clone(),
+        chain,
+        table,
         analysis,
         programs,
     }
@@ -44,9 +63,10 @@ impl Compiled {
     /// The items `arm!` generates: the arm type, its inherent functions and constants, and
     /// its trait implementations.
     pub fn tokens(&self) -> TokenStream {
-        let structure = crate::geometry::Structure::of_table(&self.table);
+        let structure = crate::geometry::Structure::of_chain(&self.chain);
         emit::arm_items(
-            &self.table,
+            &self.chain,
+            self.table.as_ref(),
             &self.programs,
             self.analysis.as_ref(),
             &structure,

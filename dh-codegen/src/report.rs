@@ -4,7 +4,8 @@
 //! a minor vanishes, is derived in [`crate::derive::singular`].
 //!
 //! Joints and columns are numbered from 1 here, as in the paper (the analysis counts from 0);
-//! frames keep their numbers (0 = base, `i` = after row `i`).
+//! frames keep their numbers (0 = base, `i` = after row `i` of a table, after joint `i`'s motion
+//! for a general chain).
 
 use std::fmt;
 
@@ -19,8 +20,8 @@ pub struct Report {
     pub arm: String,
     /// The number of joints.
     pub dof: usize,
-    /// `"standard"` or `"modified"`.
-    pub convention: &'static str,
+    /// `"standard"` or `"modified"` for a D-H table; `None` for a general joint chain.
+    pub convention: Option<&'static str>,
     /// Whether the exact analysis ran (`false`: its arithmetic overflowed, and only
     /// `det(J J^T)` was derived, numerically).
     pub analysed: bool,
@@ -116,11 +117,11 @@ pub struct ConditionEntry {
 impl Report {
     /// The report on `compiled`'s singularity analysis.
     pub fn new(compiled: &Compiled) -> Report {
-        let table = &compiled.table;
+        let chain = &compiled.chain;
         let mut report = Report {
-            arm: table.name.clone(),
-            dof: table.dof(),
-            convention: table.convention.name(),
+            arm: chain.name.clone(),
+            dof: chain.dof(),
+            convention: compiled.table.as_ref().map(|t| t.convention.name()),
             analysed: compiled.analysis.is_some(),
             wrist: None,
             factors: Vec::new(),
@@ -300,10 +301,14 @@ fn sum_of_squares<'a>(names: impl Iterator<Item = &'a MinorEntry>) -> String {
 
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let source = match self.convention {
+            Some(convention) => format!("{convention} D-H"),
+            None => "general joint chain".to_owned(),
+        };
         writeln!(
             f,
-            "{} ({} joints, {} D-H): singularity analysis derived by dhkin",
-            self.arm, self.dof, self.convention
+            "{} ({} joints, {source}): singularity analysis derived by dhkin",
+            self.arm, self.dof
         )?;
         writeln!(f)?;
         if !self.analysed {

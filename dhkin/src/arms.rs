@@ -113,9 +113,9 @@ impl Model for DynChain {
     }
 
     fn prismatic(&self, i: usize) -> bool {
-        self.links()
+        self.joints()
             .get(i)
-            .is_some_and(|l| l.kind == JointKind::Prismatic)
+            .is_some_and(|j| j.kind == JointKind::Prismatic)
     }
 
     fn fk(&self, q: &[f64]) -> Result<Pose<f64>, Error> {
@@ -219,8 +219,10 @@ mod tests {
     fn bundled_tables_parse_and_match_the_generated_arms() {
         for arm in ArmName::value_variants() {
             let table = table::parse(arm.table_path(), arm.table_text());
-            let chain =
-                table.and_then(|t| table::to_chain(&t).map_err(|e| Error::input(e.to_string())));
+            let chain = table.and_then(|t| {
+                table::to_chain(&dh_codegen::joints::JointChain::from_dh(&t))
+                    .map_err(|e| Error::input(e.to_string()))
+            });
             let chain = match chain {
                 Ok(chain) => chain,
                 Err(e) => panic!("{arm:?}: {e}"),

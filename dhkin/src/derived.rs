@@ -1,22 +1,26 @@
-//! A table file with its singularity analysis derived at run time: the generic chain for the
-//! kinematics, and the predicates the `arm!` macro would emit for the table (the compiled
-//! `singularity` program, interpreted), with the class distances from the factors' exact
-//! gradients. What `dhkin singularity --table` and `dhkin verify --table` evaluate, so a table
-//! file gets the same report as a bundled arm.
+//! An arm described at run time (a table file, or any source's general chain) with its
+//! singularity analysis derived at run time: the generic chain for the kinematics, and the
+//! predicates the `arm!` macro would emit for it (the compiled `singularity` program,
+//! interpreted), with the class distances from the factors' exact gradients. What `dhkin
+//! singularity --table` and `dhkin verify --table` evaluate, so a table file gets the same
+//! report as a bundled arm.
 
+use dh_codegen::Program;
 use dh_codegen::derive::singular::{Analysis, Class, FactorGradients};
-use dh_codegen::{DhTable, Program};
 use generated_kin::singularity::{ConditionInfo, FactorInfo, MinorInfo};
 use generated_kin::{DynChain, Pose, SingularClass, SingularityInfo, SingularityReport};
 
 use crate::arms::{Model, Predicates};
 use crate::error::Error;
-use crate::table;
+use crate::source::Description;
+use verify::checks::DhRows;
 
-/// A table's generic chain with its derived predicates.
+/// An arm's generic chain with its derived predicates.
 #[derive(Debug)]
 pub struct DerivedTable {
     chain: DynChain,
+    /// The D-H rows of a table source.
+    rows: Option<DhRows>,
     info: &'static SingularityInfo,
     /// The emitted `singularity` program: factors, minors, `det(J22)`, `det(J J^T)`.
     program: Program,
@@ -25,10 +29,11 @@ pub struct DerivedTable {
 }
 
 impl DerivedTable {
-    /// Compiles `table` (as `arm!` does) and builds its chain; `origin` names it in errors.
-    pub fn new(table: &DhTable, origin: &str) -> Result<DerivedTable, Error> {
-        let chain = table::to_chain(table).map_err(|e| Error::input(format!("{origin}: {e}")))?;
-        let compiled = dh_codegen::compile(table);
+    /// Compiles the arm (as `arm!` does) and builds its chain; its origin names it in errors.
+    pub fn new(description: &Description) -> Result<DerivedTable, Error> {
+        let origin = &description.origin;
+        let chain = description.dyn_chain()?;
+        let compiled = description.compile();
         let analysis = compiled.analysis.as_ref();
         let gradients = match analysis {
             Some(a) if !a.conditions.is_empty() => a.factor_gradients().map_err(|e| {
@@ -38,19 +43,25 @@ impl DerivedTable {
             })?,
             _ => None,
         };
-        // One table a run, as `table::to_arm_table` leaks its names.
+        // One arm a run, as `table::to_arm_chain` leaks its names.
         let info: &'static SingularityInfo = Box::leak(Box::new(info(analysis)));
         Ok(DerivedTable {
             chain,
+            rows: description.dh_rows(),
             info,
             program: compiled.programs.singularity,
             gradients,
         })
     }
 
-    /// The chain (the kinematics of the table).
+    /// The chain (the kinematics of the arm).
     pub fn chain(&self) -> &DynChain {
         &self.chain
+    }
+
+    /// The D-H rows, when the arm is a table.
+    pub fn dh_rows(&self) -> Option<&DhRows> {
+        self.rows.as_ref()
     }
 
     /// The derived factors' values at `q` into `values` and their gradients into `gradients`
@@ -210,8 +221,10 @@ mod tests {
     #[test]
     fn derived_tables_match_the_generated_predicates() {
         for arm in [ArmName::Puma560, ArmName::Jaco2, ArmName::Panda] {
-            let parsed = table::parse(arm.table_path(), arm.table_text());
-            let derived = parsed.and_then(|t| DerivedTable::new(&t, arm.table_path()));
+            let parsed = crate::table::parse(arm.table_path(), arm.table_text());
+            let derived = parsed.and_then(|t| {
+                DerivedTable::new(&Description::of_table(arm.table_path().to_owned(), t))
+            });
             let derived = match derived {
                 Ok(d) => d,
                 Err(e) => panic!("{arm:?}: {e}"),

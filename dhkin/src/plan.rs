@@ -6,11 +6,12 @@
 //! that does (a calibrated description) gets the idealised arm's plan, polished on the real
 //! arm ([`NearPlan`]).
 
-use dh_codegen::DhTable;
 use dh_codegen::geometry::{PlanSource, Snapped, Tolerance};
-use generated_kin::closed_form::{IkSolutions, NearPlan, Plan, PlanShape, SolveError};
-use generated_kin::{ArmTable, Chain, Pose};
+use dh_codegen::joints::JointChain;
+use generated_kin::closed_form::{IkSolutions, NearPlan, Plan, PlanShape, PoeArm, SolveError};
+use generated_kin::{ArmChain, Chain, Pose};
 
+use crate::source::Description;
 use crate::table;
 
 /// A closed-form plan as the commands run it.
@@ -64,21 +65,46 @@ impl<const N: usize> ArmPlan<N> {
     }
 }
 
-/// The interpreted plan of an arm: the shape of `dh` (its parsed table) or of its
-/// idealisation, checked numerically on `table` (the same arm's runtime table). The error says
-/// why there is no plan: no shape found (the structure's reason), or the shape refused by the
-/// runtime's check.
-pub fn of<const N: usize>(dh: &DhTable, table: &ArmTable<N>) -> Result<ArmPlan<N>, String> {
-    match PlanSource::of_table(dh, Tolerance::default()) {
-        PlanSource::Exact(shape) => checked(table, shape).map(ArmPlan::Exact),
+/// The plan source of a description: a table's idealised as a table (its values named as the
+/// table writes them), any other chain's as a chain.
+fn source(description: &Description) -> PlanSource<JointChain> {
+    let tolerance = Tolerance::default();
+    match &description.table {
+        Some(table) => match PlanSource::of_table(table, tolerance) {
+            PlanSource::Exact(shape) => PlanSource::Exact(shape),
+            PlanSource::Ideal {
+                ideal,
+                shape,
+                snapped,
+            } => PlanSource::Ideal {
+                ideal: JointChain::from_dh(&ideal),
+                shape,
+                snapped,
+            },
+            PlanSource::None(why) => PlanSource::None(why),
+        },
+        None => PlanSource::of_chain(&description.chain, tolerance),
+    }
+}
+
+/// The interpreted plan of an arm: the shape of its description or of its idealisation,
+/// checked numerically on `chain` (the same arm's runtime chain). The error says why there is
+/// no plan: no shape found (the structure's reason), or the shape refused by the runtime's
+/// check.
+pub fn of<const N: usize>(
+    description: &Description,
+    chain: &ArmChain<N>,
+) -> Result<ArmPlan<N>, String> {
+    match source(description) {
+        PlanSource::Exact(shape) => checked(chain, shape).map(ArmPlan::Exact),
         PlanSource::Ideal {
-            table: ideal,
+            ideal,
             shape,
             snapped,
         } => {
-            let ideal = table::to_arm_table::<N>(&ideal, "the idealised table")
-                .map_err(|e| e.to_string())?;
-            let plan = NearPlan::new(&checked(&ideal, shape)?, Chain::new(table))
+            let ideal =
+                table::to_arm_chain::<N>(&ideal, "the idealised arm").map_err(|e| e.to_string())?;
+            let plan = NearPlan::new(&checked(&ideal, shape)?, Chain::from_chain(chain))
                 .map_err(|e| e.to_string())?;
             Ok(ArmPlan::Near { plan, snapped })
         }
@@ -86,9 +112,11 @@ pub fn of<const N: usize>(dh: &DhTable, table: &ArmTable<N>) -> Result<ArmPlan<N
     }
 }
 
-/// The plan of `shape` on `table`, or why the runtime's numeric check refuses it.
-pub fn checked<const N: usize>(table: &ArmTable<N>, shape: PlanShape) -> Result<Plan<N>, String> {
-    Plan::from_table(table, shape)
+/// The plan of `shape` on `chain`, or why the runtime's numeric check refuses it.
+pub fn checked<const N: usize>(chain: &ArmChain<N>, shape: PlanShape) -> Result<Plan<N>, String> {
+    PoeArm::from_chain(chain)
+        .map_err(generated_kin::closed_form::ClassError::Arm)
+        .and_then(|arm| Plan::new(arm, shape))
         .map_err(|e| format!("the detected structure does not pass the plan's numeric check: {e}"))
 }
 

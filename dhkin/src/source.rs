@@ -5,7 +5,10 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use dh_codegen::DhTable;
+use dh_codegen::joints::JointChain;
+use dh_codegen::{Compiled, DhTable};
+use generated_kin::{ArmChain, DynChain};
+use verify::checks::DhRows;
 
 use crate::arms::{ArmName, Model};
 use crate::batch;
@@ -81,22 +84,73 @@ impl ArmSource {
     pub fn derived_model(&self) -> Result<Box<dyn Model>, Error> {
         Ok(match self.resolve()? {
             Arm::Bundled(arm) => arm.model(),
-            Arm::Table(_) => {
-                let (origin, table) = self.table()?;
-                Box::new(DerivedTable::new(&table, &origin)?)
-            }
+            Arm::Table(_) => Box::new(DerivedTable::new(&self.description()?)?),
         })
     }
 
-    /// The arm's table (a bundled arm's text, or the file), parsed, with its origin (a path)
-    /// for messages and headers.
-    pub fn table(&self) -> Result<(String, DhTable), Error> {
+    /// The arm's description (a bundled arm's table text, or the file), parsed and lowered,
+    /// with its origin (a path) for messages and headers.
+    pub fn description(&self) -> Result<Description, Error> {
         let (origin, text): (String, Cow<'static, str>) = match self.resolve()? {
             Arm::Bundled(arm) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
             Arm::Table(path) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
         };
         let table = table::parse(&origin, &text)?;
-        Ok((origin, table))
+        Ok(Description::of_table(origin, table))
+    }
+}
+
+/// An arm's description as every command takes it: the general joint chain of its source
+/// (what the compiler derives, analyses and emits, and the run-time chain runs) and, when the
+/// source is a D-H table, the table (its analysis names its constants and frames the D-H way,
+/// `derive` and `emit` print its convention, `verify` holds the chain to its D-H product).
+/// Another source (a URDF) is another way to build one, with `table: None`.
+#[derive(Debug, Clone)]
+pub struct Description {
+    /// Where it came from (a path), for messages and headers.
+    pub origin: String,
+    /// The general joint chain.
+    pub chain: JointChain,
+    /// The D-H table, when the source is one.
+    pub table: Option<DhTable>,
+}
+
+impl Description {
+    /// The description of a parsed table.
+    pub fn of_table(origin: String, table: DhTable) -> Description {
+        Description {
+            origin,
+            chain: JointChain::from_dh(&table),
+            table: Some(table),
+        }
+    }
+
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.chain.dof()
+    }
+
+    /// Derived, analysed and lowered, as `arm!` compiles it.
+    pub fn compile(&self) -> Compiled {
+        match &self.table {
+            Some(table) => dh_codegen::compile(table),
+            None => dh_codegen::compile_chain(&self.chain),
+        }
+    }
+
+    /// The run-time generic chain (an input error naming the origin if it refuses an entry).
+    pub fn dyn_chain(&self) -> Result<DynChain, Error> {
+        table::to_chain(&self.chain).map_err(|e| Error::input(format!("{}: {e}", self.origin)))
+    }
+
+    /// The runtime's general chain for `N` joints (an input error for another joint count).
+    pub fn arm_chain<const N: usize>(&self) -> Result<ArmChain<N>, Error> {
+        table::to_arm_chain(&self.chain, &self.origin)
+    }
+
+    /// The D-H rows of a table source.
+    pub fn dh_rows(&self) -> Option<DhRows> {
+        self.table.as_ref().map(table::dh_rows)
     }
 }
 

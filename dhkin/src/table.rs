@@ -1,11 +1,15 @@
-//! Table files: read and parse a `.dh` file, and turn the compiler's validated model
-//! ([`dh_codegen::DhTable`]) into the runtime's generic chain ([`DynChain`]).
+//! Table files and the run-time chain: read and parse a `.dh` file, and turn the compiler's
+//! general joint chain ([`JointChain`], what a table, or any other source, lowers to) into the
+//! runtime's generic chain ([`DynChain`], [`ArmChain`]), from its numbers as the compiler
+//! computes them once for the macro's `CHAIN` and here ([`JointChain::numeric`]).
 
 use std::path::Path;
 
 use dh_codegen::DhTable;
+use dh_codegen::joints::{JointChain, NumericJoint, NumericPose};
 use dh_codegen::model::{self, Transform};
-use generated_kin::{ArmTable, ChainError, DynChain, JointLimits, Link, Pose};
+use generated_kin::{ArmChain, ChainError, ChainJoint, DynChain, JointLimits, Link, Pose};
+use verify::checks::DhRows;
 
 use crate::error::Error;
 
@@ -34,51 +38,69 @@ pub fn load(path: &Path) -> Result<DhTable, Error> {
 
 /// Reads and parses the table file at `path` and builds its generic chain.
 pub fn load_chain(path: &Path) -> Result<DynChain, Error> {
-    to_chain(&load(path)?).map_err(|e| Error::input(format!("{}: {e}", path.display())))
+    to_chain(&JointChain::from_dh(&load(path)?))
+        .map_err(|e| Error::input(format!("{}: {e}", path.display())))
 }
 
-/// The generic chain of a parsed table: the same rows, limits, base and tool transforms.
-pub fn to_chain(table: &DhTable) -> Result<DynChain, ChainError> {
-    DynChain::new(
-        table.name.clone(),
-        table.convention,
-        table.joints.iter().map(link).collect(),
-        table.joints.iter().map(limits).collect(),
-        pose(&table.base),
-        pose(&table.tool),
+/// The generic chain of a general joint chain: the same joints, limits, base and tool.
+pub fn to_chain(chain: &JointChain) -> Result<DynChain, ChainError> {
+    let numeric = chain.numeric();
+    DynChain::from_joints(
+        numeric.name,
+        numeric.joints.iter().map(joint).collect(),
+        pose(&numeric.base),
+        pose(&numeric.tool),
     )
 }
 
-/// The runtime table of a parsed table with `N` joints, checked as the generic chain checks it
-/// (an input error naming `origin` for another joint count or a refused entry).
+/// The runtime's general chain of a chain with `N` joints, checked as the generic chain checks
+/// it (an input error naming `origin` for another joint count or a refused entry).
 ///
-/// [`ArmTable`] holds `&'static str` names, as the macro emits them; for a table read at run
-/// time the names are leaked: one table per run of a command, a few bytes.
-pub fn to_arm_table<const N: usize>(table: &DhTable, origin: &str) -> Result<ArmTable<N>, Error> {
-    to_chain(table).map_err(|e| Error::input(format!("{origin}: {e}")))?;
-    let joints: &[model::Joint; N] = table.joints.as_slice().try_into().map_err(|_| {
+/// [`ArmChain`] holds `&'static str` names, as the macro emits them; for a chain read at run
+/// time the names are leaked: one chain per run of a command, a few bytes.
+pub fn to_arm_chain<const N: usize>(
+    chain: &JointChain,
+    origin: &str,
+) -> Result<ArmChain<N>, Error> {
+    to_chain(chain).map_err(|e| Error::input(format!("{origin}: {e}")))?;
+    let numeric = chain.numeric();
+    let joints: &[NumericJoint; N] = numeric.joints.as_slice().try_into().map_err(|_| {
         Error::input(format!(
             "{origin}: expected {N} joints, got {}",
-            table.joints.len()
+            numeric.joints.len()
         ))
     })?;
     let leak = |s: &str| -> &'static str { Box::leak(s.to_owned().into_boxed_str()) };
-    Ok(ArmTable {
-        name: leak(&table.name),
-        convention: table.convention,
+    Ok(ArmChain {
+        name: leak(&numeric.name),
         joint_names: joints.each_ref().map(|j| leak(&j.name)),
-        links: joints.each_ref().map(link),
-        limits: joints.each_ref().map(limits),
-        base: pose(&table.base),
-        tool: pose(&table.tool),
+        base: pose(&numeric.base),
+        joints: joints.each_ref().map(joint),
+        tool: pose(&numeric.tool),
     })
 }
 
-fn limits(joint: &model::Joint) -> Option<JointLimits> {
-    joint.limits.map(|l| JointLimits {
-        lower: l.lower,
-        upper: l.upper,
-    })
+/// The table's rows as the runtime writes them, with its base and tool: what `verify` holds
+/// the table's chain to.
+pub fn dh_rows(table: &DhTable) -> DhRows {
+    DhRows {
+        convention: table.convention,
+        links: table.joints.iter().map(link).collect(),
+        base: transform(&table.base),
+        tool: transform(&table.tool),
+    }
+}
+
+/// One joint in the runtime's type.
+fn joint(j: &NumericJoint) -> ChainJoint {
+    ChainJoint {
+        kind: j.kind,
+        fixed: pose(&j.fixed),
+        axis: j.axis,
+        reversed: j.reversed,
+        offset: j.offset,
+        limits: j.limits.map(|(lower, upper)| JointLimits { lower, upper }),
+    }
 }
 
 /// One D-H row; the column of the joint variable holds its offset.
@@ -93,13 +115,16 @@ fn link(joint: &model::Joint) -> Link {
     }
 }
 
-/// A fixed transform as a pose (exact where its angles are multiples of pi/2).
-fn pose(transform: &Transform) -> Pose<f64> {
-    let (rotation, translation) = transform.matrix();
+fn pose(&(rotation, translation): &NumericPose) -> Pose<f64> {
     Pose {
         rotation,
         translation,
     }
+}
+
+/// A fixed transform as a pose (exact where its angles are multiples of pi/2).
+fn transform(transform: &Transform) -> Pose<f64> {
+    pose(&transform.matrix())
 }
 
 #[cfg(test)]
@@ -108,33 +133,38 @@ mod tests {
     use generated_kin::arms::Jaco2;
 
     #[test]
-    fn jaco2_table_converts_to_the_bundled_arm_table() {
+    fn jaco2_table_converts_to_the_bundled_chain() {
         let text = include_str!("../../generated-kin/arms/jaco2.dh");
-        let table = parse("jaco2.dh", text).and_then(|t| to_arm_table::<7>(&t, "jaco2.dh"));
-        match table {
-            Ok(t) => {
-                let b = Jaco2::TABLE;
-                assert_eq!(
-                    (t.name, t.convention, t.joint_names, t.links, t.limits),
-                    (b.name, b.convention, b.joint_names, b.links, b.limits)
-                );
-                assert_eq!((t.base, t.tool), (b.base, b.tool));
-            }
-            Err(e) => panic!("{e}"),
-        }
-        let six = parse("jaco2.dh", text).and_then(|t| to_arm_table::<6>(&t, "jaco2.dh"));
+        let chain = parse("jaco2.dh", text).map(|t| JointChain::from_dh(&t));
+        let arm = chain
+            .as_ref()
+            .map_err(ToString::to_string)
+            .and_then(|c| to_arm_chain::<7>(c, "jaco2.dh").map_err(|e| e.to_string()));
+        // The macro's `CHAIN` and the run-time chain come from the same numbers.
+        assert_eq!(arm, Ok(Jaco2::CHAIN));
+        let dynamic = chain
+            .as_ref()
+            .map_err(ToString::to_string)
+            .and_then(|c| to_chain(c).map_err(|e| e.to_string()));
+        assert_eq!(
+            dynamic,
+            DynChain::from_chain(&Jaco2::CHAIN).map_err(|e| e.to_string())
+        );
+        let six = chain.and_then(|c| to_arm_chain::<6>(&c, "jaco2.dh"));
         assert!(matches!(six, Err(Error::Input(m)) if m.contains("expected 6 joints, got 7")));
     }
 
     #[test]
-    fn jaco2_table_converts_to_the_bundled_table() {
+    fn the_rows_are_the_bundled_table() {
         let text = include_str!("../../generated-kin/arms/jaco2.dh");
-        let chain = parse("jaco2.dh", text)
-            .and_then(|t| to_chain(&t).map_err(|e| Error::input(e.to_string())));
-        let expected = DynChain::from_table(&Jaco2::TABLE);
-        match (chain, expected) {
-            (Ok(chain), Ok(expected)) => assert_eq!(chain, expected),
-            other => panic!("{other:?}"),
+        let rows = parse("jaco2.dh", text).map(|t| dh_rows(&t));
+        let b = Jaco2::TABLE;
+        match rows {
+            Ok(r) => assert_eq!(
+                (r.convention, r.links.as_slice(), r.base, r.tool),
+                (b.convention, b.links.as_slice(), b.base, b.tool)
+            ),
+            Err(e) => panic!("{e}"),
         }
     }
 

@@ -1,32 +1,32 @@
-//! The generic numeric D-H chain: any table, at run time, computed as the textbook does it.
+//! The generic numeric chain: any arm, at run time, computed as the textbook does it.
 //!
-//! Forward kinematics is the product of 4x4 homogeneous link matrices (nalgebra
-//! [`Matrix4`]), `world_T_tool = base * T_1 * ... * T_N * tool`, and the geometric Jacobian is
-//! built column by column from the joint axes: `[z_i x (p_tool - o_i); z_i]` for a revolute
-//! joint, `[z_i; 0]` for a prismatic one, everything in world (base) coordinates, rows
+//! The arm is the general chain ([`ArmChain`], [`ChainJoint`]): each joint a fixed transform,
+//! then a motion about (revolute) or along (prismatic) a unit axis of the joint's frame by
+//! `±q + offset`. Forward kinematics is the product of 4x4 homogeneous matrices (nalgebra
+//! [`Matrix4`]), `world_T_tool = base * F_1 M_1(q_1) * ... * F_N M_N(q_N) * tool`, with `M` a
+//! rotation about the axis (Rodrigues' formula) or a translation along it. The geometric
+//! Jacobian is built column by column from the joint axes: `[z_i x (p_tool - o_i); z_i]` for a
+//! revolute joint, `[z_i; 0]` for a prismatic one, with `z_i` the axis in world coordinates
+//! (negated for a reversed joint) and `o_i` the origin of the joint's frame, rows
 //! `[v_x v_y v_z w_x w_y w_z]`.
 //!
-//! Conventions (see [`Convention`]):
-//! - Standard: `T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`; joint `i` turns about (or
-//!   slides along) `z_{i-1}` through `o_{i-1}`; frame 0 is the world frame moved by the table's
-//!   base transform.
-//! - Modified (Craig): `T_i = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`, row `i` of the
-//!   table storing `alpha_{i-1}` and `a_{i-1}` in its `alpha` and `a` fields; joint `i` turns
-//!   about (or slides along) `z_i` through `o_i`.
-//! - `theta_i = q_i + link.theta` (revolute), `d_i = q_i + link.d` (prismatic); `-q_i` for a
-//!   reversed link.
+//! A D-H table is one source of such a chain ([`ArmTable::chain`]: standard D-H joint `i`
+//! turns about `z_{i-1}` through `o_{i-1}`, modified about `z_i` through `o_i`), so
+//! [`Chain::new`] and [`DynChain::new`] take tables too.
 //!
 //! This is the reference that generated code is verified against and the baseline it is
 //! benchmarked against, so it is deliberately plain. [`Chain`] (joint count known at compile
-//! time, implements [`Kinematics`]) and [`DynChain`] (any table read at run time) share one
+//! time, implements [`Kinematics`]) and [`DynChain`] (any chain read at run time) share one
 //! implementation of the math.
 
-use nalgebra::{Matrix4, Matrix6xX, Vector3};
+use nalgebra::{Matrix3, Matrix4, Matrix6xX, Vector3};
 
 use crate::error::ChainError;
 use crate::kinematics::Kinematics;
 use crate::pose::{Jacobian, Pose};
-use crate::table::{ArmTable, Convention, JointKind, JointLimits, Link};
+use crate::table::{
+    ArmChain, ArmTable, ChainJoint, Convention, JointKind, JointLimits, Link, dh_joint, dh_tool,
+};
 
 /// The homogeneous 4x4 matrix `[R p; 0 0 0 1]` of a pose (metres).
 pub fn pose_to_matrix(pose: &Pose<f64>) -> Matrix4<f64> {
@@ -54,19 +54,10 @@ pub fn matrix_to_pose(m: &Matrix4<f64>) -> Pose<f64> {
 }
 
 /// The link matrix `T_i = {i-1}_T_{i}` of one D-H row at joint value `q` (radians for a
-/// revolute joint, metres for a prismatic one), in the given convention.
+/// revolute joint, metres for a prismatic one), in the given convention: the textbook's closed
+/// form, for comparisons with the general chain.
 pub fn link_matrix(convention: Convention, link: &Link, q: f64) -> Matrix4<f64> {
-    link_matrix_with_twist(convention, link, link.alpha.sin_cos(), q)
-}
-
-/// [`link_matrix`] with the twist's `(sin, cos)` computed beforehand: chains compute them once
-/// when they are built, so a call costs one `sin_cos`, of the joint angle.
-fn link_matrix_with_twist(
-    convention: Convention,
-    link: &Link,
-    (sa, ca): (f64, f64),
-    q: f64,
-) -> Matrix4<f64> {
+    let (sa, ca) = link.alpha.sin_cos();
     let q = if link.reversed { -q } else { q };
     let (theta, d) = match link.kind {
         JointKind::Revolute => (q + link.theta, link.d),
@@ -94,46 +85,68 @@ fn link_matrix_with_twist(
     m
 }
 
+/// The matrix of joint `joint`'s motion at `q`: the rotation about its unit axis by
+/// `±q + offset` (Rodrigues: `R = c I + s [u]x + (1 - c) u u^T`), or the translation along it.
+pub fn motion_matrix(joint: &ChainJoint, q: f64) -> Matrix4<f64> {
+    let u = Vector3::from(joint.axis);
+    let amount = joint.motion(q);
+    let mut m = Matrix4::identity();
+    match joint.kind {
+        JointKind::Revolute => {
+            let (s, c) = amount.sin_cos();
+            let r = Matrix3::identity() * c + u.cross_matrix() * s + u * u.transpose() * (1.0 - c);
+            m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        }
+        JointKind::Prismatic => m.fixed_view_mut::<3, 1>(0, 3).copy_from(&(u * amount)),
+    }
+    m
+}
+
+/// One joint of [`Frames`]: where the joint's frame is after its motion, and its axis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointFrame {
+    /// `world_T` of the joint's frame after its motion, homogeneous, metres.
+    pub frame: Matrix4<f64>,
+    /// The joint's unit axis in world coordinates, as the chain writes it (a reversed joint
+    /// turns about, or slides along, its negation).
+    pub axis: Vector3<f64>,
+}
+
 /// Every frame of a chain at one configuration, as homogeneous matrices in world (base)
 /// coordinates, metres.
 ///
-/// `S` holds the link frames: `[Matrix4<f64>; N]` from [`Chain::frames`],
-/// `Vec<Matrix4<f64>>` from [`DynChain::frames`].
+/// `S` holds the joints' frames: `[JointFrame; N]` from [`Chain::frames`],
+/// `Vec<JointFrame>` from [`DynChain::frames`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frames<S> {
-    /// The convention of the chain, which decides the joint axes ([`Frames::joint_axis`]).
-    pub convention: Convention,
-    /// `world_T_0`: the table's base transform (frame 0 of the D-H chain).
+    /// `world_T_0`: the chain's base transform.
     pub base: Matrix4<f64>,
-    /// `links[k] = world_T_{k+1} = base * T_1 * ... * T_{k+1}`, `k` in `0..N`.
-    pub links: S,
+    /// `joints[k]`: joint `k + 1`'s frame after its motion (`world_T_{k+1}`), and its axis.
+    pub joints: S,
     /// `world_T_tool = world_T_N * tool`: the pose `fk` returns.
     pub tool: Matrix4<f64>,
 }
 
-impl<S: AsRef<[Matrix4<f64>]>> Frames<S> {
-    /// `world_T_k` for `k` in `0..=N` (`0` is the base frame); `None` past the last link.
+impl<S: AsRef<[JointFrame]>> Frames<S> {
+    /// `world_T_k` for `k` in `0..=N`: `0` is the base frame, `k` joint `k`'s frame after its
+    /// motion (for a modified D-H table, the D-H frame `k`; for a standard one, the D-H frame
+    /// `k - 1` turned by joint `k`); `None` past the last joint.
     pub fn frame(&self, k: usize) -> Option<&Matrix4<f64>> {
         match k {
             0 => Some(&self.base),
-            _ => self.links.as_ref().get(k - 1),
+            _ => self.joints.as_ref().get(k - 1).map(|j| &j.frame),
         }
     }
 
-    /// The axis of joint `j` (0-based, so the table's joint `j + 1`), in world coordinates:
+    /// The axis of joint `j` (0-based, so the chain's joint `j + 1`), in world coordinates:
     /// `(point on the axis, unit direction)`, metres. A revolute joint turns about this line,
-    /// a prismatic joint slides along the direction. Standard D-H: `(o_j, z_j)` of frame `j`;
-    /// modified D-H: `(o_{j+1}, z_{j+1})` of frame `j + 1`. `None` past the last joint. The
-    /// direction is the frame's `z`: a reversed joint (`-q`) turns about (slides along) `-z`.
+    /// a prismatic joint slides along the direction. The point is the origin of the joint's
+    /// frame after its motion (for a D-H table: `o_j` standard, `o_{j+1}` modified), the
+    /// direction the axis as the chain writes it (`z` for a table): a reversed joint (`-q`)
+    /// turns about (slides along) its negation. `None` past the last joint.
     pub fn joint_axis(&self, j: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
-        if j >= self.links.as_ref().len() {
-            return None;
-        }
-        let k = match self.convention {
-            Convention::Standard => j,
-            Convention::Modified => j + 1,
-        };
-        self.frame(k).map(axis_of)
+        let joint = self.joints.as_ref().get(j)?;
+        Some((origin_of(&joint.frame), joint.axis))
     }
 
     /// The tool frame's origin in world coordinates, metres.
@@ -152,53 +165,41 @@ fn origin_of(m: &Matrix4<f64>) -> Vector3<f64> {
     Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)])
 }
 
-/// `(origin, z axis)` of a homogeneous matrix.
-fn axis_of(m: &Matrix4<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    (origin_of(m), Vector3::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]))
-}
-
 // ---------------------------------------------------------------------------------------------
-// The math, once, over slices. Callers have checked that `q` and `out` are as long as `links`
+// The math, once, over slices. Callers have checked that `q` and `out` are as long as `joints`
 // (extra entries are ignored, missing ones leave frames/columns unset: never a panic).
 // ---------------------------------------------------------------------------------------------
 
-/// Fills `out[k] = world_T_{k+1}` and returns `world_T_tool`.
+/// Fills `out[k]` with joint `k`'s frame after its motion and returns `world_T_tool`.
 fn fill_frames(
-    convention: Convention,
-    links: &[Link],
-    twists: &[(f64, f64)],
+    joints: &[ChainJoint],
+    fixed: &[Matrix4<f64>],
     q: &[f64],
     base: &Matrix4<f64>,
     tool: &Matrix4<f64>,
-    out: &mut [Matrix4<f64>],
+    out: &mut [JointFrame],
 ) -> Matrix4<f64> {
     let mut t = *base;
-    for (((link, &twist), &qi), slot) in links.iter().zip(twists).zip(q).zip(out.iter_mut()) {
-        t *= link_matrix_with_twist(convention, link, twist, qi);
-        *slot = t;
+    for (((joint, f), &qi), slot) in joints.iter().zip(fixed).zip(q).zip(out.iter_mut()) {
+        t = t * f * motion_matrix(joint, qi);
+        *slot = JointFrame {
+            frame: t,
+            axis: t.fixed_view::<3, 3>(0, 0) * Vector3::from(joint.axis),
+        };
     }
     t * tool
 }
 
 /// Calls `column(j, [v; w])` for every joint `j`, from frames filled by [`fill_frames`].
-fn jacobian_columns<S: AsRef<[Matrix4<f64>]>>(
+fn jacobian_columns<S: AsRef<[JointFrame]>>(
     frames: &Frames<S>,
-    links: &[Link],
+    joints: &[ChainJoint],
     mut column: impl FnMut(usize, [f64; 6]),
 ) {
     let p_tool = frames.tool_origin();
-    // The frame whose z axis is joint j's: frame j (standard) or frame j + 1 (modified).
-    let skip = match frames.convention {
-        Convention::Standard => 0,
-        Convention::Modified => 1,
-    };
-    let axis_frames = core::iter::once(&frames.base)
-        .chain(frames.links.as_ref().iter())
-        .skip(skip);
-    for (j, (link, m)) in links.iter().zip(axis_frames).enumerate() {
-        let (o, z) = axis_of(m);
-        let z = if link.reversed { -z } else { z };
-        let col = match link.kind {
+    for (j, (joint, at)) in joints.iter().zip(frames.joints.as_ref()).enumerate() {
+        let (o, z) = (origin_of(&at.frame), at.axis * joint.sign());
+        let col = match joint.kind {
             JointKind::Revolute => {
                 let v = z.cross(&(p_tool - o));
                 [v.x, v.y, v.z, z.x, z.y, z.z]
@@ -209,11 +210,20 @@ fn jacobian_columns<S: AsRef<[Matrix4<f64>]>>(
     }
 }
 
+/// The placeholder of an unfilled [`Frames`] entry.
+const NO_FRAME: JointFrame = JointFrame {
+    frame: Matrix4::new(
+        1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0,
+    ),
+    axis: Vector3::new(0.0, 0.0, 1.0),
+};
+
 // ---------------------------------------------------------------------------------------------
 // Chain<N>
 // ---------------------------------------------------------------------------------------------
 
-/// The generic chain of an N-joint arm known at compile time, built from an [`ArmTable`].
+/// The generic chain of an N-joint arm known at compile time, built from an [`ArmChain`] (or
+/// an [`ArmTable`]).
 ///
 /// Implements [`Kinematics`]: `fk` is `world_T_tool`, `jacobian` the geometric Jacobian of the
 /// tool origin in world coordinates (rows `[v; w]`, metres and radians). Finite joint values
@@ -221,39 +231,36 @@ fn jacobian_columns<S: AsRef<[Matrix4<f64>]>>(
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain<const N: usize> {
     name: &'static str,
-    convention: Convention,
-    links: [Link; N],
-    /// `(sin, cos)` of each link's twist, computed once.
-    twists: [(f64, f64); N],
-    limits: [Option<JointLimits>; N],
+    joints: [ChainJoint; N],
+    /// Each joint's fixed transform as a matrix, computed once.
+    fixed: [Matrix4<f64>; N],
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
 }
 
 impl<const N: usize> Chain<N> {
-    /// The chain of `table` (copies the rows, limits, base and tool transforms). The table is
-    /// taken as is; a table with non-finite entries gives non-finite results (use
-    /// [`DynChain::from_table`] to have it checked).
+    /// The chain of a D-H table, lowered by [`ArmTable::chain`]. The table is taken as is; a
+    /// table with non-finite entries gives non-finite results (use [`DynChain::from_table`]
+    /// to have it checked).
     pub fn new(table: &ArmTable<N>) -> Chain<N> {
+        Chain::from_chain(&table.chain())
+    }
+
+    /// The chain of `chain` (copies the joints, base and tool), taken as is: non-finite entries
+    /// give non-finite results (use [`DynChain::from_chain`] to have them checked).
+    pub fn from_chain(chain: &ArmChain<N>) -> Chain<N> {
         Chain {
-            name: table.name,
-            convention: table.convention,
-            links: table.links,
-            twists: table.links.map(|l| l.alpha.sin_cos()),
-            limits: table.limits,
-            base: pose_to_matrix(&table.base),
-            tool: pose_to_matrix(&table.tool),
+            name: chain.name,
+            joints: chain.joints,
+            fixed: chain.joints.map(|j| pose_to_matrix(&j.fixed)),
+            base: pose_to_matrix(&chain.base),
+            tool: pose_to_matrix(&chain.tool),
         }
     }
 
-    /// The D-H convention of the rows.
-    pub fn convention(&self) -> Convention {
-        self.convention
-    }
-
-    /// The D-H rows, base to tool.
-    pub fn links(&self) -> &[Link; N] {
-        &self.links
+    /// The joints, base to tool.
+    pub fn joints(&self) -> &[ChainJoint; N] {
+        &self.joints
     }
 
     /// `world_T_0`: the base transform, homogeneous, metres.
@@ -261,36 +268,34 @@ impl<const N: usize> Chain<N> {
         &self.base
     }
 
-    /// `N_T_tool`: the tool transform, homogeneous, metres.
+    /// The last joint's frame (after its motion) to the tool frame, homogeneous, metres.
     pub fn tool(&self) -> &Matrix4<f64> {
         &self.tool
     }
 
-    /// All frames at `q` (radians / metres): base, `world_T_1 .. world_T_N`, tool, in world
-    /// coordinates.
-    pub fn frames(&self, q: &[f64; N]) -> Frames<[Matrix4<f64>; N]> {
-        let mut links = [Matrix4::identity(); N];
+    /// All frames at `q` (radians / metres): base, each joint's frame after its motion, tool,
+    /// in world coordinates.
+    pub fn frames(&self, q: &[f64; N]) -> Frames<[JointFrame; N]> {
+        let mut joints = [NO_FRAME; N];
         let tool = fill_frames(
-            self.convention,
-            &self.links,
-            &self.twists,
+            &self.joints,
+            &self.fixed,
             q,
             &self.base,
             &self.tool,
-            &mut links,
+            &mut joints,
         );
         Frames {
-            convention: self.convention,
             base: self.base,
-            links,
+            joints,
             tool,
         }
     }
 
     /// The Jacobian of already computed frames (of this chain).
-    fn jacobian_of(&self, frames: &Frames<[Matrix4<f64>; N]>) -> Jacobian<f64, N> {
+    fn jacobian_of(&self, frames: &Frames<[JointFrame; N]>) -> Jacobian<f64, N> {
         let mut jac = [[0.0; N]; 6];
-        jacobian_columns(frames, &self.links, |j, col| {
+        jacobian_columns(frames, &self.joints, |j, col| {
             for (row, value) in jac.iter_mut().zip(col) {
                 if let Some(entry) = row.get_mut(j) {
                     *entry = value;
@@ -307,13 +312,19 @@ impl<const N: usize> From<&ArmTable<N>> for Chain<N> {
     }
 }
 
+impl<const N: usize> From<&ArmChain<N>> for Chain<N> {
+    fn from(chain: &ArmChain<N>) -> Self {
+        Chain::from_chain(chain)
+    }
+}
+
 impl<const N: usize> Kinematics<N> for Chain<N> {
     fn name(&self) -> &str {
         self.name
     }
 
     fn limits(&self) -> [Option<JointLimits>; N] {
-        self.limits
+        self.joints.map(|j| j.limits)
     }
 
     fn fk(&self, q: &[f64; N]) -> Pose<f64> {
@@ -334,25 +345,65 @@ impl<const N: usize> Kinematics<N> for Chain<N> {
 // DynChain
 // ---------------------------------------------------------------------------------------------
 
-/// The generic chain of a table known only at run time (the CLI's `--table FILE`).
+/// The generic chain of an arm known only at run time (the CLI's `--table FILE`).
 ///
-/// Same frames, units and conventions as [`Chain`]; the table is checked once by
-/// [`DynChain::new`], each joint vector by every method that takes one.
+/// Same frames, units and conventions as [`Chain`]; the chain is checked once by
+/// [`DynChain::from_joints`] (or [`DynChain::new`] for a table), each joint vector by every
+/// method that takes one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynChain {
     name: String,
-    convention: Convention,
-    links: Vec<Link>,
-    /// `(sin, cos)` of each link's twist, computed once.
-    twists: Vec<(f64, f64)>,
+    joints: Vec<ChainJoint>,
+    /// Each joint's fixed transform as a matrix, computed once.
+    fixed: Vec<Matrix4<f64>>,
     limits: Vec<Option<JointLimits>>,
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
 }
 
+/// How far a joint's axis may be from unit length; it is then made unit.
+const AXIS_TOLERANCE: f64 = 1e-9;
+
+/// Checks one joint's limits: finite, `lower <= upper`.
+fn check_limits(index: usize, limits: &Option<JointLimits>) -> Result<(), ChainError> {
+    let Some(limit) = limits else {
+        return Ok(());
+    };
+    let fields = [("lower", limit.lower), ("upper", limit.upper)];
+    if let Some(&(field, value)) = fields.iter().find(|(_, v)| !v.is_finite()) {
+        return Err(ChainError::NonFiniteLimit {
+            index,
+            field,
+            value,
+        });
+    }
+    if limit.lower > limit.upper {
+        return Err(ChainError::InvertedLimits {
+            index,
+            lower: limit.lower,
+            upper: limit.upper,
+        });
+    }
+    Ok(())
+}
+
+/// Checks that a base or tool transform is finite.
+fn check_transform(which: &'static str, pose: &Pose<f64>) -> Result<(), ChainError> {
+    let entries = pose.to_row_major();
+    match entries.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((entry, &value)) => Err(ChainError::NonFiniteTransform {
+            which,
+            entry,
+            value,
+        }),
+        None => Ok(()),
+    }
+}
+
 impl DynChain {
-    /// A chain of `links` (base to tool) in `convention`, with one limit entry per joint
-    /// (`None`: no limits), `base = world_T_0` and `tool = N_T_tool`.
+    /// The chain of a D-H table: `links` (base to tool) in `convention`, with one limit entry
+    /// per joint (`None`: no limits), `base = world_T_0` and `tool = N_T_tool`, lowered as
+    /// [`ArmTable::chain`] lowers a table.
     ///
     /// Errors: no links; `limits.len() != links.len()`; any non-finite D-H parameter, limit
     /// or transform entry; a limit with `lower > upper`.
@@ -389,40 +440,69 @@ impl DynChain {
             }
         }
         for (index, limit) in limits.iter().enumerate() {
-            let Some(limit) = limit else { continue };
-            let fields = [("lower", limit.lower), ("upper", limit.upper)];
-            if let Some(&(field, value)) = fields.iter().find(|(_, v)| !v.is_finite()) {
-                return Err(ChainError::NonFiniteLimit {
+            check_limits(index, limit)?;
+        }
+        check_transform("base", &base)?;
+        check_transform("tool", &tool)?;
+        let joints = links
+            .iter()
+            .zip(limits)
+            .enumerate()
+            .map(|(i, (link, limits))| {
+                let previous = i.checked_sub(1).map(|p| &links[p]);
+                dh_joint(convention, previous, link, limits)
+            })
+            .collect();
+        let tool = match links.last() {
+            Some(last) => dh_tool(convention, last, &tool),
+            None => tool,
+        };
+        DynChain::from_joints(name, joints, base, tool)
+    }
+
+    /// The chain of `joints` (base to tool) between `base` (the world frame to the first
+    /// joint's fixed transform) and `tool` (the last joint's frame after its motion to the
+    /// tool frame). Each axis within `1e-9` of unit length is made unit.
+    ///
+    /// Errors: no joints; a non-finite entry of a joint's fixed transform, axis or offset, of
+    /// a limit or of `base` or `tool`; an axis that is not unit; a limit with `lower > upper`.
+    pub fn from_joints(
+        name: String,
+        mut joints: Vec<ChainJoint>,
+        base: Pose<f64>,
+        tool: Pose<f64>,
+    ) -> Result<DynChain, ChainError> {
+        if joints.is_empty() {
+            return Err(ChainError::NoJoints);
+        }
+        for (index, joint) in joints.iter_mut().enumerate() {
+            let fixed = joint.fixed.to_row_major();
+            let entries = fixed
+                .iter()
+                .map(|&v| ("fixed", v))
+                .chain(joint.axis.iter().map(|&v| ("axis", v)))
+                .chain([("offset", joint.offset)]);
+            if let Some((field, value)) = entries.into_iter().find(|(_, v)| !v.is_finite()) {
+                return Err(ChainError::NonFiniteJointData {
                     index,
                     field,
                     value,
                 });
             }
-            if limit.lower > limit.upper {
-                return Err(ChainError::InvertedLimits {
-                    index,
-                    lower: limit.lower,
-                    upper: limit.upper,
-                });
+            let norm = Vector3::from(joint.axis).norm();
+            if (norm - 1.0).abs() > AXIS_TOLERANCE {
+                return Err(ChainError::AxisNotUnit { index, norm });
             }
+            joint.axis = joint.axis.map(|a| a / norm);
+            check_limits(index, &joint.limits)?;
         }
-        for (which, pose) in [("base", &base), ("tool", &tool)] {
-            let entries = pose.to_row_major();
-            if let Some((entry, &value)) = entries.iter().enumerate().find(|(_, v)| !v.is_finite())
-            {
-                return Err(ChainError::NonFiniteTransform {
-                    which,
-                    entry,
-                    value,
-                });
-            }
-        }
+        check_transform("base", &base)?;
+        check_transform("tool", &tool)?;
         Ok(DynChain {
             name,
-            convention,
-            twists: links.iter().map(|l| l.alpha.sin_cos()).collect(),
-            links,
-            limits,
+            fixed: joints.iter().map(|j| pose_to_matrix(&j.fixed)).collect(),
+            limits: joints.iter().map(|j| j.limits).collect(),
+            joints,
             base: pose_to_matrix(&base),
             tool: pose_to_matrix(&tool),
         })
@@ -440,6 +520,17 @@ impl DynChain {
         )
     }
 
+    /// The chain of a compile-time general chain (an arm's `CHAIN`), checked as by
+    /// [`DynChain::from_joints`].
+    pub fn from_chain<const N: usize>(chain: &ArmChain<N>) -> Result<DynChain, ChainError> {
+        DynChain::from_joints(
+            chain.name.to_string(),
+            chain.joints.to_vec(),
+            chain.base,
+            chain.tool,
+        )
+    }
+
     /// The arm's name.
     pub fn name(&self) -> &str {
         &self.name
@@ -447,17 +538,12 @@ impl DynChain {
 
     /// The number of joints `N` (at least 1).
     pub fn dof(&self) -> usize {
-        self.links.len()
+        self.joints.len()
     }
 
-    /// The D-H convention of the rows.
-    pub fn convention(&self) -> Convention {
-        self.convention
-    }
-
-    /// The D-H rows, base to tool.
-    pub fn links(&self) -> &[Link] {
-        &self.links
+    /// The joints, base to tool.
+    pub fn joints(&self) -> &[ChainJoint] {
+        &self.joints
     }
 
     /// The joint limits, one per joint; `None` for a joint without limits.
@@ -470,16 +556,16 @@ impl DynChain {
         &self.base
     }
 
-    /// `N_T_tool`: the tool transform, homogeneous, metres.
+    /// The last joint's frame (after its motion) to the tool frame, homogeneous, metres.
     pub fn tool(&self) -> &Matrix4<f64> {
         &self.tool
     }
 
     /// Checks that `q` has one finite entry per joint.
     fn check(&self, q: &[f64]) -> Result<(), ChainError> {
-        if q.len() != self.links.len() {
+        if q.len() != self.joints.len() {
             return Err(ChainError::JointCount {
-                expected: self.links.len(),
+                expected: self.joints.len(),
                 got: q.len(),
             });
         }
@@ -489,26 +575,24 @@ impl DynChain {
         }
     }
 
-    /// All frames at `q` (radians / metres, one entry per joint): base,
-    /// `world_T_1 .. world_T_N`, tool, in world coordinates.
+    /// All frames at `q` (radians / metres, one entry per joint): base, each joint's frame
+    /// after its motion, tool, in world coordinates.
     ///
     /// Errors: wrong length or a non-finite entry of `q`.
-    pub fn frames(&self, q: &[f64]) -> Result<Frames<Vec<Matrix4<f64>>>, ChainError> {
+    pub fn frames(&self, q: &[f64]) -> Result<Frames<Vec<JointFrame>>, ChainError> {
         self.check(q)?;
-        let mut links = vec![Matrix4::identity(); self.links.len()];
+        let mut joints = vec![NO_FRAME; self.joints.len()];
         let tool = fill_frames(
-            self.convention,
-            &self.links,
-            &self.twists,
+            &self.joints,
+            &self.fixed,
             q,
             &self.base,
             &self.tool,
-            &mut links,
+            &mut joints,
         );
         Ok(Frames {
-            convention: self.convention,
             base: self.base,
-            links,
+            joints,
             tool,
         })
     }
@@ -539,9 +623,9 @@ impl DynChain {
     }
 
     /// The Jacobian of already computed frames (of this chain).
-    fn jacobian_of(&self, frames: &Frames<Vec<Matrix4<f64>>>) -> Matrix6xX<f64> {
-        let mut jac = Matrix6xX::zeros(self.links.len());
-        jacobian_columns(frames, &self.links, |j, col| {
+    fn jacobian_of(&self, frames: &Frames<Vec<JointFrame>>) -> Matrix6xX<f64> {
+        let mut jac = Matrix6xX::zeros(self.joints.len());
+        jacobian_columns(frames, &self.joints, |j, col| {
             if j < jac.ncols() {
                 jac.set_column(j, &nalgebra::Vector6::from(col));
             }

@@ -3,7 +3,7 @@
 
 use core::fmt;
 
-/// Why a [`DynChain`](crate::chain::DynChain) refused a table or a joint vector.
+/// Why a [`DynChain`](crate::chain::DynChain) refused a table, a chain or a joint vector.
 ///
 /// Every variant carries the evidence: the index of the offending entry and its value, or the
 /// expected and the actual length.
@@ -70,6 +70,24 @@ pub enum ChainError {
         /// The offending value.
         value: f64,
     },
+    /// The general chain has no joints.
+    NoJoints,
+    /// An entry of a general joint (its fixed transform, axis or offset) is NaN or infinite.
+    NonFiniteJointData {
+        /// Joint index, 0-based.
+        index: usize,
+        /// `"fixed"`, `"axis"` or `"offset"`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A general joint's axis is not a unit vector (zero, or scaled).
+    AxisNotUnit {
+        /// Joint index, 0-based.
+        index: usize,
+        /// The axis's length.
+        norm: f64,
+    },
 }
 
 impl fmt::Display for ChainError {
@@ -112,6 +130,18 @@ impl fmt::Display for ChainError {
             }
             ChainError::NonFiniteJoint { index, value } => {
                 write!(f, "joint value {index} = {value} is not finite")
+            }
+            ChainError::NoJoints => write!(f, "the chain has no joints"),
+            ChainError::NonFiniteJointData {
+                index,
+                field,
+                value,
+            } => write!(
+                f,
+                "joint {index}: an entry of its {field} = {value} is not finite"
+            ),
+            ChainError::AxisNotUnit { index, norm } => {
+                write!(f, "joint {index}: the axis has length {norm}, not 1")
             }
         }
     }

@@ -71,7 +71,7 @@ pub use scalar::Scalar;
 pub use singularity::{
     SingularClass, Singularities, SingularityInfo, SingularityReport, SingularityValues,
 };
-pub use table::{ArmTable, Convention, JointKind, JointLimits, Link};
+pub use table::{ArmChain, ArmTable, ChainJoint, Convention, JointKind, JointLimits, Link};
 
 #[cfg(feature = "std")]
 pub use batch::BatchError;

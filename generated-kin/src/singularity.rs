@@ -75,7 +75,11 @@ pub struct SingularityInfo {
     /// the exact polynomials, for wrist arms): the end Jacobian is rank-deficient in every
     /// configuration, so no condition is needed to name it (a degenerate table).
     pub structurally_singular: bool,
-    /// The frame whose origin is the wrist centre, for wrist arms.
+    /// The frame of the analysis whose origin is the wrist centre, for wrist arms: for an arm
+    /// from a D-H table the D-H frame (0 the base, `i` after row `i`); for a general chain the
+    /// frame after joint `i`'s motion, as [`Frames::frame`](crate::chain::Frames::frame)
+    /// numbers them (which for a standard D-H table is the D-H frame `i - 1` turned by joint
+    /// `i`, with the same origin when joint `i` is revolute).
     pub wrist_centre_frame: Option<usize>,
     /// The distinct factors of the minors and determinants.
     pub factors: &'static [FactorInfo],

@@ -1,18 +1,19 @@
-//! The generic D-H chain against closed forms, the paper's home pose of the JACO2, the other
-//! convention, and central differences of its own forward kinematics.
+//! The generic chain against closed forms, the textbook D-H product (of every bundled arm, to
+//! 1e-14), the paper's home pose of the JACO2, the other convention, and central differences of
+//! its own forward kinematics; the general chain's checks of its joints.
 
 // Tests index matrices by row and column as the formulas do, and fail loudly on None/Err.
 #![allow(clippy::needless_range_loop, clippy::expect_used, clippy::unwrap_used)]
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use generated_kin::chain::{Frames, link_matrix, matrix_to_pose, pose_to_matrix};
+use generated_kin::chain::{Frames, JointFrame, link_matrix, matrix_to_pose, pose_to_matrix};
 use generated_kin::rng::XorShift;
 use generated_kin::{
-    ArmTable, Chain, ChainError, Convention, DynChain, JointKind, JointLimits, Kinematics, Link,
-    Pose,
+    ArmChain, ArmTable, Chain, ChainError, ChainJoint, Convention, DynChain, JointKind,
+    JointLimits, Kinematics, Link, Pose,
 };
-use nalgebra::Matrix4;
+use nalgebra::{Matrix4, Vector3};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -476,29 +477,253 @@ fn random_standard_and_modified_tables_agree() {
 // Frames
 // ---------------------------------------------------------------------------------------------
 
-#[test]
-fn frames_are_the_running_products() {
-    let t = jaco2();
-    let chain = Chain::new(&t);
-    let mut rng = XorShift::new(11);
-    let q = random_q(&mut rng, &t);
-    let frames: Frames<[Matrix4<f64>; 7]> = chain.frames(&q);
+/// `base * T_1 * ... * T_k` for `k` in `0..=N` (the D-H frames), and the tool pose.
+fn dh_frames<const N: usize>(t: &ArmTable<N>, q: &[f64; N]) -> (Vec<Matrix4<f64>>, Matrix4<f64>) {
     let mut m = pose_to_matrix(&t.base);
-    assert_eq!(frames.frame(0), Some(&m));
-    for i in 0..7 {
+    let mut frames = vec![m];
+    for i in 0..N {
         m *= link_matrix(t.convention, &t.links[i], q[i]);
-        assert_eq!(frames.frame(i + 1), Some(&m));
+        frames.push(m);
     }
-    assert_eq!(frames.frame(8), None);
-    assert_eq!(frames.tool, m * pose_to_matrix(&t.tool));
-    assert_eq!(frames.tool_pose(), chain.fk(&q));
-    // Standard D-H: joint j turns about z of frame j.
-    let (o, z) = frames.joint_axis(3).expect("joint 3 exists");
-    let f3 = frames.frame(3).expect("frame 3 exists");
-    assert_eq!([o.x, o.y, o.z], [f3[(0, 3)], f3[(1, 3)], f3[(2, 3)]]);
-    assert_eq!([z.x, z.y, z.z], [f3[(0, 2)], f3[(1, 2)], f3[(2, 2)]]);
-    assert_eq!(frames.joint_axis(7), None);
+    (frames, m * pose_to_matrix(&t.tool))
+}
+
+/// The textbook Jacobian of a D-H table from its frames: joint `j` turns about (slides along)
+/// `±z` of frame `j` (standard) or `j + 1` (modified), through its origin.
+fn dh_jacobian<const N: usize>(t: &ArmTable<N>, q: &[f64; N]) -> [[f64; N]; 6] {
+    let (frames, tool) = dh_frames(t, q);
+    let p = tool.fixed_view::<3, 1>(0, 3).into_owned();
+    let mut jac = [[0.0; N]; 6];
+    for j in 0..N {
+        let f = match t.convention {
+            Convention::Standard => frames[j],
+            Convention::Modified => frames[j + 1],
+        };
+        let sign = if t.links[j].reversed { -1.0 } else { 1.0 };
+        let z = f.fixed_view::<3, 1>(0, 2).into_owned() * sign;
+        let o = f.fixed_view::<3, 1>(0, 3).into_owned();
+        let (v, w) = match t.links[j].kind {
+            JointKind::Revolute => (z.cross(&(p - o)), z),
+            JointKind::Prismatic => (z, Vector3::zeros()),
+        };
+        for r in 0..3 {
+            jac[r][j] = v[r];
+            jac[r + 3][j] = w[r];
+        }
+    }
+    jac
+}
+
+#[test]
+fn frames_are_the_joints_frames_after_their_motions() {
+    for t in [jaco2(), to_modified(&jaco2())] {
+        let chain = Chain::new(&t);
+        let mut rng = XorShift::new(11);
+        let q = random_q(&mut rng, &t);
+        let frames: Frames<[JointFrame; 7]> = chain.frames(&q);
+        let (dh, tool) = dh_frames(&t, &q);
+        let close = |a: &Matrix4<f64>, b: &Matrix4<f64>| (a - b).abs().max() < 1e-14;
+        assert_eq!(frames.frame(0), Some(&dh[0]));
+        for k in 1..=7 {
+            let f = frames.frame(k).expect("a joint's frame");
+            let want = match t.convention {
+                // Joint k's frame is D-H frame k - 1 turned about its z by joint k's angle.
+                Convention::Standard => {
+                    let theta = q[k - 1] + t.links[k - 1].theta;
+                    dh[k - 1] * pose_to_matrix(&Pose::from_euler_xyz([0.0, 0.0, theta], [0.0; 3]))
+                }
+                Convention::Modified => dh[k],
+            };
+            assert!(
+                close(f, &want),
+                "{:?} frame {k}: {f} vs {want}",
+                t.convention
+            );
+            // The joint's axis: z through the origin of the D-H frame the convention names.
+            let (o, z) = frames.joint_axis(k - 1).expect("joint exists");
+            let d = match t.convention {
+                Convention::Standard => dh[k - 1],
+                Convention::Modified => dh[k],
+            };
+            let origin = d.fixed_view::<3, 1>(0, 3).into_owned();
+            let axis = d.fixed_view::<3, 1>(0, 2).into_owned();
+            assert!((o - origin).norm() < 1e-14 && (z - axis).norm() < 1e-14);
+        }
+        assert_eq!(frames.frame(8), None);
+        assert_eq!(frames.joint_axis(7), None);
+        assert!(close(&frames.tool, &tool));
+        assert_eq!(frames.tool_pose(), chain.fk(&q));
+    }
+    let t = jaco2();
     assert_eq!(matrix_to_pose(&pose_to_matrix(&t.tool)), t.tool);
+}
+
+/// The general chain of every bundled arm (its `CHAIN`, emitted from the exact model, and its
+/// table's lowering at run time) equals the textbook D-H product and Jacobian to 1e-14.
+#[test]
+fn the_general_chain_is_the_dh_product_of_every_bundled_arm() {
+    fn check<const N: usize>(name: &str, table: &ArmTable<N>, chain: &ArmChain<N>) {
+        let lowered = table.chain();
+        for (a, b) in lowered.joints.iter().zip(&chain.joints) {
+            let diff = a
+                .fixed
+                .to_row_major()
+                .iter()
+                .zip(b.fixed.to_row_major())
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                diff < 1e-15,
+                "{name}: CHAIN and TABLE.chain() differ by {diff:e}"
+            );
+            assert_eq!(
+                (a.kind, a.axis, a.reversed, a.limits),
+                (b.kind, b.axis, b.reversed, b.limits)
+            );
+        }
+        let mut rng = XorShift::new(5);
+        for generic in [Chain::from_chain(chain), Chain::new(table)] {
+            for _ in 0..100 {
+                let q = random_q(&mut rng, table);
+                let (_, tool) = dh_frames(table, &q);
+                assert_pose_close(name, &generic.fk(&q), &matrix_to_pose(&tool), 1e-14);
+                assert_jacobian_close(name, &generic.jacobian(&q), &dh_jacobian(table, &q), 1e-14);
+            }
+        }
+    }
+    macro_rules! each {
+        ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
+            $(check($name, &generated_kin::arms::$arm::TABLE, &generated_kin::arms::$arm::CHAIN);)*
+        };
+    }
+    generated_kin::bundled_arms!(each);
+}
+
+/// A chain no D-H table writes (axes along x and y, one of them reversed, a slide along y,
+/// translations in all three coordinates) against its product computed by hand and its
+/// Jacobian against central differences.
+#[test]
+fn a_general_chain_with_x_and_y_axes() {
+    let fixed = |euler: [f64; 3], p: [f64; 3]| Pose::from_euler_xyz(euler, p);
+    let joint = |kind, fixed, axis, reversed, offset| ChainJoint {
+        kind,
+        fixed,
+        axis,
+        reversed,
+        offset,
+        limits: None,
+    };
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let arm = ArmChain {
+        name: "general",
+        joint_names: ["a", "b", "c", "d"],
+        base: fixed([0.1, 0.0, 0.3], [0.0, 0.0, 0.2]),
+        joints: [
+            joint(
+                JointKind::Revolute,
+                fixed([0.0; 3], [0.0; 3]),
+                [1.0, 0.0, 0.0],
+                false,
+                0.2,
+            ),
+            joint(
+                JointKind::Revolute,
+                fixed([0.0, FRAC_PI_2, 0.0], [0.1, 0.2, 0.3]),
+                [0.0, 1.0, 0.0],
+                true,
+                -0.4,
+            ),
+            joint(
+                JointKind::Prismatic,
+                fixed([0.3, 0.0, 0.0], [0.0, 0.4, 0.0]),
+                [0.0, 1.0, 0.0],
+                false,
+                0.05,
+            ),
+            joint(
+                JointKind::Revolute,
+                fixed([0.0, 0.0, 0.5], [0.2, 0.0, 0.1]),
+                [s, 0.0, s],
+                false,
+                0.0,
+            ),
+        ],
+        tool: fixed([0.0, 0.0, 0.0], [0.0, 0.0, 0.1]),
+    };
+    let chain = Chain::from_chain(&arm);
+    let q = [0.7, -0.3, 0.12, 1.9];
+    // By hand: each joint's motion about (along) its axis, Rodrigues' formula written out.
+    let mut want = pose_to_matrix(&arm.base);
+    for (j, &qi) in arm.joints.iter().zip(&q) {
+        let amount = j.motion(qi);
+        let u = Vector3::from(j.axis);
+        let motion = match j.kind {
+            JointKind::Revolute => {
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(u), amount)
+                    .to_homogeneous()
+            }
+            JointKind::Prismatic => nalgebra::Translation3::from(u * amount).to_homogeneous(),
+        };
+        want = want * pose_to_matrix(&j.fixed) * motion;
+    }
+    want *= pose_to_matrix(&arm.tool);
+    assert_pose_close("general", &chain.fk(&q), &matrix_to_pose(&want), 1e-14);
+    let numeric = numeric_jacobian(|q| chain.fk(q), &q, 1e-6);
+    assert_jacobian_close("general", &chain.jacobian(&q), &numeric, 1e-7);
+    // The run-time chain is the same.
+    let dynamic = DynChain::from_chain(&arm).expect("a finite chain");
+    assert_eq!(dynamic.fk(&q), Ok(chain.fk(&q)));
+}
+
+#[test]
+fn dyn_chain_rejects_bad_joints() {
+    let t = jaco2().chain();
+    let from = |joints: Vec<ChainJoint>| {
+        DynChain::from_joints("x".into(), joints, Pose::identity(), Pose::identity())
+    };
+    assert_eq!(from(vec![]), Err(ChainError::NoJoints));
+    let mut joints = t.joints.to_vec();
+    joints[2].fixed.translation[1] = f64::NAN;
+    assert!(matches!(
+        from(joints),
+        Err(ChainError::NonFiniteJointData {
+            index: 2,
+            field: "fixed",
+            ..
+        })
+    ));
+    let mut joints = t.joints.to_vec();
+    joints[4].offset = f64::INFINITY;
+    assert!(matches!(
+        from(joints),
+        Err(ChainError::NonFiniteJointData {
+            index: 4,
+            field: "offset",
+            ..
+        })
+    ));
+    let mut joints = t.joints.to_vec();
+    joints[1].axis = [0.0, 0.0, 0.0];
+    assert_eq!(
+        from(joints),
+        Err(ChainError::AxisNotUnit {
+            index: 1,
+            norm: 0.0
+        })
+    );
+    let mut joints = t.joints.to_vec();
+    joints[6].limits = Some(JointLimits {
+        lower: 2.0,
+        upper: 1.0,
+    });
+    assert!(matches!(
+        from(joints),
+        Err(ChainError::InvertedLimits { index: 6, .. })
+    ));
+    // An axis within 1e-9 of unit length is made unit.
+    let mut joints = t.joints.to_vec();
+    joints[0].axis = [0.0, 0.0, 1.0 + 1e-12];
+    let chain = from(joints).expect("nearly unit");
+    assert_eq!(chain.joints()[0].axis, [0.0, 0.0, 1.0]);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -529,7 +754,7 @@ fn dyn_chain_agrees_with_chain() {
         assert_eq!(dynchain.dof(), 7);
         assert_eq!(dynchain.name(), chain.name());
         assert_eq!(dynchain.limits(), &chain.limits());
-        assert_eq!(dynchain.links(), chain.links());
+        assert_eq!(dynchain.joints(), chain.joints());
         for _ in 0..50 {
             let q = random_q(&mut rng, t);
             let pose = chain.fk(&q);
@@ -545,7 +770,7 @@ fn dyn_chain_agrees_with_chain() {
             let (p2, j2) = dynchain.fk_jacobian(&q).expect("valid q");
             assert_eq!((p2, j2), (pose, dj));
             let frames = dynchain.frames(&q).expect("valid q");
-            assert_eq!(frames.links.as_slice(), chain.frames(&q).links.as_slice());
+            assert_eq!(frames.joints.as_slice(), chain.frames(&q).joints.as_slice());
         }
     }
 }

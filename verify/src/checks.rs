@@ -1,6 +1,7 @@
 //! The property checks of an arm known only at run time (any joint count, a table read by the
-//! CLI), as [`check`] runs them on a [`Subject`]: the generic chain against the D-H product,
-//! central differences and dual numbers; the derived singularity predicates against the SVD;
+//! CLI), as [`check`] runs them on a [`Subject`]: the generic chain against the D-H product of
+//! its table (or, for a chain no table wrote, against its joints' product written out), central
+//! differences and dual numbers; the derived singularity predicates against the SVD;
 //! the closed-form IK round trip where the arm has a plan. Each property gives an [`Outcome`]:
 //! how many cases it ran, whether all passed, the worst value and, on failure, the
 //! configuration that gave it. `dhkin verify` prints them.
@@ -13,15 +14,38 @@
 use generated_kin::chain::matrix_to_pose;
 use generated_kin::pose_error::pose_residuals;
 use generated_kin::rng::XorShift;
-use generated_kin::{DynChain, JointKind, Pose, SingularityInfo, SingularityReport};
+use generated_kin::{
+    Convention, DynChain, JointKind, Link, Pose, SingularityInfo, SingularityReport,
+};
 use nalgebra::{DMatrix, DVector};
 
-use crate::numeric::{central_columns, dh_product, dual_columns, nan_pose, orthonormality_error};
+use crate::numeric::{
+    central_columns, dh_product, dual_columns, joint_product, nan_pose, orthonormality_error,
+};
+
+/// The D-H table an arm's chain was lowered from, as the checks hold the chain to it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DhRows {
+    /// The convention of `links`.
+    pub convention: Convention,
+    /// The rows, base to tool.
+    pub links: Vec<Link>,
+    /// The table's base transform.
+    pub base: Pose<f64>,
+    /// The table's tool transform (from its last row's frame).
+    pub tool: Pose<f64>,
+}
 
 /// An arm to check: its generic chain, and what was derived or generated for it.
 pub trait Subject {
     /// The generic chain (the kinematics the checks hold to their references).
     fn chain(&self) -> &DynChain;
+    /// The D-H table the chain came from, if it came from one: the chain's FK is then held to
+    /// the D-H product (`fk_equals_dh_product`), else to its joints' product written out
+    /// (`fk_equals_joint_product`).
+    fn dh_rows(&self) -> Option<&DhRows> {
+        None
+    }
     /// The generated code's pose and Jacobian (row-major 6xN) at `q`, for a bundled arm;
     /// `None` for a table, which has none.
     fn generated(&self, _q: &[f64]) -> Option<(Pose<f64>, Vec<f64>)> {
@@ -183,9 +207,25 @@ fn columns_diff(a: &[[f64; 6]], b: &[[f64; 6]]) -> f64 {
 fn kinematics(subject: &dyn Subject, configs: &[Vec<f64>]) -> Vec<Outcome> {
     let chain = subject.chain();
     let (base, tool) = (matrix_to_pose(chain.base()), matrix_to_pose(chain.tool()));
-    let reference = |q: &[f64]| dh_product(chain.convention(), chain.links(), &base, &tool, q);
+    let rows = subject.dh_rows();
+    // The independent product, in any scalar: the table's D-H rows, or the joints' definition.
+    fn reference<T: generated_kin::Scalar>(
+        chain: &DynChain,
+        rows: Option<&DhRows>,
+        (base, tool): (&Pose<f64>, &Pose<f64>),
+        q: &[T],
+    ) -> Option<Pose<T>> {
+        match rows {
+            Some(r) => dh_product(r.convention, &r.links, &r.base, &r.tool, q),
+            None => joint_product(chain.joints(), base, tool, q),
+        }
+    }
+    let product_name = match rows {
+        Some(_) => "fk_equals_dh_product",
+        None => "fk_equals_joint_product",
+    };
     let mut orthonormal = Tally::new("fk_rotation_orthonormal", Bound::AtMost(1e-12));
-    let mut product = Tally::new("fk_equals_dh_product", Bound::AtMost(1e-12));
+    let mut product = Tally::new(product_name, Bound::AtMost(1e-12));
     let mut central = Tally::new("jacobian_equals_central_differences", Bound::AtMost(1e-6));
     let mut duals = Tally::new("jacobian_equals_dual_numbers", Bound::AtMost(1e-12));
     let mut both = Tally::new("fk_jacobian_equals_fk_and_jacobian", Bound::AtMost(1e-12));
@@ -196,7 +236,7 @@ fn kinematics(subject: &dyn Subject, configs: &[Vec<f64>]) -> Vec<Outcome> {
             continue;
         };
         orthonormal.record(q, orthonormality_error(&pose.rotation));
-        let want = reference(q).map(|p| p.to_row_major());
+        let want = reference(chain, rows, (&base, &tool), q).map(|p| p.to_row_major());
         product.record(
             q,
             want.map_or(f64::NAN, |w| max_diff(&pose.to_row_major(), &w)),
@@ -204,10 +244,7 @@ fn kinematics(subject: &dyn Subject, configs: &[Vec<f64>]) -> Vec<Outcome> {
         let numeric = central_columns(|q| chain.fk(q).unwrap_or_else(|_| nan_pose()), q, 1e-6);
         central.record(q, columns_diff(&columns, &numeric));
         let exact = dual_columns(
-            |q| {
-                dh_product(chain.convention(), chain.links(), &base, &tool, q)
-                    .unwrap_or_else(nan_pose)
-            },
+            |q| reference(chain, rows, (&base, &tool), q).unwrap_or_else(nan_pose),
             q,
         );
         duals.record(q, columns_diff(&columns, &exact));
@@ -381,7 +418,7 @@ fn at_limits(chain: &DynChain, rng: &mut XorShift) -> Vec<f64> {
 
 /// Joint `i`'s sampling range.
 fn range(chain: &DynChain, i: usize) -> (f64, f64) {
-    match (chain.limits()[i], chain.links()[i].kind) {
+    match (chain.limits()[i], chain.joints()[i].kind) {
         (Some(l), _) => (l.lower, l.upper),
         (None, JointKind::Revolute) => (-core::f64::consts::PI, core::f64::consts::PI),
         (None, JointKind::Prismatic) => (-0.5, 0.5),

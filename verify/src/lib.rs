@@ -71,49 +71,49 @@ macro_rules! suite {
                 #![proptest_config(ProptestConfig::with_cases(cases()))]
 
                 #[test]
-                fn fk_and_jacobian_equal_the_generic_chain(q in s::configurations(&$arm::TABLE)) {
+                fn fk_and_jacobian_equal_the_generic_chain(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("fk_and_jacobian_equal_the_generic_chain") {
-                        s::fk_and_jacobian_equal_the_generic_chain(&$arm, &$arm::TABLE, &q)?;
+                        s::fk_and_jacobian_equal_the_generic_chain(&$arm, &$arm::CHAIN, &q)?;
                     }
                 }
 
                 #[test]
-                fn jacobian_equals_central_differences(q in s::configurations(&$arm::TABLE)) {
+                fn jacobian_equals_central_differences(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("jacobian_equals_central_differences") {
                         s::jacobian_equals_central_differences::<$arm, N>(&q)?;
                     }
                 }
 
                 #[test]
-                fn jacobian_equals_dual_numbers(q in s::configurations(&$arm::TABLE)) {
+                fn jacobian_equals_dual_numbers(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("jacobian_equals_dual_numbers") {
                         s::jacobian_equals_dual_numbers::<$arm, N>(&q)?;
                     }
                 }
 
                 #[test]
-                fn fk_jacobian_equals_fk_and_jacobian(q in s::configurations(&$arm::TABLE)) {
+                fn fk_jacobian_equals_fk_and_jacobian(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("fk_jacobian_equals_fk_and_jacobian") {
                         s::fk_jacobian_equals_fk_and_jacobian::<$arm, N>(&q)?;
                     }
                 }
 
                 #[test]
-                fn rotation_is_orthonormal(q in s::configurations(&$arm::TABLE)) {
+                fn rotation_is_orthonormal(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("rotation_is_orthonormal") {
                         s::rotation_is_orthonormal::<$arm, N>(&q)?;
                     }
                 }
 
                 #[test]
-                fn f32_agrees_with_f64(q in s::configurations(&$arm::TABLE)) {
+                fn f32_agrees_with_f64(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("f32_agrees_with_f64") {
                         s::f32_agrees_with_f64::<$arm, N>(&q)?;
                     }
                 }
 
                 #[test]
-                fn det_jjt_equals_numeric_determinant(q in s::configurations(&$arm::TABLE)) {
+                fn det_jjt_equals_numeric_determinant(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("det_jjt_equals_numeric_determinant") {
                         s::det_jjt_equals_numeric_determinant::<$arm, N>(&q)?;
                     }
@@ -127,18 +127,18 @@ macro_rules! suite {
                 }
 
                 #[test]
-                fn full_rank_away_from_conditions(q in s::configurations(&$arm::TABLE)) {
+                fn full_rank_away_from_conditions(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("full_rank_away_from_conditions") {
                         s::full_rank_away_from_conditions(&$arm, &q)?;
                     }
                 }
 
                 #[test]
-                fn ik_round_trip(q in $crate::strategies::config_in_limits::<N>($arm::TABLE.limits)) {
+                fn ik_round_trip(q in $crate::strategies::config_in_limits::<N>($arm::CHAIN.limits())) {
                     if !skipped("ik_round_trip") {
                         // Built once a test run, not once a case.
                         static PLAN: std::sync::OnceLock<Option<$crate::suite::Plan<N>>> = std::sync::OnceLock::new();
-                        let plan = PLAN.get_or_init(|| s::plan(&$arm::TABLE));
+                        let plan = PLAN.get_or_init(|| s::plan(&$arm::CHAIN));
                         s::ik_round_trip(&$arm, plan.as_ref(), &q)?;
                     }
                 }

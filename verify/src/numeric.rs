@@ -1,8 +1,9 @@
 //! Independent numerics: Jacobians by central differences and by dual numbers of a
-//! forward-kinematics function, the D-H product from its definition, orthonormality.
+//! forward-kinematics function, the D-H product and the general chain's product from their
+//! definitions, orthonormality.
 
 use generated_kin::dual::Dual;
-use generated_kin::{Convention, Jacobian, JointKind, Link, Pose, Scalar};
+use generated_kin::{ChainJoint, Convention, Jacobian, JointKind, Link, Pose, Scalar};
 
 /// The geometric Jacobian of `fk` at `q` by central differences with step `h`:
 /// linear rows from `dp/dq_i`, angular rows from the axial vector of `(dR/dq_i) R^T`.
@@ -89,12 +90,9 @@ pub fn dh_product<T: Scalar>(
     if q.len() != links.len() {
         return None;
     }
-    let lift = |p: &Pose<f64>| Pose {
-        rotation: p.rotation.map(|row| row.map(T::from_f64)),
-        translation: p.translation.map(T::from_f64),
-    };
     let mut t = lift(base);
     for (link, &qi) in links.iter().zip(q) {
+        let qi = if link.reversed { -qi } else { qi };
         let (theta, d) = match link.kind {
             JointKind::Revolute => (qi + T::from_f64(link.theta), T::from_f64(link.d)),
             JointKind::Prismatic => (T::from_f64(link.theta), qi + T::from_f64(link.d)),
@@ -113,6 +111,63 @@ pub fn dh_product<T: Scalar>(
         }
     }
     Some(t.compose(&lift(tool)))
+}
+
+/// `world_T_tool` of a general chain at `q`, in any scalar, from its definition:
+/// `base · fixed_1 · M_1 ··· fixed_N · M_N · tool`, each motion `M` by `±q + offset` about the
+/// joint's unit axis `u` (`R = cos t I + sin t [u]x + (1 - cos t) u u^T`, written out entry by
+/// entry) or along it: an independent reference for the generic chain's matrices. `None` for a
+/// `q` of another length.
+pub fn joint_product<T: Scalar>(
+    joints: &[ChainJoint],
+    base: &Pose<f64>,
+    tool: &Pose<f64>,
+    q: &[T],
+) -> Option<Pose<T>> {
+    if q.len() != joints.len() {
+        return None;
+    }
+    let mut t = lift(base);
+    for (joint, &qi) in joints.iter().zip(q) {
+        let sign = if joint.reversed { -qi } else { qi };
+        let amount = sign + T::from_f64(joint.offset);
+        let u = joint.axis.map(T::from_f64);
+        let mut motion = Pose::identity();
+        match joint.kind {
+            JointKind::Revolute => {
+                let (s, c) = amount.sin_cos();
+                let v = T::from_f64(1.0) - c;
+                for (i, row) in motion.rotation.iter_mut().enumerate() {
+                    for (j, entry) in row.iter_mut().enumerate() {
+                        let diagonal = if i == j { c } else { T::from_f64(0.0) };
+                        // The skew part: [u]x has -u_k at (i, j) for (i, j, k) an even
+                        // permutation of (0, 1, 2), +u_k for an odd one.
+                        let skew = match (i, j) {
+                            (0, 1) => -u[2],
+                            (1, 0) => u[2],
+                            (0, 2) => u[1],
+                            (2, 0) => -u[1],
+                            (1, 2) => -u[0],
+                            (2, 1) => u[0],
+                            _ => T::from_f64(0.0),
+                        };
+                        *entry = diagonal + skew * s + u[i] * u[j] * v;
+                    }
+                }
+            }
+            JointKind::Prismatic => motion.translation = u.map(|x| x * amount),
+        }
+        t = t.compose(&lift(&joint.fixed)).compose(&motion);
+    }
+    Some(t.compose(&lift(tool)))
+}
+
+/// A pose in another scalar.
+fn lift<T: Scalar>(p: &Pose<f64>) -> Pose<T> {
+    Pose {
+        rotation: p.rotation.map(|row| row.map(T::from_f64)),
+        translation: p.translation.map(T::from_f64),
+    }
 }
 
 /// The rotation by `angle` about axis `k` (0 = x, 1 = y, 2 = z).

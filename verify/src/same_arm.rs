@@ -1,5 +1,5 @@
-//! Whether two descriptions of a serial arm (two D-H tables, through their generic chains) are
-//! the same arm: equal joint counts and kinds, and forward kinematics equal up to constant base
+//! Whether two descriptions of a serial arm (D-H tables or any general chains, through their
+//! generic chains) are the same arm: equal joint counts and kinds, and forward kinematics equal up to constant base
 //! and tool transforms and a per-joint sign and offset,
 //! `fk_against(sign * q + offset) = base * fk_source(q) * tool`. [`compare`] fits the base,
 //! the tool and the offsets by damped least squares over sampled configurations, then checks
@@ -86,7 +86,7 @@ pub fn compare(source: &DynChain, against: &DynChain, samples: usize, seed: u64)
     if against.dof() != n {
         return unfit(format!("{n} joints against {}", against.dof()));
     }
-    let kinds = |c: &DynChain| c.links().iter().map(|l| l.kind).collect::<Vec<_>>();
+    let kinds = |c: &DynChain| c.joints().iter().map(|j| j.kind).collect::<Vec<_>>();
     if let Some(j) = (0..n).find(|&j| kinds(source)[j] != kinds(against)[j]) {
         return unfit(format!(
             "joint {} is {:?} in one and {:?} in the other",
@@ -99,7 +99,7 @@ pub fn compare(source: &DynChain, against: &DynChain, samples: usize, seed: u64)
     let configs: Vec<Vec<f64>> = (0..samples.max(12))
         .map(|_| {
             (0..n)
-                .map(|j| match source.links()[j].kind {
+                .map(|j| match source.joints()[j].kind {
                     JointKind::Revolute => rng.uniform(-3.0, 3.0),
                     JointKind::Prismatic => rng.uniform(-0.5, 0.5),
                 })
@@ -424,7 +424,7 @@ fn coarse_offsets(
     let mut cost = invariant_cost(source, against, signs, &offsets, configs);
     for _sweep in 0..2 {
         for j in interior(n) {
-            if source.links()[j].kind != JointKind::Revolute {
+            if source.joints()[j].kind != JointKind::Revolute {
                 continue;
             }
             for k in 0..4 {

@@ -12,10 +12,12 @@
 //! Properties (the names `skip` takes): [`PROPERTIES`].
 
 pub use generated_kin::closed_form::Plan;
-use generated_kin::closed_form::{Class, PlanShape, Position, distance};
+use generated_kin::closed_form::{Class, PlanShape, PoeArm, Position, distance};
 use generated_kin::dual::Dual;
 use generated_kin::pose_error::pose_residuals;
-use generated_kin::{ArmTable, Chain, GeneratedArm, Kinematics, Singularities, SingularityInfo};
+use generated_kin::{
+    ArmChain, Chain, GeneratedArm, JointLimits, Kinematics, Singularities, SingularityInfo,
+};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -38,11 +40,12 @@ pub const PROPERTIES: [&str; 10] = [
 ];
 
 /// Configurations the kinematic properties run on: anywhere (`|q| <= 4 pi`) or within the
-/// limits, with joints pushed to their limits ([`config_in_limits`]).
+/// limits (an arm's `CHAIN.limits()`), with joints pushed to their limits
+/// ([`config_in_limits`]).
 pub fn configurations<const N: usize>(
-    table: &ArmTable<N>,
+    limits: [Option<JointLimits>; N],
 ) -> impl Strategy<Value = [f64; N]> + use<N> {
-    prop_oneof![any_config::<N>(), config_in_limits::<N>(table.limits)]
+    prop_oneof![any_config::<N>(), config_in_limits::<N>(limits)]
 }
 
 fn max_abs_diff<'a>(
@@ -72,13 +75,14 @@ fn require<const N: usize>(
     }
 }
 
-/// `fk` and `jacobian` equal the generic chain of the arm's table to 1e-12.
+/// `fk` and `jacobian` equal the generic chain of the arm's general chain (its `CHAIN`) to
+/// 1e-12.
 pub fn fk_and_jacobian_equal_the_generic_chain<A: GeneratedArm<N>, const N: usize>(
     arm: &A,
-    table: &ArmTable<N>,
+    chain: &ArmChain<N>,
     q: &[f64; N],
 ) -> Result<(), TestCaseError> {
-    let chain = Chain::new(table);
+    let chain = Chain::from_chain(chain);
     let name = "fk_and_jacobian_equal_the_generic_chain";
     let err = max_abs_diff(&arm.fk(q).to_row_major(), &chain.fk(q).to_row_major());
     require(err < 1e-12, name, q, || format!("fk differs by {err:e}"))?;
@@ -283,10 +287,11 @@ where
     })
 }
 
-/// The closed-form plan of the arm's table, if one fits: every shape the interpreter serves
-/// (each class, forwards and reversed, each free joint of a 7R arm) tried numerically
-/// ([`Plan::new`] checks the axis data against the shape).
-pub fn plan<const N: usize>(table: &ArmTable<N>) -> Option<Plan<N>> {
+/// The closed-form plan of the arm's general chain (its `CHAIN`), if one fits: every shape the
+/// interpreter serves (each class, forwards and reversed, each free joint of a 7R arm) tried
+/// numerically ([`Plan::new`] checks the axis data against the shape).
+pub fn plan<const N: usize>(chain: &ArmChain<N>) -> Option<Plan<N>> {
+    let arm = PoeArm::from_chain(chain).ok()?;
     let classes = [
         Class::SphericalWrist {
             position: Position::TwoIntersecting,
@@ -309,7 +314,7 @@ pub fn plan<const N: usize>(table: &ArmTable<N>) -> Option<Plan<N>> {
                     reversed,
                     free_joint,
                 };
-                if let Ok(plan) = Plan::from_table(table, shape) {
+                if let Ok(plan) = Plan::new(arm, shape) {
                     return Some(plan);
                 }
             }

@@ -31,7 +31,7 @@ fn parse(text: &str) -> DhTable {
 /// The idealisation of `calibrated`, checked to be the table of `ideal` value by value.
 fn ideal_shape(calibrated: &str, ideal: &str) -> (PlanShape, usize) {
     let PlanSource::Ideal {
-        table,
+        ideal: table,
         shape,
         snapped,
     } = PlanSource::of_table(&parse(calibrated), Tolerance::default())

@@ -4,6 +4,7 @@
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use generated_kin::arms::{Jaco2, Panda, Puma560};
+use generated_kin::chain::{Frames, JointFrame};
 use generated_kin::singularity::DEFAULT_CLASS_THRESHOLD;
 use generated_kin::{Chain, Kinematics, SingularClass, Singularities};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -16,19 +17,29 @@ fn sigma_min(j: &[[f64; 7]; 6]) -> f64 {
     m.svd(false, false).singular_values.min()
 }
 
+/// The point nearest the JACO2's last three axes (least squares): its wrist centre (the arm
+/// has a spherical wrist), found from the generic chain's frames without the analysis's frame
+/// numbering.
+fn jaco2_wrist_centre(frames: &Frames<[JointFrame; 7]>) -> Vector3<f64> {
+    let (mut a, mut b) = (Matrix3::zeros(), Vector3::zeros());
+    for j in 4..7 {
+        let (o, z) = frames.joint_axis(j).expect("axis");
+        // The projection off the axis: |P (w - o)|^2 is the squared distance to it.
+        let p = Matrix3::identity() - z * z.transpose();
+        a += p;
+        b += p * o;
+    }
+    a.lu()
+        .solve(&b)
+        .expect("three axes that are not all parallel")
+}
+
 /// `J11` of the JACO2 numerically: the wrist centre's linear velocity for joints 1..4,
 /// from the generic chain's frames.
 fn jaco2_j11(q: &[f64; 7]) -> [Vector3<f64>; 4] {
     let chain = Chain::new(&Jaco2::TABLE);
     let frames = chain.frames(q);
-    let centre = Jaco2::SINGULARITY
-        .wrist_centre_frame
-        .expect("JACO2 has a spherical wrist");
-    let w = frames
-        .frame(centre)
-        .expect("frame")
-        .fixed_view::<3, 1>(0, 3)
-        .into_owned();
+    let w = jaco2_wrist_centre(&frames);
     core::array::from_fn(|j| {
         let (o, z) = frames.joint_axis(j).expect("axis");
         z.cross(&(w - o))
@@ -276,8 +287,11 @@ proptest! {
     #[test]
     fn end_jacobian_from_the_wrist_centre_jacobian(q in any_config::<7>()) {
         let frames = Chain::new(&Jaco2::TABLE).frames(&q);
+        let w = jaco2_wrist_centre(&frames);
+        // The analysis names it: D-H frame 5 (after row 5), where joint 6 turns.
         let centre = Jaco2::SINGULARITY.wrist_centre_frame.expect("wrist");
-        let w = frames.frame(centre).expect("frame").fixed_view::<3, 1>(0, 3).into_owned();
+        let (o6, _) = frames.joint_axis(centre).expect("axis");
+        prop_assert!((o6 - w).norm() < 1e-12, "{o6} vs {w}");
         let p = Jaco2::fk(&q).translation;
         let r = Vector3::new(p[0], p[1], p[2]) - w;
         let je = Jaco2::jacobian(&q);

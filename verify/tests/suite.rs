@@ -26,7 +26,7 @@ fn a_property_fails_and_names_itself() {
         ..Puma560::TABLE
     };
     let q = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
-    let err = verify::suite::fk_and_jacobian_equal_the_generic_chain(&Puma560, &table, &q)
+    let err = verify::suite::fk_and_jacobian_equal_the_generic_chain(&Puma560, &table.chain(), &q)
         .expect_err("the table does not match the code");
     let message = err.to_string();
     assert!(
@@ -35,7 +35,7 @@ fn a_property_fails_and_names_itself() {
         "{message}"
     );
     assert!(
-        verify::suite::fk_and_jacobian_equal_the_generic_chain(&Puma560, &Puma560::TABLE, &q)
+        verify::suite::fk_and_jacobian_equal_the_generic_chain(&Puma560, &Puma560::CHAIN, &q)
             .is_ok()
     );
 }
@@ -43,10 +43,10 @@ fn a_property_fails_and_names_itself() {
 #[test]
 fn the_bundled_arms_with_a_plan_are_found() {
     use generated_kin::arms::{Iiwa14, Jaco2, Panda, Ur5};
-    assert!(verify::suite::plan(&Puma560::TABLE).is_some());
-    assert!(verify::suite::plan(&Ur5::TABLE).is_some());
-    assert!(verify::suite::plan(&Jaco2::TABLE).is_some());
-    assert!(verify::suite::plan(&Iiwa14::TABLE).is_some());
-    assert!(verify::suite::plan(&Panda::TABLE).is_some());
-    assert!(verify::suite::plan(&Scara::TABLE).is_none());
+    assert!(verify::suite::plan(&Puma560::CHAIN).is_some());
+    assert!(verify::suite::plan(&Ur5::CHAIN).is_some());
+    assert!(verify::suite::plan(&Jaco2::CHAIN).is_some());
+    assert!(verify::suite::plan(&Iiwa14::CHAIN).is_some());
+    assert!(verify::suite::plan(&Panda::CHAIN).is_some());
+    assert!(verify::suite::plan(&Scara::CHAIN).is_none());
 }

@@ -7,13 +7,11 @@ use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 use crate::geometry::{Motion, Structure, frame::to_f64_3};
-use crate::model::DhTable;
 use dh_core::ik::{Class, PlanShape, Position};
 
-/// The closed-form items of `table` and the line for its type's docs.
-pub(super) fn ik_items(table: &DhTable, structure: &Structure) -> (String, TokenStream) {
+/// The closed-form items of an arm of `n` joints and the line for its type's docs.
+pub(super) fn ik_items(n: usize, structure: &Structure) -> (String, TokenStream) {
     let cf = quote! { ::generated_kin::closed_form };
-    let n = table.dof();
     let n_lit = Literal::usize_unsuffixed(n);
     let shape = structure
         .plan_shape()

@@ -6,24 +6,28 @@ mod ik;
 
 use crate::derive::singular::Analysis;
 use crate::geometry::Structure;
+use crate::joints::{JointChain, NumericChain, NumericPose};
 use crate::lower::{ArmPrograms, OpCounts};
-use crate::model::{Convention, DhTable, JointKind, Transform};
+use crate::model::{Convention, DhTable, JointKind};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-/// The items `arm!` generates for `table`: the arm type, its inherent functions and
-/// constants, and its `Kinematics` implementation.
+/// The items `arm!` generates for `chain` (lowered from `table`, when it came from one): the
+/// arm type, its inherent functions and constants (`CHAIN` always, `TABLE` for a table), and
+/// its `Kinematics` implementation.
 pub fn arm_items(
-    table: &DhTable,
+    chain: &JointChain,
+    table: Option<&DhTable>,
     programs: &ArmPrograms,
     analysis: Option<&Analysis>,
     structure: &Structure,
 ) -> TokenStream {
-    let name = Ident::new(&table.name, table.name_span);
-    let n = table.dof();
+    let name_span = table.map_or_else(Span::call_site, |t| t.name_span);
+    let name = Ident::new(&chain.name, name_span);
+    let n = chain.dof();
     let n_lit = Literal::usize_unsuffixed(n);
-    let (ik_doc, ik_items) = ik::ik_items(table, structure);
-    let doc = arm_doc(table, programs);
+    let (ik_doc, ik_items) = ik::ik_items(n, structure);
+    let doc = arm_doc(chain, table, programs);
 
     let fk_body = expr::body(&programs.fk, pose);
     let jac_body = expr::body(&programs.jacobian, |outs| jacobian(outs, n));
@@ -45,7 +49,23 @@ pub fn arm_items(
     let sing_info = singularity_info(analysis.filter(|_| nf > 0));
     let sing_doc = singularity_doc(analysis.filter(|_| nf > 0));
     let sing_ops = ops_tokens(&programs.singularity.counts);
-    let table_const = table_tokens(table);
+    // A table's arm reads its name and limits from `TABLE`, as it always has.
+    let (table_items, source) = match table {
+        Some(table) => {
+            let table_const = table_tokens(table);
+            let items = quote! {
+                /// The D-H table this arm was generated from (metres, radians).
+                pub const TABLE: ::generated_kin::ArmTable<#n_lit> = #table_const;
+            };
+            (items, quote! { Self::TABLE })
+        }
+        None => (TokenStream::new(), quote! { Self::CHAIN }),
+    };
+    let chain_const = chain_tokens(&chain.numeric());
+    let limits = match table {
+        Some(_) => quote! { Self::TABLE.limits },
+        None => quote! { Self::CHAIN.limits() },
+    };
     let (fk_ops, jac_ops, both_ops) = (
         ops_tokens(&programs.fk.counts),
         ops_tokens(&programs.jacobian.counts),
@@ -68,8 +88,11 @@ pub fn arm_items(
         impl #name {
             /// Number of joints.
             pub const DOF: ::core::primitive::usize = #n_lit;
-            /// The D-H table this arm was generated from (metres, radians).
-            pub const TABLE: ::generated_kin::ArmTable<#n_lit> = #table_const;
+            #table_items
+            /// The general chain of this arm (metres, radians): each joint's fixed transform
+            /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+            /// runs.
+            pub const CHAIN: ::generated_kin::ArmChain<#n_lit> = #chain_const;
             /// Operation counts of [`Self::fk`].
             pub const FK_OPS: ::generated_kin::OpCounts = #fk_ops;
             /// Operation counts of [`Self::jacobian`].
@@ -165,10 +188,10 @@ pub fn arm_items(
 
         impl ::generated_kin::Kinematics<#n_lit> for #name {
             fn name(&self) -> &::core::primitive::str {
-                Self::TABLE.name
+                #source.name
             }
             fn limits(&self) -> [::core::option::Option<::generated_kin::JointLimits>; #n_lit] {
-                Self::TABLE.limits
+                #limits
             }
             #[inline]
             fn fk(&self, q: &[::core::primitive::f64; #n_lit]) -> ::generated_kin::Pose<::core::primitive::f64> {
@@ -288,8 +311,7 @@ fn f64_lit(v: f64) -> Literal {
     Literal::f64_unsuffixed(v)
 }
 
-fn pose_const(t: &Transform) -> TokenStream {
-    let (r, p) = t.matrix();
+fn pose_const(&(r, p): &NumericPose) -> TokenStream {
     let rows = r.iter().map(|row| {
         let row = row.iter().map(|&v| f64_lit(v));
         quote! { [#(#row),*] }
@@ -306,10 +328,7 @@ fn table_tokens(table: &DhTable) -> TokenStream {
     };
     let names = table.joints.iter().map(|j| &j.name);
     let links = table.joints.iter().map(|j| {
-        let kind = match j.kind {
-            JointKind::Revolute => quote! { ::generated_kin::JointKind::Revolute },
-            JointKind::Prismatic => quote! { ::generated_kin::JointKind::Prismatic },
-        };
+        let kind = kind_tokens(j.kind);
         let (alpha, a, d, theta) = (
             f64_lit(j.alpha.value),
             f64_lit(j.a.value),
@@ -319,14 +338,14 @@ fn table_tokens(table: &DhTable) -> TokenStream {
         let reversed = j.reversed;
         quote! { ::generated_kin::Link { kind: #kind, alpha: #alpha, a: #a, d: #d, theta: #theta, reversed: #reversed } }
     });
-    let limits = table.joints.iter().map(|j| match &j.limits {
-        Some(l) => {
-            let (lo, hi) = (f64_lit(l.lower), f64_lit(l.upper));
-            quote! { ::core::option::Option::Some(::generated_kin::JointLimits { lower: #lo, upper: #hi }) }
-        }
-        None => quote! { ::core::option::Option::None },
-    });
-    let (base, tool) = (pose_const(&table.base), pose_const(&table.tool));
+    let limits = table
+        .joints
+        .iter()
+        .map(|j| limits_tokens(j.limits.map(|l| (l.lower, l.upper))));
+    let (base, tool) = (
+        pose_const(&table.base.matrix()),
+        pose_const(&table.tool.matrix()),
+    );
     quote! {
         ::generated_kin::ArmTable {
             name: #name,
@@ -335,6 +354,52 @@ fn table_tokens(table: &DhTable) -> TokenStream {
             links: [#(#links),*],
             limits: [#(#limits),*],
             base: #base,
+            tool: #tool,
+        }
+    }
+}
+
+fn limits_tokens(limits: Option<(f64, f64)>) -> TokenStream {
+    match limits {
+        Some((lo, hi)) => {
+            let (lo, hi) = (f64_lit(lo), f64_lit(hi));
+            quote! { ::core::option::Option::Some(::generated_kin::JointLimits { lower: #lo, upper: #hi }) }
+        }
+        None => quote! { ::core::option::Option::None },
+    }
+}
+
+fn kind_tokens(kind: JointKind) -> TokenStream {
+    match kind {
+        JointKind::Revolute => quote! { ::generated_kin::JointKind::Revolute },
+        JointKind::Prismatic => quote! { ::generated_kin::JointKind::Prismatic },
+    }
+}
+
+/// `Arm::CHAIN`: the chain in numbers ([`JointChain::numeric`]).
+fn chain_tokens(chain: &NumericChain) -> TokenStream {
+    let name = &chain.name;
+    let names = chain.joints.iter().map(|j| &j.name);
+    let joints = chain.joints.iter().map(|j| {
+        let kind = kind_tokens(j.kind);
+        let fixed = pose_const(&j.fixed);
+        let [x, y, z] = j.axis.map(f64_lit);
+        let (reversed, offset) = (j.reversed, f64_lit(j.offset));
+        let limits = limits_tokens(j.limits);
+        quote! {
+            ::generated_kin::ChainJoint {
+                kind: #kind, fixed: #fixed, axis: [#x, #y, #z], reversed: #reversed,
+                offset: #offset, limits: #limits,
+            }
+        }
+    });
+    let (base, tool) = (pose_const(&chain.base), pose_const(&chain.tool));
+    quote! {
+        ::generated_kin::ArmChain {
+            name: #name,
+            joint_names: [#(#names),*],
+            base: #base,
+            joints: [#(#joints),*],
             tool: #tool,
         }
     }
@@ -358,10 +423,11 @@ fn ops_tokens(c: &OpCounts) -> TokenStream {
     }
 }
 
-fn arm_doc(table: &DhTable, p: &ArmPrograms) -> String {
-    let conv = match table.convention {
-        Convention::Standard => "standard",
-        Convention::Modified => "modified (Craig)",
+fn arm_doc(chain: &JointChain, table: Option<&DhTable>, p: &ArmPrograms) -> String {
+    let conv = match table.map(|t| t.convention) {
+        Some(Convention::Standard) => "standard D-H",
+        Some(Convention::Modified) => "modified (Craig) D-H",
+        None => "general joint chain",
     };
     let line = |name: &str, c: &OpCounts| {
         format!(
@@ -370,11 +436,11 @@ fn arm_doc(table: &DhTable, p: &ArmPrograms) -> String {
         )
     };
     format!(
-        " The {}-joint arm `{}` ({conv} D-H), generated by `dh-macro`.\n\n\
+        " The {}-joint arm `{}` ({conv}), generated by `dh-macro`.\n\n\
          Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):\n\n\
          | function | add/sub | mul | neg | div | sin_cos |\n|---|---|---|---|---|---|\n{}{}{}",
-        table.dof(),
-        table.name,
+        chain.dof(),
+        chain.name,
         line("fk", &p.fk.counts),
         line("jacobian", &p.jacobian.counts),
         line("fk_jacobian", &p.fk_jacobian.counts),

@@ -9,7 +9,8 @@
 //! detection itself stays exact and works on axes and points only.
 
 use super::structure::Structure;
-use crate::model::{DhTable, Elementary, Value};
+use crate::joints::{JointChain, OpKind};
+use crate::model::{DhTable, Elementary, JointKind, Transform, Value};
 use core::f64::consts::PI;
 use dh_core::ik::PlanShape;
 
@@ -60,60 +61,111 @@ pub fn snap_length(x: Value, tolerance: f64) -> Option<Value> {
     (!x.is_zero() && x.value.abs() <= tolerance).then_some(Value::ZERO)
 }
 
-/// The idealised table and what changed (empty when nothing was within the tolerance).
-pub fn idealise(table: &DhTable, tolerance: Tolerance) -> (DhTable, Vec<Snapped>) {
-    let mut ideal = table.clone();
-    let mut snapped = Vec::new();
-    let mut snap = |v: &mut Value, what: String, angle: bool| {
+/// Snaps values within `tolerance` and records each change.
+struct Snapper {
+    tolerance: Tolerance,
+    snapped: Vec<Snapped>,
+}
+
+impl Snapper {
+    fn snap(&mut self, v: &mut Value, what: String, angle: bool) {
         let new = if angle {
-            snap_angle(*v, tolerance.radians)
+            snap_angle(*v, self.tolerance.radians)
         } else {
-            snap_length(*v, tolerance.metres)
+            snap_length(*v, self.tolerance.metres)
         };
         if let Some(new) = new {
-            snapped.push(Snapped {
+            self.snapped.push(Snapped {
                 what,
                 from: v.value,
                 to: new.value,
             });
             *v = new;
         }
-    };
-    for joint in &mut ideal.joints {
-        let name = joint.name.clone();
-        snap(&mut joint.alpha, format!("alpha of {name}"), true);
-        snap(&mut joint.theta, format!("theta of {name}"), true);
-        snap(&mut joint.a, format!("a of {name}"), false);
-        snap(&mut joint.d, format!("d of {name}"), false);
     }
-    for (which, transform) in [("base", &mut ideal.base), ("tool", &mut ideal.tool)] {
+
+    /// A base or tool transform's factors.
+    fn transform(&mut self, which: &str, transform: &mut Transform) {
         for (i, factor) in transform.factors.iter_mut().enumerate() {
             let what = |kind: &str| format!("{which} factor {} ({kind})", i + 1);
             match factor {
-                Elementary::RotX(v) => snap(v, what("rot_x"), true),
-                Elementary::RotY(v) => snap(v, what("rot_y"), true),
-                Elementary::RotZ(v) => snap(v, what("rot_z"), true),
+                Elementary::RotX(v) => self.snap(v, what("rot_x"), true),
+                Elementary::RotY(v) => self.snap(v, what("rot_y"), true),
+                Elementary::RotZ(v) => self.snap(v, what("rot_z"), true),
                 Elementary::Trans(xyz) => {
                     for (v, axis) in xyz.iter_mut().zip(["x", "y", "z"]) {
-                        snap(v, format!("{} {axis}", what("trans")), false);
+                        self.snap(v, format!("{} {axis}", what("trans")), false);
                     }
                 }
             }
         }
     }
-    (ideal, snapped)
 }
 
-/// The plan of a table: its own when it has one, else that of its idealisation within
-/// `tolerance` (with the values changed), else why neither has one.
+/// The idealised table and what changed (empty when nothing was within the tolerance).
+pub fn idealise(table: &DhTable, tolerance: Tolerance) -> (DhTable, Vec<Snapped>) {
+    let mut ideal = table.clone();
+    let mut s = Snapper {
+        tolerance,
+        snapped: Vec::new(),
+    };
+    for joint in &mut ideal.joints {
+        let name = joint.name.clone();
+        s.snap(&mut joint.alpha, format!("alpha of {name}"), true);
+        s.snap(&mut joint.theta, format!("theta of {name}"), true);
+        s.snap(&mut joint.a, format!("a of {name}"), false);
+        s.snap(&mut joint.d, format!("d of {name}"), false);
+    }
+    s.transform("base", &mut ideal.base);
+    s.transform("tool", &mut ideal.tool);
+    (ideal, s.snapped)
+}
+
+/// The idealised chain and what changed, as [`idealise`] does a table's: every constant
+/// motion's angle and lengths, each joint's offset (an angle or a length), the base factors,
+/// named as the chain names them (`Op::what`, `Joint::offset_what`; a translation's component
+/// with ` x`, ` y` or ` z`).
+pub fn idealise_chain(chain: &JointChain, tolerance: Tolerance) -> (JointChain, Vec<Snapped>) {
+    let mut ideal = chain.clone();
+    let mut s = Snapper {
+        tolerance,
+        snapped: Vec::new(),
+    };
+    s.transform("base", &mut ideal.base);
+    let ops = |s: &mut Snapper, ops: &mut [crate::joints::Op]| {
+        for op in ops {
+            let what = op.what.clone();
+            match &mut op.kind {
+                OpKind::Rot(_, v) => s.snap(v, what, true),
+                OpKind::Shift(_, v) => s.snap(v, what, false),
+                OpKind::Trans(xyz) => {
+                    for (v, axis) in xyz.iter_mut().zip(["x", "y", "z"]) {
+                        s.snap(v, format!("{what} {axis}"), false);
+                    }
+                }
+            }
+        }
+    };
+    for joint in &mut ideal.joints {
+        ops(&mut s, &mut joint.fixed);
+        let angle = joint.kind == JointKind::Revolute;
+        s.snap(&mut joint.offset, joint.offset_what.clone(), angle);
+    }
+    ops(&mut s, &mut ideal.tool);
+    (ideal, s.snapped)
+}
+
+/// The plan of an arm (`A`: a [`DhTable`] or a [`JointChain`]): its own when it has one, else
+/// that of its idealisation within `tolerance` (with the values changed), else why neither has
+/// one.
 #[derive(Debug, Clone)]
-pub enum PlanSource {
-    /// The table's own exact structure has a plan.
+pub enum PlanSource<A = DhTable> {
+    /// The arm's own exact structure has a plan.
     Exact(PlanShape),
-    /// Only the idealised table has one: solve it, then polish on the real table.
+    /// Only the idealised arm has one: solve it, then polish on the real arm.
     Ideal {
-        /// The idealised table the plan is built from.
-        table: DhTable,
+        /// The idealised arm the plan is built from.
+        ideal: A,
         /// Its shape.
         shape: PlanShape,
         /// What the idealisation changed.
@@ -124,20 +176,38 @@ pub enum PlanSource {
     None(String),
 }
 
-impl PlanSource {
+impl PlanSource<DhTable> {
     /// The plan of `table`, idealised within `tolerance` if it needs to be.
-    pub fn of_table(table: &DhTable, tolerance: Tolerance) -> PlanSource {
-        let exact = match Structure::of_table(table).plan_shape() {
+    pub fn of_table(table: &DhTable, tolerance: Tolerance) -> PlanSource<DhTable> {
+        PlanSource::of(table, tolerance, Structure::of_table, idealise)
+    }
+}
+
+impl PlanSource<JointChain> {
+    /// The plan of a general chain, idealised within `tolerance` if it needs to be.
+    pub fn of_chain(chain: &JointChain, tolerance: Tolerance) -> PlanSource<JointChain> {
+        PlanSource::of(chain, tolerance, Structure::of_chain, idealise_chain)
+    }
+}
+
+impl<A> PlanSource<A> {
+    fn of(
+        arm: &A,
+        tolerance: Tolerance,
+        structure: fn(&A) -> Structure,
+        idealise: fn(&A, Tolerance) -> (A, Vec<Snapped>),
+    ) -> PlanSource<A> {
+        let exact = match structure(arm).plan_shape() {
             Ok(shape) => return PlanSource::Exact(shape),
             Err(why) => why,
         };
-        let (ideal, snapped) = idealise(table, tolerance);
+        let (ideal, snapped) = idealise(arm, tolerance);
         if snapped.is_empty() {
             return PlanSource::None(exact);
         }
-        match Structure::of_table(&ideal).plan_shape() {
+        match structure(&ideal).plan_shape() {
             Ok(shape) => PlanSource::Ideal {
-                table: ideal,
+                ideal,
                 shape,
                 snapped,
             },

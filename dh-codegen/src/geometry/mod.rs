@@ -10,7 +10,7 @@
 //! - [`Structure`]: the exact relations between axes and the [`IkClass`] (spherical wrist,
 //!   spherical shoulder, three parallel axes; for a 7R arm the joint to fix), with a
 //!   `Display` that says in words what was found or looked for and not found.
-//! - [`PlanSource`]: the plan of a table, from its own structure or, for a calibrated arm
+//! - [`PlanSource`]: the plan of a table or chain, from its own structure or, for a calibrated arm
 //!   near a decomposable one, from its idealisation ([`ideal`]).
 //!
 //! # Exact numbers
@@ -47,7 +47,7 @@ mod tests;
 
 pub use chain::{ChainJoint, JointModel, Motion, Poe, PoeAxis};
 pub use frame::{Frame, Vec3};
-pub use ideal::{PlanSource, Snapped, Tolerance, idealise};
+pub use ideal::{PlanSource, Snapped, Tolerance, idealise, idealise_chain};
 pub use number::Exact;
 pub use structure::{AxisPair, IkClass, PositionSolve, Relation, Structure};
 

@@ -20,6 +20,7 @@ use super::GeometryError;
 use super::chain::{JointModel, Motion, Poe, PoeAxis};
 use super::exact::QResult;
 use super::frame::{Vec3, cross, dot, is_zero3, sub3, to_f64_3};
+use crate::joints::JointChain;
 use crate::model::DhTable;
 use core::fmt;
 use dh_core::ik::{Class, PlanShape, Position};
@@ -155,11 +156,16 @@ impl Structure {
     /// that is not a multiple of pi/12, exact arithmetic overflowing) has class `None` and
     /// the reason.
     pub fn of_table(table: &DhTable) -> Structure {
-        match JointModel::from_dh(table) {
+        Structure::of_chain(&JointChain::from_dh(table))
+    }
+
+    /// The structure of a general joint chain, as [`Structure::of_table`] of a table's.
+    pub fn of_chain(chain: &JointChain) -> Structure {
+        match JointModel::from_chain(chain) {
             Ok(model) => Structure::of_model(&model),
             Err(e) => Structure::inexact(
-                &table.name,
-                table.joints.iter().map(|j| j.name.clone()).collect(),
+                &chain.name,
+                chain.joints.iter().map(|j| j.name.clone()).collect(),
                 &e,
             ),
         }

@@ -64,6 +64,7 @@ use crate::batch as input;
 use crate::commands::ik::parse_pose;
 use crate::error::Error;
 use crate::plan::{self, ArmPlan};
+use crate::source::Description;
 use crate::table;
 
 /// Configurations generated without `--input`.
@@ -242,9 +243,10 @@ macro_rules! bench_ik_bundled {
             reps: usize,
         ) -> Result<(Measurement, usize), Error> {
             let dh = table::parse(args.arm.table_path(), args.arm.table_text())?;
+            let description = Description::of_table(args.arm.table_path().to_owned(), dh);
             match args.arm {
                 $(ArmName::$arm => {
-                    let plan = plan::of(&dh, &generated_kin::arms::$arm::TABLE).map_err(|why| {
+                    let plan = plan::of(&description, &generated_kin::arms::$arm::CHAIN).map_err(|why| {
                         Error::input(format!("{}: no closed-form IK plan: {why}", $name))
                     })?;
                     measure_ik($name, &plan, path, args.free, limit, reps)

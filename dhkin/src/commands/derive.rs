@@ -5,16 +5,15 @@ use std::io::Write;
 
 use clap::Args;
 
+use dh_codegen::OpCounts;
 use dh_codegen::geometry::{Snapped, Tolerance};
 use dh_codegen::report::{MinorEntry, Report};
-use dh_codegen::{DhTable, OpCounts};
 use generated_kin::closed_form::{Class, PlanShape, Position};
 use serde_json::{Map, Value, json};
 
 use crate::error::Error;
 use crate::plan;
-use crate::source::ArmSource;
-use crate::table;
+use crate::source::{ArmSource, Description};
 
 /// The long help of the command: formats and exit status.
 pub const DERIVE_FORMATS: &str = "\
@@ -59,9 +58,9 @@ pub struct DeriveArgs {
 
 /// Runs `derive` with `args`, writing to `out`.
 pub fn run(args: &DeriveArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (origin, table) = args.arm.table()?;
-    let report = Report::new(&dh_codegen::compile(&table));
-    let ik = IkPlan::of(&table, &origin);
+    let description = args.arm.description()?;
+    let report = Report::new(&description.compile());
+    let ik = IkPlan::of(&description);
     if args.json {
         let mut value = to_json(&report);
         if let Some(map) = value.as_object_mut() {
@@ -174,21 +173,20 @@ const LOOKED_FOR: &str = "a 6R arm with a spherical wrist (three consecutive axe
     chain; for a 7R arm, the same after fixing one joint, each tried in turn";
 
 impl IkPlan {
-    /// The plan of `table` (`origin` names it): the structure's shape, checked numerically by
-    /// the runtime's plan as `ik --method analytic` builds it.
-    fn of(table: &DhTable, origin: &str) -> IkPlan {
-        let structure = dh_codegen::geometry::Structure::of_table(table);
-        let dof = table.joints.len();
+    /// The plan of the arm: the structure's shape, checked numerically by the runtime's plan
+    /// as `ik --method analytic` builds it.
+    fn of(description: &Description) -> IkPlan {
+        let structure = dh_codegen::geometry::Structure::of_chain(&description.chain);
+        let dof = description.dof();
         fn check<const N: usize>(
-            table: &DhTable,
-            origin: &str,
+            description: &Description,
         ) -> Result<(PlanShape, Vec<Snapped>), String> {
-            let arm = table::to_arm_table::<N>(table, origin).map_err(|e| e.to_string())?;
-            plan::of(table, &arm).map(|p| (p.shape(), p.snapped().to_vec()))
+            let arm = description.arm_chain::<N>().map_err(|e| e.to_string())?;
+            plan::of(description, &arm).map(|p| (p.shape(), p.snapped().to_vec()))
         }
         let found = match dof {
-            6 => check::<6>(table, origin),
-            7 => check::<7>(table, origin),
+            6 => check::<6>(description),
+            7 => check::<7>(description),
             n => Err(format!("{n} joints: plans are for 6R and 7R arms")),
         };
         let (shape, snapped) = match found {

@@ -5,10 +5,10 @@ use std::io::Write;
 
 use clap::Args;
 
-use dh_codegen::{ArmCounts, DhTable, OpCounts};
+use dh_codegen::{ArmCounts, OpCounts};
 
 use crate::error::Error;
-use crate::source::ArmSource;
+use crate::source::{ArmSource, Description};
 
 /// Arguments of `emit`.
 #[derive(Debug, Args)]
@@ -22,9 +22,10 @@ pub struct EmitArgs {
 
 /// Runs `emit` with `args`, writing to `out`.
 pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (origin, table) = args.arm.table()?;
-    let compiled = dh_codegen::compile(&table);
-    let counts = counts_table(&table, &compiled.counts());
+    let description = args.arm.description()?;
+    let origin = &description.origin;
+    let compiled = description.compile();
+    let counts = counts_table(&description, &compiled.counts());
     if args.counts {
         return out.write_all(counts.as_bytes()).map_err(Error::stdout);
     }
@@ -45,12 +46,15 @@ pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
 }
 
 /// The operation counts of the three functions, as a small table.
-fn counts_table(table: &DhTable, counts: &ArmCounts) -> String {
+fn counts_table(description: &Description, counts: &ArmCounts) -> String {
+    let source = match &description.table {
+        Some(table) => format!("{} D-H", table.convention.name()),
+        None => "general joint chain".to_owned(),
+    };
     let mut s = format!(
-        "{} ({} joints, {} D-H): operation counts, each distinct operation once;\n`fma`: multiply-adds emitted as one `mul_add`, `fused`: instructions where the target has FMA\n",
-        table.name,
-        table.dof(),
-        table.convention.name()
+        "{} ({} joints, {source}): operation counts, each distinct operation once;\n`fma`: multiply-adds emitted as one `mul_add`, `fused`: instructions where the target has FMA\n",
+        description.chain.name,
+        description.dof(),
     );
     s.push_str(&format!(
         "{:<12}{:>6}{:>6}{:>6}{:>6}{:>12}{:>6}{:>8}{:>9}{:>6}\n",

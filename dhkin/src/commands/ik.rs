@@ -12,22 +12,20 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Args, ValueEnum};
-use dh_codegen::DhTable;
 use generated_kin::closed_form::{self, IkSolutions};
 use generated_kin::ik::{
     AnalyticIk, Cost, IkError, IkSolution, LmOptions, NumericOptions, SearchOptions, Tolerance,
     solve_lm, solve_numeric, validate_target,
 };
 use generated_kin::pose_error::pose_residuals;
-use generated_kin::{ArmTable, Chain, JointKind, Kinematics, Pose};
+use generated_kin::{ArmChain, Chain, JointKind, Kinematics, Pose};
 use serde_json::json;
 
 use crate::arms::ArmName;
 use crate::batch;
 use crate::error::Error;
 use crate::plan::{self, ArmPlan};
-use crate::source::{Arm, ArmSource};
-use crate::table;
+use crate::source::{Arm, ArmSource, Description};
 
 /// The long help of the command: formats and exit status.
 pub const IK_FORMATS: &str = "\
@@ -152,10 +150,10 @@ pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
     if let Some(value) = args.free.filter(|v| !v.is_finite()) {
         return Err(Error::input(format!("--free: `{value}` is not finite")));
     }
-    let (origin, dh) = args.arm.table()?;
+    let description = args.arm.description()?;
     match args.arm.resolve()? {
-        Arm::Bundled(arm) => run_bundled(arm, &dh, args, out),
-        Arm::Table(_) => run_table(&dh, &origin, args, out),
+        Arm::Bundled(arm) => run_bundled(arm, &description, args, out),
+        Arm::Table(_) => run_table(&description, args, out),
     }
 }
 
@@ -165,7 +163,7 @@ macro_rules! ik_bundled {
     ($($arm:ident, $dof:tt, $name:literal, $file:literal;)*) => {
         fn run_bundled(
             arm: ArmName,
-            dh: &DhTable,
+            description: &Description,
             args: &IkArgs,
             out: &mut impl Write,
         ) -> Result<ExitCode, Error> {
@@ -173,11 +171,11 @@ macro_rules! ik_bundled {
             match arm {
                 $(ArmName::$arm => {
                     let kin = generated_kin::arms::$arm;
-                    let table = &generated_kin::arms::$arm::TABLE;
+                    let chain = &generated_kin::arms::$arm::CHAIN;
                     match args.method {
-                        IkMethod::Numeric => run_with(&Numeric(kin), table, seed, args, out),
+                        IkMethod::Numeric => run_with(&Numeric(kin), chain, seed, args, out),
                         IkMethod::Analytic => {
-                            let arm = ArmSolve { name: $name, kin, table, dh, seed };
+                            let arm = ArmSolve { name: $name, kin, chain, description, seed };
                             search_then!($dof, arm, args, out)
                         }
                     }
@@ -191,7 +189,7 @@ macro_rules! ik_bundled {
 /// 7 joints when the arm admits it, otherwise the plan alone.
 macro_rules! search_then {
     (7, $arm:ident, $args:ident, $out:ident) => {{
-        let search = algorithm1($arm.kin.clone(), $arm.dh, $arm.table);
+        let search = algorithm1($arm.kin.clone(), $arm.description, $arm.chain);
         match &search {
             Ok(s) => run_analytic(&$arm, Ok(s), $args, $out),
             Err(why) => run_analytic(&$arm, Err(why.clone()), $args, $out),
@@ -209,31 +207,30 @@ macro_rules! search_then {
 
 generated_kin::bundled_arms!(ik_bundled);
 
-/// `ik --table FILE`: the solvers on the generic chain of the table (`origin` names it).
+/// `ik --table FILE`: the solvers on the generic chain of the arm.
 fn run_table(
-    dh: &DhTable,
-    origin: &str,
+    description: &Description,
     args: &IkArgs,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
-    let dof = dh.joints.len();
+    let (dof, origin) = (description.dof(), &description.origin);
     // Const generics: one monomorphisation per joint count, up to 12.
     macro_rules! each_dof {
         ($($n:tt)*) => {
             match dof {
                 $($n => {
-                    let table = table::to_arm_table::<$n>(dh, origin)?;
-                    let kin = Chain::new(&table);
+                    let chain = description.arm_chain::<$n>()?;
+                    let kin = Chain::from_chain(&chain);
                     match args.method {
                         IkMethod::Numeric => {
-                            run_with(&Numeric(kin), &table, Seed::Middle, args, out)
+                            run_with(&Numeric(kin), &chain, Seed::Middle, args, out)
                         }
                         IkMethod::Analytic => {
                             let arm = ArmSolve {
-                                name: table.name,
+                                name: chain.name,
                                 kin,
-                                table: &table,
-                                dh,
+                                chain: &chain,
+                                description,
                                 seed: Seed::Middle,
                             };
                             search_then!($n, arm, args, out)
@@ -250,14 +247,14 @@ fn run_table(
     each_dof!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
-/// What `--method analytic` needs of an arm: its kinematics (to verify), its runtime table,
-/// its parsed table (for the structure) and the default seed.
+/// What `--method analytic` needs of an arm: its kinematics (to verify), its runtime chain,
+/// its description (for the structure) and the default seed.
 struct ArmSolve<'a, K, const N: usize> {
     /// As messages name it (the `--arm` name, or the table's).
     name: &'a str,
     kin: K,
-    table: &'a ArmTable<N>,
-    dh: &'a DhTable,
+    chain: &'a ArmChain<N>,
+    description: &'a Description,
     seed: Seed,
 }
 
@@ -270,7 +267,7 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
     let name = arm.name;
-    let plan = plan::of(arm.dh, arm.table);
+    let plan = plan::of(arm.description, arm.chain);
     if N == 7 && args.free.is_none() {
         let search = search.map_err(|why| match &plan {
             Ok(p) => Error::input(format!(
@@ -282,7 +279,7 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
             Err(reason) => no_plan(name, reason),
         })?;
         if !args.all {
-            return run_with(search, arm.table, arm.seed, args, out);
+            return run_with(search, arm.chain, arm.seed, args, out);
         }
         let plan = plan.map_err(|reason| no_plan(name, &reason))?;
         let solver = Branches {
@@ -290,12 +287,12 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
             kin: &arm.kin,
             free: Free::Searched(search),
         };
-        return run_all(&solver, arm.table, arm.seed, args, out);
+        return run_all(&solver, arm.chain, arm.seed, args, out);
     }
     let plan = plan.map_err(|reason| no_plan(name, &reason))?;
     let free = match (plan.free_joint(), args.free) {
         (Some(j), Some(v)) => {
-            if closed_form::angle_in_limits(v, arm.table.limits[j], None).is_none() {
+            if closed_form::angle_in_limits(v, arm.chain.joints[j].limits, None).is_none() {
                 return Err(Error::input(format!(
                     "--free: {v} rad has no representative modulo 2 pi within the limits of \
                      joint {} of {name}",
@@ -324,9 +321,9 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
         free,
     };
     if args.all {
-        run_all(&solver, arm.table, arm.seed, args, out)
+        run_all(&solver, arm.chain, arm.seed, args, out)
     } else {
-        run_with(&solver, arm.table, arm.seed, args, out)
+        run_with(&solver, arm.chain, arm.seed, args, out)
     }
 }
 
@@ -334,10 +331,10 @@ fn run_analytic<K: Kinematics<N>, const N: usize>(
 /// apply: no plan, or only an idealised one (which the search does not polish).
 fn algorithm1<K: Kinematics<7>>(
     kin: K,
-    dh: &DhTable,
-    table: &ArmTable<7>,
+    description: &Description,
+    chain: &ArmChain<7>,
 ) -> Result<Analytic<K>, String> {
-    match plan::of(dh, table)? {
+    match plan::of(description, chain)? {
         ArmPlan::Exact(plan) => {
             AnalyticIk::with_plan(kin, plan)
                 .map(Analytic)
@@ -371,14 +368,14 @@ enum Seed {
 }
 
 impl Seed {
-    fn config<const N: usize>(self, table: &ArmTable<N>) -> [f64; N] {
+    fn config<const N: usize>(self, chain: &ArmChain<N>) -> [f64; N] {
         match self {
             Seed::Jaco2Home if N == 7 => {
                 let home = generated_kin::arms::jaco2_home();
                 std::array::from_fn(|i| home[i])
             }
-            _ => table
-                .limits
+            _ => chain
+                .limits()
                 .map(|l| l.map_or(0.0, |l| 0.5 * (l.lower + l.upper))),
         }
     }
@@ -691,12 +688,12 @@ impl<K: Kinematics<N>, const N: usize> Solver<N> for Branches<'_, K, N> {
 /// Solves every pose of `args` with `solver`, each from the previous solution.
 fn run_with<S: Solver<N> + ?Sized, const N: usize>(
     solver: &S,
-    table: &ArmTable<N>,
+    chain: &ArmChain<N>,
     seed: Seed,
     args: &IkArgs,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
-    run_poses(table, seed, args, out, |target, previous, out| {
+    run_poses(chain, seed, args, out, |target, previous, out| {
         let outcome = solver.solve(target, previous);
         write_outcome(out, args.json, &outcome).map_err(Error::stdout)?;
         Ok(match (outcome.ok, &outcome.candidate) {
@@ -710,13 +707,13 @@ fn run_with<S: Solver<N> + ?Sized, const N: usize>(
 /// previous one.
 fn run_all<K: Kinematics<N>, const N: usize>(
     solver: &Branches<'_, K, N>,
-    table: &ArmTable<N>,
+    chain: &ArmChain<N>,
     seed: Seed,
     args: &IkArgs,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
     let tolerance = Tolerance::default();
-    run_poses(table, seed, args, out, |target, previous, out| {
+    run_poses(chain, seed, args, out, |target, previous, out| {
         let (solutions, error) = match solver.branches(target, previous) {
             Ok((_, verified)) => {
                 let exact: Vec<Verified<N>> =
@@ -749,15 +746,15 @@ fn run_all<K: Kinematics<N>, const N: usize>(
 /// Runs `solve(target, previous, out)` on every pose of `args` (`previous`: the seed, then the
 /// configuration the last solved pose returned), counting the poses it did not solve.
 fn run_poses<const N: usize, W: Write>(
-    table: &ArmTable<N>,
+    chain: &ArmChain<N>,
     seed: Seed,
     args: &IkArgs,
     out: &mut W,
     mut solve: impl FnMut(&Pose<f64>, &[f64; N], &mut W) -> Result<Option<[f64; N]>, Error>,
 ) -> Result<ExitCode, Error> {
     let mut previous = match &args.seed_deg {
-        Some(text) => seed_from_degrees(text, table)?,
-        None => seed.config(table),
+        Some(text) => seed_from_degrees(text, chain)?,
+        None => seed.config(chain),
     };
     let mut failed = 0u64;
     let mut one = |values: &[f64]| -> Result<(), Error> {
@@ -785,8 +782,8 @@ fn run_poses<const N: usize, W: Write>(
     })
 }
 
-/// `--seed-deg`: `N` values in degrees (prismatic joints of `table`: metres), in radians.
-fn seed_from_degrees<const N: usize>(text: &str, table: &ArmTable<N>) -> Result<[f64; N], Error> {
+/// `--seed-deg`: `N` values in degrees (prismatic joints of `chain`: metres), in radians.
+fn seed_from_degrees<const N: usize>(text: &str, chain: &ArmChain<N>) -> Result<[f64; N], Error> {
     let values = batch::parse_list("--seed-deg", text)?;
     let seed: [f64; N] = values.as_slice().try_into().map_err(|_| {
         Error::input(format!(
@@ -794,7 +791,7 @@ fn seed_from_degrees<const N: usize>(text: &str, table: &ArmTable<N>) -> Result<
             values.len()
         ))
     })?;
-    Ok(std::array::from_fn(|i| match table.links[i].kind {
+    Ok(std::array::from_fn(|i| match chain.joints[i].kind {
         JointKind::Prismatic => seed[i],
         JointKind::Revolute => seed[i].to_radians(),
     }))
@@ -963,12 +960,12 @@ mod tests {
 
     #[test]
     fn default_seeds() {
-        let home = Seed::Jaco2Home.config(&Jaco2::TABLE);
+        let home = Seed::Jaco2Home.config(&Jaco2::CHAIN);
         assert!((home[0] - 283.24f64.to_radians()).abs() < 1e-15);
-        let panda = Seed::Middle.config(&Panda::TABLE);
+        let panda = Seed::Middle.config(&Panda::CHAIN);
         assert!((panda[3] - 0.5 * (-3.0718 - 0.0698)).abs() < 1e-12);
         assert!(matches!(
-            seed_from_degrees("1,2,3", &Puma560::TABLE),
+            seed_from_degrees("1,2,3", &Puma560::CHAIN),
             Err(Error::Input(_))
         ));
     }

@@ -67,9 +67,13 @@ impl<const N: usize> JacobianDerivatives<N> for Chain<N> {
     fn jacobian_derivatives(&self, q: &[f64; N]) -> (Jacobian<f64, N>, [Jacobian<f64, N>; N]) {
         let frames = self.frames(q);
         let zero = Vector3::zeros();
-        let axes: [(Vector3<f64>, Vector3<f64>); N] =
-            core::array::from_fn(|j| frames.joint_axis(j).unwrap_or((zero, zero)));
-        let kinds = self.links().map(|l| l.kind);
+        // The directions of motion: a reversed joint moves about (along) its axis negated.
+        let axes: [(Vector3<f64>, Vector3<f64>); N] = core::array::from_fn(|j| {
+            frames
+                .joint_axis(j)
+                .map_or((zero, zero), |(o, z)| (o, z * self.joints()[j].sign()))
+        });
+        let kinds = self.joints().map(|j| j.kind);
         let p = frames.tool_origin();
         let mut jac = [[0.0; N]; 6];
         let mut dj = [[[0.0; N]; 6]; N];

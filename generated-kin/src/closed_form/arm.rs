@@ -80,28 +80,34 @@ impl<const N: usize> PoeArm<N> {
     /// the generic chain's frames at `q = 0`.
     #[cfg(feature = "std")]
     pub fn from_table(table: &crate::table::ArmTable<N>) -> Result<PoeArm<N>, ArmDataError> {
-        if let Some(joint) = table
-            .links
+        PoeArm::from_chain(&table.chain())
+    }
+
+    /// The arm of a general chain (an arm's `CHAIN`; base and tool transforms and joint
+    /// offsets included): the axes of the generic chain's frames at `q = 0`.
+    #[cfg(feature = "std")]
+    pub fn from_chain(chain: &crate::table::ArmChain<N>) -> Result<PoeArm<N>, ArmDataError> {
+        if let Some(joint) = chain
+            .joints
             .iter()
-            .position(|l| l.kind != crate::table::JointKind::Revolute)
+            .position(|j| j.kind != crate::table::JointKind::Revolute)
         {
             return Err(ArmDataError::Prismatic { joint });
         }
-        let chain = crate::chain::Chain::new(table);
-        let frames = chain.frames(&[0.0; N]);
+        let frames = crate::chain::Chain::from_chain(chain).frames(&[0.0; N]);
         let mut axes = [[0.0; 3]; N];
         let mut points = [[0.0; 3]; N];
-        for (j, ((h, p), link)) in axes
+        for (j, ((h, p), joint)) in axes
             .iter_mut()
             .zip(points.iter_mut())
-            .zip(&table.links)
+            .zip(&chain.joints)
             .enumerate()
         {
             let Some((point, direction)) = frames.joint_axis(j) else {
                 return Err(ArmDataError::NonFinite);
             };
-            // A reversed joint turns about -z by q.
-            let sign = if link.reversed { -1.0 } else { 1.0 };
+            // A reversed joint turns about its axis negated by q.
+            let sign = joint.sign();
             *h = [sign * direction.x, sign * direction.y, sign * direction.z];
             *p = [point.x, point.y, point.z];
         }
@@ -109,7 +115,7 @@ impl<const N: usize> PoeArm<N> {
             axes,
             points,
             tool: frames.tool_pose(),
-            limits: table.limits,
+            limits: chain.limits(),
         }
         .checked()
     }

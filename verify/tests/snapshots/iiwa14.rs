@@ -128,6 +128,121 @@ impl Iiwa14 {
             translation: [0.0, 0.0, 0.0],
         },
     };
+    /// The general chain of this arm (metres, radians): each joint's fixed transform
+    /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+    /// runs.
+    pub const CHAIN: ::generated_kin::ArmChain<7> = ::generated_kin::ArmChain {
+        name: "Iiwa14",
+        joint_names: ["j1", "j2", "j3", "j4", "j5", "j6", "j7"],
+        base: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+        joints: [
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.9670597283903604,
+                    upper: 2.9670597283903604,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.36],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.0943951023931953,
+                    upper: 2.0943951023931953,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.9670597283903604,
+                    upper: 2.9670597283903604,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.42],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.0943951023931953,
+                    upper: 2.0943951023931953,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.9670597283903604,
+                    upper: 2.9670597283903604,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.4],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.0943951023931953,
+                    upper: 2.0943951023931953,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -3.0543261909900767,
+                    upper: 3.0543261909900767,
+                }),
+            },
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.126],
+        },
+    };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
         add: 37,

@@ -116,6 +116,109 @@ impl Jaco2 {
             translation: [0.0, 0.0, 0.0],
         },
     };
+    /// The general chain of this arm (metres, radians): each joint's fixed transform
+    /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+    /// runs.
+    pub const CHAIN: ::generated_kin::ArmChain<7> = ::generated_kin::ArmChain {
+        name: "Jaco2",
+        joint_names: ["j1", "j2", "j3", "j4", "j5", "j6", "j7"],
+        base: ::generated_kin::Pose {
+            rotation: [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+        joints: [
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::None,
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, -0.2755],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: 0.8552113334772214,
+                    upper: 5.427973973702365,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::None,
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, -0.41],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: 0.5585053606381855,
+                    upper: 5.7246799465414,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, -0.0098],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::None,
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, -0.3111],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: 1.1344640137963142,
+                    upper: 5.148721293383272,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::None,
+            },
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+            translation: [0.0, 0.0, -0.2638],
+        },
+    };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
         add: 40,

@@ -128,6 +128,121 @@ impl Panda {
             translation: [0.0, 0.0, 0.107],
         },
     };
+    /// The general chain of this arm (metres, radians): each joint's fixed transform
+    /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+    /// runs.
+    pub const CHAIN: ::generated_kin::ArmChain<7> = ::generated_kin::ArmChain {
+        name: "Panda",
+        joint_names: ["j1", "j2", "j3", "j4", "j5", "j6", "j7"],
+        base: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+        joints: [
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.0, 0.0, 0.333],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.8973,
+                    upper: 2.8973,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -1.7628,
+                    upper: 1.7628,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, -0.316, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.8973,
+                    upper: 2.8973,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0825, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -3.0718,
+                    upper: -0.0698,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [-0.0825, 0.384, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.8973,
+                    upper: 2.8973,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -0.0175,
+                    upper: 3.7525,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.088, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.8973,
+                    upper: 2.8973,
+                }),
+            },
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.107],
+        },
+    };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
         add: 44,

@@ -116,6 +116,107 @@ impl Puma560 {
             translation: [0.0, 0.0, 0.0],
         },
     };
+    /// The general chain of this arm (metres, radians): each joint's fixed transform
+    /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+    /// runs.
+    pub const CHAIN: ::generated_kin::ArmChain<6> = ::generated_kin::ArmChain {
+        name: "Puma560",
+        joint_names: ["j1", "j2", "j3", "j4", "j5", "j6"],
+        base: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+        joints: [
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -2.792526803190927,
+                    upper: 2.792526803190927,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -0.7853981633974483,
+                    upper: 3.9269908169872414,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.4318, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -3.9269908169872414,
+                    upper: 0.7853981633974483,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0203, 0.0, 0.15005],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -1.9198621771937623,
+                    upper: 2.9670597283903604,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.4318],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -1.7453292519943295,
+                    upper: 1.7453292519943295,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -4.642575810304916,
+                    upper: 4.642575810304916,
+                }),
+            },
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+    };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
         add: 30,

@@ -116,6 +116,107 @@ impl Ur5 {
             translation: [0.0, 0.0, 0.0],
         },
     };
+    /// The general chain of this arm (metres, radians): each joint's fixed transform
+    /// and the axis of its motion, what the generic chain (`generated_kin::Chain`)
+    /// runs.
+    pub const CHAIN: ::generated_kin::ArmChain<6> = ::generated_kin::ArmChain {
+        name: "Ur5",
+        joint_names: ["j1", "j2", "j3", "j4", "j5", "j6"],
+        base: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0],
+        },
+        joints: [
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [0.0, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.089159],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [-0.425, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+                    translation: [-0.39225, 0.0, 0.0],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.10915],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+            ::generated_kin::ChainJoint {
+                kind: ::generated_kin::JointKind::Revolute,
+                fixed: ::generated_kin::Pose {
+                    rotation: [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]],
+                    translation: [0.0, 0.0, 0.09465],
+                },
+                axis: [0.0, 0.0, 1.0],
+                reversed: false,
+                offset: 0.0,
+                limits: ::core::option::Option::Some(::generated_kin::JointLimits {
+                    lower: -6.283185307179586,
+                    upper: 6.283185307179586,
+                }),
+            },
+        ],
+        tool: ::generated_kin::Pose {
+            rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            translation: [0.0, 0.0, 0.0823],
+        },
+    };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
         add: 35,

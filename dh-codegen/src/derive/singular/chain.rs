@@ -171,8 +171,9 @@ pub(crate) enum AxisAt {
     /// Frame `f` itself (right before or after the motion, which moves neither the axis nor,
     /// turning, the origin; a slide moves the origin along the axis, which stays a point on it).
     Frame(usize),
-    /// Frame `f` moved by these constant motions.
-    After(usize, PFrame),
+    /// Frame `f` moved by these constant motions (boxed: a frame is 12 polynomials, and most
+    /// joints have none).
+    After(usize, Box<PFrame>),
 }
 
 impl PolyChain {
@@ -413,7 +414,7 @@ pub(crate) fn poly_chain(chain: &JointChain, naming: Naming<'_>) -> PolyResult<P
                     // A frame right after the motion holds the axis (modified D-H, general).
                     AxisAt::Frame(frame + 1)
                 } else if moved {
-                    AxisAt::After(frame, current.clone())
+                    AxisAt::After(frame, Box::new(current.clone()))
                 } else {
                     AxisAt::Frame(frame)
                 };

@@ -10,13 +10,13 @@ use serde_json::{Value, json};
 use verify::same_arm::{self, Axis, Comparison, JointMap};
 
 use crate::error::Error;
+use crate::source::Description;
 use crate::table;
 
-/// Compares the source's table (parsed, `origin` for messages) with the file `against`, on
-/// `samples` configurations, and writes the verdict; exit 0 for the same arm, 1 otherwise.
+/// Compares the source's description with the file `against`, on `samples` configurations,
+/// and writes the verdict; exit 0 for the same arm, 1 otherwise.
 pub fn run(
-    source: &dh_codegen::DhTable,
-    origin: &str,
+    source: &Description,
     against: &Path,
     samples: usize,
     json: bool,
@@ -29,7 +29,7 @@ pub fn run(
             against.display()
         )));
     }
-    let source = table::to_chain(source).map_err(|e| Error::input(format!("{origin}: {e}")))?;
+    let source = source.dyn_chain()?;
     let other = table::load_chain(against)?;
     let c = same_arm::compare(&source, &other, samples, generated_kin::rng::DEFAULT_SEED);
     let written = if json {

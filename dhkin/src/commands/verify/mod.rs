@@ -9,17 +9,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use dh_codegen::DhTable;
 use dh_codegen::geometry::Structure;
-use generated_kin::closed_form::{Plan, PlanShape, distance};
+use generated_kin::closed_form::{PlanShape, distance};
 use generated_kin::{DynChain, Pose, SingularityInfo};
-use verify::checks::{self, IkCandidate, Outcome, Subject};
+use verify::checks::{self, DhRows, IkCandidate, Outcome, Subject};
 
 use crate::arms::Model;
 use crate::derived::DerivedTable;
 use crate::error::Error;
-use crate::source::{Arm, ArmSource};
-use crate::table;
+use crate::source::{Arm, ArmSource, Description};
 
 /// The long help of the command: properties, formats and exit status.
 pub const VERIFY_FORMATS: &str = "\
@@ -97,15 +95,15 @@ pub fn run(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
     if args.cases == 0 {
         return Err(Error::input("--cases: give at least 1"));
     }
-    let (origin, table) = args.arm.table()?;
+    let description = args.arm.description()?;
     if let Some(other) = &args.against {
-        return against::run(&table, &origin, other, args.cases, args.json, out);
+        return against::run(&description, other, args.cases, args.json, out);
     }
     let generated = match args.arm.resolve()? {
         Arm::Bundled(arm) => Some(arm.model()),
         Arm::Table(_) => None,
     };
-    let subject = Source::new(&table, &origin, generated)?;
+    let subject = Source::new(&description, generated)?;
     let no_plan = subject.plan.as_ref().err().map(String::as_str);
     let passed = report(&subject, no_plan, args.cases, args.json, out)?;
     Ok(if passed {
@@ -185,38 +183,30 @@ struct Source {
 }
 
 impl Source {
-    fn new(
-        table: &DhTable,
-        origin: &str,
-        generated: Option<Box<dyn Model>>,
-    ) -> Result<Source, Error> {
+    fn new(description: &Description, generated: Option<Box<dyn Model>>) -> Result<Source, Error> {
         Ok(Source {
-            derived: DerivedTable::new(table, origin)?,
+            derived: DerivedTable::new(description)?,
             generated,
-            plan: plan(table, origin),
+            plan: plan(description),
         })
     }
 }
 
-/// The table's closed-form plan as [`Structure::plan_shape`] names it (6 or 7 joints).
-fn plan(table: &DhTable, origin: &str) -> Result<Solver, String> {
-    let shape = Structure::of_table(table).plan_shape()?;
-    match table.joints.len() {
-        6 => solver::<6>(table, origin, shape),
-        7 => solver::<7>(table, origin, shape),
+/// The arm's closed-form plan as [`Structure::plan_shape`] names it (6 or 7 joints).
+fn plan(description: &Description) -> Result<Solver, String> {
+    let shape = Structure::of_chain(&description.chain).plan_shape()?;
+    match description.dof() {
+        6 => solver::<6>(description, shape),
+        7 => solver::<7>(description, shape),
         n => Err(format!(
             "closed-form plans take 6 or 7 joints, this arm has {n}"
         )),
     }
 }
 
-fn solver<const N: usize>(
-    table: &DhTable,
-    origin: &str,
-    shape: PlanShape,
-) -> Result<Solver, String> {
-    let arm_table = table::to_arm_table::<N>(table, origin).map_err(|e| e.to_string())?;
-    let plan = Plan::<N>::from_table(&arm_table, shape).map_err(|e| e.to_string())?;
+fn solver<const N: usize>(description: &Description, shape: PlanShape) -> Result<Solver, String> {
+    let chain = description.arm_chain::<N>().map_err(|e| e.to_string())?;
+    let plan = crate::plan::checked(&chain, shape)?;
     Ok(Box::new(move |target, reference| {
         let reference: &[f64; N] = reference
             .try_into()
@@ -239,6 +229,10 @@ fn solver<const N: usize>(
 impl Subject for Source {
     fn chain(&self) -> &DynChain {
         self.derived.chain()
+    }
+
+    fn dh_rows(&self) -> Option<&DhRows> {
+        self.derived.dh_rows()
     }
 
     fn generated(&self, q: &[f64]) -> Option<(Pose<f64>, Vec<f64>)> {
@@ -279,8 +273,8 @@ mod tests {
     use crate::arms::ArmName;
 
     fn source(text: &str, generated: Option<Box<dyn Model>>) -> Source {
-        let table =
-            table::parse("test.dh", text).and_then(|t| Source::new(&t, "test.dh", generated));
+        let table = crate::table::parse("test.dh", text)
+            .and_then(|t| Source::new(&Description::of_table("test.dh".to_owned(), t), generated));
         match table {
             Ok(s) => s,
             Err(e) => panic!("{e}"),
