@@ -1,12 +1,18 @@
 //! Snapshots of the emitted code: for every bundled arm, the formatted Rust that `arm!` expands
 //! to (what `dhkin emit --arm NAME` prints below its count header) is committed in
 //! `tests/snapshots/<stem>.rs`, so a change to the emitter shows in review as a diff of the
-//! generated code. A deliberate change updates them in the same commit:
+//! generated code; and the code emitted for a general chain that no table writes
+//! (`tests/general_chain/emitted.rs`, which `tests/general_chain.rs` compiles and tests). A
+//! deliberate change updates them in the same commit:
 //!
 //!     UPDATE_SNAPSHOTS=1 cargo test -p verify --test snapshots
 
 use std::fs;
 use std::path::{Path, PathBuf};
+
+#[path = "general_chain/arm.rs"]
+#[allow(dead_code, reason = "the runtime chain is for tests/general_chain.rs")]
+mod general;
 
 /// The folder of the bundled arms' tables, relative to the workspace root.
 const BUNDLED_ARMS: &str = "generated-kin/arms";
@@ -73,11 +79,62 @@ fn first_difference(expected: &str, actual: &str) -> Option<(usize, String, Stri
     None
 }
 
+/// Whether an update was asked for.
+fn updating() -> bool {
+    std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v != "0")
+}
+
+/// Compares `actual` with the committed file `path` (`shown` in messages), or writes it when
+/// updating; a failure is pushed to `failures`.
+fn check(path: &Path, shown: &str, actual: &str, failures: &mut Vec<String>) {
+    if updating() {
+        if let Err(e) = path
+            .parent()
+            .map_or(Ok(()), fs::create_dir_all)
+            .and_then(|()| fs::write(path, actual))
+        {
+            failures.push(format!("cannot write {shown}: {e}"));
+        }
+        return;
+    }
+    let Ok(expected) = fs::read_to_string(path) else {
+        failures.push(format!("{shown} does not exist: create it with `{UPDATE}`"));
+        return;
+    };
+    if let Some((line, was, now)) = first_difference(&expected, actual) {
+        failures.push(format!(
+            "{shown} differs from the emitted code at line {line}:\n  snapshot: {was}\n  emitted:  {now}\n\
+             if the change is deliberate, update the snapshots in the same commit: `{UPDATE}`"
+        ));
+    }
+}
+
+#[test]
+fn the_general_chain_emits_the_committed_code() {
+    let source = dh_codegen::compile_chain(&general::chain())
+        .source()
+        .unwrap_or_else(|e| panic!("the emitted code does not parse: {e}"));
+    let actual = format!(
+        "// @generated from the general chain of verify/tests/general_chain/arm.rs by\n\
+         // verify/tests/snapshots.rs: the items the compiler emits for it (`compile_chain`), which\n\
+         // verify/tests/general_chain.rs compiles and tests. Do not edit; after a deliberate\n\
+         // change of the emitter, update it with the snapshots:\n//     {UPDATE}\n\n{source}"
+    );
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/general_chain/emitted.rs");
+    let mut failures = Vec::new();
+    check(
+        &path,
+        "verify/tests/general_chain/emitted.rs",
+        &actual,
+        &mut failures,
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
 #[test]
 fn emitted_code_matches_the_committed_snapshots() {
     let arms = workspace_root().join(BUNDLED_ARMS);
     let dir = snapshot_dir();
-    let update = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v != "0");
     let tables = stems(&arms, "dh");
     assert!(
         !tables.is_empty(),
@@ -95,26 +152,7 @@ fn emitted_code_matches_the_committed_snapshots() {
                 continue;
             }
         };
-        if update {
-            fs::create_dir_all(&dir)
-                .and_then(|()| fs::write(&path, &actual))
-                .unwrap_or_else(|e| {
-                    failures.push(format!("cannot write {shown}: {e}"));
-                });
-            continue;
-        }
-        let Ok(expected) = fs::read_to_string(&path) else {
-            failures.push(format!(
-                "the bundled arm `{stem}.dh` has no snapshot {shown}: create it with `{UPDATE}`"
-            ));
-            continue;
-        };
-        if let Some((line, was, now)) = first_difference(&expected, &actual) {
-            failures.push(format!(
-                "{shown} differs from the emitted code at line {line}:\n  snapshot: {was}\n  emitted:  {now}\n\
-                 if the change is deliberate, update the snapshots in the same commit: `{UPDATE}`"
-            ));
-        }
+        check(&path, &shown, &actual, &mut failures);
     }
     for stem in stems(&dir, "rs") {
         if !tables.contains(&stem) {
