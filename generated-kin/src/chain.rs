@@ -2,9 +2,10 @@
 //!
 //! The arm is the general chain ([`ArmChain`], [`ChainJoint`]): each joint a fixed transform,
 //! then a motion about (revolute) or along (prismatic) a unit axis of the joint's frame by
-//! `±q + offset`. Forward kinematics is the product of 4x4 homogeneous matrices (nalgebra
-//! [`Matrix4`]), `world_T_tool = base * F_1 M_1(q_1) * ... * F_N M_N(q_N) * tool`, with `M` a
-//! rotation about the axis (Rodrigues' formula) or a translation along it. The geometric
+//! `±q + offset`. Forward kinematics is the product of the rigid transforms
+//! `world_T_tool = base * F_1 M_1(q_1) * ... * F_N M_N(q_N) * tool` (nalgebra; the frames are
+//! reported as homogeneous [`Matrix4`]s), with `M` a rotation about the axis (Rodrigues'
+//! formula) or a translation along it. The geometric
 //! Jacobian is built column by column from the joint axes: `[z_i x (p_tool - o_i); z_i]` for a
 //! revolute joint, `[z_i; 0]` for a prismatic one, with `z_i` the axis in world coordinates
 //! (negated for a reversed joint) and `o_i` the origin of the joint's frame, rows
@@ -86,20 +87,24 @@ pub fn link_matrix(convention: Convention, link: &Link, q: f64) -> Matrix4<f64> 
 }
 
 /// The matrix of joint `joint`'s motion at `q`: the rotation about its unit axis by
-/// `±q + offset` (Rodrigues: `R = c I + s [u]x + (1 - c) u u^T`), or the translation along it.
+/// `±q + offset`, or the translation along it.
 pub fn motion_matrix(joint: &ChainJoint, q: f64) -> Matrix4<f64> {
     let u = Vector3::from(joint.axis);
     let amount = joint.motion(q);
     let mut m = Matrix4::identity();
     match joint.kind {
-        JointKind::Revolute => {
-            let (s, c) = amount.sin_cos();
-            let r = Matrix3::identity() * c + u.cross_matrix() * s + u * u.transpose() * (1.0 - c);
-            m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-        }
+        JointKind::Revolute => m
+            .fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&rotation_about(&u, amount)),
         JointKind::Prismatic => m.fixed_view_mut::<3, 1>(0, 3).copy_from(&(u * amount)),
     }
     m
+}
+
+/// The rotation about the unit `u` by `angle` (Rodrigues: `c I + s [u]x + (1 - c) u u^T`).
+fn rotation_about(u: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::identity() * c + u.cross_matrix() * s + u * u.transpose() * (1.0 - c)
 }
 
 /// One joint of [`Frames`]: where the joint's frame is after its motion, and its axis.
@@ -170,24 +175,53 @@ fn origin_of(m: &Matrix4<f64>) -> Vector3<f64> {
 // (extra entries are ignored, missing ones leave frames/columns unset: never a panic).
 // ---------------------------------------------------------------------------------------------
 
-/// Fills `out[k]` with joint `k`'s frame after its motion and returns `world_T_tool`.
+/// Fills `out[k]` with joint `k`'s frame after its motion and returns `world_T_tool`. The
+/// frames are kept as rotation and translation: a fixed transform `(R_f, p_f)` moves the frame
+/// to `(R R_f, p + R p_f)`, a turn `R_m` to `(R R_m, p)`, a slide by `d u` to `(R, p + R d u)`,
+/// so no product multiplies the constant bottom row of a homogeneous matrix.
 fn fill_frames(
     joints: &[ChainJoint],
-    fixed: &[Matrix4<f64>],
+    fixed: &[Fixed],
     q: &[f64],
     base: &Matrix4<f64>,
     tool: &Matrix4<f64>,
     out: &mut [JointFrame],
 ) -> Matrix4<f64> {
-    let mut t = *base;
-    for (((joint, f), &qi), slot) in joints.iter().zip(fixed).zip(q).zip(out.iter_mut()) {
-        t = t * f * motion_matrix(joint, qi);
-        *slot = JointFrame {
-            frame: t,
-            axis: t.fixed_view::<3, 3>(0, 0) * Vector3::from(joint.axis),
-        };
+    let (mut r, mut p) = split(base);
+    for (((joint, (rf, pf)), &qi), slot) in joints.iter().zip(fixed).zip(q).zip(out.iter_mut()) {
+        p += r * pf;
+        r *= rf;
+        let u = Vector3::from(joint.axis);
+        let amount = joint.motion(qi);
+        match joint.kind {
+            JointKind::Revolute => r *= rotation_about(&u, amount),
+            JointKind::Prismatic => p += r * (u * amount),
+        }
+        let mut frame = Matrix4::identity();
+        frame.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+        frame.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+        *slot = JointFrame { frame, axis: r * u };
     }
-    t * tool
+    let mut end = Matrix4::identity();
+    end.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    end.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    end * tool
+}
+
+/// A joint's fixed transform as rotation and translation, computed once.
+type Fixed = (Matrix3<f64>, Vector3<f64>);
+
+/// The rotation and translation of a homogeneous matrix.
+fn split(m: &Matrix4<f64>) -> (Matrix3<f64>, Vector3<f64>) {
+    (
+        m.fixed_view::<3, 3>(0, 0).into_owned(),
+        m.fixed_view::<3, 1>(0, 3).into_owned(),
+    )
+}
+
+/// The fixed transform of a joint.
+fn fixed_of(joint: &ChainJoint) -> Fixed {
+    split(&pose_to_matrix(&joint.fixed))
 }
 
 /// Calls `column(j, [v; w])` for every joint `j`, from frames filled by [`fill_frames`].
@@ -232,8 +266,8 @@ const NO_FRAME: JointFrame = JointFrame {
 pub struct Chain<const N: usize> {
     name: &'static str,
     joints: [ChainJoint; N],
-    /// Each joint's fixed transform as a matrix, computed once.
-    fixed: [Matrix4<f64>; N],
+    /// Each joint's fixed transform, computed once.
+    fixed: [Fixed; N],
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
 }
@@ -252,7 +286,7 @@ impl<const N: usize> Chain<N> {
         Chain {
             name: chain.name,
             joints: chain.joints,
-            fixed: chain.joints.map(|j| pose_to_matrix(&j.fixed)),
+            fixed: chain.joints.map(|j| fixed_of(&j)),
             base: pose_to_matrix(&chain.base),
             tool: pose_to_matrix(&chain.tool),
         }
@@ -354,8 +388,8 @@ impl<const N: usize> Kinematics<N> for Chain<N> {
 pub struct DynChain {
     name: String,
     joints: Vec<ChainJoint>,
-    /// Each joint's fixed transform as a matrix, computed once.
-    fixed: Vec<Matrix4<f64>>,
+    /// Each joint's fixed transform, computed once.
+    fixed: Vec<Fixed>,
     limits: Vec<Option<JointLimits>>,
     base: Matrix4<f64>,
     tool: Matrix4<f64>,
@@ -500,7 +534,7 @@ impl DynChain {
         check_transform("tool", &tool)?;
         Ok(DynChain {
             name,
-            fixed: joints.iter().map(|j| pose_to_matrix(&j.fixed)).collect(),
+            fixed: joints.iter().map(fixed_of).collect(),
             limits: joints.iter().map(|j| j.limits).collect(),
             joints,
             base: pose_to_matrix(&base),
