@@ -151,6 +151,63 @@ mod tests {
         }
     }
 
+    /// A description with only its chain (as a URDF's will be: the table dropped) derives,
+    /// analyses and plans like its table: the same plan shape, the same classes, the same
+    /// predicates' `det(J J^T)`, through the general-chain paths.
+    #[test]
+    fn a_chain_without_its_table_plans_and_derives_like_the_table() {
+        use crate::arms::{Model, Predicates};
+        use crate::derived::DerivedTable;
+        use crate::source::Description;
+        for arm in [ArmName::Puma560, ArmName::Jaco2] {
+            let dh = table::parse(arm.table_path(), arm.table_text()).expect("parses");
+            let with_table = Description::of_table(arm.table_path().to_owned(), dh);
+            let chain_only = Description {
+                table: None,
+                ..with_table.clone()
+            };
+            let shape = |d: &Description| match arm {
+                ArmName::Puma560 => d
+                    .arm_chain::<6>()
+                    .ok()
+                    .and_then(|c| of(d, &c).ok())
+                    .map(|p| p.shape()),
+                _ => d
+                    .arm_chain::<7>()
+                    .ok()
+                    .and_then(|c| of(d, &c).ok())
+                    .map(|p| p.shape()),
+            };
+            assert!(shape(&with_table).is_some(), "{arm:?}");
+            assert_eq!(shape(&with_table), shape(&chain_only), "{arm:?}");
+            let (a, b) = (
+                DerivedTable::new(&with_table).expect("derives"),
+                DerivedTable::new(&chain_only).expect("derives"),
+            );
+            let classes = |m: &DerivedTable| {
+                let info = m.singularity_info().expect("derived");
+                let mut c: Vec<_> = info.conditions.iter().map(|c| c.class).collect();
+                c.sort_by_key(|c| *c as usize);
+                c
+            };
+            assert_eq!(classes(&a), classes(&b), "{arm:?}");
+            assert!(b.dh_rows().is_none() && a.dh_rows().is_some());
+            let q: Vec<f64> = (0..a.dof()).map(|i| 0.4 - 0.3 * i as f64).collect();
+            let (mut pa, mut pb) = (Predicates::default(), Predicates::default());
+            assert_eq!(a.predicates(&q, &mut pa).ok(), Some(true));
+            assert_eq!(b.predicates(&q, &mut pb).ok(), Some(true));
+            assert!(
+                (pa.det_jjt - pb.det_jjt).abs() <= 1e-12 * pa.det_jjt.abs().max(1e-9),
+                "{arm:?}: {} vs {}",
+                pa.det_jjt,
+                pb.det_jjt
+            );
+            let report = dh_codegen::report::Report::new(&chain_only.compile());
+            assert_eq!(report.convention, None);
+            assert!(report.to_string().contains("general joint chain"));
+        }
+    }
+
     #[test]
     fn the_map_leaves_out_the_free_joint_and_reverses() {
         use generated_kin::closed_form::{Class, Position};

@@ -74,7 +74,7 @@ impl ArmSource {
     pub fn model(&self) -> Result<Box<dyn Model>, Error> {
         Ok(match self.resolve()? {
             Arm::Bundled(arm) => arm.model(),
-            Arm::Table(path) => Box::new(table::load_chain(path)?),
+            Arm::Table(_) => Box::new(self.description()?.dyn_chain()?),
         })
     }
 
