@@ -301,9 +301,12 @@ pub(crate) fn poly_chain(chain: &JointChain, naming: Naming<'_>) -> PolyResult<P
                 what: Symbol::Joint(k, chain.joints[k].kind),
             }),
             Step::Constant { op, joint, tag } => {
-                let (rank, name) = match (dh, tag) {
-                    (Some(t), Some(tag)) => dh_name(t.convention, tag),
-                    _ => (0, general_name(&op.kind, joint)),
+                let (rank, name) = match (dh, tag, op.kind) {
+                    (Some(t), Some(tag), _) => dh_name(t.convention, tag),
+                    (_, _, OpKind::Rot(axis, _)) => (0, general_name(true, axis.index(), joint)),
+                    (_, _, OpKind::Shift(axis, _)) => (0, general_name(false, axis.index(), joint)),
+                    // Named per component below.
+                    (_, _, OpKind::Trans(_)) => (0, String::new()),
                 };
                 match op.kind {
                     OpKind::Rot(_, v) if v.quarter_turns().is_none() => needs.push(Need {
@@ -330,7 +333,7 @@ pub(crate) fn poly_chain(chain: &JointChain, naming: Naming<'_>) -> PolyResult<P
                                     key: key(rank, slot),
                                     step: i,
                                     what: Symbol::Length {
-                                        name: format!("{}{}", ["x", "y", "z"][slot], joint + 1),
+                                        name: general_name(false, slot, joint),
                                         value: v.value,
                                         slot,
                                     },
@@ -455,15 +458,13 @@ fn dh_name(convention: Convention, tag: DhTag) -> (usize, String) {
     }
 }
 
-/// The general name of a constant of joint `joint` (0-based; the joint count for the tool).
-fn general_name(kind: &OpKind, joint: usize) -> String {
-    let axis = |a: Axis| ["x", "y", "z"][a.index()];
-    match *kind {
-        OpKind::Rot(a, _) => format!("r{}{}", axis(a), joint + 1),
-        OpKind::Shift(a, _) => format!("{}{}", axis(a), joint + 1),
-        // Named per component.
-        OpKind::Trans(_) => String::new(),
-    }
+/// The general name of a constant of joint `joint` (0-based; the joint count for the tool):
+/// `{a}{k}` for a length along axis `a` (0, 1, 2: x, y, z), `r{a}{k}` for an angle about it,
+/// `k` the joint counted from 1.
+fn general_name(angle: bool, axis: usize, joint: usize) -> String {
+    let a = ["x", "y", "z"].get(axis).copied().unwrap_or("?");
+    let r = if angle { "r" } else { "" };
+    format!("{r}{a}{}", joint + 1)
 }
 
 /// `name`, or `name_2`, `name_3`, ... when taken: two constants of one joint (a URDF joint's
