@@ -106,53 +106,118 @@ impl JointChain {
     /// (its frame's origin at the motion) is the D-H frame origin on its axis that the
     /// convention defines.
     pub fn from_dh(table: &DhTable) -> JointChain {
-        let mut joints = Vec::with_capacity(table.joints.len());
-        // Constant motions waiting for the next joint (or the tool).
-        let mut pending: Vec<Op> = Vec::new();
-        for row in &table.joints {
-            let name = &row.name;
-            let op = |kind: OpKind, field: &str| Op {
+        lower_dh(table).0
+    }
+}
+
+/// Which entry of a D-H row a constant motion of a lowered table holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum DhField {
+    /// The twist `alpha`.
+    Alpha,
+    /// The length `a`.
+    A,
+    /// The offset `d` along z.
+    D,
+    /// The angle `theta` about z.
+    Theta,
+}
+
+/// Where a constant motion of a lowered table came from: the entry and its row (1-based). The
+/// singularity analysis names its symbols after them (`alpha2`, `d3`), as the D-H literature
+/// does, and numbers its frames by the rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct DhTag {
+    /// The entry.
+    pub field: DhField,
+    /// The row, 1-based.
+    pub row: usize,
+}
+
+/// The tags of a lowered table, in the chain's shape: one per constant motion of each joint,
+/// then one per constant motion of the tool (`None` for the tool transform's own factors).
+#[derive(Debug, Clone)]
+pub(crate) struct DhTags {
+    /// The convention of the table.
+    pub convention: Convention,
+    /// Per joint, per constant motion.
+    pub joints: Vec<Vec<DhTag>>,
+    /// Per constant motion of the tool.
+    pub tool: Vec<Option<DhTag>>,
+}
+
+/// [`JointChain::from_dh`], with where each constant motion came from.
+pub(crate) fn lower_dh(table: &DhTable) -> (JointChain, DhTags) {
+    let mut joints = Vec::with_capacity(table.joints.len());
+    let mut tags = Vec::with_capacity(table.joints.len());
+    // Constant motions waiting for the next joint (or the tool).
+    let mut pending: Vec<(Op, DhTag)> = Vec::new();
+    for (k, row) in table.joints.iter().enumerate() {
+        let name = &row.name;
+        let op = |kind: OpKind, field: DhField, label: &str| {
+            let op = Op {
                 kind,
-                what: format!("{field} of {name}"),
+                what: format!("{label} of {name}"),
             };
-            let alpha = op(OpKind::Rot(Axis::X, row.alpha), "alpha");
-            let a = op(OpKind::Shift(Axis::X, row.a), "a");
-            // The row's other z motion: a revolute joint's `Tz(d)` (after the motion in the
-            // row, or before it: they commute) or a prismatic joint's `Rz(theta)` (before).
-            let (offset, offset_what, other) = match row.kind {
-                JointKind::Revolute => (row.theta, "theta", op(OpKind::Shift(Axis::Z, row.d), "d")),
-                JointKind::Prismatic => (row.d, "d", op(OpKind::Rot(Axis::Z, row.theta), "theta")),
-            };
-            let mut fixed = core::mem::take(&mut pending);
-            let other_first = row.kind == JointKind::Prismatic;
-            match table.convention {
-                Convention::Modified => fixed.extend([alpha.clone(), a.clone(), other.clone()]),
-                Convention::Standard if other_first => fixed.push(other.clone()),
-                Convention::Standard => pending.push(other.clone()),
-            }
-            joints.push(Joint {
-                name: name.clone(),
-                kind: row.kind,
-                fixed,
-                axis: Axis::Z,
-                reversed: row.reversed,
-                offset,
-                offset_what: format!("{offset_what} of {name}"),
-                limits: row.limits,
-                span: row.span,
-            });
-            if table.convention == Convention::Standard {
-                pending.extend([a, alpha]);
-            }
+            (op, DhTag { field, row: k + 1 })
+        };
+        let alpha = op(OpKind::Rot(Axis::X, row.alpha), DhField::Alpha, "alpha");
+        let a = op(OpKind::Shift(Axis::X, row.a), DhField::A, "a");
+        // The row's other z motion: a revolute joint's `Tz(d)` (after the motion in the
+        // row, or before it: they commute) or a prismatic joint's `Rz(theta)` (before).
+        let (offset, offset_what, other) = match row.kind {
+            JointKind::Revolute => (
+                row.theta,
+                "theta",
+                op(OpKind::Shift(Axis::Z, row.d), DhField::D, "d"),
+            ),
+            JointKind::Prismatic => (
+                row.d,
+                "d",
+                op(OpKind::Rot(Axis::Z, row.theta), DhField::Theta, "theta"),
+            ),
+        };
+        let mut fixed = core::mem::take(&mut pending);
+        let other_first = row.kind == JointKind::Prismatic;
+        match table.convention {
+            Convention::Modified => fixed.extend([alpha.clone(), a.clone(), other.clone()]),
+            Convention::Standard if other_first => fixed.push(other.clone()),
+            Convention::Standard => pending.push(other.clone()),
         }
-        pending.extend(ops_of(&table.tool, "tool"));
-        JointChain {
-            name: table.name.clone(),
-            base: table.base.clone(),
-            joints,
-            tool: pending,
+        let (fixed, joint_tags): (Vec<Op>, Vec<DhTag>) = fixed.into_iter().unzip();
+        tags.push(joint_tags);
+        joints.push(Joint {
+            name: name.clone(),
+            kind: row.kind,
+            fixed,
+            axis: Axis::Z,
+            reversed: row.reversed,
+            offset,
+            offset_what: format!("{offset_what} of {name}"),
+            limits: row.limits,
+            span: row.span,
+        });
+        if table.convention == Convention::Standard {
+            pending.extend([a, alpha]);
         }
     }
+    let mut tool_tags: Vec<Option<DhTag>> = pending.iter().map(|(_, t)| Some(*t)).collect();
+    let mut tool: Vec<Op> = pending.into_iter().map(|(op, _)| op).collect();
+    let factors = ops_of(&table.tool, "tool");
+    tool_tags.extend(factors.iter().map(|_| None));
+    tool.extend(factors);
+    let chain = JointChain {
+        name: table.name.clone(),
+        base: table.base.clone(),
+        joints,
+        tool,
+    };
+    let tags = DhTags {
+        convention: table.convention,
+        joints: tags,
+        tool: tool_tags,
+    };
+    (chain, tags)
 }
 
 /// The elementary motions of a base or tool transform as constant motions.
@@ -173,4 +238,91 @@ pub fn ops_of(t: &Transform, which: &str) -> Vec<Op> {
             }
         })
         .collect()
+}
+
+/// The product of constant motions as a rotation (row-major) and translation, exact where the
+/// angles are multiples of pi/2.
+pub fn ops_matrix(ops: &[Op]) -> ([[f64; 3]; 3], [f64; 3]) {
+    let factors = ops
+        .iter()
+        .map(|op| match op.kind {
+            OpKind::Rot(Axis::X, v) => Elementary::RotX(v),
+            OpKind::Rot(Axis::Y, v) => Elementary::RotY(v),
+            OpKind::Rot(Axis::Z, v) => Elementary::RotZ(v),
+            OpKind::Shift(axis, v) => {
+                let mut t = [Value::ZERO; 3];
+                t[axis.index()] = v;
+                Elementary::Trans(t)
+            }
+            OpKind::Trans(t) => Elementary::Trans(t),
+        })
+        .collect();
+    Transform { factors }.matrix()
+}
+
+/// A rigid transform in numbers: the rotation (row-major) and the translation (metres).
+pub type NumericPose = ([[f64; 3]; 3], [f64; 3]);
+
+/// One joint of a chain in numbers, as the runtime's general chain holds it
+/// (`generated_kin::ChainJoint`): its fixed transform, the unit axis of its motion in its own
+/// frame, the sign and offset of `q`, its limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumericJoint {
+    /// The joint's name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// The previous joint's frame after its motion (or the base frame) to this joint's frame.
+    pub fixed: NumericPose,
+    /// The unit axis of the motion.
+    pub axis: [f64; 3],
+    /// Whether `q` enters negated.
+    pub reversed: bool,
+    /// The constant added to `±q`, radians or metres.
+    pub offset: f64,
+    /// `(lower, upper)` of `q`, if limited.
+    pub limits: Option<(f64, f64)>,
+}
+
+/// A chain in numbers: what the macro emits as `Arm::CHAIN` and what the CLI builds its run-time
+/// chain (`generated_kin::DynChain`) from, computed here once for both.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumericChain {
+    /// The arm's name.
+    pub name: String,
+    /// World frame to the first joint's fixed transform.
+    pub base: NumericPose,
+    /// The joints, base to tool.
+    pub joints: Vec<NumericJoint>,
+    /// The last joint's frame after its motion to the tool frame.
+    pub tool: NumericPose,
+}
+
+impl JointChain {
+    /// The chain in numbers: each joint's constant motions composed (exact where the angles
+    /// are multiples of pi/2, so `cos(pi/2)` is 0, not `6.1e-17`).
+    pub fn numeric(&self) -> NumericChain {
+        NumericChain {
+            name: self.name.clone(),
+            base: self.base.matrix(),
+            joints: self
+                .joints
+                .iter()
+                .map(|j| {
+                    let mut axis = [0.0; 3];
+                    axis[j.axis.index()] = 1.0;
+                    NumericJoint {
+                        name: j.name.clone(),
+                        kind: j.kind,
+                        fixed: ops_matrix(&j.fixed),
+                        axis,
+                        reversed: j.reversed,
+                        offset: j.offset.value,
+                        limits: j.limits.map(|l| (l.lower, l.upper)),
+                    }
+                })
+                .collect(),
+            tool: ops_matrix(&self.tool),
+        }
+    }
 }
