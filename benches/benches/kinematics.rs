@@ -17,7 +17,7 @@ use generated_kin::arms::Jaco2;
 
 fn bench(c: &mut Criterion) {
     let qs = inputs::<N>(N_INPUTS);
-    let base = Baselines::of(&Jaco2::TABLE);
+    let base = Baselines::of(&Jaco2::CHAIN);
     match check_agreement::<Jaco2, N>(&qs, &base.chain, &base.k) {
         Ok(a) => eprintln!("baselines agree with the generated JACO2: {a}"),
         Err(e) => panic!("refusing to time a wrong baseline: {e}"),

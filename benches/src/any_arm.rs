@@ -11,10 +11,10 @@ use std::hint::black_box;
 use std::time::{Duration, SystemTime};
 
 use criterion::{Criterion, SamplingMode, Throughput};
-use generated_kin::closed_form::Plan;
+use generated_kin::closed_form::{Plan, PoeArm};
 use generated_kin::ik::{LmOptions, Tolerance, solve_lm};
 use generated_kin::pose_error::pose_residuals;
-use generated_kin::{ArmTable, Chain, GeneratedArm, Jacobian, Kinematics, Singularities};
+use generated_kin::{ArmChain, Chain, GeneratedArm, Jacobian, Kinematics, Singularities};
 use k::InverseKinematicsSolver;
 use k::nalgebra as kna;
 use nalgebra::{DMatrix, SMatrix};
@@ -52,18 +52,18 @@ pub const SIGMA_TOL: f64 = 1e-9;
 /// The generic chain and the `k` chain of one table.
 #[derive(Debug)]
 pub struct Baselines<const M: usize> {
-    /// [`Chain::new`] of the table.
+    /// [`Chain::from_chain`] of the arm.
     pub chain: Chain<M>,
-    /// [`KChain::from_table`] of the table.
+    /// [`KChain::from_chain`] of the arm.
     pub k: KChain,
 }
 
 impl<const M: usize> Baselines<M> {
-    /// Both baselines of `table`.
-    pub fn of(table: &ArmTable<M>) -> Baselines<M> {
+    /// Both baselines of `arm`.
+    pub fn of(arm: &ArmChain<M>) -> Baselines<M> {
         Baselines {
-            chain: Chain::new(table),
-            k: KChain::from_table(table),
+            chain: Chain::from_chain(arm),
+            k: KChain::from_chain(arm),
         }
     }
 }
@@ -217,7 +217,7 @@ where
     A: GeneratedArm<M> + Singularities<M> + Default,
 {
     let arm = A::default();
-    let name = A::TABLE.name;
+    let name = A::CHAIN.name;
     let mut factors = vec![0.0; arm.singularity_info().factors.len()];
     let mut a = PredicateAgreement {
         inputs: qs.len(),
@@ -347,7 +347,7 @@ pub struct IkInputs<const M: usize> {
 impl<const M: usize> IkInputs<M> {
     /// The plan and `n` poses of `A`; `None` for an arm without an emitted `ik`.
     pub fn of<A: GeneratedArm<M> + Default>(n: usize) -> Option<IkInputs<M>> {
-        let plan = Plan::from_table(&A::TABLE, A::IK_SHAPE?).ok()?;
+        let plan = Plan::new(PoeArm::from_chain(&A::CHAIN).ok()?, A::IK_SHAPE?).ok()?;
         let cases = cases_of(&A::default(), n);
         let k_targets = cases.iter().map(|c| pose_to_iso(&c.target)).collect();
         Some(IkInputs {
@@ -408,7 +408,7 @@ pub fn check_ik<A: GeneratedArm<M> + Default, const M: usize>(
     kc: &KChain,
 ) -> Result<IkAgreement, String> {
     let arm = A::default();
-    let name = A::TABLE.name;
+    let name = A::CHAIN.name;
     let tol = Tolerance::default();
     let limit = 2.0 * tol.position_m.max(tol.orientation_rad);
     let solver = k_ik_solver();
@@ -523,8 +523,8 @@ fn refuse<T>(e: String) -> T {
 /// this run is printed, in the format of the JACO2's `cargo bench -p benches --bench
 /// kinematics`.
 ///
-/// The generic chain and the `k` chain are built from `A::TABLE`
-/// ([`GeneratedArm::TABLE`]).
+/// The generic chain and the `k` chain are built from `A::CHAIN`
+/// ([`GeneratedArm::CHAIN`]).
 ///
 /// ```no_run
 /// use benches::criterion::{Criterion, criterion_group, criterion_main};
@@ -556,9 +556,9 @@ where
 {
     // Estimates older than this are from another run and are not used for the ratios.
     let since = SystemTime::now() - Duration::from_secs(1);
-    let name = A::TABLE.name;
+    let name = A::CHAIN.name;
     let qs = inputs::<M>(N_INPUTS);
-    let base = Baselines::of(&A::TABLE);
+    let base = Baselines::of(&A::CHAIN);
     let (chain, kc) = (&base.chain, &base.k);
     let kinematics = check_agreement::<A, M>(&qs, chain, kc).unwrap_or_else(refuse);
     eprintln!("{name}: kinematics agree: {kinematics}");
@@ -629,13 +629,13 @@ mod tests {
         A: GeneratedArm<M> + Singularities<M> + Default,
     {
         let qs = inputs::<M>(50);
-        let base = Baselines::of(&A::TABLE);
+        let base = Baselines::of(&A::CHAIN);
         let k = check_agreement::<A, M>(&qs, &base.chain, &base.k);
         assert!(k.is_ok(), "{k:?}");
         let p = check_predicates::<A, M>(&qs, &base.chain, &base.k);
         assert!(p.is_ok(), "{p:?}");
         let ik = IkInputs::<M>::of::<A>(20);
-        assert_eq!(ik.is_some(), expect_plan, "{}", A::TABLE.name);
+        assert_eq!(ik.is_some(), expect_plan, "{}", A::CHAIN.name);
         if let Some(ik) = ik {
             let a = check_ik::<A, M>(&ik, &base.chain, &base.k).unwrap_or_else(|e| panic!("{e}"));
             assert!(a.solutions_per_pose >= 1.0, "{a}");
@@ -659,8 +659,8 @@ mod tests {
         let qs = inputs::<6>(5);
         let mut wrong = Puma560::TABLE;
         wrong.links[1].a += 1e-3;
-        let good = Baselines::of(&Puma560::TABLE);
-        let bad = Baselines::of(&wrong);
+        let good = Baselines::of(&Puma560::CHAIN);
+        let bad = Baselines::of(&wrong.chain());
         let e = check_agreement::<Puma560, 6>(&qs, &good.chain, &bad.k)
             .err()
             .unwrap_or_default();

@@ -22,7 +22,7 @@ use std::time::SystemTime;
 use generated_kin::arms::Jaco2;
 use generated_kin::rng::XorShift;
 use generated_kin::{
-    ArmTable, Chain, Convention, GeneratedArm, Jacobian, JointKind, Kinematics, Pose,
+    ArmChain, ArmTable, Chain, GeneratedArm, Jacobian, JointKind, Kinematics, Pose,
 };
 use k::nalgebra as kna;
 
@@ -97,16 +97,14 @@ fn iso_to_pose(m: &kna::Isometry3<f64>) -> Pose<f64> {
     }
 }
 
-/// An arm table rebuilt as a `k` crate chain: one node per joint (revolute about, or prismatic
-/// along, the node's z axis, with a fixed origin), and a fixed `tool` node at the end.
+/// An arm's general chain rebuilt as a `k` crate chain: one node per joint (revolute about,
+/// or prismatic along, the joint's axis, with a fixed origin), and a fixed `tool` node at the
+/// end.
 ///
-/// Every D-H link is `H_i Z_i(q_i) Rz(theta_i) Tz(d_i) T_i`, where `Z_i(q)` is the joint's motion
-/// along z (it commutes with `Rz Tz`), `H_i = Rx(alpha) Tx(a)` for modified D-H (else the
-/// identity) and `T_i = Tx(a) Rx(alpha)` for standard D-H (else the identity); the theta or d
-/// column holds the joint's offset. So node `i`'s origin is `Rz(theta_{i-1}) Tz(d_{i-1}) T_{i-1}
-/// H_i` (the base transform for the first node), and the tool node's origin is the tail of the
-/// last link followed by the table's tool transform. For the JACO2 (standard D-H): base `Ry(pi)`,
-/// joint `i` about `z_{i-1}`, then `Tz(d_i) Rx(alpha_i)`, and finally `Rz(pi/2)`.
+/// Joint `i` of an [`ArmChain`] is `fixed_i · M_i(±q_i + offset_i)`, the motion about (along)
+/// the unit axis. A motion's constant part commutes with its variable part, so node `i`'s
+/// origin is `fixed_i · M_i(offset_i)` (the base pose before the first) and its axis is the
+/// joint's, negated for a reversed joint; the tool node's origin is the chain's tool pose.
 #[derive(Debug)]
 pub struct KChain {
     /// The chain, base to tool node.
@@ -118,44 +116,51 @@ pub struct KChain {
 }
 
 impl KChain {
-    /// The `k` chain of `table`.
+    /// The `k` chain of a D-H table (through its general chain).
     pub fn from_table<const M: usize>(table: &ArmTable<M>) -> KChain {
-        let mut carry = pose_to_iso(&table.base);
+        KChain::from_chain(&table.chain())
+    }
+
+    /// The `k` chain of `arm`.
+    pub fn from_chain<const M: usize>(arm: &ArmChain<M>) -> KChain {
         // k links a child to its parent by a weak reference: keep every node alive.
         let mut nodes: Vec<k::Node<f64>> = Vec::with_capacity(M + 1);
-        for (i, link) in table.links.iter().enumerate() {
-            let (head, tail) = match table.convention {
-                Convention::Standard => (
-                    kna::Isometry3::identity(),
-                    trans([link.a, 0.0, 0.0]) * rot(kna::Vector3::x_axis(), link.alpha),
+        for (i, joint) in arm.joints.iter().enumerate() {
+            let sign = joint.sign();
+            let [x, y, z] = joint.axis.map(|c| sign * c);
+            let axis = kna::Unit::new_normalize(kna::Vector3::new(x, y, z));
+            let unsigned = kna::Unit::new_normalize(kna::Vector3::new(
+                joint.axis[0],
+                joint.axis[1],
+                joint.axis[2],
+            ));
+            let (constant, joint_type) = match joint.kind {
+                JointKind::Revolute => (
+                    rot(unsigned, joint.offset),
+                    k::JointType::Rotational { axis },
                 ),
-                Convention::Modified => (
-                    rot(kna::Vector3::x_axis(), link.alpha) * trans([link.a, 0.0, 0.0]),
-                    kna::Isometry3::identity(),
+                JointKind::Prismatic => (
+                    trans(joint.axis.map(|c| c * joint.offset)),
+                    k::JointType::Linear { axis },
                 ),
             };
-            let joint_type = match link.kind {
-                JointKind::Revolute => k::JointType::Rotational {
-                    axis: kna::Vector3::z_axis(),
-                },
-                JointKind::Prismatic => k::JointType::Linear {
-                    axis: kna::Vector3::z_axis(),
-                },
-            };
+            let mut origin = pose_to_iso(&joint.fixed) * constant;
+            if i == 0 {
+                origin = pose_to_iso(&arm.base) * origin;
+            }
             let node = k::NodeBuilder::new()
-                .name(table.joint_names.get(i).copied().unwrap_or("joint"))
-                .origin(carry * head)
+                .name(arm.joint_names.get(i).copied().unwrap_or("joint"))
+                .origin(origin)
                 .joint_type(joint_type)
                 .into_node();
             if let Some(p) = nodes.last() {
                 node.set_parent(p);
             }
             nodes.push(node);
-            carry = rot(kna::Vector3::z_axis(), link.theta) * trans([0.0, 0.0, link.d]) * tail;
         }
         let tool = k::NodeBuilder::new()
             .name("tool")
-            .origin(carry * pose_to_iso(&table.tool))
+            .origin(pose_to_iso(&arm.tool))
             .joint_type(k::JointType::Fixed)
             .into_node();
         if let Some(p) = nodes.last() {
@@ -166,9 +171,9 @@ impl KChain {
         KChain { chain, tool, nodes }
     }
 
-    /// The JACO2 of `generated_kin::arms::Jaco2::TABLE` as a `k` chain.
+    /// The JACO2 of `generated_kin::arms::Jaco2::CHAIN` as a `k` chain.
     pub fn jaco2() -> KChain {
-        KChain::from_table(&Jaco2::TABLE)
+        KChain::from_chain(&Jaco2::CHAIN)
     }
 
     /// The world-to-tool pose at `q` (sets the joints, updates the cached transforms).
@@ -296,7 +301,7 @@ pub fn check_agreement<A: GeneratedArm<M>, const M: usize>(
     chain: &Chain<M>,
     kc: &KChain,
 ) -> Result<Agreement, String> {
-    let name = A::TABLE.name;
+    let name = A::CHAIN.name;
     let mut a = Agreement {
         inputs: inputs.len(),
         ..Agreement::default()

@@ -4,7 +4,7 @@
 use crate::closed_form::PlanShape;
 use crate::pose::{Jacobian, Pose};
 use crate::scalar::Scalar;
-use crate::table::{ArmTable, JointLimits};
+use crate::table::{ArmChain, JointLimits};
 
 /// Forward kinematics and the geometric Jacobian of an N-joint serial arm, in `f64`.
 ///
@@ -30,9 +30,10 @@ pub trait Kinematics<const N: usize> {
 /// [`Scalar`] (`f64`, `f32`, dual numbers for derivatives, SIMD lanes for batches), so generic
 /// code (batch evaluation, gradients in the avoidance strategies) can reach it.
 pub trait GeneratedArm<const N: usize>: Kinematics<N> {
-    /// The D-H table the arm was generated from (the type's own `TABLE`), so generic code can
-    /// build the same arm's generic chain ([`crate::Chain::new`]) or another baseline from it.
-    const TABLE: ArmTable<N>;
+    /// The arm's general chain (the type's own `CHAIN`, emitted for every source), so generic
+    /// code can build the same arm's generic chain ([`crate::Chain::from_chain`]) or another
+    /// baseline from it.
+    const CHAIN: ArmChain<N>;
     /// The shape of the closed-form plan the arm's emitted `ik` solves with (the type's own
     /// `IK_SHAPE`), `None` for an arm without one.
     const IK_SHAPE: Option<PlanShape>;

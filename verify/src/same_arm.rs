@@ -181,11 +181,7 @@ fn sign_candidates(source: &DynChain, against: &DynChain) -> Vec<Vec<f64>> {
         match c.frames(&vec![0.0; n]) {
             Ok(f) => (0..n)
                 .map(|j| {
-                    let turn = if c.links().get(j).is_some_and(|l| l.reversed) {
-                        -1.0
-                    } else {
-                        1.0
-                    };
+                    let turn = c.joints().get(j).map_or(1.0, |joint| joint.sign());
                     f.joint_axis(j).map_or(Vector3::zeros(), |(_, d)| d * turn)
                 })
                 .collect(),

@@ -149,7 +149,7 @@ pub fn arm_items(
         }
 
         impl ::generated_kin::GeneratedArm<#n_lit> for #name {
-            const TABLE: ::generated_kin::ArmTable<#n_lit> = #name::TABLE;
+            const CHAIN: ::generated_kin::ArmChain<#n_lit> = #name::CHAIN;
             const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = #name::IK_SHAPE;
             #[inline]
             fn fk_in<T: ::generated_kin::Scalar>(q: &[T; #n_lit]) -> ::generated_kin::Pose<T> {

@@ -942,6 +942,8 @@ impl General7 {
     }
 }
 impl ::generated_kin::GeneratedArm<7> for General7 {
+    const CHAIN: ::generated_kin::ArmChain<7> = General7::CHAIN;
+    const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = General7::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 7]) -> ::generated_kin::Pose<T> {
         General7::fk(q)

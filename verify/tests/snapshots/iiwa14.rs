@@ -862,7 +862,7 @@ impl Iiwa14 {
     }
 }
 impl ::generated_kin::GeneratedArm<7> for Iiwa14 {
-    const TABLE: ::generated_kin::ArmTable<7> = Iiwa14::TABLE;
+    const CHAIN: ::generated_kin::ArmChain<7> = Iiwa14::CHAIN;
     const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = Iiwa14::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 7]) -> ::generated_kin::Pose<T> {

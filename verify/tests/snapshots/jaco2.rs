@@ -863,7 +863,7 @@ impl Jaco2 {
     }
 }
 impl ::generated_kin::GeneratedArm<7> for Jaco2 {
-    const TABLE: ::generated_kin::ArmTable<7> = Jaco2::TABLE;
+    const CHAIN: ::generated_kin::ArmChain<7> = Jaco2::CHAIN;
     const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = Jaco2::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 7]) -> ::generated_kin::Pose<T> {

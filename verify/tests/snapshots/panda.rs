@@ -1626,7 +1626,7 @@ impl Panda {
     }
 }
 impl ::generated_kin::GeneratedArm<7> for Panda {
-    const TABLE: ::generated_kin::ArmTable<7> = Panda::TABLE;
+    const CHAIN: ::generated_kin::ArmChain<7> = Panda::CHAIN;
     const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = Panda::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 7]) -> ::generated_kin::Pose<T> {

@@ -741,7 +741,7 @@ impl Puma560 {
     }
 }
 impl ::generated_kin::GeneratedArm<6> for Puma560 {
-    const TABLE: ::generated_kin::ArmTable<6> = Puma560::TABLE;
+    const CHAIN: ::generated_kin::ArmChain<6> = Puma560::CHAIN;
     const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = Puma560::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 6]) -> ::generated_kin::Pose<T> {

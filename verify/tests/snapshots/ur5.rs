@@ -802,7 +802,7 @@ impl Ur5 {
     }
 }
 impl ::generated_kin::GeneratedArm<6> for Ur5 {
-    const TABLE: ::generated_kin::ArmTable<6> = Ur5::TABLE;
+    const CHAIN: ::generated_kin::ArmChain<6> = Ur5::CHAIN;
     const IK_SHAPE: ::core::option::Option<::generated_kin::closed_form::PlanShape> = Ur5::IK_SHAPE;
     #[inline]
     fn fk_in<T: ::generated_kin::Scalar>(q: &[T; 6]) -> ::generated_kin::Pose<T> {
