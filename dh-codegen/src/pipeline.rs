@@ -10,6 +10,7 @@ use crate::derive::{derive_chain, predicates};
 use crate::joints::JointChain;
 use crate::lower::{ArmCounts, ArmPrograms};
 use crate::model::DhTable;
+use crate::urdf::{Snapped, UrdfChain};
 use crate::{emit, parse};
 
 /// One arm, compiled: what `arm!` emits for it, before it is turned into tokens.
@@ -25,6 +26,9 @@ pub struct Compiled {
     pub analysis: Option<Analysis>,
     /// The lowered `fk`, `jacobian`, `fk_jacobian` and `singularity`.
     pub programs: ArmPrograms,
+    /// The values a URDF source had snapped to exact ones ([`crate::urdf::Snap`]), listed in
+    /// the generated docs and by `dhkin derive`; empty for any other source.
+    pub snapped: Vec<Snapped>,
 }
 
 /// Derives, analyses and lowers `table` (through its general chain). Total: every validated
@@ -42,6 +46,15 @@ pub fn compile_chain(chain: &JointChain) -> Compiled {
     finish(chain.clone(), None, analysis)
 }
 
+/// Compiles a URDF's chain ([`crate::urdf::Urdf::chain`]) as [`compile_chain`] does, keeping
+/// the list of snapped values.
+pub fn compile_urdf(urdf: &UrdfChain) -> Compiled {
+    Compiled {
+        snapped: urdf.snapped.clone(),
+        ..compile_chain(&urdf.chain)
+    }
+}
+
 fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>) -> Compiled {
     let mut derived = derive_chain(&chain);
     let predicates = predicates::build(&mut derived, analysis.as_ref());
@@ -51,6 +64,7 @@ fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>)
         table,
         analysis,
         programs,
+        snapped: Vec::new(),
     }
 }
 
