@@ -12,6 +12,7 @@ use std::fmt;
 use crate::derive::singular::{Analysis, Minor, Vanishing};
 use crate::lower::OpCounts;
 use crate::pipeline::Compiled;
+use crate::urdf::Snapped;
 
 /// The derivation of one table's singularity analysis.
 #[derive(Debug, Clone)]
@@ -39,6 +40,8 @@ pub struct Report {
     /// Operation counts of the emitted `singularity(q)` (factors, minors, `det(J22)` and
     /// `det(J J^T)`; only `det(J J^T)` for an arm without a spherical wrist).
     pub singularity_counts: OpCounts,
+    /// The values of a URDF that snapping changed ([`Compiled::snapped`]; empty for a table).
+    pub snapped: Vec<Snapped>,
 }
 
 /// The wrist-centre analysis.
@@ -129,6 +132,7 @@ impl Report {
             position_conditions: Vec::new(),
             lengths: Vec::new(),
             singularity_counts: compiled.programs.singularity.counts,
+            snapped: compiled.snapped.clone(),
         };
         let Some(a) = &compiled.analysis else {
             return report;
@@ -311,6 +315,17 @@ impl fmt::Display for Report {
             self.arm, self.dof
         )?;
         writeln!(f)?;
+        if !self.snapped.is_empty() {
+            writeln!(
+                f,
+                "Snapped to their exact values ({}; file line:column):",
+                self.snapped.len()
+            )?;
+            for s in &self.snapped {
+                writeln!(f, "  {s}")?;
+            }
+            writeln!(f)?;
+        }
         if !self.analysed {
             writeln!(
                 f,

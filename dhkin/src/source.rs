@@ -1,11 +1,13 @@
-//! Where a command's arm and joint values come from (`--arm NAME | --table FILE`, `--deg | --rad
-//! | --input FILE`): the shared argument groups and their one resolution.
+//! Where a command's arm and joint values come from (`--arm NAME | --table FILE | --urdf FILE
+//! [--base LINK] [--tip LINK] [--snap TOL|off]`, `--deg | --rad | --input FILE`): the shared
+//! argument groups and their one resolution.
 
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use dh_codegen::joints::JointChain;
+use dh_codegen::urdf::{Snap, Snapped, Urdf, UrdfError};
 use dh_codegen::{Compiled, DhTable};
 use generated_kin::{ArmChain, DynChain};
 use verify::checks::DhRows;
@@ -17,9 +19,14 @@ use crate::error::Error;
 use crate::output::Format;
 use crate::table;
 
-/// Which arm: a bundled one or a table file.
+/// Which arm: a bundled one, a table file or a URDF's chain.
+///
+/// Exactly one of `--arm`, `--table`, `--urdf` (a group of those three alone: the URDF's
+/// `--base`, `--tip` and `--snap` sit beside them; [`ArmSource::resolve`] refuses them without
+/// `--urdf`).
 #[derive(Debug, Args)]
-#[group(required = true, multiple = false)]
+#[group(skip)]
+#[command(group = clap::ArgGroup::new("arm_source").required(true).args(["arm", "table", "urdf"]))]
 pub struct ArmSource {
     /// A bundled arm (fk/jacobian: its generated code).
     #[arg(long, value_name = "NAME", value_enum)]
@@ -27,6 +34,36 @@ pub struct ArmSource {
     /// A D-H table file (fk/jacobian: run on the generic numeric chain).
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
+    /// A URDF file: the chain from --base to --tip, run on the generic numeric chain (as
+    /// --table is).
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// The URDF link the chain starts at (default: the root link).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// The URDF link the chain ends at (default: the single leaf below --base; with several
+    /// leaves the error lists them).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    /// Snap the URDF's rpy angles to multiples of pi/12 and axis components to 0 or +-1 when
+    /// within TOL radians (default 1e-5: catches 1.5708, no calibration offset); `off` keeps
+    /// the file's literal values.
+    #[arg(long, value_name = "TOL|off", value_parser = parse_snap)]
+    pub snap: Option<Snap>,
+}
+
+/// `--snap`'s value: `off` or a tolerance in radians (its range is checked by the lowering,
+/// [`Urdf::chain`]).
+pub fn parse_snap(text: &str) -> Result<Snap, String> {
+    if text.eq_ignore_ascii_case("off") {
+        return Ok(Snap::Off);
+    }
+    match text.trim().parse::<f64>() {
+        Ok(t) => Ok(Snap::Tolerance(t)),
+        Err(_) => Err(format!(
+            "`{text}` is neither a tolerance in radians (such as 1e-9) nor `off`"
+        )),
+    }
 }
 
 /// Where the joint values come from.
@@ -49,13 +86,15 @@ pub struct JointSource {
     pub input: Option<PathBuf>,
 }
 
-/// The arm that `--arm NAME | --table FILE` names.
+/// The arm that `--arm NAME | --table FILE | --urdf FILE` names.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Arm<'a> {
     /// A bundled arm: its generated code.
     Bundled(ArmName),
     /// A table file: the generic chain (or the table's derivation).
     Table(&'a Path),
+    /// A URDF file's chain: the generic chain (or the chain's derivation), as for a table.
+    Urdf(&'a Path),
 }
 
 impl ArmSource {
@@ -63,10 +102,23 @@ impl ArmSource {
     /// exclusive and one of them required; the error covers a caller that built the
     /// arguments itself).
     pub fn resolve(&self) -> Result<Arm<'_>, Error> {
-        match (self.arm, &self.table) {
-            (Some(arm), _) => Ok(Arm::Bundled(arm)),
-            (None, Some(path)) => Ok(Arm::Table(path)),
-            (None, None) => Err(Error::input("give an arm: --arm NAME or --table FILE")),
+        let urdf_only = [
+            ("--base", self.base.is_some()),
+            ("--tip", self.tip.is_some()),
+            ("--snap", self.snap.is_some()),
+        ];
+        if let (None, Some((flag, _))) = (&self.urdf, urdf_only.iter().find(|(_, given)| *given)) {
+            return Err(Error::input(format!(
+                "{flag} chooses a URDF's chain: give it with --urdf FILE"
+            )));
+        }
+        match (self.arm, &self.table, &self.urdf) {
+            (Some(arm), _, _) => Ok(Arm::Bundled(arm)),
+            (None, Some(path), _) => Ok(Arm::Table(path)),
+            (None, None, Some(path)) => Ok(Arm::Urdf(path)),
+            (None, None, None) => Err(Error::input(
+                "give an arm: --arm NAME, --table FILE or --urdf FILE",
+            )),
         }
     }
 
@@ -74,7 +126,7 @@ impl ArmSource {
     pub fn model(&self) -> Result<Box<dyn Model>, Error> {
         Ok(match self.resolve()? {
             Arm::Bundled(arm) => arm.model(),
-            Arm::Table(_) => Box::new(self.description()?.dyn_chain()?),
+            Arm::Table(_) | Arm::Urdf(_) => Box::new(self.description()?.dyn_chain()?),
         })
     }
 
@@ -84,7 +136,7 @@ impl ArmSource {
     pub fn derived_model(&self) -> Result<Box<dyn Model>, Error> {
         Ok(match self.resolve()? {
             Arm::Bundled(arm) => arm.model(),
-            Arm::Table(_) => Box::new(DerivedTable::new(&self.description()?)?),
+            Arm::Table(_) | Arm::Urdf(_) => Box::new(DerivedTable::new(&self.description()?)?),
         })
     }
 
@@ -94,6 +146,10 @@ impl ArmSource {
         let (origin, text): (String, Cow<'static, str>) = match self.resolve()? {
             Arm::Bundled(arm) => (arm.table_path().to_owned(), Cow::Borrowed(arm.table_text())),
             Arm::Table(path) => (path.display().to_string(), Cow::Owned(table::read(path)?)),
+            Arm::Urdf(path) => {
+                let snap = self.snap.unwrap_or_default();
+                return Description::of_urdf(path, self.base.as_deref(), self.tip.as_deref(), snap);
+            }
         };
         let table = table::parse(&origin, &text)?;
         Ok(Description::of_table(origin, table))
@@ -104,7 +160,8 @@ impl ArmSource {
 /// (what the compiler derives, analyses and emits, and the run-time chain runs) and, when the
 /// source is a D-H table, the table (its analysis names its constants and frames the D-H way,
 /// `derive` and `emit` print its convention, `verify` holds the chain to its D-H product).
-/// Another source (a URDF) is another way to build one, with `table: None`.
+/// A URDF's chain is another way to build one, with `table: None` and the values snapping
+/// changed.
 #[derive(Debug, Clone)]
 pub struct Description {
     /// Where it came from (a path), for messages and headers.
@@ -113,6 +170,8 @@ pub struct Description {
     pub chain: JointChain,
     /// The D-H table, when the source is one.
     pub table: Option<DhTable>,
+    /// The values snapping changed, when the source is a URDF (else empty).
+    pub snapped: Vec<Snapped>,
 }
 
 impl Description {
@@ -122,7 +181,34 @@ impl Description {
             origin,
             chain: JointChain::from_dh(&table),
             table: Some(table),
+            snapped: Vec::new(),
         }
+    }
+
+    /// The chain from `base` to `tip` (defaults: the root, the single leaf) of the URDF file
+    /// at `path`, lowered with `snap`; errors are `path:line:col: message`.
+    pub fn of_urdf(
+        path: &Path,
+        base: Option<&str>,
+        tip: Option<&str>,
+        snap: Snap,
+    ) -> Result<Description, Error> {
+        let origin = path.display().to_string();
+        let at_file = |e: UrdfError| Error::input(format!("{origin}:{e}"));
+        let urdf = Urdf::parse(&table::read(path)?).map_err(at_file)?;
+        let lowered = urdf.chain(base, tip, snap).map_err(|e| match e.kind {
+            // A flag's value, not a place in the file.
+            dh_codegen::urdf::UrdfErrorKind::InvalidSnap { .. } => {
+                Error::input(format!("--snap: {}", e.kind))
+            }
+            _ => at_file(e),
+        })?;
+        Ok(Description {
+            origin,
+            chain: lowered.chain,
+            table: None,
+            snapped: lowered.snapped,
+        })
     }
 
     /// The number of joints.
@@ -134,7 +220,10 @@ impl Description {
     pub fn compile(&self) -> Compiled {
         match &self.table {
             Some(table) => dh_codegen::compile(table),
-            None => dh_codegen::compile_chain(&self.chain),
+            None => Compiled {
+                snapped: self.snapped.clone(),
+                ..dh_codegen::compile_chain(&self.chain)
+            },
         }
     }
 

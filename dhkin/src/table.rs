@@ -36,12 +36,6 @@ pub fn load(path: &Path) -> Result<DhTable, Error> {
     parse(&path.display().to_string(), &read(path)?)
 }
 
-/// Reads and parses the table file at `path` and builds its generic chain.
-pub fn load_chain(path: &Path) -> Result<DynChain, Error> {
-    to_chain(&JointChain::from_dh(&load(path)?))
-        .map_err(|e| Error::input(format!("{}: {e}", path.display())))
-}
-
 /// The generic chain of a general joint chain: the same joints, limits, base and tool.
 pub fn to_chain(chain: &JointChain) -> Result<DynChain, ChainError> {
     let numeric = chain.numeric();

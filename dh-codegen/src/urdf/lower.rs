@@ -56,6 +56,13 @@ pub struct Snapped {
     pub change: f64,
 }
 
+impl Snapped {
+    /// The exact value it became, as text: `pi/2`, `-3*pi/4`, `0`, `1`.
+    pub fn snapped_text(&self) -> String {
+        exact_text(&self.snapped)
+    }
+}
+
 impl fmt::Display for Snapped {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -18,10 +18,12 @@ use crate::source::{ArmSource, Description};
 /// The long help of the command: formats and exit status.
 pub const DERIVE_FORMATS: &str = "\
 The derivation runs at run time, as the `arm!` macro runs it at compile time, for a bundled
-arm's table or any table file. Joints and columns are numbered from 1; frames from 0 (the base).
+arm's table, any table file or a URDF's chain (--urdf). Joints and columns are numbered from 1; frames from 0 (the base).
 
 Output:
-  text:   whether the arm has a spherical wrist (the wrist-centre frame and the frame the blocks
+  text:   for a URDF, first every value snapping changed (`line:col: origin rpy roll of joint
+          `j`: 1.5708 -> pi/2 (change -3.67e-6)`; none with --snap off); then whether the
+          arm has a spherical wrist (the wrist-centre frame and the frame the blocks
           are expressed in), the lengths' values, the factored minors M1.. of J11 (those that
           vanish identically, and why), det(J11 J11^T) as the sum of their squares, det(J22),
           the maximal minors W1.. of Jw (det(J J^T) = det(Jw Jw^T) = their sum of squares), the
@@ -32,7 +34,10 @@ Output:
           free joint of a 7-joint arm, whether the chain is solved reversed (from the tool),
           the subproblems in order with the joints each gives; or, without a plan, what was
           looked for and why it was not found.
-  --json: one object: arm, dof, spherical_wrist, wrist_centre_frame, frame (null without a
+  --json: one object: arm, dof, snapped [{joint, element (\"origin rpy\" or \"axis xyz\"),
+          component (roll/pitch/yaw or x/y/z), line, column, literal (the file's value),
+          snapped (the exact value it became), exact (it as text: \"pi/2\"), change
+          (snapped - literal)}] (empty for a table), spherical_wrist, wrist_centre_frame, frame (null without a
           wrist), factors [{name, text, joints, constant, bound}], minors and full_minors
           [{name, columns, text, identically_zero, reason}], det_j22, det_jjt (its form and
           operation counts), conditions [{factors (texts), class}], position_conditions
@@ -395,6 +400,23 @@ pub fn to_json(r: &Report) -> Value {
         .iter()
         .map(|(name, v)| (name.clone(), json!(v)))
         .collect();
+    let snapped: Vec<Value> = r
+        .snapped
+        .iter()
+        .map(|s| {
+            json!({
+                "joint": s.joint,
+                "element": s.element,
+                "component": s.component,
+                "line": s.line,
+                "column": s.column,
+                "literal": s.literal,
+                "snapped": s.snapped.value,
+                "exact": s.snapped_text(),
+                "change": s.change,
+            })
+        })
+        .collect();
     let form = if w.is_some() {
         "the sum of the squared maximal minors of Jw (full_minors)"
     } else {
@@ -403,6 +425,7 @@ pub fn to_json(r: &Report) -> Value {
     json!({
         "arm": r.arm,
         "dof": r.dof,
+        "snapped": snapped,
         "convention": r.convention,
         "analysed": r.analysed,
         "spherical_wrist": w.is_some(),

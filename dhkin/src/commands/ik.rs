@@ -153,7 +153,7 @@ pub fn run(args: &IkArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
     let description = args.arm.description()?;
     match args.arm.resolve()? {
         Arm::Bundled(arm) => run_bundled(arm, &description, args, out),
-        Arm::Table(_) => run_table(&description, args, out),
+        Arm::Table(_) | Arm::Urdf(_) => run_table(&description, args, out),
     }
 }
 

@@ -5,6 +5,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
 
+use dh_codegen::urdf::Snap;
 use generated_kin::Pose;
 use serde_json::{Value, json};
 use verify::same_arm::{self, Axis, Comparison, JointMap};
@@ -13,24 +14,41 @@ use crate::error::Error;
 use crate::source::Description;
 use crate::table;
 
-/// Compares the source's description with the file `against`, on `samples` configurations,
-/// and writes the verdict; exit 0 for the same arm, 1 otherwise.
+/// The description in the file `against`, told by its extension: a `.urdf`'s chain from
+/// `base` to `tip` (defaults as for `--urdf`, snapped by default), any other file a D-H table
+/// (which `base` and `tip` do not apply to).
+pub fn description(
+    against: &Path,
+    base: Option<&str>,
+    tip: Option<&str>,
+) -> Result<Description, Error> {
+    let extension = against.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if extension.eq_ignore_ascii_case("urdf") {
+        return Description::of_urdf(against, base, tip, Snap::default());
+    }
+    if base.is_some() || tip.is_some() {
+        return Err(Error::input(format!(
+            "--against-base and --against-tip choose a URDF's chain; {} is a D-H table",
+            against.display()
+        )));
+    }
+    Ok(Description::of_table(
+        against.display().to_string(),
+        table::load(against)?,
+    ))
+}
+
+/// Compares the source's description with `against`'s, on `samples` configurations, and
+/// writes the verdict; exit 0 for the same arm, 1 otherwise.
 pub fn run(
     source: &Description,
-    against: &Path,
+    against: &Description,
     samples: usize,
     json: bool,
     out: &mut impl Write,
 ) -> Result<ExitCode, Error> {
-    let extension = against.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if extension.eq_ignore_ascii_case("urdf") {
-        return Err(Error::input(format!(
-            "--against {}: URDF input does not exist yet; give a .dh table",
-            against.display()
-        )));
-    }
     let source = source.dyn_chain()?;
-    let other = table::load_chain(against)?;
+    let other = against.dyn_chain()?;
     let c = same_arm::compare(&source, &other, samples, generated_kin::rng::DEFAULT_SEED);
     let written = if json {
         serde_json::to_writer(&mut *out, &to_json(&c))

@@ -25,8 +25,8 @@ Checks what runs at run time for the arm: the generic D-H chain (fk and Jacobian
 D-H product composed from its definition, central differences and dual numbers; for --arm, the
 generated code against the chain; the singularity predicates derived for the table (as the
 `arm!` macro derives them) against the SVD and the LU determinant of the chain's Jacobian; and
-the interpreted closed-form IK plan's round trip where the table has one. (`--urdf` sources
-are not available yet.)
+the interpreted closed-form IK plan's round trip where the table has one. A --urdf source is
+checked the same way on its chain (without the D-H product, which it has none of).
 
 Configurations: uniform within the limits, at the limits, and on and near the derived singular
 set (each condition driven to zero by Gauss-Newton), --cases of each kind, from a fixed seed.
@@ -55,7 +55,8 @@ Output:
   --json: one object a line: {\"property\": \"...\", \"cases\": n, \"passed\": bool,
           \"worst\": x, \"counterexample\": [...] or null} (worst null if a case gave NaN).
 
-With --against FILE (a .dh table; URDF input does not exist yet): whether the two describe the
+With --against FILE (a .dh table, or a .urdf whose chain --against-base and --against-tip
+choose as --base and --tip do, told by the extension): whether the two describe the
 same arm: equal joint counts and kinds, and fk_against(sign * q + offset) = base * fk(q) * tool
 for fitted constant base and tool transforms and per-joint signs and offsets (least squares on
 12 configurations, then every one of max(--cases, 12) checked to 1e-9 m and rad). The first
@@ -84,10 +85,18 @@ pub struct VerifyArgs {
     /// JSON output: one object a property, one a line.
     #[arg(long)]
     pub json: bool,
-    /// Instead of the properties: whether this `.dh` table describes the same arm (up to
-    /// base and tool transforms, joint signs and offsets), on --cases configurations.
+    /// Instead of the properties: whether this `.dh` table or `.urdf` (told by the extension)
+    /// describes the same arm (up to base and tool transforms, joint signs and offsets), on
+    /// --cases configurations.
     #[arg(long, value_name = "FILE")]
     pub against: Option<PathBuf>,
+    /// The link the --against URDF's chain starts at (default: its root link).
+    #[arg(long, value_name = "LINK", requires = "against")]
+    pub against_base: Option<String>,
+    /// The link the --against URDF's chain ends at (default: its single leaf below
+    /// --against-base).
+    #[arg(long, value_name = "LINK", requires = "against")]
+    pub against_tip: Option<String>,
 }
 
 /// Runs `verify` with `args`, writing to `out`.
@@ -97,11 +106,16 @@ pub fn run(args: &VerifyArgs, out: &mut impl Write) -> Result<ExitCode, Error> {
     }
     let description = args.arm.description()?;
     if let Some(other) = &args.against {
-        return against::run(&description, other, args.cases, args.json, out);
+        let other = against::description(
+            other,
+            args.against_base.as_deref(),
+            args.against_tip.as_deref(),
+        )?;
+        return against::run(&description, &other, args.cases, args.json, out);
     }
     let generated = match args.arm.resolve()? {
         Arm::Bundled(arm) => Some(arm.model()),
-        Arm::Table(_) => None,
+        Arm::Table(_) | Arm::Urdf(_) => None,
     };
     let subject = Source::new(&description, generated)?;
     let no_plan = subject.plan.as_ref().err().map(String::as_str);
