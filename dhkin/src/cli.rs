@@ -14,8 +14,8 @@ use crate::commands::singularity::{SINGULARITY_FORMATS, SingularityArgs};
 use crate::commands::verify::{VERIFY_FORMATS, VerifyArgs};
 
 /// dhkin: a kinematics compiler for serial robot arms. Forward kinematics and Jacobians of
-/// the bundled arms (generated code) or of any D-H table file, and the code generated for a
-/// table.
+/// the bundled arms (generated code) or of any D-H table file or URDF chain, and the code
+/// generated for them.
 ///
 /// `dhkin <COMMAND> --help` describes each command's input and output formats.
 #[derive(Debug, Parser)]

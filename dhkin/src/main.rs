@@ -9,8 +9,9 @@
 //! [--all] [--free VALUE] [--json]`,
 //! `dhkin reproduce [--out DIR]` (the main job) and
 //! `dhkin bench [--input FILE | --ik-input FILE [--free VALUE]] [--reps N] [--json] [--quick]`
-//! and `dhkin verify --arm NAME|--table FILE [--cases N] [--against FILE] [--json]`; see
-//! `dhkin help`.
+//! and `dhkin verify --arm NAME|--table FILE [--cases N] [--against FILE [--against-base L]
+//! [--against-tip L]] [--json]`, each command that takes `--table FILE` also taking `--urdf
+//! FILE [--base LINK] [--tip LINK] [--snap TOL|off]`; see `dhkin help`.
 
 mod arms;
 mod batch;

@@ -1126,7 +1126,13 @@ fn against_rejects_a_wrong_length_and_another_arm() {
     let urdf = temp_file("arm.urdf", "<robot name=\"r\"/>");
     let output = dhkin(&["verify", "--arm", "puma560", "--against", path_str(&urdf)]);
     assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
-    assert!(stderr(&output).contains("URDF"), "{}", stderr(&output));
+    // A `.urdf` is read as a URDF (dhkin/tests/urdf.rs compares real ones): its errors are
+    // the URDF reader's, at file:line:col.
+    let message = stderr(&output);
+    assert!(
+        message.contains(&format!("{}:1:1: the robot has no <link>", path_str(&urdf))),
+        "{message}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

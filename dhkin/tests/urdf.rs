@@ -250,6 +250,10 @@ fn ur5_analytic_ik_all_reaches_the_pose() {
     assert!(nearest < 1e-9, "{nearest}");
 }
 
+/// How the xArm 7's URDF writes pi/2: the approximation is the point.
+#[allow(clippy::approx_constant)]
+const XARM_HALF_PI: f64 = 1.5708;
+
 /// The xArm 7's URDF writes its +-pi/2 rolls as +-1.5708: `derive` lists each with its change,
 /// and `--snap off` keeps the literal values (none listed, and the rolls' sines and cosines
 /// become constants of the derivation).
@@ -286,7 +290,7 @@ fn xarm_derive_lists_the_snapped_rolls() {
             s["snapped"].as_f64().unwrap_or(f64::NAN),
             s["change"].as_f64().unwrap_or(f64::NAN),
         );
-        assert_eq!(literal.abs(), 1.5708, "{s}");
+        assert_eq!(literal.abs(), XARM_HALF_PI, "{s}");
         assert_eq!(exact.abs(), std::f64::consts::FRAC_PI_2, "{s}");
         assert!((change - (exact - literal)).abs() < 1e-15, "{s}");
         assert!(s["exact"] == "pi/2" || s["exact"] == "-pi/2", "{s}");
@@ -298,7 +302,7 @@ fn xarm_derive_lists_the_snapped_rolls() {
     assert_eq!(literal["snapped"], Value::Array(Vec::new()), "{literal}");
     // The literal rolls stay in the derivation as constants: cos(1.5708) = -3.67e-6.
     let c_rx2 = literal["lengths"]["c_rx2"].as_f64().unwrap_or(f64::NAN);
-    assert!((c_rx2 - 1.5708f64.cos()).abs() < 1e-18, "{literal}");
+    assert!((c_rx2 - XARM_HALF_PI.cos()).abs() < 1e-18, "{literal}");
     assert!(snapped["lengths"].get("c_rx2").is_none(), "{snapped}");
     let text = stdout(&dhkin(&["derive", "--urdf", &file, "--snap", "off"]));
     assert!(!text.contains("Snapped"), "{text}");
