@@ -66,4 +66,4 @@ pub mod urdf;
 pub use derive::{Derived, derive};
 pub use lower::{ArmCounts, ArmPrograms, OpCounts, Program};
 pub use model::DhTable;
-pub use pipeline::{Compiled, compile, compile_chain, compile_urdf, expand};
+pub use pipeline::{Compiled, UrdfSource, compile, compile_chain, compile_urdf, expand};

@@ -20,7 +20,10 @@
 mod check;
 mod cursor;
 mod table;
+mod urdf_input;
 mod value;
+
+pub use urdf_input::UrdfInput;
 
 use crate::model::DhTable;
 use proc_macro2::{Span, TokenStream, TokenTree};
@@ -48,6 +51,29 @@ pub fn parse_macro_input(input: TokenStream) -> syn::Result<MacroInput> {
             table: parse_tokens(input)?,
             file: None,
         }),
+    }
+}
+
+/// What `arm!` was given, of either source.
+#[derive(Debug, Clone)]
+pub enum MacroSource {
+    /// A table, inline or `file = "..."`.
+    Table(MacroInput),
+    /// `urdf = "...", ...`.
+    Urdf(Box<UrdfInput>),
+}
+
+/// Parses the macro's input of either source: `urdf = "path/robot.urdf"` with the options
+/// `base = "link"`, `tip = "link"`, `name = TypeName` (required) and `snap = 1e-9` or
+/// `snap = off` (any order after `urdf`, comma-separated; the path relative to the invoking
+/// crate's directory), or a table as [`parse_macro_input`] reads it.
+pub fn parse_macro_source(input: TokenStream) -> syn::Result<MacroSource> {
+    let toks = cursor::Cursor::tokens_of(input.clone());
+    match toks.first() {
+        Some(TokenTree::Ident(id)) if id == "urdf" => {
+            urdf_input::parse_urdf_input(&toks).map(|u| MacroSource::Urdf(Box::new(u)))
+        }
+        _ => parse_macro_input(input).map(MacroSource::Table),
     }
 }
 

@@ -29,6 +29,19 @@ pub struct Compiled {
     /// The values a URDF source had snapped to exact ones ([`crate::urdf::Snap`]), listed in
     /// the generated docs and by `dhkin derive`; empty for any other source.
     pub snapped: Vec<Snapped>,
+    /// Where a URDF arm came from (named in its generated docs); `None` for any other source.
+    pub urdf: Option<UrdfSource>,
+}
+
+/// The file and links a URDF arm was taken from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfSource {
+    /// The file as its user wrote it (`None` when the caller had only the text).
+    pub file: Option<String>,
+    /// The base link.
+    pub base: String,
+    /// The tip link.
+    pub tip: String,
 }
 
 /// Derives, analyses and lowers `table` (through its general chain). Total: every validated
@@ -51,6 +64,11 @@ pub fn compile_chain(chain: &JointChain) -> Compiled {
 pub fn compile_urdf(urdf: &UrdfChain) -> Compiled {
     Compiled {
         snapped: urdf.snapped.clone(),
+        urdf: Some(UrdfSource {
+            file: None,
+            base: urdf.base.clone(),
+            tip: urdf.tip.clone(),
+        }),
         ..compile_chain(&urdf.chain)
     }
 }
@@ -65,6 +83,7 @@ fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>)
         analysis,
         programs,
         snapped: Vec::new(),
+        urdf: None,
     }
 }
 
@@ -84,6 +103,9 @@ impl Compiled {
             &self.programs,
             self.analysis.as_ref(),
             &structure,
+            self.urdf
+                .as_ref()
+                .map(|source| (source, self.snapped.as_slice())),
         )
     }
 
@@ -99,16 +121,22 @@ impl Compiled {
 
 /// The macro's whole job: tokens of `arm!(...)` in, the arm's items (or `compile_error!`s) out.
 pub fn expand(input: TokenStream) -> TokenStream {
-    match parse::parse_macro_input(input) {
-        Ok(input) => {
-            let items = compile(&input.table).tokens();
-            // Make Cargo rebuild the invoking crate when the table file changes.
-            let track = input.file.map(|path| {
-                let path = path.to_string_lossy().into_owned();
-                quote! { const _: &str = ::core::include_str!(#path); }
-            });
-            quote! { #items #track }
+    let (compiled, file) = match parse::parse_macro_source(input) {
+        Ok(parse::MacroSource::Table(input)) => (compile(&input.table), input.file),
+        Ok(parse::MacroSource::Urdf(input)) => {
+            let mut compiled = compile_urdf(&input.chain);
+            if let Some(source) = &mut compiled.urdf {
+                source.file = Some(input.written);
+            }
+            (compiled, Some(input.file))
         }
-        Err(err) => err.to_compile_error(),
-    }
+        Err(err) => return err.to_compile_error(),
+    };
+    let items = compiled.tokens();
+    // Make Cargo rebuild the invoking crate when the source file changes.
+    let track = file.map(|path| {
+        let path = path.to_string_lossy().into_owned();
+        quote! { const _: &str = ::core::include_str!(#path); }
+    });
+    quote! { #items #track }
 }

@@ -10,7 +10,13 @@ use crate::geometry::{Motion, Structure, frame::to_f64_3};
 use dh_core::ik::{Class, PlanShape, Position};
 
 /// The closed-form items of an arm of `n` joints and the line for its type's docs.
-pub(super) fn ik_items(n: usize, structure: &Structure) -> (String, TokenStream) {
+/// `limits`: a constant expression of the arm's `[Option<JointLimits>; n]` (the table's, or,
+/// for a chain-only arm, its `CHAIN` joints' one by one: `ArmChain::limits` is not `const`).
+pub(super) fn ik_items(
+    n: usize,
+    structure: &Structure,
+    limits: &TokenStream,
+) -> (String, TokenStream) {
     let cf = quote! { ::generated_kin::closed_form };
     let n_lit = Literal::usize_unsuffixed(n);
     let shape = structure
@@ -106,7 +112,7 @@ pub(super) fn ik_items(n: usize, structure: &Structure) -> (String, TokenStream)
                 rotation: [#(#rotation),*],
                 translation: #translation,
             },
-            limits: Self::TABLE.limits,
+            limits: #limits,
         };
         /// The closed-form plan of [`Self::ik`], evaluated at compile time
         /// (`closed_form::Plan::exact`: the class proved exactly, no checks at run time).

@@ -9,25 +9,40 @@ use crate::geometry::Structure;
 use crate::joints::{JointChain, NumericChain, NumericPose};
 use crate::lower::{ArmPrograms, OpCounts};
 use crate::model::{Convention, DhTable, JointKind};
+use crate::pipeline::UrdfSource;
+use crate::urdf::Snapped;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 /// The items `arm!` generates for `chain` (lowered from `table`, when it came from one): the
 /// arm type, its inherent functions and constants (`CHAIN` always, `TABLE` for a table), and
-/// its `Kinematics` implementation.
+/// its `Kinematics` implementation. A URDF arm's docs name its file and links and list the
+/// values snapping changed.
 pub fn arm_items(
     chain: &JointChain,
     table: Option<&DhTable>,
     programs: &ArmPrograms,
     analysis: Option<&Analysis>,
     structure: &Structure,
+    urdf: Option<(&UrdfSource, &[Snapped])>,
 ) -> TokenStream {
     let name_span = table.map_or_else(Span::call_site, |t| t.name_span);
     let name = Ident::new(&chain.name, name_span);
     let n = chain.dof();
     let n_lit = Literal::usize_unsuffixed(n);
-    let (ik_doc, ik_items) = ik::ik_items(n, structure);
+    let poe_limits = match table {
+        Some(_) => quote! { Self::TABLE.limits },
+        None => {
+            let each = (0..n).map(Literal::usize_unsuffixed);
+            quote! { [#(Self::CHAIN.joints[#each].limits),*] }
+        }
+    };
+    let (ik_doc, ik_items) = ik::ik_items(n, structure, &poe_limits);
     let doc = arm_doc(chain, table, programs);
+    let urdf_doc = urdf.map(|(source, snapped)| {
+        let doc = urdf_doc(source, snapped);
+        quote! { #[doc = ""] #[doc = #doc] }
+    });
 
     let fk_body = expr::body(&programs.fk, pose);
     let jac_body = expr::body(&programs.jacobian, |outs| jacobian(outs, n));
@@ -74,6 +89,7 @@ pub fn arm_items(
 
     quote! {
         #[doc = #doc]
+        #urdf_doc
         #[doc = ""]
         #[doc = #ik_doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash)]
@@ -447,6 +463,30 @@ fn arm_doc(chain: &JointChain, table: Option<&DhTable>, p: &ArmPrograms) -> Stri
         line("jacobian", &p.jacobian.counts),
         line("fk_jacobian", &p.fk_jacobian.counts),
     )
+}
+
+/// Where a URDF arm came from, and every value snapping changed (`line:col` in the file).
+fn urdf_doc(source: &UrdfSource, snapped: &[Snapped]) -> String {
+    let file = source
+        .file
+        .as_ref()
+        .map_or_else(String::new, |f| format!(" `{f}`"));
+    let mut doc = format!(
+        " From the URDF{file}: the chain from link `{}` to link `{}`.",
+        source.base, source.tip
+    );
+    if snapped.is_empty() {
+        doc.push_str(" No value was snapped.");
+    } else {
+        doc.push_str(
+            " Values snapped to the exact ones the file means (the FK moves by at most each \
+             change times its lever arm):\n",
+        );
+        for s in snapped {
+            doc.push_str(&format!("\n - {s}"));
+        }
+    }
+    doc
 }
 
 /// `Span::call_site()`-spanned identifier for a generated local.
