@@ -1,7 +1,8 @@
 //! Snapshots of the emitted code: for every bundled arm, the formatted Rust that `arm!` expands
 //! to (what `dhkin emit --arm NAME` prints below its count header) is committed in
 //! `tests/snapshots/<stem>.rs`, so a change to the emitter shows in review as a diff of the
-//! generated code; and the code emitted for a general chain that no table writes
+//! generated code; the UR5 from its URDF (`tests/snapshots/urdf/ur5.rs`); and the code
+//! emitted for a general chain that no table writes
 //! (`tests/general_chain/emitted.rs`, which `tests/general_chain.rs` compiles and tests). A
 //! deliberate change updates them in the same commit:
 //!
@@ -125,6 +126,37 @@ fn the_general_chain_emits_the_committed_code() {
     check(
         &path,
         "verify/tests/general_chain/emitted.rs",
+        &actual,
+        &mut failures,
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn the_ur5_urdf_emits_the_committed_code() {
+    const FILE: &str = "dh-codegen/tests/urdf/ur5_robot.urdf";
+    let text = fs::read_to_string(workspace_root().join(FILE))
+        .unwrap_or_else(|e| panic!("cannot read {FILE}: {e}"));
+    let chain = dh_codegen::urdf::Urdf::parse(&text)
+        .and_then(|u| u.chain(Some("base_link"), Some("tool0"), Default::default()))
+        .unwrap_or_else(|e| panic!("{FILE}:{e}"));
+    let mut compiled = dh_codegen::compile_urdf(&chain);
+    // As `arm!(urdf = ...)` names the file: as written (here, from the workspace root).
+    if let Some(source) = &mut compiled.urdf {
+        source.file = Some(FILE.to_owned());
+    }
+    let source = compiled
+        .source()
+        .unwrap_or_else(|e| panic!("the emitted code does not parse: {e}"));
+    let actual = format!(
+        "// @generated from `{FILE}` (base_link -> tool0) by verify/tests/snapshots.rs: the\n\
+         // items the compiler emits for it (`compile_urdf`). Do not edit; after a deliberate\n\
+         // change of the emitter, update it with the snapshots:\n//     {UPDATE}\n\n{source}"
+    );
+    let mut failures = Vec::new();
+    check(
+        &snapshot_dir().join("urdf/ur5.rs"),
+        "verify/tests/snapshots/urdf/ur5.rs",
         &actual,
         &mut failures,
     );
