@@ -41,8 +41,16 @@
 /// }
 /// ```
 ///
+/// Or from a URDF, the chain between two links (`base` defaults to the root link, `tip` to the
+/// single leaf; `snap = 1e-9` or `snap = off` sets the snapping of near-exact angles, default
+/// 1e-5 rad; `name` is required):
+///
+/// ```ignore
+/// generated_kin::arm!(urdf = "urdf/ur5.urdf", base = "base_link", tip = "tool0", name = Ur5Urdf);
+/// ```
+///
 /// A malformed table is a compile error pointing at the offending token (for a file: its
-/// `line:column` in the message, under the file name).
+/// `line:column` in the message, under the file name; a URDF's error likewise, at the path).
 #[proc_macro]
 pub fn arm(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     dh_codegen::expand(input.into()).into()
