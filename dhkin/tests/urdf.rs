@@ -333,6 +333,40 @@ fn verify_passes_on_the_urdf_chains() {
     }
 }
 
+/// The UR10's URDF beside Universal Robots' published UR10 D-H parameters (the test table
+/// `tests/arms/ur10_like.dh`): the same arm, the base turned by pi about z as for the UR5, and
+/// its closed-form IK (three parallel axes, as the table's) returns every branch.
+#[test]
+fn ur10_urdf_against_its_dh_table_is_the_same_arm() {
+    let file = urdf("ur10_robot.urdf");
+    let table = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/arms/ur10_like.dh")
+        .display()
+        .to_string();
+    let out = dhkin(&ur5_args("verify", &["--against", &table, "--json"], &file));
+    assert!(out.status.success(), "{}{}", stdout(&out), stderr(&out));
+    let v = json(&stdout(&out));
+    assert_eq!(v["same_arm"], true, "{v}");
+    assert!(
+        v["max_position_error_m"]
+            .as_f64()
+            .is_some_and(|e| e < 1e-12),
+        "{v}"
+    );
+    let base: Vec<f64> = (0..4)
+        .flat_map(|r| (0..4).map(move |c| (r, c)))
+        .filter_map(|(r, c)| v["base"][r][c].as_f64())
+        .collect();
+    #[rustfmt::skip]
+    let rz_pi = [-1.0, 0.0, 0.0, 0.0,  0.0, -1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 0.0,  0.0, 0.0, 0.0, 1.0];
+    assert_close(&base, &rz_pi, 1e-9);
+    let derive = stdout(&dhkin(&ur5_args("derive", &["--json"], &file)));
+    assert_eq!(
+        json(&derive)["ik"]["class"],
+        json(&stdout(&dhkin(&["derive", "--table", &table, "--json"])))["ik"]["class"]
+    );
+}
+
 /// Issue 15 on a real URDF beside the manufacturer's D-H parameters: the same arm, the base
 /// turned by pi about z, the joints unchanged.
 #[test]
