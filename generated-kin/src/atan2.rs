@@ -17,6 +17,8 @@
 //! `f64` and the rest refitted with it fixed, then rounded. Max relative error of the rounded
 //! polynomial (evaluated exactly): `2^-59.1`. The derivation is sketched at the end of this file.
 
+use wide::f64x2;
+
 /// `atan(t) ~ t - t^3 (AT[0] + AT[1] t^2 + ... + AT[10] t^20)` on `|t| <= 0.41422` (minimax,
 /// see the module doc), by their bit patterns.
 const AT: [f64; 11] = [
@@ -50,41 +52,69 @@ const PI: (f64, f64) = (
 const TAN_PI_8: f64 = 0.414_213_562_373_095;
 
 /// `atan2(y, x)` within 2 ulp of the standard library's; identical for zeros, infinities and
-/// NaN.
+/// NaN: [`atan2_x2`]'s first lane.
 #[inline]
 pub(crate) fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let swap = ay > ax;
-    let (m, big) = if swap { (ax, ay) } else { (ay, ax) };
-    let reduce = m > TAN_PI_8 * big;
-    let (num, den) = if reduce { (m - big, m + big) } else { (m, big) };
+    let [r, _] = atan2_x2([y, y], [x, x]);
+    r
+}
+
+/// [`atan2`] of two pairs at once, each lane as the one-pair function computes it.
+///
+/// Without branches on the common path: the octant and the reduction are lane selects (masks),
+/// since the plans' angles fall in every octant at random and a branch on them mispredicts
+/// about half the time (a scalar form with `if`s cost the UR5's all-branch solve 42
+/// mispredictions a pose, about a sixth of its time). A NaN lane goes to the standard
+/// library's `atan2`.
+#[inline]
+pub(crate) fn atan2_x2(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
+    let (yv, xv) = (f64x2::from(y), f64x2::from(x));
+    let (ax, ay) = (xv.abs(), yv.abs());
+    let swap = ay.simd_gt(ax);
+    let m = swap.select(ax, ay);
+    let big = swap.select(ay, ax);
+    let reduce = m.simd_gt(f64x2::splat(TAN_PI_8) * big);
+    let num = reduce.select(m - big, m);
+    let den = reduce.select(m + big, big);
     let z = num / den;
     let z2 = z * z;
     let w = z2 * z2;
+    let c = |i: usize| f64x2::splat(AT[i]);
     // Odd and even coefficients separately (two shorter dependency chains).
-    let s1 = z2 * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
-    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    let s1 = z2 * (c(0) + w * (c(2) + w * (c(4) + w * (c(6) + w * (c(8) + w * c(10))))));
+    let s2 = w * (c(1) + w * (c(3) + w * (c(5) + w * (c(7) + w * c(9)))));
     let p = z * (s1 + s2);
     // a = atan(m / big) in [0, pi/4].
-    let a = if reduce {
-        PI_4.0 - ((p - PI_4.1) - z)
-    } else {
-        z - p
-    };
+    let reduced = f64x2::splat(PI_4.0) - ((p - f64x2::splat(PI_4.1)) - z);
+    let a = reduce.select(reduced, z - p);
     // The octant: a, pi/2 - a, pi - a or pi/2 + a, the constant's low part added first.
-    let (hi, lo) = match (swap, x < 0.0) {
-        (false, false) => (0.0, 0.0),
-        (true, _) => PI_2,
-        (false, true) => PI,
+    let negative = xv.simd_lt(f64x2::ZERO);
+    let pick = |swapped: f64, behind: f64| {
+        swap.select(
+            f64x2::splat(swapped),
+            negative.select(f64x2::splat(behind), f64x2::ZERO),
+        )
     };
-    let a = if swap != (x < 0.0) { -a } else { a };
+    let (hi, lo) = (pick(PI_2.0, PI.0), pick(PI_2.1, PI.1));
+    let a = (swap ^ negative).select(-a, a);
     let r = hi + (a + lo);
     // NaN from 0/0 or inf/inf (or a NaN input): the standard library's value. One infinity
     // alone gives z = 0 and the right multiple of pi/2.
-    if r.is_nan() {
-        return crate::math::atan2(y, x);
+    if r.is_nan().any() {
+        return nan_lanes(r.copysign(yv).to_array(), y, x);
     }
-    r.copysign(y)
+    r.copysign(yv).to_array()
+}
+
+/// The lanes of `r` that are NaN replaced by the standard library's `atan2`.
+#[cold]
+fn nan_lanes(mut r: [f64; 2], y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
+    for ((r, y), x) in r.iter_mut().zip(y).zip(x) {
+        if r.is_nan() {
+            *r = crate::math::atan2(y, x);
+        }
+    }
+    r
 }
 
 #[cfg(test)]
@@ -135,6 +165,42 @@ mod tests {
             worst.1,
             worst.2
         );
+    }
+
+    /// The pair form gives each lane the one-pair result, bit for bit (mixed octants, NaN and
+    /// infinite lanes beside finite ones).
+    #[test]
+    fn pairs_are_lanes() {
+        let mut rng = XorShift::new(12);
+        let v = [
+            0.0,
+            -0.0,
+            1.0,
+            -3.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for i in 0..200_000 {
+            let mut r = || {
+                if i % 10 == 0 {
+                    v[(rng.uniform(0.0, 7.0) as usize).min(6)]
+                } else {
+                    rng.uniform(-2.0, 2.0)
+                }
+            };
+            let (y, x) = ([r(), r()], [r(), r()]);
+            let pair = super::atan2_x2(y, x);
+            for k in 0..2 {
+                let one = atan2(y[k], x[k]);
+                let std = y[k].atan2(x[k]);
+                assert!(
+                    pair[k].to_bits() == one.to_bits() || (pair[k].is_nan() && one.is_nan()),
+                    "{y:?} {x:?}"
+                );
+                assert!(ulps(one, std) <= 2 || (one.is_nan() && std.is_nan()));
+            }
+        }
     }
 
     #[test]

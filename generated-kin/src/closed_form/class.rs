@@ -3,6 +3,7 @@
 
 use super::arm::{PoeArm, distance_to_line};
 use super::linalg::{Mat3, add, cross, dot, mul_vec, norm, perpendicular, scale, sub};
+use super::{parallel, spherical};
 use crate::subproblem::Vec3;
 
 /// How far (metres, and sine of angles) the data may be from the class's exact relations.
@@ -202,7 +203,8 @@ fn must_be_off_axis(
 }
 
 /// The points and directions a class's plan uses, computed from the arm (the vectors across
-/// an axis are not normalised: see [`perpendicular`]).
+/// an axis are not normalised: see [`perpendicular`]), and the parts of its subproblems that
+/// depend on the arm alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Geometry {
     /// Spherical wrist: the centre at `q = 0`, a vector across axis 6, and for
@@ -212,6 +214,7 @@ pub(super) enum Geometry {
         centre: Vec3,
         shoulder: Vec3,
         across6: Vec3,
+        parts: spherical::Parts,
     },
     /// Three parallel axes: the meeting point of axes 5, 6, the direction `h` of the parallel
     /// axes (axis 2's), the signs of axes 3 and 4 along it, and a vector across `h`.
@@ -220,36 +223,72 @@ pub(super) enum Geometry {
         sign3: f64,
         sign4: f64,
         across: Vec3,
+        parts: parallel::Parts,
     },
 }
 
-impl Geometry {
-    /// The plan's points, without the checks (a 7R plan recomputes them per fixed value).
-    /// `const`: an emitted arm's plan is built at compile time ([`super::Plan::exact`]).
-    pub(super) const fn of(arm: &PoeArm<6>, class: Class) -> Geometry {
+/// `Geometry::of` with the parts' constructors (`const`, or the run-time ones).
+macro_rules! geometry_of {
+    ($arm:expr, $class:expr, $spherical:path, $parallel:path) => {{
+        let (arm, class) = ($arm, $class);
         match class {
-            Class::SphericalWrist { position } => Geometry::SphericalWrist {
-                position,
-                centre: meeting_point(arm, 3, 4),
-                shoulder: meeting_point(arm, 0, 1),
-                across6: perpendicular(&arm.axes[5]),
-            },
+            Class::SphericalWrist { position } => {
+                let points = spherical::Points {
+                    position,
+                    centre: meeting_point(arm, 3, 4),
+                    shoulder: meeting_point(arm, 0, 1),
+                    across6: perpendicular(&arm.axes[5]),
+                };
+                Geometry::SphericalWrist {
+                    position,
+                    centre: points.centre,
+                    shoulder: points.shoulder,
+                    across6: points.across6,
+                    parts: $spherical(arm, &points),
+                }
+            }
             Class::ThreeParallel => {
                 let h = &arm.axes[1];
-                Geometry::ThreeParallel {
+                let points = parallel::Points {
                     wrist: meeting_point(arm, 4, 5),
                     sign3: sign_along(h, arm, 2),
                     sign4: sign_along(h, arm, 3),
                     across: perpendicular(h),
+                };
+                Geometry::ThreeParallel {
+                    wrist: points.wrist,
+                    sign3: points.sign3,
+                    sign4: points.sign4,
+                    across: points.across,
+                    parts: $parallel(arm, &points),
                 }
             }
         }
+    }};
+}
+
+impl Geometry {
+    /// The plan's points and parts, without the checks. `const`: an emitted arm's plan is
+    /// built at compile time ([`super::Plan::exact`]).
+    pub(super) const fn of(arm: &PoeArm<6>, class: Class) -> Geometry {
+        geometry_of!(arm, class, spherical::Parts::new, parallel::Parts::new)
     }
 
-    /// The points after the motion `x -> r x + t` of the 6R's joints `split..` (a 7R's free
-    /// joint, see `Plan::solve`): a point of axes all moved is moved, of axes all before
-    /// `split` kept; `None` when a point's axes lie both sides (then [`Geometry::of`]).
-    pub(super) fn moved(&self, split: usize, r: &Mat3, t: &Vec3) -> Option<Geometry> {
+    /// [`Geometry::of`] at run time (a 7R plan's, per free value).
+    pub(super) fn of_runtime(arm: &PoeArm<6>, class: Class) -> Geometry {
+        geometry_of!(
+            arm,
+            class,
+            spherical::Parts::new_runtime,
+            parallel::Parts::new_runtime
+        )
+    }
+
+    /// The geometry of `arm`, the 6R of this geometry's after the motion `x -> r x + t` of its
+    /// joints `split..` (a 7R's free joint, see `Plan::solve`): a point of axes all moved is
+    /// moved, of axes all before `split` kept (the parts recomputed); [`Geometry::of_runtime`]
+    /// when a point's axes lie both sides.
+    pub(super) fn moved(&self, split: usize, r: &Mat3, t: &Vec3, arm: &PoeArm<6>) -> Geometry {
         let point = |x: &Vec3, first: usize, last: usize| {
             if split <= first {
                 Some(add(&mul_vec(r, x), t))
@@ -260,30 +299,57 @@ impl Geometry {
             }
         };
         let direction = |x: &Vec3, axis: usize| if split <= axis { mul_vec(r, x) } else { *x };
-        Some(match *self {
+        let moved = match *self {
             Geometry::SphericalWrist {
                 position,
                 centre,
                 shoulder,
                 across6,
-            } => Geometry::SphericalWrist {
-                position,
-                centre: point(&centre, 3, 4)?,
-                shoulder: point(&shoulder, 0, 1)?,
-                across6: direction(&across6, 5),
-            },
+                ..
+            } => (|| {
+                let points = spherical::Points {
+                    position,
+                    centre: point(&centre, 3, 4)?,
+                    shoulder: point(&shoulder, 0, 1)?,
+                    across6: direction(&across6, 5),
+                };
+                Some(Geometry::SphericalWrist {
+                    position,
+                    centre: points.centre,
+                    shoulder: points.shoulder,
+                    across6: points.across6,
+                    parts: spherical::Parts::new_runtime(arm, &points),
+                })
+            })(),
             Geometry::ThreeParallel {
                 wrist,
                 sign3,
                 sign4,
                 across,
-            } => Geometry::ThreeParallel {
-                wrist: point(&wrist, 4, 5)?,
-                // Parallel axes stay parallel, so their relative signs do not change.
-                sign3,
-                sign4,
-                across: direction(&across, 1),
-            },
+                ..
+            } => (|| {
+                let points = parallel::Points {
+                    wrist: point(&wrist, 4, 5)?,
+                    // Parallel axes stay parallel, so their relative signs do not change.
+                    sign3,
+                    sign4,
+                    across: direction(&across, 1),
+                };
+                Some(Geometry::ThreeParallel {
+                    wrist: points.wrist,
+                    sign3,
+                    sign4,
+                    across: points.across,
+                    parts: parallel::Parts::new_runtime(arm, &points),
+                })
+            })(),
+        };
+        moved.unwrap_or_else(|| {
+            let class = match *self {
+                Geometry::SphericalWrist { position, .. } => Class::SphericalWrist { position },
+                Geometry::ThreeParallel { .. } => Class::ThreeParallel,
+            };
+            Geometry::of_runtime(arm, class)
         })
     }
 

@@ -3,16 +3,20 @@
 //! then the planar 3R: SP3 for joint 3, SP1 for joint 2, joint 4 from the sum.
 //!
 //! As in the spherical wrist's plan, later steps rotate by the subproblems' `(sin, cos)`
-//! pairs ([`Turn`]); the angles are taken once, for the output and joint 4's sum.
+//! pairs ([`Turn`]); the angles are taken once, for the output and joint 4's sum. The parts of
+//! the subproblems that depend on the arm alone are prepared with the plan ([`Parts`]).
 
 use super::arm::PoeArm;
 use super::class::WRIST_TOLERANCE;
 use super::linalg::{
     add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation_sc, sc, sub, t_mul,
 };
-use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
 use super::target::{Displacement, Raw};
-use crate::subproblem::{EXACT_TOLERANCE, Turn, Vec3, sp1_turn, sp3_turns, sp4_turns, wrap_angle};
+use crate::subproblem::{
+    EXACT_TOLERANCE, FixedFirst, FixedSp3, FixedSp4, FixedSp4Point, Turn, Vec3, sp1_turn,
+    wrap_angle,
+};
 
 /// The points the plan needs (see `Geometry::ThreeParallel`).
 pub(super) struct Points {
@@ -20,6 +24,59 @@ pub(super) struct Points {
     pub sign3: f64,
     pub sign4: f64,
     pub across: Vec3,
+}
+
+/// The subproblems' parts that depend on the arm alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Parts {
+    /// SP4 of joint 1 (heights along the parallel axes) and the wrist point's height.
+    shoulder: FixedSp4,
+    wrist_height: f64,
+    /// SP4 of joint 5: axis 6's height along the parallel axes.
+    wrist: FixedSp4Point,
+    /// SP1 of the sum of joints 2-4, from the vector across the parallel axes.
+    sum: FixedFirst,
+    /// SP3 of joint 3: axis 4's point about axis 3, at its distance from axis 2's point.
+    elbow: FixedSp3,
+    /// `p4 - p3`, `w0 - p4`.
+    p4_3: Vec3,
+    w0_4: Vec3,
+}
+
+macro_rules! parts {
+    ($arm:expr, $points:expr, $sp3:path, $first:path, $point:ident) => {{
+        let (arm, points) = ($arm, $points);
+        let (h, p) = (&arm.axes, &arm.points);
+        let dir = &h[1];
+        let p4_3 = sub(&p[3], &p[2]);
+        Parts {
+            shoulder: FixedSp4::new(dir, &h[0]),
+            wrist_height: dot(dir, &sub(&points.wrist, &p[0])),
+            wrist: FixedSp4::new(dir, &h[4]).$point(&h[5]),
+            sum: $first(dir, &points.across),
+            elbow: $sp3(&h[2], &p4_3, &sub(&p[1], &p[2])),
+            p4_3,
+            w0_4: sub(&points.wrist, &p[3]),
+        }
+    }};
+}
+
+impl Parts {
+    /// The parts of `arm` (a 6R plan's, at compile time).
+    pub(super) const fn new(arm: &PoeArm<6>, points: &Points) -> Parts {
+        parts!(arm, points, FixedSp3::new, FixedFirst::new, with_point)
+    }
+
+    /// [`Parts::new`] at run time (a 7R plan's, per free value): the same values.
+    pub(super) fn new_runtime(arm: &PoeArm<6>, points: &Points) -> Parts {
+        parts!(
+            arm,
+            points,
+            FixedSp3::new_runtime,
+            FixedFirst::new_runtime,
+            with_point_runtime
+        )
+    }
 }
 
 /// With `h` the parallel axes' direction, `w` the meeting point of axes 5, 6 (fixed by
@@ -30,9 +87,15 @@ pub(super) struct Points {
 ///   `R(h, theta) = M R_6^T R_5^T` (SP1 on a vector across `h`);
 /// - `E_2 E_3 p4 = E_1^{-1} G w0 - R(h, theta) (w0 - p4)`: its distance from axis 2's point
 ///   gives joint 3 (SP3), its direction joint 2 (SP1).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the solve's inputs, passed through from the plan"
+)]
+#[inline(always)]
 pub(super) fn solve(
     arm: &PoeArm<6>,
     points: &Points,
+    parts: &Parts,
     g: &Displacement,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -43,7 +106,9 @@ pub(super) fn solve(
     let w0 = &points.wrist;
     let w = g.apply(w0);
     let w1 = sub(&w, &p[0]);
-    let shoulders = sp4_turns(dir, &h[0], &w1, dot(dir, &sub(w0, &p[0])), EXACT_TOLERANCE);
+    let shoulders = parts
+        .shoulder
+        .solve(&w1, parts.wrist_height, EXACT_TOLERANCE);
     let mut roots = [Turn::new(1.0, 0.0); 2];
     let mut base = Singularity::default();
     let count = if shoulders.is_degenerate() {
@@ -61,9 +126,6 @@ pub(super) fn solve(
         }
         shoulders.len()
     };
-    let p4_3 = sub(&p[3], &p[2]);
-    let p2_3 = sub(&p[1], &p[2]);
-    let w0_4 = sub(w0, &p[3]);
     for (i1, &t1) in roots.iter().take(count).enumerate() {
         // A branch not asked for is dropped as soon as its root is known.
         let mask = mask & Sign::of_index(i1).shoulders();
@@ -72,17 +134,13 @@ pub(super) fn solve(
         }
         let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
         // A joint outside its limits drops the branch: skip what follows it.
-        if !in_limits(&arm.limits, seed, 0, &[q1]) {
+        let Some([m1]) = mapped(&arm.limits, seed, 0, &[q1]) else {
             continue;
-        }
+        };
         let m = t_mul(&rotation_sc(&h[0], neg(sc_t1)), &g.rotation);
-        let wrists = sp4_turns(
-            dir,
-            &h[4],
-            &h[5],
-            dot(dir, &mul_vec(&m, &h[5])),
-            WRIST_TOLERANCE,
-        );
+        let wrists = parts
+            .wrist
+            .solve(dot(dir, &mul_vec(&m, &h[5])), WRIST_TOLERANCE);
         let mut singular1 = base;
         if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
             singular1.double_root = singular1.double_root.with(4);
@@ -96,9 +154,9 @@ pub(super) fn solve(
             }
             let mut singular = singular1;
             let (q5, back5) = (t5.angle(), neg(t5.sin_cos()));
-            if !in_limits(&arm.limits, seed, 4, &[q5]) {
+            let Some([m5]) = mapped(&arm.limits, seed, 4, &[q5]) else {
                 continue;
-            }
+            };
             let lifted = rotate_sc(&h[4], back5, dir);
             let sixes = sp1_turn(&h[5], &lifted, &mt_dir, WRIST_TOLERANCE);
             // `back6` is `(sin, cos)` of `-q6`.
@@ -113,16 +171,16 @@ pub(super) fn solve(
                 let t6 = sixes.first().unwrap_or(Turn::new(1.0, 0.0));
                 (-t6.angle(), t6.sin_cos())
             };
-            if !in_limits(&arm.limits, seed, 5, &[q6]) {
+            let Some([m6]) = mapped(&arm.limits, seed, 5, &[q6]) else {
                 continue;
-            }
+            };
             let u = rotate_sc(&h[5], back6, &rotate_sc(&h[4], back5, &points.across));
-            let sum = sp1_turn(dir, &points.across, &mul_vec(&m, &u), WRIST_TOLERANCE);
+            let sum = parts.sum.sp1(&mul_vec(&m, &u), WRIST_TOLERANCE);
             let t_sum = sum.first().unwrap_or(Turn::new(1.0, 0.0));
             let theta = t_sum.angle();
-            let z = sub(&y, &rotate_sc(dir, t_sum.sin_cos(), &w0_4));
+            let z = sub(&y, &rotate_sc(dir, t_sum.sin_cos(), &parts.w0_4));
             let z2 = sub(&z, &p[1]);
-            let elbows = sp3_turns(&h[2], &p4_3, &p2_3, norm(&z2), EXACT_TOLERANCE);
+            let elbows = parts.elbow.solve(norm(&z2), EXACT_TOLERANCE);
             if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
                 singular.double_root = singular.double_root.with(2);
             }
@@ -131,10 +189,16 @@ pub(super) fn solve(
                     continue;
                 }
                 let q3 = e3.angle();
-                let v = sub(&add(&rotate_sc(&h[2], e3.sin_cos(), &p4_3), &p[2]), &p[1]);
+                let v = sub(
+                    &add(&rotate_sc(&h[2], e3.sin_cos(), &parts.p4_3), &p[2]),
+                    &p[1],
+                );
                 let q2 = sp1_turn(dir, &v, &z2, EXACT_TOLERANCE);
                 let q2v = q2.first().map_or(0.0, Turn::angle);
                 let q4 = points.sign4 * wrap_angle(theta - q2v - points.sign3 * q3);
+                let Some([m2, m3, m4]) = mapped(&arm.limits, seed, 1, &[q2v, q3, q4]) else {
+                    continue;
+                };
                 let exact = shoulders.is_exact()
                     && wrists.is_exact()
                     && sixes.is_exact()
@@ -142,7 +206,7 @@ pub(super) fn solve(
                     && elbows.is_exact()
                     && q2.is_exact();
                 emit(Raw {
-                    q: [q1, q2v, q3, q4, q5, q6],
+                    q: [m1, m2, m3, m4, m5, m6],
                     branch: Branch {
                         shoulder: Sign::of_index(i1),
                         elbow: Sign::of_index(i3),

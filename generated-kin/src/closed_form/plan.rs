@@ -352,10 +352,7 @@ impl<const N: usize> Plan<N> {
                     },
                     limits: solved.limits,
                 };
-                let geometry = self
-                    .geometry
-                    .moved(split, &r, &t)
-                    .unwrap_or_else(|| Geometry::of(&moved, self.shape.class));
+                let geometry = self.geometry.moved(split, &r, &t, &moved);
                 (&moved, geometry)
             }
             _ => (&self.solved, self.geometry),
@@ -403,8 +400,9 @@ fn reaches(arm: &PoeArm<6>, q: &[f64; 6], target: &Pose<f64>) -> bool {
         && trace > 1.0
 }
 
-/// The solutions of a checked target, each given to `push`: the class's solver, then each
-/// branch's joints into the limits (branches without a representative dropped).
+/// The solutions of a checked target, each given to `push`: the class's solver (which maps
+/// each joint into its limits, dropping the branches without a representative), then the
+/// exactness of the branches it flags inexact by the arm's product of exponentials.
 #[inline(always)]
 fn solve_checked(
     arm: &PoeArm<6>,
@@ -416,35 +414,30 @@ fn solve_checked(
 ) {
     let g = Displacement::new(target, &arm.tool);
     let mut emit = |raw: Raw| {
-        let mut q = [0.0; 6];
-        for (j, slot) in q.iter_mut().enumerate() {
-            match angle_in_limits(raw.q[j], arm.limits[j], seed.map(|s| s[j])) {
-                Some(v) => *slot = v,
-                None => return,
-            }
-        }
-        let exact = raw.exact || reaches(arm, &q, target);
+        let exact = raw.exact || reaches(arm, &raw.q, target);
         push(IkSolution {
-            q,
+            q: raw.q,
             branch: raw.branch,
             exact,
             singular: raw.singular,
         });
     };
-    match *geometry {
+    match geometry {
         Geometry::SphericalWrist {
             position,
             centre,
             shoulder,
             across6,
+            parts,
         } => spherical::solve(
             arm,
             &spherical::Points {
-                position,
-                centre,
-                shoulder,
-                across6,
+                position: *position,
+                centre: *centre,
+                shoulder: *shoulder,
+                across6: *across6,
             },
+            parts,
             &g,
             seed,
             mask,
@@ -455,14 +448,16 @@ fn solve_checked(
             sign3,
             sign4,
             across,
+            parts,
         } => parallel::solve(
             arm,
             &parallel::Points {
-                wrist,
-                sign3,
-                sign4,
-                across,
+                wrist: *wrist,
+                sign3: *sign3,
+                sign4: *sign4,
+                across: *across,
             },
+            parts,
             &g,
             seed,
             mask,

@@ -351,24 +351,23 @@ fn representative(x: f64, limits: Option<JointLimits>, reference: Option<f64>) -
     None
 }
 
-/// Whether joints `first..` (as many as `values`) of a 6R branch have representatives within
-/// their limits, by the output's own test ([`angle_in_limits`] with the seed's reference): a
-/// branch with one outside is dropped at the output, so the plans stop it as soon as the
-/// joint is known and skip the subproblems after it.
+/// Joints `first..` (as many as `values`) of a 6R branch mapped into their limits as the
+/// output has them ([`angle_in_limits`], the seed's value the reference), or `None` when one
+/// has no representative there: the plans map each joint where it is known, and drop the
+/// branch (skipping the subproblems after it) as soon as one is outside.
 #[inline(always)]
-pub(super) fn in_limits(
+pub(super) fn mapped<const K: usize>(
     limits: &[Option<JointLimits>; 6],
     seed: Option<&[f64; 6]>,
     first: usize,
-    values: &[f64],
-) -> bool {
-    values.iter().enumerate().all(|(k, &x)| {
+    values: &[f64; K],
+) -> Option<[f64; K]> {
+    let mut out = [0.0; K];
+    for (k, (slot, &x)) in out.iter_mut().zip(values).enumerate() {
         let j = first + k;
-        // A joint without limits always has a representative.
-        limits.get(j).is_none_or(|&lim| {
-            lim.is_none() || angle_in_limits(x, lim, seed.map(|s| s[j])).is_some()
-        })
-    })
+        *slot = angle_in_limits(x, *limits.get(j)?, seed.map(|s| s[j]))?;
+    }
+    Some(out)
 }
 
 /// The seed's value of joint `j`, 0 without a seed: a free joint's value at a singular pose.

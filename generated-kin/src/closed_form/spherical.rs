@@ -3,16 +3,19 @@
 //!
 //! The subproblems' angles stay `(sin, cos)` pairs ([`Turn`]) wherever a later step rotates by
 //! them: no `sin_cos` runs on the common path, and each joint's `atan2` only once, for the
-//! output.
+//! output. The parts of the subproblems that depend on the arm alone (the elbow's SP3, the
+//! axes of both SP2, the wrist's SP1 point) are prepared with the plan ([`Parts`]), and each
+//! joint is mapped into its limits once, where it is known.
 
 use super::arm::PoeArm;
 use super::class::Position;
 use super::class::WRIST_TOLERANCE;
 use super::linalg::{add, cross, dot, mul_vec, neg, norm, rotate_sc, sc, sub};
-use super::solution::{Branch, Joints, Sign, Singularity, double_root, in_limits, seed_of};
+use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
 use super::target::{Displacement, Raw};
 use crate::subproblem::{
-    EXACT_TOLERANCE, Turn, Vec3, rotate, sp1, sp1_turn, sp2_turns, sp3_turns, sp4_turns,
+    EXACT_TOLERANCE, FixedFirst, FixedSp2, FixedSp3, FixedSp4, Sp2Point, Turn, Vec3, rotate, sp1,
+    sp1_turn,
 };
 
 /// The points the plan needs (see `Geometry::SphericalWrist`).
@@ -21,6 +24,61 @@ pub(super) struct Points {
     pub centre: Vec3,
     pub shoulder: Vec3,
     pub across6: Vec3,
+}
+
+/// The subproblems' parts that depend on the arm alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Parts {
+    /// SP3 of the elbow: about axis 3, the centre's offset from its point at `q = 0`, and
+    /// (axes 1, 2 meeting) the shoulder's or (axes 2, 3 parallel) axis 2's point's offset.
+    elbow: FixedSp3,
+    /// The centre's offset from axis 3's point.
+    centre3: Vec3,
+    /// Axes 1, 2 meeting: SP2 of joints 1, 2. Axes 2, 3 parallel: SP4 of joint 1 (height
+    /// along axis 2) and the height of the centre.
+    shoulder: FixedSp2,
+    height: FixedSp4,
+    centre_height: f64,
+    /// SP2 of joints 4, 5 with its second point (axis 6), SP1 of joint 6 (about axis 6, from
+    /// `across6`).
+    wrist: FixedSp2,
+    axis6: Sp2Point,
+    six: FixedFirst,
+}
+
+macro_rules! parts {
+    ($arm:expr, $points:expr, $sp3:path, $first:path) => {{
+        let (arm, points) = ($arm, $points);
+        let (h, p) = (&arm.axes, &arm.points);
+        let centre3 = sub(&points.centre, &p[2]);
+        let elbow_from = match points.position {
+            Position::TwoIntersecting => sub(&points.shoulder, &p[2]),
+            Position::TwoParallel => sub(&p[1], &p[2]),
+        };
+        let wrist = FixedSp2::new(&h[3], &h[4]);
+        Parts {
+            elbow: $sp3(&h[2], &centre3, &elbow_from),
+            centre3,
+            shoulder: FixedSp2::new(&h[0], &h[1]),
+            height: FixedSp4::new(&h[1], &h[0]),
+            centre_height: dot(&h[1], &sub(&points.centre, &p[0])),
+            wrist,
+            axis6: wrist.second_const(&h[5]),
+            six: $first(&h[5], &points.across6),
+        }
+    }};
+}
+
+impl Parts {
+    /// The parts of `arm` (a 6R plan's, at compile time).
+    pub(super) const fn new(arm: &PoeArm<6>, points: &Points) -> Parts {
+        parts!(arm, points, FixedSp3::new, FixedFirst::new)
+    }
+
+    /// [`Parts::new`] at run time (a 7R plan's, per free value): the same values.
+    pub(super) fn new_runtime(arm: &PoeArm<6>, points: &Points) -> Parts {
+        parts!(arm, points, FixedSp3::new_runtime, FixedFirst::new_runtime)
+    }
 }
 
 /// Joints 1-3 of one branch, with its flags, before the wrist.
@@ -38,9 +96,25 @@ struct Arm3 {
     branches: u8,
 }
 
+/// The branches of `mask` at root `i` of a two-root step whose branches `of` selects: `Some`
+/// when only one of the two roots is asked for (the other is not computed).
+fn only_root(mask: u8, of: fn(Sign) -> u8) -> Option<usize> {
+    match (mask & of(Sign::Plus) != 0, mask & of(Sign::Minus) != 0) {
+        (true, false) => Some(0),
+        (false, true) => Some(1),
+        _ => None,
+    }
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the solve's inputs, passed through from the plan"
+)]
+#[inline(always)]
 pub(super) fn solve(
     arm: &PoeArm<6>,
     points: &Points,
+    parts: &Parts,
     g: &Displacement,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -49,26 +123,27 @@ pub(super) fn solve(
     let c = g.apply(&points.centre);
     let mut first = [None; 4];
     match points.position {
-        Position::TwoIntersecting => intersecting(arm, points, &c, seed, mask, &mut first),
-        Position::TwoParallel => parallel(arm, points, &c, seed, mask, &mut first),
+        Position::TwoIntersecting => intersecting(arm, points, parts, &c, seed, mask, &mut first),
+        Position::TwoParallel => parallel(arm, parts, &c, seed, mask, &mut first),
     }
     let goal6 = mul_vec(&g.rotation, &arm.axes[5]);
     let goal_across = mul_vec(&g.rotation, &points.across6);
-    // Branches with joints 1-3 outside the limits are dropped before their wrist.
-    let kept = first
-        .iter()
-        .flatten()
-        .filter(|a| in_limits(&arm.limits, seed, 0, &a.q));
-    for a in kept {
-        wrist(arm, points, &goal6, &goal_across, a, seed, emit);
+    for a in first.iter().flatten() {
+        // Branches with joints 1-3 outside the limits are dropped before their wrist.
+        let Some(q) = mapped(&arm.limits, seed, 0, &a.q) else {
+            continue;
+        };
+        wrist(arm, parts, &goal6, &goal_across, a, &q, seed, emit);
     }
 }
 
 /// Axes 1, 2 meet at `s`: `|E_3 c0 - s| = |c - s|` (SP3, joint 3), then
 /// `R(h1, -q1) (c - s) = R(h2, q2) (E_3 c0 - s)` (SP2, joints 1 and 2).
+#[inline(always)]
 fn intersecting(
     arm: &PoeArm<6>,
     points: &Points,
+    parts: &Parts,
     c: &Vec3,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -77,9 +152,11 @@ fn intersecting(
     let (h, p) = (&arm.axes, &arm.points);
     let s = &points.shoulder;
     let x = sub(c, s);
-    let c3 = sub(&points.centre, &p[2]);
-    let elbows = sp3_turns(&h[2], &c3, &sub(s, &p[2]), norm(&x), EXACT_TOLERANCE);
+    let distance = norm(&x);
+    let elbows = parts.elbow.solve(distance, EXACT_TOLERANCE);
     let elbow_root = double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate());
+    // SP2's first point is the same for both elbow roots.
+    let x_parts = parts.shoulder.first_with_norm(&x, distance);
     let mut n = 0;
     for (i3, &e3) in elbows.as_slice().iter().enumerate() {
         let mask = mask & Sign::of_index(i3).elbows();
@@ -87,8 +164,13 @@ fn intersecting(
             continue;
         }
         let (q3, sc3) = (e3.angle(), e3.sin_cos());
-        let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), s);
-        let pairs = sp2_turns(&h[0], &x, &h[1], &v, EXACT_TOLERANCE);
+        let v = sub(&add(&rotate_sc(&h[2], sc3, &parts.centre3), &p[2]), s);
+        let pairs = parts.shoulder.solve(
+            &x_parts,
+            &parts.shoulder.second(&v),
+            EXACT_TOLERANCE,
+            only_root(mask, Sign::shoulders),
+        );
         let mut singular = Singularity::default();
         if elbow_root {
             singular.double_root = singular.double_root.with(2);
@@ -149,9 +231,10 @@ fn intersecting(
 /// Axes 2, 3 parallel: the centre's height along them is kept by joints 2 and 3, so
 /// `h2 . (E_1^{-1} c) = h2 . c0` (SP4, joint 1); then `|E_3 c0 - p2| = |E_1^{-1} c - p2|`
 /// (SP3, joint 3) and SP1 for joint 2.
+#[inline(always)]
 fn parallel(
     arm: &PoeArm<6>,
-    points: &Points,
+    parts: &Parts,
     c: &Vec3,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -159,10 +242,9 @@ fn parallel(
 ) {
     let (h, p) = (&arm.axes, &arm.points);
     let c1 = sub(c, &p[0]);
-    let height = dot(&h[1], &sub(&points.centre, &p[0]));
-    let shoulders = sp4_turns(&h[1], &h[0], &c1, height, EXACT_TOLERANCE);
-    let c3 = sub(&points.centre, &p[2]);
-    let p23 = sub(&p[1], &p[2]);
+    let shoulders = parts
+        .height
+        .solve(&c1, parts.centre_height, EXACT_TOLERANCE);
     let mut n = 0;
     let mut singular1 = Singularity::default();
     let mut roots = [Turn::new(1.0, 0.0); 2];
@@ -189,7 +271,7 @@ fn parallel(
         let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
         let y = add(&rotate_sc(&h[0], sc_t1, &c1), &p[0]);
         let y2 = sub(&y, &p[1]);
-        let elbows = sp3_turns(&h[2], &c3, &p23, norm(&y2), EXACT_TOLERANCE);
+        let elbows = parts.elbow.solve(norm(&y2), EXACT_TOLERANCE);
         let mut singular = singular1;
         if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
             singular.double_root = singular.double_root.with(2);
@@ -199,7 +281,7 @@ fn parallel(
                 continue;
             }
             let sc3 = e3.sin_cos();
-            let v = sub(&add(&rotate_sc(&h[2], sc3, &c3), &p[2]), &p[1]);
+            let v = sub(&add(&rotate_sc(&h[2], sc3, &parts.centre3), &p[2]), &p[1]);
             let q2 = sp1_turn(&h[1], &v, &y2, EXACT_TOLERANCE);
             let t2 = q2.first().unwrap_or(Turn::new(1.0, 0.0));
             if let Some(slot) = out.get_mut(n) {
@@ -218,15 +300,22 @@ fn parallel(
     }
 }
 
-/// The wrist of one branch of joints 1-3: `R_w = (R_1 R_2 R_3)^T R_G = R_4 R_5 R_6`; SP2 turns
-/// axis 6 onto `R_w h6` (joints 4, 5), SP1 the rest about axis 6 (joint 6). `goal6` and
-/// `goal_across` are `R_G h6` and `R_G x6` (`x6` across axis 6).
+/// The wrist of one branch of joints 1-3 (`q123`: their values within the limits):
+/// `R_w = (R_1 R_2 R_3)^T R_G = R_4 R_5 R_6`; SP2 turns axis 6 onto `R_w h6` (joints 4, 5),
+/// SP1 the rest about axis 6 (joint 6). `goal6` and `goal_across` are `R_G h6` and `R_G x6`
+/// (`x6` across axis 6).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one branch's state, passed through from the solve"
+)]
+#[inline(always)]
 fn wrist(
     arm: &PoeArm<6>,
-    points: &Points,
+    parts: &Parts,
     goal6: &Vec3,
     goal_across: &Vec3,
     a: &Arm3,
+    q123: &[f64; 3],
     seed: Option<&[f64; 6]>,
     emit: &mut impl FnMut(Raw),
 ) {
@@ -236,7 +325,12 @@ fn wrist(
     let turn = |v: &Vec3| rotate_sc(&h[2], s3, &rotate_sc(&h[1], s2, &rotate_sc(&h[0], s1, v)));
     let target6 = turn(goal6);
     let target_across = turn(goal_across);
-    let pairs = sp2_turns(&h[3], &target6, &h[4], &h[5], WRIST_TOLERANCE);
+    let pairs = parts.wrist.solve(
+        &parts.wrist.first(&target6),
+        &parts.axis6,
+        WRIST_TOLERANCE,
+        only_root(a.branches, Sign::wrists),
+    );
     // `back4` and `back5` are `(sin, cos)` of `-q4` and `-q5`.
     let mut one = |q4: f64,
                    back4: (f64, f64),
@@ -245,20 +339,20 @@ fn wrist(
                    wrist: Sign,
                    exact45: bool,
                    singular: Singularity| {
-        if a.branches & wrist.wrists() == 0 || !in_limits(&arm.limits, seed, 3, &[q4, q5]) {
+        if a.branches & wrist.wrists() == 0 {
             return;
         }
+        let Some([m4, m5]) = mapped(&arm.limits, seed, 3, &[q4, q5]) else {
+            return;
+        };
         let back = rotate_sc(&h[4], back5, &rotate_sc(&h[3], back4, &target_across));
-        let q6 = sp1_turn(&h[5], &points.across6, &back, WRIST_TOLERANCE);
+        let q6 = parts.six.sp1(&back, WRIST_TOLERANCE);
+        let Some([m6]) = mapped(&arm.limits, seed, 5, &[q6.first().map_or(0.0, Turn::angle)])
+        else {
+            return;
+        };
         emit(Raw {
-            q: [
-                a.q[0],
-                a.q[1],
-                a.q[2],
-                q4,
-                q5,
-                q6.first().map_or(0.0, Turn::angle),
-            ],
+            q: [q123[0], q123[1], q123[2], m4, m5, m6],
             branch: Branch {
                 shoulder: a.shoulder,
                 elbow: a.elbow,

@@ -7,8 +7,8 @@ use super::solution::{Branch, Singularity};
 use crate::pose::Pose;
 use crate::subproblem::Vec3;
 
-/// What the class solvers produce for each branch before the limits: `q`, the branch, the
-/// exact flag and the singularity.
+/// What the class solvers produce for each branch: `q` (mapped into the limits), the branch,
+/// the exact flag (of the subproblems) and the singularity.
 pub(super) struct Raw {
     pub q: [f64; 6],
     pub branch: Branch,

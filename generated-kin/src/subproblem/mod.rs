@@ -63,6 +63,7 @@
 //! absolute value, which these need. Nothing allocates, nothing panics, and the module builds
 //! without `std` (through `libm`).
 
+mod fixed;
 mod solutions;
 mod sp1;
 mod sp2;
@@ -82,10 +83,8 @@ pub use sp4::{sp4, sp4_with_tolerance};
 pub use vector::{Vec3, rotate, wrap_angle};
 // The forms with angles as `Turn`s, for the plans (`closed_form`): they rotate by the pairs
 // and take the angles only for their output.
+pub(crate) use fixed::{FixedFirst, FixedSp2, FixedSp3, FixedSp4, FixedSp4Point, Sp2Point};
 pub(crate) use sp1::sp1_turn;
-pub(crate) use sp2::sp2_turns;
-pub(crate) use sp3::sp3_turns;
-pub(crate) use sp4::sp4_turns;
 pub(crate) use turn::Turn;
 
 /// Two roots of SP3 or SP4 whose half-distance has a sine below this are one double root. Near a

@@ -83,11 +83,17 @@ impl AboutAxis {
     /// two square roots.
     #[inline(always)]
     pub fn is_free(&self, tol_abs: f64) -> bool {
+        self.is_free_with(tol_abs, self.d_min(), self.d_max())
+    }
+
+    /// [`AboutAxis::is_free`] with [`AboutAxis::d_min`] and [`AboutAxis::d_max`] given.
+    #[inline(always)]
+    pub fn is_free_with(&self, tol_abs: f64, d_min: f64, d_max: f64) -> bool {
         let product = 4.0 * self.r1 * self.r2;
         if product > 4.0 * tol_abs * (abs(self.dz) + self.r1 + self.r2) {
             return false;
         }
-        product <= 2.0 * tol_abs * (self.d_max() + self.d_min())
+        product <= 2.0 * tol_abs * (d_max + d_min)
     }
 }
 

@@ -105,7 +105,7 @@ fn turn(k: &Vec3, u: &Vec3, x: &Vec3) -> Turn {
 
 /// Parallel axes: `t2 = 0` and `t1` from SP1 about `k1`.
 #[cold]
-fn parallel(k1: &Vec3, p1: &Vec3, p2: &Vec3, tol_abs: f64) -> TurnPairs {
+pub(super) fn parallel(k1: &Vec3, p1: &Vec3, p2: &Vec3, tol_abs: f64) -> TurnPairs {
     let g = AboutAxis::new(k1, p1, p2);
     let pair = [g.closest(), Turn::new(1.0, 0.0)];
     Solutions::from_values(
@@ -123,7 +123,7 @@ fn parallel(k1: &Vec3, p1: &Vec3, p2: &Vec3, tol_abs: f64) -> TurnPairs {
     reason = "the parts of one computation, split out to keep the common path short"
 )]
 #[cold]
-fn nearest_in_plane(
+pub(super) fn nearest_in_plane(
     k1: &Vec3,
     u1: &Vec3,
     n1: f64,

@@ -142,3 +142,40 @@ fn wrap_angle_range() {
     assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-15);
     assert!(wrap_angle(1e300).abs() <= PI);
 }
+
+#[test]
+fn sqrt_const_is_the_correctly_rounded_square_root() {
+    use super::vector::sqrt_const;
+    let mut rng = crate::rng::XorShift::new(0x5c7);
+    let check = |x: f64| {
+        let (a, b) = (sqrt_const(x), x.sqrt());
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "{x:e}: {a:e} {b:e}"
+        );
+    };
+    for x in [
+        0.0,
+        -0.0,
+        1.0,
+        2.0,
+        4.0,
+        0.5,
+        f64::MIN_POSITIVE,
+        5e-324,
+        f64::MAX,
+        f64::INFINITY,
+        -1.0,
+        f64::NAN,
+    ] {
+        check(x);
+    }
+    for _ in 0..2_000_000 {
+        // Random bit patterns (every exponent, subnormals included) and values near squares.
+        let bits = (rng.uniform(0.0, 1.0) * 9.2e18) as u64;
+        check(f64::from_bits(bits & !(1u64 << 63)));
+        let r = rng.uniform(0.0, 4.0);
+        check(r * r);
+        check(rng.uniform(0.0, 3.0));
+    }
+}

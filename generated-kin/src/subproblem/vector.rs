@@ -42,6 +42,51 @@ pub(super) fn combine(x: f64, a: &Vec3, y: f64, b: &Vec3) -> Vec3 {
     ]
 }
 
+/// The square root, correctly rounded as `f64::sqrt` is (IEEE 754 requires it), in `const`:
+/// for a plan's constants, computed at compile time and equal to what the same code computes
+/// at run time. By integers: `x = m 2^e` with `e` even, `sqrt(m 2^64)` by `u128::isqrt` has 59
+/// bits, rounded to 53 to nearest (never a tie: a square root is never halfway between two
+/// doubles).
+pub(crate) const fn sqrt_const(x: f64) -> f64 {
+    if x.is_nan() || x < 0.0 {
+        return f64::NAN;
+    }
+    if x == 0.0 || x == f64::INFINITY {
+        return x;
+    }
+    let bits = x.to_bits();
+    let mut biased = ((bits >> 52) & 0x7ff) as i64;
+    let mut fraction = bits & ((1u64 << 52) - 1);
+    if biased == 0 {
+        // Subnormal: bring the leading bit to bit 52.
+        let shift = fraction.leading_zeros() as i64 - 11;
+        fraction <<= shift;
+        biased = 1 - shift;
+    }
+    // x = m 2^e, m in [2^52, 2^53).
+    let mut m = ((fraction & ((1u64 << 52) - 1)) | (1u64 << 52)) as u128;
+    let mut e = biased - 1075;
+    if e & 1 != 0 {
+        m <<= 1;
+        e -= 1;
+    }
+    let n = m << 64;
+    let r = n.isqrt();
+    // r in [2^58, 2^59): 53 bits and 6 to round away.
+    let mut q = (r >> 6) as u64;
+    let rest = (r & 63) as u64;
+    if rest > 32 || (rest == 32 && r * r != n) {
+        q += 1;
+    }
+    // sqrt(x) = r 2^((e - 64) / 2) = q 2^((e - 52) / 2).
+    let mut exponent = (e - 52) / 2 + 52;
+    if q == 1u64 << 53 {
+        q >>= 1;
+        exponent += 1;
+    }
+    f64::from_bits((((exponent + 1023) as u64) << 52) | (q & ((1u64 << 52) - 1)))
+}
+
 /// `|x|` (by the sign bit: no `std` needed).
 #[inline(always)]
 pub(crate) const fn abs(x: f64) -> f64 {
@@ -51,13 +96,13 @@ pub(crate) const fn abs(x: f64) -> f64 {
 /// The larger of `a` and `b`, NaN if either is (`f64::max` drops a NaN operand, which would
 /// hide it from the finiteness checks).
 #[inline(always)]
-pub(super) fn max_or_nan(a: f64, b: f64) -> f64 {
+pub(super) const fn max_or_nan(a: f64, b: f64) -> f64 {
     if b > a || b.is_nan() { b } else { a }
 }
 
 /// The largest absolute coordinate, NaN if one is NaN.
 #[inline(always)]
-pub(super) fn max_abs(a: &Vec3) -> f64 {
+pub(super) const fn max_abs(a: &Vec3) -> f64 {
     max_or_nan(max_or_nan(abs(a[0]), abs(a[1])), abs(a[2]))
 }
 
