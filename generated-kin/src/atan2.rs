@@ -59,6 +59,45 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     r
 }
 
+/// The lanes of `atan2(y, x)` (`$lanes` the vector type), NaN where the standard library's
+/// is to be taken (0/0, inf/inf, a NaN input).
+macro_rules! atan2_lanes {
+    ($lanes:ty, $y:expr, $x:expr) => {{
+        type V = $lanes;
+        let (yv, xv): (V, V) = ($y, $x);
+        let (ax, ay) = (xv.abs(), yv.abs());
+        let swap = ay.simd_gt(ax);
+        let m = swap.select(ax, ay);
+        let big = swap.select(ay, ax);
+        let reduce = m.simd_gt(V::splat(TAN_PI_8) * big);
+        let num = reduce.select(m - big, m);
+        let den = reduce.select(m + big, big);
+        let z = num / den;
+        let z2 = z * z;
+        let w = z2 * z2;
+        let c = |i: usize| V::splat(AT[i]);
+        // Odd and even coefficients separately (two shorter dependency chains).
+        let s1 = z2 * (c(0) + w * (c(2) + w * (c(4) + w * (c(6) + w * (c(8) + w * c(10))))));
+        let s2 = w * (c(1) + w * (c(3) + w * (c(5) + w * (c(7) + w * c(9)))));
+        let p = z * (s1 + s2);
+        // a = atan(m / big) in [0, pi/4].
+        let reduced = V::splat(PI_4.0) - ((p - V::splat(PI_4.1)) - z);
+        let a = reduce.select(reduced, z - p);
+        // The octant: a, pi/2 - a, pi - a or pi/2 + a, the constant's low part added first.
+        let negative = xv.simd_lt(V::ZERO);
+        let pick = |swapped: f64, behind: f64| {
+            swap.select(
+                V::splat(swapped),
+                negative.select(V::splat(behind), V::ZERO),
+            )
+        };
+        let (hi, lo) = (pick(PI_2.0, PI.0), pick(PI_2.1, PI.1));
+        let a = (swap ^ negative).select(-a, a);
+        // NaN from 0/0 or inf/inf (or a NaN input) stays NaN; one infinity alone gives z = 0
+        // and the right multiple of pi/2.
+        (hi + (a + lo)).copysign(yv)
+    }};
+}
 /// [`atan2`] of two pairs at once, each lane as the one-pair function computes it.
 ///
 /// Without branches on the common path: the octant and the reduction are lane selects (masks),
@@ -68,47 +107,16 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 /// library's `atan2`.
 #[inline]
 pub(crate) fn atan2_x2(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
-    let (yv, xv) = (f64x2::from(y), f64x2::from(x));
-    let (ax, ay) = (xv.abs(), yv.abs());
-    let swap = ay.simd_gt(ax);
-    let m = swap.select(ax, ay);
-    let big = swap.select(ay, ax);
-    let reduce = m.simd_gt(f64x2::splat(TAN_PI_8) * big);
-    let num = reduce.select(m - big, m);
-    let den = reduce.select(m + big, big);
-    let z = num / den;
-    let z2 = z * z;
-    let w = z2 * z2;
-    let c = |i: usize| f64x2::splat(AT[i]);
-    // Odd and even coefficients separately (two shorter dependency chains).
-    let s1 = z2 * (c(0) + w * (c(2) + w * (c(4) + w * (c(6) + w * (c(8) + w * c(10))))));
-    let s2 = w * (c(1) + w * (c(3) + w * (c(5) + w * (c(7) + w * c(9)))));
-    let p = z * (s1 + s2);
-    // a = atan(m / big) in [0, pi/4].
-    let reduced = f64x2::splat(PI_4.0) - ((p - f64x2::splat(PI_4.1)) - z);
-    let a = reduce.select(reduced, z - p);
-    // The octant: a, pi/2 - a, pi - a or pi/2 + a, the constant's low part added first.
-    let negative = xv.simd_lt(f64x2::ZERO);
-    let pick = |swapped: f64, behind: f64| {
-        swap.select(
-            f64x2::splat(swapped),
-            negative.select(f64x2::splat(behind), f64x2::ZERO),
-        )
-    };
-    let (hi, lo) = (pick(PI_2.0, PI.0), pick(PI_2.1, PI.1));
-    let a = (swap ^ negative).select(-a, a);
-    let r = hi + (a + lo);
-    // NaN from 0/0 or inf/inf (or a NaN input): the standard library's value. One infinity
-    // alone gives z = 0 and the right multiple of pi/2.
-    if r.is_nan().any() {
-        return nan_lanes(r.copysign(yv).to_array(), y, x);
+    let r = atan2_lanes!(f64x2, f64x2::from(y), f64x2::from(x)).to_array();
+    if r.iter().any(|r| r.is_nan()) {
+        return nan_lanes(r, y, x);
     }
-    r.copysign(yv).to_array()
+    r
 }
 
 /// The lanes of `r` that are NaN replaced by the standard library's `atan2`.
 #[cold]
-fn nan_lanes(mut r: [f64; 2], y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
+fn nan_lanes<const L: usize>(mut r: [f64; L], y: [f64; L], x: [f64; L]) -> [f64; L] {
     for ((r, y), x) in r.iter_mut().zip(y).zip(x) {
         if r.is_nan() {
             *r = crate::math::atan2(y, x);

@@ -155,3 +155,53 @@ pub fn sc(t: f64) -> (f64, f64) {
 pub fn neg((s, c): (f64, f64)) -> (f64, f64) {
     (-s, c)
 }
+
+/// A unit axis and, when it is a coordinate axis (two entries exactly zero and the third
+/// exactly `+-1`, as the compiler's exact geometry gives a D-H arm's axes), which one: a rotation
+/// about it then turns two coordinates with four products, where [`rotate_sc`] takes fifteen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Axis {
+    pub v: Vec3,
+    /// `0`: any axis; `i + 1` or `-(i + 1)`: `+-e_i`.
+    along: i8,
+}
+
+impl Axis {
+    /// The axis `v` (unit), classified.
+    pub const fn new(v: &Vec3) -> Axis {
+        let mut along = 0;
+        let mut i = 0;
+        while i < 3 {
+            let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+            if a == 0.0 && b == 0.0 && (v[i] == 1.0 || v[i] == -1.0) {
+                let index = (i + 1) as i8;
+                along = if v[i] > 0.0 { index } else { -index };
+            }
+            i += 1;
+        }
+        Axis { v: *v, along }
+    }
+
+    /// `R(v, t) p` from `(sin t, cos t)`: [`rotate_sc`] for any axis; for `+-e_i` the plane
+    /// rotation of the other two coordinates (by `t` or `-t`), the `i`-th kept exactly.
+    #[inline(always)]
+    pub fn rotate(&self, (s, c): (f64, f64), p: &Vec3) -> Vec3 {
+        // R(e_z, t) (x, y) = (x c - y s, x s + y c), and cyclically for e_x, e_y.
+        let plane = |x: f64, y: f64, s: f64| (x * c - y * s, x * s + y * c);
+        match self.along {
+            3 | -3 => {
+                let (x, y) = plane(p[0], p[1], if self.along > 0 { s } else { -s });
+                [x, y, p[2]]
+            }
+            1 | -1 => {
+                let (y, z) = plane(p[1], p[2], if self.along > 0 { s } else { -s });
+                [p[0], y, z]
+            }
+            2 | -2 => {
+                let (z, x) = plane(p[2], p[0], if self.along > 0 { s } else { -s });
+                [x, p[1], z]
+            }
+            _ => rotate_sc(&self.v, (s, c), p),
+        }
+    }
+}

@@ -68,6 +68,7 @@ pub use class::{
     Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, PlanShape, Position,
     WRIST_TOLERANCE,
 };
+pub(crate) use plan::PreparedTarget;
 pub use plan::{Plan, REACH_TOLERANCE, ROTATION_TOLERANCE, SEED_LIMIT, SolveError};
 #[cfg(feature = "std")]
 pub use polish::{BESIDE_STEP, NearPlan, POLISH_STEPS, POLISH_TOLERANCE};

@@ -8,10 +8,9 @@
 
 use super::arm::PoeArm;
 use super::class::WRIST_TOLERANCE;
-use super::linalg::{
-    add, dot, mul_t_vec, mul_vec, neg, norm, rotate_sc, rotation_sc, sc, sub, t_mul,
-};
+use super::linalg::{Axis, add, dot, mul_t_vec, mul_vec, neg, norm, rotation_sc, sc, sub, t_mul};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
+use super::spherical::angles_sin_cos;
 use super::target::{Displacement, Raw};
 use crate::subproblem::{
     EXACT_TOLERANCE, FixedFirst, FixedSp3, FixedSp4, FixedSp4Point, Turn, Vec3, sp1_turn,
@@ -29,6 +28,8 @@ pub(super) struct Points {
 /// The subproblems' parts that depend on the arm alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Parts {
+    /// The 6R's axes, classified (rotations about coordinate axes are cheaper).
+    axes: [Axis; 6],
     /// SP4 of joint 1 (heights along the parallel axes) and the wrist point's height.
     shoulder: FixedSp4,
     wrist_height: f64,
@@ -50,6 +51,14 @@ macro_rules! parts {
         let dir = &h[1];
         let p4_3 = sub(&p[3], &p[2]);
         Parts {
+            axes: [
+                Axis::new(&h[0]),
+                Axis::new(&h[1]),
+                Axis::new(&h[2]),
+                Axis::new(&h[3]),
+                Axis::new(&h[4]),
+                Axis::new(&h[5]),
+            ],
             shoulder: FixedSp4::new(dir, &h[0]),
             wrist_height: dot(dir, &sub(&points.wrist, &p[0])),
             wrist: FixedSp4::new(dir, &h[4]).$point(&h[5]),
@@ -126,13 +135,14 @@ pub(super) fn solve(
         }
         shoulders.len()
     };
-    for (i1, &t1) in roots.iter().take(count).enumerate() {
+    let (q1s, sc1s) = angles_sin_cos(roots.get(..count).unwrap_or(&[]), mask, Sign::shoulders);
+    for i1 in 0..count {
         // A branch not asked for is dropped as soon as its root is known.
         let mask = mask & Sign::of_index(i1).shoulders();
         if mask == 0 {
             continue;
         }
-        let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
+        let (q1, sc_t1) = (-q1s[i1], sc1s[i1]);
         // A joint outside its limits drops the branch: skip what follows it.
         let Some([m1]) = mapped(&arm.limits, seed, 0, &[q1]) else {
             continue;
@@ -145,56 +155,71 @@ pub(super) fn solve(
         if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
             singular1.double_root = singular1.double_root.with(4);
         }
-        let y = add(&rotate_sc(&h[0], sc_t1, &w1), &p[0]);
+        let axes = &parts.axes;
+        let y = add(&axes[0].rotate(sc_t1, &w1), &p[0]);
         let mt_dir = mul_t_vec(&m, dir);
-        for (i5, &t5) in wrists.as_slice().iter().enumerate() {
+        let (q5s, sc5s) = angles_sin_cos(wrists.as_slice(), mask, Sign::wrists);
+        for i5 in 0..wrists.len() {
             let mask = mask & Sign::of_index(i5).wrists();
             if mask == 0 {
                 continue;
             }
             let mut singular = singular1;
-            let (q5, back5) = (t5.angle(), neg(t5.sin_cos()));
+            let (q5, back5) = (q5s[i5], neg(sc5s[i5]));
             let Some([m5]) = mapped(&arm.limits, seed, 4, &[q5]) else {
                 continue;
             };
-            let lifted = rotate_sc(&h[4], back5, dir);
+            let lifted = axes[4].rotate(back5, dir);
             let sixes = sp1_turn(&h[5], &lifted, &mt_dir, WRIST_TOLERANCE);
-            // `back6` is `(sin, cos)` of `-q6`.
-            let (q6, back6) = if sixes.is_degenerate() {
+            // `back6` is `(sin, cos)` of `-q6`; the sum of joints 2-4 from it, and the angles of
+            // both by one two-lane atan2.
+            let sum_of = |back6: (f64, f64)| {
+                let u = axes[5].rotate(back6, &axes[4].rotate(back5, &points.across));
+                parts.sum.sp1(&mul_vec(&m, &u), WRIST_TOLERANCE)
+            };
+            let (q6, sum, t_sum, theta) = if sixes.is_degenerate() {
                 // Axis 6 parallel to the others (the wrist singularity): joint 6 and the sum
                 // of joints 2-4 couple; joint 6 from the seed.
                 singular.coupled = singular.coupled.with(5).with(1).with(2).with(3);
                 let q6 = seed_of(seed, 5);
-                (q6, sc(-q6))
+                let sum = sum_of(sc(-q6));
+                let t_sum = sum.first().unwrap_or(Turn::new(1.0, 0.0));
+                (q6, sum, t_sum, t_sum.angle())
             } else {
                 // SP1 turns R_5^T h onto M^T h by -q6.
                 let t6 = sixes.first().unwrap_or(Turn::new(1.0, 0.0));
-                (-t6.angle(), t6.sin_cos())
+                let sum = sum_of(t6.sin_cos());
+                let t_sum = sum.first().unwrap_or(Turn::new(1.0, 0.0));
+                let [a6, theta] = Turn::angles(t6, t_sum);
+                (-a6, sum, t_sum, theta)
             };
             let Some([m6]) = mapped(&arm.limits, seed, 5, &[q6]) else {
                 continue;
             };
-            let u = rotate_sc(&h[5], back6, &rotate_sc(&h[4], back5, &points.across));
-            let sum = parts.sum.sp1(&mul_vec(&m, &u), WRIST_TOLERANCE);
-            let t_sum = sum.first().unwrap_or(Turn::new(1.0, 0.0));
-            let theta = t_sum.angle();
-            let z = sub(&y, &rotate_sc(dir, t_sum.sin_cos(), &parts.w0_4));
+            let z = sub(&y, &axes[1].rotate(t_sum.sin_cos(), &parts.w0_4));
             let z2 = sub(&z, &p[1]);
             let elbows = parts.elbow.solve(norm(&z2), EXACT_TOLERANCE);
             if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
                 singular.double_root = singular.double_root.with(2);
             }
-            for (i3, &e3) in elbows.as_slice().iter().enumerate() {
-                if mask & Sign::of_index(i3).elbows() == 0 {
-                    continue;
+            // Both elbow roots' joint 2 (SP1), then the angles of each pair by two-lane forms.
+            let (q3s, sc3s) = angles_sin_cos(elbows.as_slice(), mask, Sign::elbows);
+            let mut twos = [None, None];
+            for (i3, slot) in twos.iter_mut().enumerate().take(elbows.len()) {
+                if mask & Sign::of_index(i3).elbows() != 0 {
+                    let v = sub(&add(&axes[2].rotate(sc3s[i3], &parts.p4_3), &p[2]), &p[1]);
+                    *slot = Some(sp1_turn(dir, &v, &z2, EXACT_TOLERANCE));
                 }
-                let q3 = e3.angle();
-                let v = sub(
-                    &add(&rotate_sc(&h[2], e3.sin_cos(), &parts.p4_3), &p[2]),
-                    &p[1],
-                );
-                let q2 = sp1_turn(dir, &v, &z2, EXACT_TOLERANCE);
-                let q2v = q2.first().map_or(0.0, Turn::angle);
+            }
+            let q2s = match twos.map(|q2| q2.and_then(|q2| q2.first())) {
+                [Some(t0), Some(t1)] => Turn::angles(t0, t1),
+                [t0, t1] => [t0.map_or(0.0, Turn::angle), t1.map_or(0.0, Turn::angle)],
+            };
+            for (i3, q2) in twos.iter().enumerate() {
+                let Some(q2) = q2 else {
+                    continue;
+                };
+                let (q2v, q3) = (q2s[i3], q3s[i3]);
                 let q4 = points.sign4 * wrap_angle(theta - q2v - points.sign3 * q3);
                 let Some([m2, m3, m4]) = mapped(&arm.limits, seed, 1, &[q2v, q3, q4]) else {
                     continue;

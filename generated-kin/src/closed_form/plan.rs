@@ -3,7 +3,9 @@
 
 use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
-use super::linalg::{add, mul, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose};
+use super::linalg::{
+    Axis, add, cross, dot, mul, mul_t_vec, mul_vec, rotation_defect, sc, scale, sub, transpose,
+};
 use super::solution::{ALL_BRANCHES, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::target::{Displacement, Raw};
 use super::{parallel, spherical};
@@ -110,7 +112,17 @@ pub struct Plan<const N: usize> {
     free_motion: Option<(Vec3, Vec3, usize)>,
     /// Whether the shape fits `N` (a 6R without a free joint, a 7R with one).
     fits: bool,
+    /// A 7R plan whose free joint's motion fixes the meeting point of axes 1, 2 and comes
+    /// between joints 2 and 3 of the 6R (the JACO2's and the iiwa14's joint 3): its 6R is solved
+    /// unmoved, the free joint's rotation applied where it acts (`spherical::Free`), and the
+    /// steps before it once per target ([`PreparedTarget`]).
+    unmoved_free: bool,
 }
+
+/// How far (metres) the meeting point of axes 1 and 2 may be from a free joint's axis for the
+/// plan to solve its 6R unmoved (`Plan::unmoved_free`): rounding, not a tolerance of the class
+/// (the unmoved solution is off by that distance).
+const UNMOVED_FREE_TOLERANCE: f64 = 1e-12;
 
 /// The free values at which [`Plan::new`] checks a 7R arm's class (it must hold for every
 /// value; these are generic ones).
@@ -217,14 +229,28 @@ impl<const N: usize> Plan<N> {
             }),
             _ => None,
         };
+        let geometry = Geometry::of(&solved, shape.class);
+        let unmoved_free = match (geometry, free_motion) {
+            (
+                Geometry::SphericalWrist {
+                    position, shoulder, ..
+                },
+                Some((axis, point, 2)),
+            ) if !shape.reversed && matches!(position, super::Position::TwoIntersecting) => {
+                let off = cross(&sub(&shoulder, &point), &axis);
+                dot(&off, &off) <= UNMOVED_FREE_TOLERANCE * UNMOVED_FREE_TOLERANCE
+            }
+            _ => false,
+        };
         Plan {
             arm,
             shape,
             map,
             solved,
-            geometry: Geometry::of(&solved, shape.class),
+            geometry,
             free_motion,
             fits,
+            unmoved_free,
         }
     }
 
@@ -292,18 +318,58 @@ impl<const N: usize> Plan<N> {
     /// only the branches whose bit (`1 << Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0
     /// wrist, `1` for `Minus`) is set in `mask`. A branch left out is stopped as soon as the
     /// root that excludes it is known (the shoulder and elbow roots before the wrist), and
-    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order:
-    /// Algorithm 1 (`ik::AnalyticIk::search`) calls it per sample, for the one branch it
-    /// follows, with the target it validated once. Errors: the free value's, as
-    /// [`Plan::solve`].
+    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order.
+    /// Errors: the free value's, as [`Plan::solve`].
     pub(crate) fn solve_branches(
         &self,
         target: &Pose<f64>,
         free: Option<f64>,
         seed: Option<&[f64; N]>,
         mask: u8,
-        mut push: impl FnMut(IkSolution<N>),
+        push: impl FnMut(IkSolution<N>),
     ) -> Result<(), SolveError> {
+        self.prepare(target).solve_branches(free, seed, mask, push)
+    }
+
+    /// `target` (checked, as for [`Plan::solve_branches`]) prepared for solving at many free
+    /// values: Algorithm 1 (`ik::AnalyticIk::search`) prepares it once a search.
+    pub(crate) fn prepare(&self, target: &Pose<f64>) -> PreparedTarget<'_, N> {
+        let unmoved = match self.geometry {
+            Geometry::SphericalWrist {
+                position,
+                centre,
+                shoulder,
+                across6,
+                parts,
+            } if self.unmoved_free => {
+                let g = Displacement::new(target, &self.solved.tool);
+                let points = spherical::Points {
+                    position,
+                    centre,
+                    shoulder,
+                    across6,
+                };
+                Some((spherical::prepare(&self.solved, &points, &parts, &g), parts))
+            }
+            _ => None,
+        };
+        PreparedTarget {
+            plan: self,
+            target: if self.shape.reversed {
+                inverse(target)
+            } else {
+                *target
+            },
+            unmoved,
+        }
+    }
+
+    /// The free joint's value mapped into its limits (`None` for a 6R plan), or why not.
+    fn fixed_value(
+        &self,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+    ) -> Result<Option<f64>, SolveError> {
         let fixed = match (self.shape.free_joint, free) {
             (None, None) => None,
             (Some(joint), Some(value)) => Some(
@@ -323,14 +389,92 @@ impl<const N: usize> Plan<N> {
                 value: free.unwrap_or(f64::NAN),
             });
         }
+        Ok(fixed)
+    }
+
+    /// A 6R solution of the plan in the arm's numbering, the free joint at `fixed`.
+    #[inline(always)]
+    fn renumbered(&self, s: IkSolution<6>, fixed: Option<f64>) -> IkSolution<N> {
+        let mut q = [fixed.unwrap_or(0.0); N];
+        for (k, &j) in self.map.iter().enumerate() {
+            q[j] = s.q[k];
+        }
+        IkSolution {
+            q,
+            branch: s.branch,
+            exact: s.exact,
+            singular: Singularity {
+                coupled: s.singular.coupled.renumber(&self.map),
+                double_root: s.singular.double_root.renumber(&self.map),
+            },
+        }
+    }
+}
+
+/// A checked target of a plan, prepared for solving at many free values
+/// ([`Plan::prepare`]): for a plan whose 6R is solved unmoved (`Plan::unmoved_free`), the
+/// steps before the free joint's rotation are done.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PreparedTarget<'a, const N: usize> {
+    plan: &'a Plan<N>,
+    /// The target (inverted for a reversed plan).
+    target: Pose<f64>,
+    unmoved: Option<(spherical::Prepared, spherical::Parts)>,
+}
+
+impl<const N: usize> PreparedTarget<'_, N> {
+    /// [`Plan::solve_branches`] of the prepared target.
+    pub(crate) fn solve_branches(
+        &self,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+        mask: u8,
+        mut push: impl FnMut(IkSolution<N>),
+    ) -> Result<(), SolveError> {
+        let plan = self.plan;
+        let fixed = plan.fixed_value(free, seed)?;
+        let seed6 = seed.map(|s| plan.map.map(|j| s[j]));
+        if let (Some((prepared, parts)), Some(value), Some((axis, _, _))) =
+            (&self.unmoved, fixed, plan.free_motion)
+        {
+            let free = spherical::Free {
+                axis: Axis::new(&axis),
+                sc: sc(value),
+            };
+            let target = &self.target;
+            let mut emit = |raw: Raw| {
+                let s = plan.renumbered(
+                    IkSolution {
+                        q: raw.q,
+                        branch: raw.branch,
+                        exact: raw.exact,
+                        singular: raw.singular,
+                    },
+                    fixed,
+                );
+                // The 7R's own product of exponentials (the 6R is unmoved).
+                let exact = s.exact || reaches(&plan.arm, &s.q, target);
+                push(IkSolution { exact, ..s });
+            };
+            spherical::solve_prepared(
+                &plan.solved,
+                parts,
+                prepared,
+                Some(free),
+                seed6.as_ref(),
+                mask,
+                &mut emit,
+            );
+            return Ok(());
+        }
         // Built in place (no copy of the solved 6R per solve: Algorithm 1 solves per sample).
         let moved;
-        let (six, geometry) = match (self.free_motion, fixed) {
+        let (six, geometry) = match (plan.free_motion, fixed) {
             (Some((axis, point, split)), Some(value)) => {
                 // The free joint's motion E(value) carries joints split.. and the tool
                 // (`PoeArm::six`, and for a reversed plan its mirror image).
                 let (r, t) = joint_motion(&axis, &point, value);
-                let solved = &self.solved;
+                let solved = &plan.solved;
                 moved = PoeArm {
                     axes: core::array::from_fn(|k| {
                         if k >= split {
@@ -352,34 +496,14 @@ impl<const N: usize> Plan<N> {
                     },
                     limits: solved.limits,
                 };
-                let geometry = self.geometry.moved(split, &r, &t, &moved);
+                let geometry = plan.geometry.moved(split, &r, &t, &moved);
                 (&moved, geometry)
             }
-            _ => (&self.solved, self.geometry),
+            _ => (&plan.solved, plan.geometry),
         };
-        let inverted;
-        let target = if self.shape.reversed {
-            inverted = inverse(target);
-            &inverted
-        } else {
-            target
-        };
-        let seed6 = seed.map(|s| self.map.map(|j| s[j]));
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(six, &geometry, target, seed6.as_ref(), mask, |s| {
-            let mut q = [fixed.unwrap_or(0.0); N];
-            for (k, &j) in self.map.iter().enumerate() {
-                q[j] = s.q[k];
-            }
-            push(IkSolution {
-                q,
-                branch: s.branch,
-                exact: s.exact,
-                singular: Singularity {
-                    coupled: s.singular.coupled.renumber(&self.map),
-                    double_root: s.singular.double_root.renumber(&self.map),
-                },
-            });
+        solve_checked(six, &geometry, &self.target, seed6.as_ref(), mask, |s| {
+            push(plan.renumbered(s, fixed));
         });
         Ok(())
     }
@@ -388,7 +512,7 @@ impl<const N: usize> Plan<N> {
 /// Whether the 6R at `q` puts the tool within [`REACH_TOLERANCE`] of `target`: the position's
 /// distance, and the angle of `R_target^T R` (its sine from the skew part, the cosine's sign
 /// from the trace, so a half-turn is not mistaken for none).
-fn reaches(arm: &PoeArm<6>, q: &[f64; 6], target: &Pose<f64>) -> bool {
+fn reaches<const M: usize>(arm: &PoeArm<M>, q: &[f64; M], target: &Pose<f64>) -> bool {
     let pose = arm.fk(q);
     let d = sub(&pose.translation, &target.translation);
     let e = super::linalg::t_mul(&target.rotation, &pose.rotation);

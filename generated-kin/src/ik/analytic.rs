@@ -22,7 +22,8 @@ use super::report::{Branch, IkSolution, Sign};
 use super::{angle_in_limits, check_seed, validate_target, wrap_angle};
 use crate::arms::Jaco2;
 use crate::closed_form::{
-    Class, ClassError, Plan, PlanShape, PoeArm, Position, SolveError, WRIST_TOLERANCE,
+    Class, ClassError, Plan, PlanShape, PoeArm, Position, PreparedTarget, SolveError,
+    WRIST_TOLERANCE,
 };
 use crate::kinematics::Kinematics;
 use crate::pose::Pose;
@@ -229,21 +230,28 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         self.free
     }
 
-    /// The plan's candidates with the free joint at `value`, for the branches whose bit
-    /// (`1 << Branch::index`) is set in `mask`, written to `out`; returns how many. `target`
-    /// has been validated; `reference` has been checked finite: neither is checked again, and
-    /// the branches outside `mask` are not computed (Algorithm 1 calls this per sample).
+    /// A validated target prepared for [`AnalyticIk::candidates`] at many free values (once
+    /// per search).
+    pub(crate) fn prepare(&self, target: &Pose<f64>) -> PreparedTarget<'_, 7> {
+        self.plan.prepare(target)
+    }
+
+    /// The plan's candidates for the [`prepare`](Self::prepare)d target with the free joint
+    /// at `value`, for the branches whose bit (`1 << Branch::index`) is set in `mask`, written
+    /// to `out`; returns how many. `reference` has been checked finite: it is not checked
+    /// again, and the branches outside `mask` are not computed (Algorithm 1 calls this per
+    /// sample).
     pub(crate) fn candidates(
         &self,
-        target: &Pose<f64>,
+        target: &PreparedTarget<'_, 7>,
         value: f64,
         reference: Option<&[f64; 7]>,
         mask: u8,
         out: &mut [Candidate; 8],
     ) -> Result<usize, IkError<7>> {
         let mut n = 0;
-        self.plan
-            .solve_branches(target, Some(value), reference, mask, |s| {
+        target
+            .solve_branches(Some(value), reference, mask, |s| {
                 if let Some(slot) = out.get_mut(n) {
                     *slot = Candidate {
                         q: s.q,
@@ -399,7 +407,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         self.tolerance.check()?;
         let target = validate_target::<7>(target)?;
         let mut cands = [Candidate::EMPTY; 8];
-        let n = self.candidates(&target, theta3, reference, 0xff, &mut cands)?;
+        let n = self.candidates(&self.prepare(&target), theta3, reference, 0xff, &mut cands)?;
         let mut out = AnalyticSolutions {
             items: [EMPTY_SOLUTION; 8],
             len: 0,

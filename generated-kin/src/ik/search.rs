@@ -62,6 +62,7 @@ use super::numeric::solve_numeric;
 use super::options::{BranchPolicy, NumericOptions, SearchOptions, Tolerance, positive};
 use super::report::{Branch, IkSolution};
 use super::{angle_in_limits, check_seed, validate_target, wrap_angle};
+use crate::closed_form::PreparedTarget;
 use crate::kinematics::Kinematics;
 use crate::manipulability;
 use crate::pose::Pose;
@@ -194,8 +195,9 @@ struct Closest {
 struct Search<'a, K, C> {
     ik: &'a AnalyticIk<K>,
     cost: &'a C,
-    /// The validated target.
+    /// The validated target, and as the plan prepares it for its samples.
     target: Pose<f64>,
+    prepared: PreparedTarget<'a, 7>,
     previous: Option<&'a [f64; 7]>,
     previous_mapped: Option<[f64; 7]>,
     best: Option<Best>,
@@ -293,7 +295,7 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
             // The target, previous and value were checked: the plan has nothing to refuse.
             let n = self
                 .ik
-                .candidates(&self.target, theta3, self.previous, mask, &mut self.buf)
+                .candidates(&self.prepared, theta3, self.previous, mask, &mut self.buf)
                 .unwrap_or(0);
             self.evaluated += 1;
             for c in self.buf.iter().take(n) {
@@ -478,6 +480,7 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
             ik: self,
             cost,
             target,
+            prepared: self.prepare(&target),
             tolerance: options.tolerance,
             previous,
             previous_mapped,

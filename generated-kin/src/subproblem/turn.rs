@@ -1,6 +1,8 @@
 //! An angle as the pair of which `atan2` gives it, so that a plan rotates by it without
 //! trigonometry and takes the angle itself only for its output.
 
+use wide::f64x2;
+
 use crate::math;
 
 /// The angle `t = atan2(y, x)` held as the unnormalised pair `(x, y) = r (cos t, sin t)`,
@@ -40,5 +42,25 @@ impl Turn {
     #[cold]
     fn sin_cos_slow(self) -> (f64, f64) {
         math::sin_cos(self.angle())
+    }
+
+    /// The angles of two turns, by one two-lane `atan2` (each as [`Turn::angle`]).
+    #[inline(always)]
+    pub fn angles(a: Turn, b: Turn) -> [f64; 2] {
+        crate::atan2::atan2_x2([a.y, b.y], [a.x, b.x])
+    }
+
+    /// [`Turn::sin_cos`] of two turns, in two lanes (each as the one-turn function).
+    #[inline(always)]
+    pub fn sin_cos_pair(a: Turn, b: Turn) -> [(f64, f64); 2] {
+        let (x, y) = (f64x2::from([a.x, b.x]), f64x2::from([a.y, b.y]));
+        let r2 = x * x + y * y;
+        let normal = r2.simd_ge(f64x2::splat(f64::MIN_POSITIVE)) & r2.is_finite();
+        if !normal.all() {
+            return [a.sin_cos(), b.sin_cos()];
+        }
+        let inv = f64x2::ONE / r2.sqrt();
+        let ([s0, s1], [c0, c1]) = ((y * inv).to_array(), (x * inv).to_array());
+        [(s0, c0), (s1, c1)]
     }
 }
