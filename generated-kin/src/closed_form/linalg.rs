@@ -2,6 +2,8 @@
 
 use crate::math;
 use crate::subproblem::Vec3;
+#[cfg(feature = "std")]
+use crate::subproblem::lanes::{self, L, V3};
 /// The subproblems' vector operations, shared.
 pub(crate) use crate::subproblem::vector::{abs, cross, dot, norm, scaled as scale};
 
@@ -202,6 +204,41 @@ impl Axis {
                 [x, p[1], z]
             }
             _ => rotate_sc(&self.v, (s, c), p),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl Axis {
+    /// [`Axis::rotate`] in four lanes (each lane's `(sin, cos)` and point), lane by lane the
+    /// same operations.
+    #[inline(always)]
+    pub fn rotate_lanes(&self, (s, c): (L, L), p: &V3) -> V3 {
+        let plane = |x: L, y: L, s: L| (x * c - y * s, x * s + y * c);
+        match self.along {
+            3 | -3 => {
+                let (x, y) = plane(p[0], p[1], if self.along > 0 { s } else { -s });
+                [x, y, p[2]]
+            }
+            1 | -1 => {
+                let (y, z) = plane(p[1], p[2], if self.along > 0 { s } else { -s });
+                [p[0], y, z]
+            }
+            2 | -2 => {
+                let (z, x) = plane(p[2], p[0], if self.along > 0 { s } else { -s });
+                [x, p[1], z]
+            }
+            _ => {
+                // `rotate_sc` lane by lane.
+                let k = lanes::splat3(&self.v);
+                let kxp = lanes::cross(&k, p);
+                let along = lanes::dot(&k, p) * (L::ONE - c);
+                [
+                    p[0] * c + kxp[0] * s + k[0] * along,
+                    p[1] * c + kxp[1] * s + k[1] * along,
+                    p[2] * c + kxp[2] * s + k[2] * along,
+                ]
+            }
         }
     }
 }

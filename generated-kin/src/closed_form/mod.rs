@@ -68,6 +68,7 @@ pub use class::{
     Class, ClassError, GEOMETRY_TOLERANCE, NONDEGENERATE_MARGIN, PlanShape, Position,
     WRIST_TOLERANCE,
 };
+#[cfg(feature = "std")]
 pub(crate) use plan::PreparedTarget;
 pub use plan::{Plan, REACH_TOLERANCE, ROTATION_TOLERANCE, SEED_LIMIT, SolveError};
 #[cfg(feature = "std")]

@@ -6,6 +6,8 @@ use super::class::{Class, ClassError, Geometry, PlanShape};
 use super::linalg::{
     Axis, add, cross, dot, mul, mul_t_vec, mul_vec, rotation_defect, sc, scale, sub, transpose,
 };
+#[cfg(feature = "std")]
+use super::solution::Branch;
 use super::solution::{ALL_BRANCHES, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::target::{Displacement, Raw};
 use super::{parallel, spherical};
@@ -128,6 +130,24 @@ const UNMOVED_FREE_TOLERANCE: f64 = 1e-12;
 /// value; these are generic ones).
 const CHECK_VALUES: [f64; 3] = [0.0, 1.137, -2.291];
 
+/// Axis entries this close to zero are rounding of an exact zero (a table's `cos(pi/2)` is
+/// `6.1e-17`), and [`Plan::new`] takes them as zero: an axis then along a coordinate direction
+/// is that direction exactly, as the compiler's exact geometry gives it, and rotations about it
+/// take four products (`linalg::Axis`). The arm moves by at most this much.
+const AXIS_ROUNDING: f64 = 1e-15;
+
+/// `h` (unit) with its entries within [`AXIS_ROUNDING`] of zero set to zero, made unit again
+/// when any was.
+fn snapped(h: &Vec3) -> Vec3 {
+    let small = |x: f64| x.abs() <= AXIS_ROUNDING;
+    if !h.iter().any(|&x| small(x) && x != 0.0) {
+        return *h;
+    }
+    let kept = h.map(|x| if small(x) { 0.0 } else { x });
+    let n = crate::math::sqrt(dot(&kept, &kept));
+    kept.map(|x| x / n)
+}
+
 fn check_target(target: &Pose<f64>) -> Result<(), SolveError> {
     if !target.to_row_major().iter().all(|x| x.is_finite()) {
         return Err(SolveError::NonFiniteTarget);
@@ -168,7 +188,10 @@ impl<const N: usize> Plan<N> {
     /// [`GEOMETRY_TOLERANCE`](super::GEOMETRY_TOLERANCE) and that none of its subproblems is
     /// degenerate for every pose (a 7R arm at a few values of its free joint).
     pub fn new(arm: PoeArm<N>, shape: PlanShape) -> Result<Plan<N>, ClassError> {
-        let arm = arm.checked().map_err(ClassError::Arm)?;
+        let mut arm = arm.checked().map_err(ClassError::Arm)?;
+        for h in &mut arm.axes {
+            *h = snapped(h);
+        }
         let plan = Plan::exact(arm, shape);
         let values: &[Option<f64>] = match shape.free_joint {
             None => &[None],
@@ -334,7 +357,7 @@ impl<const N: usize> Plan<N> {
     /// `target` (checked, as for [`Plan::solve_branches`]) prepared for solving at many free
     /// values: Algorithm 1 (`ik::AnalyticIk::search`) prepares it once a search.
     pub(crate) fn prepare(&self, target: &Pose<f64>) -> PreparedTarget<'_, N> {
-        let unmoved = match self.geometry {
+        let unmoved = match &self.geometry {
             Geometry::SphericalWrist {
                 position,
                 centre,
@@ -344,12 +367,12 @@ impl<const N: usize> Plan<N> {
             } if self.unmoved_free => {
                 let g = Displacement::new(target, &self.solved.tool);
                 let points = spherical::Points {
-                    position,
-                    centre,
-                    shoulder,
-                    across6,
+                    position: *position,
+                    centre: *centre,
+                    shoulder: *shoulder,
+                    across6: *across6,
                 };
-                Some((spherical::prepare(&self.solved, &points, &parts, &g), parts))
+                Some((spherical::prepare(&self.solved, &points, parts, &g), parts))
             }
             _ => None,
         };
@@ -419,10 +442,72 @@ pub(crate) struct PreparedTarget<'a, const N: usize> {
     plan: &'a Plan<N>,
     /// The target (inverted for a reversed plan).
     target: Pose<f64>,
-    unmoved: Option<(spherical::Prepared, spherical::Parts)>,
+    unmoved: Option<(spherical::Prepared, &'a spherical::Parts)>,
 }
 
-impl<const N: usize> PreparedTarget<'_, N> {
+impl<'a, const N: usize> PreparedTarget<'a, N> {
+    /// [`PreparedTarget::solve_branches`] of the one branch `branch` at each of the first
+    /// `count` free values of `values`: `out[i]` gets the solution that call would push for
+    /// `values[i]`, or `None`. Where the plan's 6R is solved unmoved (`Plan::unmoved_free`)
+    /// the values are solved together, one a lane (`spherical::branch_lanes`); else, and for a
+    /// value outside the lanes' common case, one at a time. Errors: a value's, as
+    /// [`PreparedTarget::solve_branches`].
+    #[cfg(feature = "std")]
+    pub(crate) fn solve_branch_at(
+        &self,
+        values: &[f64; 4],
+        count: usize,
+        seed: Option<&[f64; N]>,
+        branch: Branch,
+        out: &mut [Option<IkSolution<N>>; 4],
+    ) -> Result<(), SolveError> {
+        let plan = self.plan;
+        let mask = 1u8 << branch.index();
+        let count = count.min(4);
+        *out = [None; 4];
+        let mut one_at_a_time = [true; 4];
+        if let (Some((prepared, parts)), Some((axis, _, _))) = (&self.unmoved, plan.free_motion) {
+            let mut fixed = [0.0; 4];
+            for i in 0..count {
+                fixed[i] = plan.fixed_value(Some(values[i]), seed)?.unwrap_or(0.0);
+            }
+            // Unused lanes repeat the first value.
+            for i in count..4 {
+                fixed[i] = fixed[0];
+            }
+            let seed6 = seed.map(|s| plan.map.map(|j| s[j]));
+            let target = &self.target;
+            one_at_a_time = spherical::branch_lanes(
+                &plan.solved,
+                parts,
+                prepared,
+                Axis::new(&axis),
+                &fixed.map(sc),
+                count,
+                branch,
+                seed6.as_ref(),
+                |i, raw| {
+                    let s = plan.renumbered(
+                        IkSolution {
+                            q: raw.q,
+                            branch: raw.branch,
+                            exact: raw.exact,
+                            singular: raw.singular,
+                        },
+                        Some(fixed[i]),
+                    );
+                    // The 7R's own product of exponentials (the 6R is unmoved).
+                    let exact = s.exact || reaches(&plan.arm, &s.q, target);
+                    out[i] = Some(IkSolution { exact, ..s });
+                },
+            );
+        }
+        for i in (0..count).filter(|&i| one_at_a_time[i]) {
+            self.solve_branches(Some(values[i]), seed, mask, |s| out[i] = Some(s))?;
+        }
+        Ok(())
+    }
+
     /// [`Plan::solve_branches`] of the prepared target.
     pub(crate) fn solve_branches(
         &self,
@@ -467,8 +552,8 @@ impl<const N: usize> PreparedTarget<'_, N> {
             );
             return Ok(());
         }
-        // Built in place (no copy of the solved 6R per solve: Algorithm 1 solves per sample).
-        let moved;
+        // Built in place (no copy of the solved 6R or its geometry per solve).
+        let (moved, moved_geometry);
         let (six, geometry) = match (plan.free_motion, fixed) {
             (Some((axis, point, split)), Some(value)) => {
                 // The free joint's motion E(value) carries joints split.. and the tool
@@ -496,13 +581,13 @@ impl<const N: usize> PreparedTarget<'_, N> {
                     },
                     limits: solved.limits,
                 };
-                let geometry = plan.geometry.moved(split, &r, &t, &moved);
-                (&moved, geometry)
+                moved_geometry = plan.geometry.moved(split, &r, &t, &moved);
+                (&moved, &moved_geometry)
             }
-            _ => (&plan.solved, plan.geometry),
+            _ => (&plan.solved, &plan.geometry),
         };
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(six, &geometry, &self.target, seed6.as_ref(), mask, |s| {
+        solve_checked(six, geometry, &self.target, seed6.as_ref(), mask, |s| {
             push(plan.renumbered(s, fixed));
         });
         Ok(())
@@ -641,6 +726,84 @@ mod tests {
             }
         }
         assert!(compared > 0);
+    }
+
+    /// One branch at four free values together (`solve_branch_at`, in lanes where the 6R is
+    /// solved unmoved) gives bit for bit what each value alone gives, on reachable, singular
+    /// and unreachable poses, with and without a seed, for every branch.
+    fn branch_at_equals_one_at_a_time(
+        plan: &Plan<7>,
+        fk: impl Fn(&[f64; 7]) -> Pose<f64>,
+        rng: &mut XorShift,
+    ) {
+        let free = plan.free_joint().unwrap_or(0);
+        let mut found = 0;
+        for trial in 0..300 {
+            let mut q: [f64; 7] = rng.uniform_array(-3.0, 3.0);
+            if trial % 5 == 1 {
+                q[trial % 7] = 0.0;
+            }
+            // The free values within the limits (+-170 deg for the iiwa14's joint 3).
+            q[free] = rng.uniform(-2.4, 2.0);
+            let mut target = fk(&q);
+            if trial % 7 == 3 {
+                target.translation = target.translation.map(|x| 3.0 * x);
+            }
+            let seed: [f64; 7] = core::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
+            let prepared = plan.prepare(&target);
+            let values: [f64; 4] = core::array::from_fn(|i| q[free] + 0.3 * i as f64 - 0.4);
+            for seed in [None, Some(&seed)] {
+                for branch in Branch::ALL {
+                    for count in [1, 3, 4] {
+                        let mut together = [None; 4];
+                        prepared
+                            .solve_branch_at(&values, count, seed, branch, &mut together)
+                            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                        for (i, got) in together.iter().enumerate() {
+                            let mut alone = None;
+                            if i < count {
+                                prepared
+                                    .solve_branches(
+                                        Some(values[i]),
+                                        seed,
+                                        1 << branch.index(),
+                                        |s| {
+                                            alone = Some(s);
+                                        },
+                                    )
+                                    .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                            }
+                            assert_eq!(*got, alone, "trial {trial}, {branch}, lane {i}");
+                            found += usize::from(alone.is_some());
+                        }
+                    }
+                }
+            }
+        }
+        assert!(found > 1000, "{found}");
+    }
+
+    #[test]
+    fn branches_at_four_values_are_each_value_alone() {
+        let mut rng = XorShift::new(0x1a7e);
+        branch_at_equals_one_at_a_time(&Jaco2::IK_PLAN, |q| Jaco2.fk(q), &mut rng);
+        branch_at_equals_one_at_a_time(&Iiwa14::IK_PLAN, |q| Iiwa14.fk(q), &mut rng);
+        let Ok(table) = Plan::from_table(&Jaco2::TABLE, Jaco2::IK_PLAN.shape()) else {
+            panic!("the JACO2 has its plan");
+        };
+        branch_at_equals_one_at_a_time(&table, |q| Jaco2.fk(q), &mut rng);
+        // The Panda's plan is reversed: one value at a time.
+        branch_at_equals_one_at_a_time(&Panda::IK_PLAN, |q| Panda.fk(q), &mut rng);
+    }
+
+    /// A table's axes, `cos(pi/2)` and all, come out exact (as the compiler's), so that the
+    /// interpreted plan's rotations take the coordinate-axis path.
+    #[test]
+    fn table_axes_are_snapped_to_the_exact_ones() {
+        let Ok(table) = Plan::from_table(&Jaco2::TABLE, Jaco2::IK_PLAN.shape()) else {
+            panic!("the JACO2 has its plan");
+        };
+        assert_eq!(table.arm().axes, Jaco2::IK_PLAN.arm().axes);
     }
 
     #[test]

@@ -59,6 +59,16 @@ impl core::fmt::Display for Branch {
     }
 }
 
+impl Branch {
+    /// `0..8`: bit 2 elbow, bit 1 shoulder, bit 0 wrist (`1` = `Minus`): the order in which
+    /// the plan returns them.
+    #[inline]
+    pub fn index(self) -> usize {
+        let b = |s: Sign, bit: usize| if s == Sign::Minus { bit } else { 0 };
+        b(self.elbow, 4) | b(self.shoulder, 2) | b(self.wrist, 1)
+    }
+}
+
 /// Every branch, as a mask of [`Plan::solve_branches`](super::Plan::solve_branches)
 /// (bit `Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0 wrist, `1` for `Minus`).
 pub(crate) const ALL_BRANCHES: u8 = 0xff;

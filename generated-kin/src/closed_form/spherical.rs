@@ -13,10 +13,15 @@ use super::class::WRIST_TOLERANCE;
 use super::linalg::{Axis, add, cross, dot, mul_vec, neg, norm, sc, sub};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
 use super::target::{Displacement, Raw};
+#[cfg(feature = "std")]
+use crate::subproblem::lanes::L;
 use crate::subproblem::{
     EXACT_TOLERANCE, FixedFirst, FixedSp2, FixedSp3, FixedSp4, Solutions, Sp2Point, Turn, Vec3,
     rotate, sp1, sp1_turn,
 };
+
+#[cfg(feature = "std")]
+mod lanes;
 
 /// The points the plan needs (see `Geometry::SphericalWrist`).
 pub(super) struct Points {
@@ -258,6 +263,81 @@ pub(super) fn solve_prepared(
         let (goal6, goal_across) = (&prepared.goal6, &prepared.goal_across);
         wrist(arm, parts, goal6, goal_across, free, a, &q, seed, emit);
     }
+}
+
+/// One branch at four values of a [`Free`] joint (about `axis`, each lane's `(sin, cos)` in
+/// `sc`; the first `count` used), in four lanes ([`lanes::solve`]): lane `i`'s solution, if
+/// the branch has one there, goes to `emit(i, ..)` exactly as [`solve_prepared`] would give it
+/// for that branch alone. Returns the lanes outside the lanes' common case, whose solution the
+/// caller takes from [`solve_prepared`].
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the solve's inputs, passed through from the plan"
+)]
+#[cfg(feature = "std")]
+#[inline(always)]
+pub(super) fn branch_lanes(
+    arm: &PoeArm<6>,
+    parts: &Parts,
+    prepared: &Prepared,
+    axis: Axis,
+    sc: &[(f64, f64); 4],
+    count: usize,
+    branch: Branch,
+    seed: Option<&[f64; 6]>,
+    mut emit: impl FnMut(usize, Raw),
+) -> [bool; 4] {
+    let e = usize::from(branch.elbow == Sign::Minus);
+    let Some(v0) = prepared.v0s.get(e).filter(|_| e < prepared.elbows.len()) else {
+        // No such elbow root: the branch has no solution at any value.
+        return [false; 4];
+    };
+    let v: [Vec3; 4] = core::array::from_fn(|i| axis.rotate(sc[i], v0));
+    let sign = |s: Sign| L::splat(if s == Sign::Plus { 1.0 } else { -1.0 });
+    let (s3, c3) = prepared.sc3s[e];
+    let out = lanes::solve(
+        parts,
+        prepared,
+        &lanes::Input {
+            v: core::array::from_fn(|j| L::from([v[0][j], v[1][j], v[2][j], v[3][j]])),
+            sc3: (L::splat(s3), L::splat(c3)),
+            free: Some((
+                axis,
+                (L::from(sc.map(|(s, _)| s)), L::from(sc.map(|(_, c)| c))),
+            )),
+            shoulder: sign(branch.shoulder),
+            wrist: sign(branch.wrist),
+        },
+    );
+    let elbows = &prepared.elbows;
+    let mut singular = Singularity::default();
+    if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
+        singular.double_root = singular.double_root.with(2);
+    }
+    let mut other = [false; 4];
+    for i in 0..count.min(4) {
+        if out.other[i] {
+            other[i] = true;
+            continue;
+        }
+        let [q1, q2, q4, q5, q6] = out.q.map(|lane| lane[i]);
+        let Some([m1, m2, m3]) = mapped(&arm.limits, seed, 0, &[q1, q2, prepared.q3s[e]]) else {
+            continue;
+        };
+        let Some([m4, m5, m6]) = mapped(&arm.limits, seed, 3, &[q4, q5, q6]) else {
+            continue;
+        };
+        emit(
+            i,
+            Raw {
+                q: [m1, m2, m3, m4, m5, m6],
+                branch,
+                exact: elbows.is_exact() && out.exact[i],
+                singular,
+            },
+        );
+    }
+    other
 }
 
 /// Axes 1, 2 meet at `s`: `|E_3 c0 - s| = |c - s|` (SP3, joint 3, in [`prepare`]), then

@@ -265,6 +265,32 @@ impl<K: Kinematics<7>> AnalyticIk<K> {
         Ok(n)
     }
 
+    /// [`AnalyticIk::candidates`] of the one branch `branch` at each of the first `count`
+    /// values of `values` (together where the plan can: `PreparedTarget::solve_branch_at`):
+    /// `out[i]` the candidate at `values[i]`, if the branch has one there.
+    pub(crate) fn branch_candidates(
+        &self,
+        target: &PreparedTarget<'_, 7>,
+        values: &[f64; 4],
+        count: usize,
+        reference: Option<&[f64; 7]>,
+        branch: Branch,
+        out: &mut [Option<Candidate>; 4],
+    ) -> Result<(), IkError<7>> {
+        let mut solutions = [None; 4];
+        target
+            .solve_branch_at(values, count, reference, branch, &mut solutions)
+            .map_err(solve_error)?;
+        *out = solutions.map(|s| {
+            s.map(|s| Candidate {
+                q: s.q,
+                branch: s.branch,
+                exact: s.exact,
+            })
+        });
+        Ok(())
+    }
+
     /// Joint values of a candidate mapped into the limits (free joints: nearest `reference`,
     /// else in `(-pi, pi]`); `None` if some joint has no representative in its limits.
     #[inline(always)]

@@ -58,14 +58,6 @@ impl Branch {
         }
     }
 
-    /// `0..8`: bit 2 elbow, bit 1 shoulder, bit 0 wrist (`1` = `Minus`): the order in which
-    /// the plan returns them.
-    #[inline]
-    pub fn index(self) -> usize {
-        let b = |s: Sign, bit: usize| if s == Sign::Minus { bit } else { 0 };
-        b(self.elbow, 4) | b(self.shoulder, 2) | b(self.wrist, 1)
-    }
-
     /// The branch of an index `0..8` ([`Branch::index`]); `None` otherwise.
     pub fn from_index(i: usize) -> Option<Branch> {
         (i < 8).then(|| Branch::from_bits(i))

@@ -171,6 +171,41 @@ impl SearchCost for Cost {
     }
 }
 
+/// A layer's samples in visiting order: outwards from `next` (offsets 0, 1, -1, 2, -2, ...),
+/// wrapping around when periodic, else leaving out the indices outside `0..count`.
+struct Visits {
+    next: usize,
+    count: usize,
+    periodic: bool,
+    offset: isize,
+    visited: usize,
+}
+
+impl Iterator for Visits {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        while self.visited < self.count {
+            let index = self.next as isize + self.offset;
+            self.offset = if self.offset > 0 {
+                -self.offset
+            } else {
+                1 - self.offset
+            };
+            let k = if self.periodic {
+                index.rem_euclid(self.count as isize) as usize
+            } else if (0..self.count as isize).contains(&index) {
+                index as usize
+            } else {
+                continue;
+            };
+            self.visited += 1;
+            return Some(k);
+        }
+        None
+    }
+}
+
 /// The best feasible sample so far.
 #[derive(Debug, Clone, Copy)]
 struct Best {
@@ -269,64 +304,114 @@ impl<K: Kinematics<7>, C: SearchCost> Search<'_, K, C> {
                 first = (k, b);
             }
         }
-        let first = first.0;
-        let (mut visited, mut offset) = (0, 0isize);
-        while visited < count {
-            // offset: 0, 1, -1, 2, -2, ...
-            let index = first as isize + offset;
-            offset = if offset > 0 { -offset } else { 1 - offset };
-            let k = if periodic {
-                index.rem_euclid(count as isize) as usize
-            } else if (0..count as isize).contains(&index) {
-                index as usize
-            } else {
-                continue;
-            };
-            visited += 1;
-            if skip_ends && (k == 0 || k + 1 == count) {
-                continue;
-            }
-            let bound = || bounds.get(k).copied().unwrap_or_else(|| bound_at(k));
-            self.samples += 1;
-            if self.use_bound && self.best.as_ref().is_some_and(|b| bound() > b.cost) {
-                continue;
-            }
-            let theta3 = theta3_at(k);
-            // The target, previous and value were checked: the plan has nothing to refuse.
-            let n = self
-                .ik
-                .candidates(&self.prepared, theta3, self.previous, mask, &mut self.buf)
-                .unwrap_or(0);
-            self.evaluated += 1;
-            for c in self.buf.iter().take(n) {
-                // Once a sample is feasible, inexact candidates are skipped unverified (an
-                // `fk` each would dominate the search's time); before, they are verified, as
-                // `solve_all` does, and otherwise tracked for the error's closest candidate.
-                let q = if c.exact || self.best.is_none() {
-                    self.ik
-                        .feasible(&self.target, c, self.previous, &self.tolerance)
-                } else {
-                    None
+        let mut visits = Visits {
+            next: first.0,
+            count,
+            periodic,
+            offset: 0,
+            visited: 0,
+        };
+        // With one branch asked for (the refinement), up to four samples are solved together
+        // (`AnalyticIk::branch_candidates`): the next ones in visiting order that the bound
+        // does not skip with the best so far. Their candidates are then taken in that order,
+        // each sample skipped if the best has meanwhile improved past its bound: the order and
+        // every decision are those of one sample at a time (a sample skipped here would have
+        // been skipped there, since the best only improves), some samples' closed form
+        // computed in vain.
+        let one_branch =
+            (mask.count_ones() == 1).then(|| Branch::ALL[mask.trailing_zeros() as usize]);
+        let width = if one_branch.is_some() { 4 } else { 1 };
+        loop {
+            let mut chunk = [(0usize, 0.0f64); 4];
+            let mut n = 0;
+            while n < width {
+                let Some(k) = visits.next() else {
+                    break;
                 };
-                let Some(q) = q else {
-                    if self.best.is_none() {
-                        let slot = &mut self.closest[c.branch.index()];
-                        track_closest(self.ik, &self.target, slot, c, theta3, self.previous);
-                    }
+                if skip_ends && (k == 0 || k + 1 == count) {
                     continue;
-                };
-                let mut cost = self.cost.cost(&ctx, &q);
-                if cost.is_nan() {
-                    cost = f64::INFINITY;
                 }
-                if self.best.as_ref().is_none_or(|b| cost < b.cost) {
-                    self.best = Some(Best {
-                        cost,
-                        theta3,
-                        q,
-                        branch: c.branch,
-                    });
-                    self.interior_best = periodic || (k > 0 && k + 1 < count);
+                let bound = bounds.get(k).copied().unwrap_or_else(|| bound_at(k));
+                self.samples += 1;
+                if self.use_bound && self.best.as_ref().is_some_and(|b| bound > b.cost) {
+                    continue;
+                }
+                chunk[n] = (k, bound);
+                n += 1;
+            }
+            if n == 0 {
+                break;
+            }
+            let mut lanes = [None; 4];
+            if let Some(branch) = one_branch {
+                let values = chunk.map(|(k, _)| theta3_at(k));
+                // The target, previous and values were checked: nothing to refuse.
+                if self
+                    .ik
+                    .branch_candidates(
+                        &self.prepared,
+                        &values,
+                        n,
+                        self.previous,
+                        branch,
+                        &mut lanes,
+                    )
+                    .is_err()
+                {
+                    lanes = [None; 4];
+                }
+            }
+            self.evaluated += n;
+            for (j, &(k, bound)) in chunk.iter().enumerate().take(n) {
+                if j > 0 && self.use_bound && self.best.as_ref().is_some_and(|b| bound > b.cost) {
+                    continue;
+                }
+                let theta3 = theta3_at(k);
+                let found = match one_branch {
+                    Some(_) => {
+                        let found = lanes[j].is_some();
+                        if let Some(c) = lanes[j] {
+                            self.buf[0] = c;
+                        }
+                        usize::from(found)
+                    }
+                    // The target, previous and value were checked: nothing to refuse.
+                    None => self
+                        .ik
+                        .candidates(&self.prepared, theta3, self.previous, mask, &mut self.buf)
+                        .unwrap_or(0),
+                };
+                for c in self.buf.iter().take(found) {
+                    // Once a sample is feasible, inexact candidates are skipped unverified (an
+                    // `fk` each would dominate the search's time); before, they are verified,
+                    // as `solve_all` does, and otherwise tracked for the error's closest
+                    // candidate.
+                    let q = if c.exact || self.best.is_none() {
+                        self.ik
+                            .feasible(&self.target, c, self.previous, &self.tolerance)
+                    } else {
+                        None
+                    };
+                    let Some(q) = q else {
+                        if self.best.is_none() {
+                            let slot = &mut self.closest[c.branch.index()];
+                            track_closest(self.ik, &self.target, slot, c, theta3, self.previous);
+                        }
+                        continue;
+                    };
+                    let mut cost = self.cost.cost(&ctx, &q);
+                    if cost.is_nan() {
+                        cost = f64::INFINITY;
+                    }
+                    if self.best.as_ref().is_none_or(|b| cost < b.cost) {
+                        self.best = Some(Best {
+                            cost,
+                            theta3,
+                            q,
+                            branch: c.branch,
+                        });
+                        self.interior_best = periodic || (k > 0 && k + 1 < count);
+                    }
                 }
             }
         }

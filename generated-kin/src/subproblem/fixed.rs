@@ -8,6 +8,8 @@
 //! general function instead, so every result is the general function's. Everything is `const`,
 //! so that an arm's plan prepares them at compile time.
 
+#[cfg(feature = "std")]
+use super::lanes::{self, L, Turns, V3};
 use super::sp1::{AboutAxis, sp1_turn};
 use super::sp2::{TurnPairs, nearest_in_plane, parallel};
 use super::sp3::sp3_turns;
@@ -490,6 +492,160 @@ impl FixedSp2 {
 #[inline(always)]
 fn turn_with(kxu: &Vec3, k: &Vec3, x: &Vec3) -> Turn {
     Turn::new(dot(kxu, &cross(k, x)), dot(kxu, x))
+}
+
+/// The lanes forms (`lanes`), for the plans' several branches or free values at once.
+#[cfg(feature = "std")]
+mod in_lanes {
+    use super::*;
+
+    /// [`Sp2Point`] in four lanes.
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct Sp2Lanes {
+        n: L,
+        a: L,
+        kxu: V3,
+        kxu2: L,
+        m: L,
+    }
+
+    impl Sp2Point {
+        /// The point in every lane.
+        #[inline(always)]
+        pub(crate) fn splat(&self) -> Sp2Lanes {
+            Sp2Lanes {
+                n: L::splat(self.n),
+                a: L::splat(self.a),
+                kxu: lanes::splat3(&self.kxu),
+                kxu2: L::splat(self.kxu2),
+                m: L::splat(self.m),
+            }
+        }
+    }
+
+    impl Sp2Lanes {
+        /// [`Sp2Point::new`] of `p` about `k`, lane by lane.
+        #[inline(always)]
+        fn new(k: &Vec3, p: &V3) -> Sp2Lanes {
+            let n = lanes::dot(p, p).sqrt();
+            let u = lanes::scaled(p, L::ONE / n);
+            let k = lanes::splat3(k);
+            let kxu = lanes::cross(&k, &u);
+            Sp2Lanes {
+                n,
+                a: lanes::dot(&k, &u),
+                kxu,
+                kxu2: lanes::dot(&kxu, &kxu),
+                m: lanes::max_abs(p),
+            }
+        }
+    }
+
+    /// One root per lane of [`FixedSp2::solve_lanes`]: the two turns, whether exact, and the lanes
+    /// whose SP2 is not the common case (two roots of meeting cones, no free angle, unscaled): those
+    /// need [`FixedSp2::solve`].
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct Sp2Roots {
+        pub t1: Turns,
+        pub t2: Turns,
+        pub exact: L,
+        pub other: L,
+    }
+
+    /// Whether each lane's largest coordinate `m` is one the general functions do not scale.
+    #[inline(always)]
+    fn unscaled_lanes(m: L) -> L {
+        m.simd_ge(L::splat(LOW)) & m.simd_le(L::splat(HIGH))
+    }
+
+    impl FixedSp2 {
+        /// [`FixedSp2::first`] of four points.
+        #[inline(always)]
+        pub(crate) fn first_lanes(&self, p1: &V3) -> Sp2Lanes {
+            Sp2Lanes::new(&self.k1, p1)
+        }
+
+        /// [`FixedSp2::second`] of four points.
+        #[inline(always)]
+        pub(crate) fn second_lanes(&self, p2: &V3) -> Sp2Lanes {
+            Sp2Lanes::new(&self.k2, p2)
+        }
+
+        /// [`FixedSp2::solve`] in four lanes, the common case: lane `i`'s root is the first
+        /// (`gamma > 0`) where `sign` is `1`, the second where it is `-1`.
+        #[inline(always)]
+        pub(crate) fn solve_lanes(
+            &self,
+            one: &Sp2Lanes,
+            two: &Sp2Lanes,
+            tol: f64,
+            sign: L,
+        ) -> Sp2Roots {
+            let m = lanes::max_or_nan(one.m, two.m);
+            let tol_abs = L::splat(tol) * m;
+            let (n1, n2) = (one.n, two.n);
+            let (k1, k2) = (lanes::splat3(&self.k1), lanes::splat3(&self.k2));
+            let (s2, c) = (L::splat(self.s2), L::splat(self.c));
+            let (a1, a2) = (one.a, two.a);
+            let alpha = (a1 - c * a2) / s2;
+            let beta = (a2 - c * a1) / s2;
+            let g = L::ONE - alpha * a1 - beta * a2;
+            let tol2 = L::splat(tol * tol);
+            let free = one.kxu2.simd_le(tol2) | two.kxu2.simd_le(tol2);
+            let meet = g.simd_gt(L::splat(0.25 * tol * tol));
+            let short = n1.simd_le(tol_abs) | n2.simd_le(tol_abs);
+            let common = if self.ready && self.s2 > tol * tol {
+                unscaled_lanes(m) & !short & !free & meet
+            } else {
+                L::ZERO
+            };
+            let gamma = (g / s2).sqrt();
+            let v = lanes::combine(alpha, &k1, beta, &k2);
+            let x = lanes::combine(L::ONE, &v, sign * gamma, &lanes::splat3(&self.w));
+            let turn = |kxu: &V3, k: &V3| Turns {
+                x: lanes::dot(kxu, &lanes::cross(k, &x)),
+                y: lanes::dot(kxu, &x),
+            };
+            Sp2Roots {
+                t1: turn(&one.kxu, &k1),
+                t2: turn(&two.kxu, &k2),
+                exact: (n1 - n2).abs().simd_le(tol_abs),
+                other: !common,
+            }
+        }
+    }
+
+    impl FixedFirst {
+        /// [`FixedFirst::sp1`] in four lanes, the common case: the turn, whether exact, and the
+        /// lanes not in the common case (far scales, or not clearly off the axis), which need the
+        /// one-lane function.
+        #[inline(always)]
+        pub(crate) fn sp1_lanes(&self, p2: &V3, tol: f64) -> (Turns, L, L) {
+            let m = lanes::max_or_nan(L::splat(self.m1), lanes::max_abs(p2));
+            let k = lanes::splat3(&self.k);
+            let u1 = lanes::splat3(&self.u1);
+            let u2 = lanes::cross(&k, p2);
+            let r1 = L::splat(self.r1);
+            let r2 = lanes::dot(&u2, &u2).sqrt();
+            let dz = L::splat(self.along1) - lanes::dot(&k, p2);
+            let tol_abs = L::splat(tol) * m;
+            let lo = r1 - r2;
+            let exact = (dz * dz + lo * lo).simd_le(tol_abs * tol_abs);
+            // `AboutAxis::is_free`'s first test: a product this large is not free.
+            let product = L::splat(4.0) * r1 * r2;
+            let clearly = product.simd_gt(L::splat(4.0) * tol_abs * (dz.abs() + r1 + r2));
+            let common = if self.ready {
+                unscaled_lanes(m) & clearly
+            } else {
+                L::ZERO
+            };
+            let turn = Turns {
+                x: lanes::dot(&u1, &u2),
+                y: lanes::dot(&u1, p2),
+            };
+            (turn, exact, !common)
+        }
+    }
 }
 
 #[cfg(test)]

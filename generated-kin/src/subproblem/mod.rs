@@ -64,6 +64,8 @@
 //! without `std` (through `libm`).
 
 mod fixed;
+#[cfg(feature = "std")]
+pub(crate) mod lanes;
 mod solutions;
 mod sp1;
 mod sp2;
