@@ -18,8 +18,9 @@
 //! polynomial (evaluated exactly): `2^-59.1`. The derivation is sketched at the end of this file.
 
 use wide::f64x2;
+
 #[cfg(feature = "std")]
-use wide::f64x4;
+use crate::subproblem::lanes::L as Lanes;
 
 /// `atan(t) ~ t - t^3 (AT[0] + AT[1] t^2 + ... + AT[10] t^20)` on `|t| <= 0.41422` (minimax,
 /// see the module doc), by their bit patterns.
@@ -116,13 +117,13 @@ pub(crate) fn atan2_x2(y: [f64; 2], x: [f64; 2]) -> [f64; 2] {
     r
 }
 
+/// [`atan2_x2`] of the plans' lanes (`subproblem::lanes::L`).
 #[cfg(feature = "std")]
-/// [`atan2_x2`] in four lanes.
 #[inline]
-pub(crate) fn atan2_x4(y: f64x4, x: f64x4) -> f64x4 {
-    let r = atan2_lanes!(f64x4, y, x);
+pub(crate) fn atan2_lanes(y: Lanes, x: Lanes) -> Lanes {
+    let r = atan2_lanes!(Lanes, y, x);
     if r.is_nan().any() {
-        return f64x4::from(nan_lanes(r.to_array(), y.to_array(), x.to_array()));
+        return Lanes::from(nan_lanes(r.to_array(), y.to_array(), x.to_array()));
     }
     r
 }

@@ -210,7 +210,7 @@ impl Axis {
 
 #[cfg(feature = "std")]
 impl Axis {
-    /// [`Axis::rotate`] in four lanes (each lane's `(sin, cos)` and point), lane by lane the
+    /// [`Axis::rotate`] in lanes (each lane's `(sin, cos)` and point), lane by lane the
     /// same operations.
     #[inline(always)]
     pub fn rotate_lanes(&self, (s, c): (L, L), p: &V3) -> V3 {

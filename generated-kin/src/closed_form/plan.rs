@@ -4,7 +4,7 @@
 use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
 use super::linalg::{
-    Axis, add, cross, dot, mul, mul_t_vec, mul_vec, rotation_defect, sc, scale, sub, transpose,
+    Axis, add, cross, dot, mul, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
 };
 #[cfg(feature = "std")]
 use super::solution::Branch;
@@ -146,6 +146,17 @@ fn snapped(h: &Vec3) -> Vec3 {
     let kept = h.map(|x| if small(x) { 0.0 } else { x });
     let n = crate::math::sqrt(dot(&kept, &kept));
     kept.map(|x| x / n)
+}
+
+/// `(sin, cos)` of four values of a plan's free joint, by the SIMD kernel of `crate::trig`
+/// (within an ulp of libm): one value at a time and four together are the same, so that
+/// Algorithm 1's samples (four at once, `PreparedTarget::solve_branch_at`) are those of one
+/// solve each, at a fraction of four libm calls.
+#[inline(always)]
+fn free_sin_cos(values: [f64; 4]) -> [(f64, f64); 4] {
+    let (s, c) = crate::trig::sin_cos_f64x4(wide::f64x4::from(values));
+    let (s, c) = (s.to_array(), c.to_array());
+    core::array::from_fn(|i| (s[i], c[i]))
 }
 
 fn check_target(target: &Pose<f64>) -> Result<(), SolveError> {
@@ -482,7 +493,7 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
                 parts,
                 prepared,
                 Axis::new(&axis),
-                &fixed.map(sc),
+                &free_sin_cos(fixed),
                 count,
                 branch,
                 seed6.as_ref(),
@@ -524,7 +535,7 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
         {
             let free = spherical::Free {
                 axis: Axis::new(&axis),
-                sc: sc(value),
+                sc: free_sin_cos([value; 4])[0],
             };
             let target = &self.target;
             let mut emit = |raw: Raw| {

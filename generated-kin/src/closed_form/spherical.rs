@@ -14,7 +14,7 @@ use super::linalg::{Axis, add, cross, dot, mul_vec, neg, norm, sc, sub};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
 use super::target::{Displacement, Raw};
 #[cfg(feature = "std")]
-use crate::subproblem::lanes::L;
+use crate::subproblem::lanes::{L, LANES};
 use crate::subproblem::{
     EXACT_TOLERANCE, FixedFirst, FixedSp2, FixedSp3, FixedSp4, Solutions, Sp2Point, Turn, Vec3,
     rotate, sp1, sp1_turn,
@@ -295,47 +295,57 @@ pub(super) fn branch_lanes(
     let v: [Vec3; 4] = core::array::from_fn(|i| axis.rotate(sc[i], v0));
     let sign = |s: Sign| L::splat(if s == Sign::Plus { 1.0 } else { -1.0 });
     let (s3, c3) = prepared.sc3s[e];
-    let out = lanes::solve(
-        parts,
-        prepared,
-        &lanes::Input {
-            v: core::array::from_fn(|j| L::from([v[0][j], v[1][j], v[2][j], v[3][j]])),
-            sc3: (L::splat(s3), L::splat(c3)),
-            free: Some((
-                axis,
-                (L::from(sc.map(|(s, _)| s)), L::from(sc.map(|(_, c)| c))),
-            )),
-            shoulder: sign(branch.shoulder),
-            wrist: sign(branch.wrist),
-        },
-    );
     let elbows = &prepared.elbows;
     let mut singular = Singularity::default();
     if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
         singular.double_root = singular.double_root.with(2);
     }
     let mut other = [false; 4];
-    for i in 0..count.min(4) {
-        if out.other[i] {
-            other[i] = true;
-            continue;
-        }
-        let [q1, q2, q4, q5, q6] = out.q.map(|lane| lane[i]);
-        let Some([m1, m2, m3]) = mapped(&arm.limits, seed, 0, &[q1, q2, prepared.q3s[e]]) else {
-            continue;
+    let count = count.min(4);
+    for group in (0..count).step_by(LANES) {
+        let lane = |f: &dyn Fn(usize) -> f64| {
+            L::from(core::array::from_fn::<f64, LANES, _>(|l| {
+                f((group + l).min(3))
+            }))
         };
-        let Some([m4, m5, m6]) = mapped(&arm.limits, seed, 3, &[q4, q5, q6]) else {
-            continue;
-        };
-        emit(
-            i,
-            Raw {
-                q: [m1, m2, m3, m4, m5, m6],
-                branch,
-                exact: elbows.is_exact() && out.exact[i],
-                singular,
+        let out = lanes::solve(
+            parts,
+            prepared,
+            &lanes::Input {
+                v: core::array::from_fn(|j| lane(&|i| v[i][j])),
+                sc3: (L::splat(s3), L::splat(c3)),
+                free: Some((axis, (lane(&|i| sc[i].0), lane(&|i| sc[i].1)))),
+                shoulder: sign(branch.shoulder),
+                wrist: sign(branch.wrist),
             },
         );
+        for l in 0..LANES {
+            let i = group + l;
+            if i >= count {
+                break;
+            }
+            if out.other[l] {
+                other[i] = true;
+                continue;
+            }
+            let [q1, q2, q4, q5, q6] = out.q.map(|lane| lane[l]);
+            let Some([m1, m2, m3]) = mapped(&arm.limits, seed, 0, &[q1, q2, prepared.q3s[e]])
+            else {
+                continue;
+            };
+            let Some([m4, m5, m6]) = mapped(&arm.limits, seed, 3, &[q4, q5, q6]) else {
+                continue;
+            };
+            emit(
+                i,
+                Raw {
+                    q: [m1, m2, m3, m4, m5, m6],
+                    branch,
+                    exact: elbows.is_exact() && out.exact[l],
+                    singular,
+                },
+            );
+        }
     }
     other
 }

@@ -499,7 +499,7 @@ fn turn_with(kxu: &Vec3, k: &Vec3, x: &Vec3) -> Turn {
 mod in_lanes {
     use super::*;
 
-    /// [`Sp2Point`] in four lanes.
+    /// [`Sp2Point`] in lanes.
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct Sp2Lanes {
         n: L,
@@ -559,19 +559,19 @@ mod in_lanes {
     }
 
     impl FixedSp2 {
-        /// [`FixedSp2::first`] of four points.
+        /// [`FixedSp2::first`] of a point per lane.
         #[inline(always)]
         pub(crate) fn first_lanes(&self, p1: &V3) -> Sp2Lanes {
             Sp2Lanes::new(&self.k1, p1)
         }
 
-        /// [`FixedSp2::second`] of four points.
+        /// [`FixedSp2::second`] of a point per lane.
         #[inline(always)]
         pub(crate) fn second_lanes(&self, p2: &V3) -> Sp2Lanes {
             Sp2Lanes::new(&self.k2, p2)
         }
 
-        /// [`FixedSp2::solve`] in four lanes, the common case: lane `i`'s root is the first
+        /// [`FixedSp2::solve`] in lanes, the common case: lane `i`'s root is the first
         /// (`gamma > 0`) where `sign` is `1`, the second where it is `-1`.
         #[inline(always)]
         pub(crate) fn solve_lanes(
@@ -616,7 +616,7 @@ mod in_lanes {
     }
 
     impl FixedFirst {
-        /// [`FixedFirst::sp1`] in four lanes, the common case: the turn, whether exact, and the
+        /// [`FixedFirst::sp1`] in lanes, the common case: the turn, whether exact, and the
         /// lanes not in the common case (far scales, or not clearly off the axis), which need the
         /// one-lane function.
         #[inline(always)]

@@ -1,18 +1,22 @@
-//! Four lanes of the subproblems' vector arithmetic (`wide::f64x4`), for the plans that solve
-//! several branches (or several free values) of one pose at once: each lane holds one, and
+//! Lanes of the subproblems' vector arithmetic (`wide::f64x2`: two lanes, one SSE2 register;
+//! four in two registers spilled more and were no faster), for the plans that solve several
+//! free values of one pose at once (Algorithm 1's samples): each lane holds one, and
 //! every operation is the one the one-lane code does, in the same order, so a lane's result is
 //! that code's bit for bit. The common case only: a lane that needs another path (a degenerate
 //! or least-squares subproblem, a far scale) is flagged, and its caller solves it one lane at a
 //! time.
 
-use wide::f64x4;
+use wide::f64x2;
 
 use super::Vec3;
 
-/// Four `f64` lanes.
-pub(crate) type L = f64x4;
+/// [`LANES`] `f64` lanes.
+pub(crate) type L = f64x2;
 
-/// A 3-vector in four lanes.
+/// How many lanes `L` has.
+pub(crate) const LANES: usize = 2;
+
+/// A 3-vector in lanes.
 pub(crate) type V3 = [L; 3];
 
 /// `v` in every lane.
@@ -64,12 +68,12 @@ pub(crate) fn max_abs(a: &V3) -> L {
 
 /// A lane mask as booleans.
 #[inline(always)]
-pub(crate) fn bools(mask: L) -> [bool; 4] {
+pub(crate) fn bools(mask: L) -> [bool; LANES] {
     let bits = mask.to_bitmask();
     core::array::from_fn(|i| bits & (1 << i) != 0)
 }
 
-/// Four [`Turn`](super::Turn)s: `(x, y)` with the angle `atan2(y, x)`.
+/// A [`Turn`](super::Turn) per lane: `(x, y)` with the angle `atan2(y, x)`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Turns {
     pub x: L,
@@ -80,7 +84,7 @@ impl Turns {
     /// `Turn::angle` of each lane.
     #[inline(always)]
     pub fn angle(self) -> L {
-        crate::atan2::atan2_x4(self.y, self.x)
+        crate::atan2::atan2_lanes(self.y, self.x)
     }
 
     /// `Turn::sin_cos` of each lane, `(sin, cos)`, and the lanes where that is the normalised

@@ -1,15 +1,14 @@
-//! Four branches of the spherical wrist's plan (axes 1, 2 meeting) at once, one a lane: the
-//! four shoulder and wrist roots of one elbow root, or one branch at four values of a 7R's free
-//! joint (Algorithm 1's samples). Each lane runs the operations of the one-branch code
+//! One branch of the spherical wrist's plan (axes 1, 2 meeting) at several values of a 7R's
+//! free joint at once (Algorithm 1's samples), one a lane. Each lane runs the operations of the one-branch code
 //! (`intersecting` and `wrist`) in the same order, so its joints are that code's bit for bit;
 //! a lane outside the common case (a subproblem degenerate, least-squares or far from unit
 //! scale) is flagged, and its caller solves it by the one-branch code.
 
 use super::{EXACT_TOLERANCE, Parts, Prepared, WRIST_TOLERANCE};
 use crate::closed_form::linalg::Axis;
-use crate::subproblem::lanes::{L, V3, bools, splat3};
+use crate::subproblem::lanes::{L, LANES, V3, bools, splat3};
 
-/// What the four lanes take: each lane's SP2 point `R_f (E_3 c0 - s)` and `(sin, cos)` of the
+/// What the lanes take: each lane's SP2 point `R_f (E_3 c0 - s)` and `(sin, cos)` of the
 /// elbow angle, the free joint's axis and each lane's `(sin, cos)` of its value (a 7R), and
 /// each lane's shoulder and wrist root (`1`: the first, `-1`: the second).
 pub(crate) struct Input {
@@ -24,9 +23,9 @@ pub(crate) struct Input {
 /// (the elbow's apart), and whether it is outside the common case (its joints then mean
 /// nothing).
 pub(crate) struct Output {
-    pub q: [[f64; 4]; 5],
-    pub exact: [bool; 4],
-    pub other: [bool; 4],
+    pub q: [[f64; LANES]; 5],
+    pub exact: [bool; LANES],
+    pub other: [bool; LANES],
 }
 
 #[inline(always)]
@@ -34,7 +33,7 @@ fn neg((s, c): (L, L)) -> (L, L) {
     (-s, c)
 }
 
-/// The four lanes of `input` for the pose `prepared`.
+/// The lanes of `input` for the pose `prepared`.
 #[inline(always)]
 pub(crate) fn solve(parts: &Parts, prepared: &Prepared, input: &Input) -> Output {
     let axes = &parts.axes;
