@@ -102,20 +102,29 @@ pub fn rotation_sc(k: &Vec3, (s, c): (f64, f64)) -> Mat3 {
     ]
 }
 
-/// The largest entry of `|R R^T - I|` and `|det R - 1|`, NaN if an entry is.
+/// The largest entry of `|R R^T - I|` and `|det R - 1|`, NaN if an entry is. `R R^T` is
+/// symmetric: its upper triangle only, and the maxima without branches (every target passes
+/// here).
 pub fn rotation_defect(r: &Mat3) -> f64 {
-    let rrt = mul_t(r, r);
     let det = dot(&r[0], &cross(&r[1], &r[2]));
-    let mut worst = abs(det - 1.0);
-    for (i, row) in rrt.iter().enumerate() {
-        for (j, &x) in row.iter().enumerate() {
-            let d = abs(x - if i == j { 1.0 } else { 0.0 });
-            if d.is_nan() || d > worst {
-                worst = d;
-            }
-        }
+    let off = |i: usize, j: usize| abs(dot(&r[i], &r[j]));
+    let on = |i: usize| abs(dot(&r[i], &r[i]) - 1.0);
+    let terms = [
+        abs(det - 1.0),
+        on(0),
+        on(1),
+        on(2),
+        off(0, 1),
+        off(0, 2),
+        off(1, 2),
+    ];
+    let worst = terms.iter().fold(0.0, |m: f64, &d| m.max(d));
+    // `f64::max` passes a NaN over; any NaN entry makes the sum NaN.
+    if terms.iter().sum::<f64>().is_nan() {
+        f64::NAN
+    } else {
+        worst
     }
-    worst
 }
 
 /// A vector across `h` (unit), of length between `sqrt(2/3)` and 1: not normalised (the

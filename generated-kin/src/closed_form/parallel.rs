@@ -8,7 +8,7 @@
 
 use super::arm::PoeArm;
 use super::class::WRIST_TOLERANCE;
-use super::linalg::{Axis, add, dot, mul_t_vec, mul_vec, neg, norm, rotation_sc, sc, sub, t_mul};
+use super::linalg::{Axis, Mat3, add, dot, mul_t_vec, mul_vec, neg, norm, sc, sub};
 use super::solution::{Branch, Joints, Sign, Singularity, double_root, mapped, seed_of};
 use super::spherical::angles_sin_cos;
 use super::target::{Displacement, Raw};
@@ -111,6 +111,7 @@ pub(super) fn solve(
     emit: &mut impl FnMut(Raw),
 ) {
     let (h, p) = (&arm.axes, &arm.points);
+    let axes = &parts.axes;
     let dir = &h[1];
     let w0 = &points.wrist;
     let w = g.apply(w0);
@@ -147,7 +148,12 @@ pub(super) fn solve(
         let Some([m1]) = mapped(&arm.limits, seed, 0, &[q1]) else {
             continue;
         };
-        let m = t_mul(&rotation_sc(&h[0], neg(sc_t1)), &g.rotation);
+        // M = R(h1, -q1) R_G, column by column (`(sin, cos)` of -q1 is t1's).
+        let columns = [0, 1, 2].map(|j| {
+            let c = [g.rotation[0][j], g.rotation[1][j], g.rotation[2][j]];
+            axes[0].rotate(sc_t1, &c)
+        });
+        let m: Mat3 = core::array::from_fn(|i| columns.map(|c| c[i]));
         let wrists = parts
             .wrist
             .solve(dot(dir, &mul_vec(&m, &h[5])), WRIST_TOLERANCE);
@@ -155,7 +161,6 @@ pub(super) fn solve(
         if double_root(wrists.len(), wrists.is_exact(), wrists.is_degenerate()) {
             singular1.double_root = singular1.double_root.with(4);
         }
-        let axes = &parts.axes;
         let y = add(&axes[0].rotate(sc_t1, &w1), &p[0]);
         let mt_dir = mul_t_vec(&m, dir);
         let (q5s, sc5s) = angles_sin_cos(wrists.as_slice(), mask, Sign::wrists);
@@ -198,7 +203,13 @@ pub(super) fn solve(
             };
             let z = sub(&y, &axes[1].rotate(t_sum.sin_cos(), &parts.w0_4));
             let z2 = sub(&z, &p[1]);
-            let elbows = parts.elbow.solve(norm(&z2), EXACT_TOLERANCE);
+            let distance = norm(&z2);
+            let elbows = parts.elbow.solve(distance, EXACT_TOLERANCE);
+            let miss = if elbows.is_exact() {
+                0.0
+            } else {
+                parts.elbow.miss(distance)
+            };
             if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
                 singular.double_root = singular.double_root.with(2);
             }
@@ -239,6 +250,7 @@ pub(super) fn solve(
                     },
                     exact,
                     singular,
+                    miss,
                 });
             }
         }

@@ -12,7 +12,7 @@ use super::solution::{ALL_BRANCHES, IkSolution, IkSolutions, Singularity, angle_
 use super::target::{Displacement, Raw};
 use super::{parallel, spherical};
 use crate::pose::Pose;
-use crate::subproblem::Vec3;
+use crate::subproblem::{Vec3, sqrt_const};
 
 /// How far a target's rotation may be from orthonormal (the largest entry of
 /// `|R R^T - I|`, and `|det R - 1|`); it is used as given, not projected.
@@ -119,6 +119,11 @@ pub struct Plan<const N: usize> {
     /// unmoved, the free joint's rotation applied where it acts (`spherical::Free`), and the
     /// steps before it once per target ([`PreparedTarget`]).
     unmoved_free: bool,
+    /// A branch whose `Raw::miss` exceeds this cannot reach the target within
+    /// [`REACH_TOLERANCE`] (its wrist point is then at least that far off, and a pose within
+    /// `e` m and `e` rad puts it within `e (1 + L)`, `L` the lever from the wrist point to the
+    /// tool; twice that, for rounding): its exactness is not checked by the forward kinematics.
+    unreachable_miss: f64,
 }
 
 /// How far (metres) the meeting point of axes 1 and 2 may be from a free joint's axis for the
@@ -276,6 +281,12 @@ impl<const N: usize> Plan<N> {
             }
             _ => false,
         };
+        let wrist_point = match &geometry {
+            Geometry::SphericalWrist { centre, .. } => *centre,
+            Geometry::ThreeParallel { wrist, .. } => *wrist,
+        };
+        let lever = sub(&wrist_point, &solved.tool.translation);
+        let unreachable_miss = 2.0 * REACH_TOLERANCE * (1.0 + sqrt_const(dot(&lever, &lever)));
         Plan {
             arm,
             shape,
@@ -285,6 +296,7 @@ impl<const N: usize> Plan<N> {
             free_motion,
             fits,
             unmoved_free,
+            unreachable_miss,
         }
     }
 
@@ -508,7 +520,8 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
                         Some(fixed[i]),
                     );
                     // The 7R's own product of exponentials (the 6R is unmoved).
-                    let exact = s.exact || reaches(&plan.arm, &s.q, target);
+                    let exact = s.exact
+                        || (raw.miss <= plan.unreachable_miss && reaches(&plan.arm, &s.q, target));
                     out[i] = Some(IkSolution { exact, ..s });
                 },
             );
@@ -539,6 +552,7 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
             };
             let target = &self.target;
             let mut emit = |raw: Raw| {
+                let miss = raw.miss;
                 let s = plan.renumbered(
                     IkSolution {
                         q: raw.q,
@@ -549,7 +563,8 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
                     fixed,
                 );
                 // The 7R's own product of exponentials (the 6R is unmoved).
-                let exact = s.exact || reaches(&plan.arm, &s.q, target);
+                let exact =
+                    s.exact || (miss <= plan.unreachable_miss && reaches(&plan.arm, &s.q, target));
                 push(IkSolution { exact, ..s });
             };
             spherical::solve_prepared(
@@ -598,9 +613,18 @@ impl<'a, const N: usize> PreparedTarget<'a, N> {
             _ => (&plan.solved, &plan.geometry),
         };
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(six, geometry, &self.target, seed6.as_ref(), mask, |s| {
-            push(plan.renumbered(s, fixed));
-        });
+        let miss = plan.unreachable_miss;
+        solve_checked(
+            six,
+            geometry,
+            miss,
+            &self.target,
+            seed6.as_ref(),
+            mask,
+            |s| {
+                push(plan.renumbered(s, fixed));
+            },
+        );
         Ok(())
     }
 }
@@ -627,6 +651,7 @@ fn reaches<const M: usize>(arm: &PoeArm<M>, q: &[f64; M], target: &Pose<f64>) ->
 fn solve_checked(
     arm: &PoeArm<6>,
     geometry: &Geometry,
+    unreachable_miss: f64,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -634,7 +659,7 @@ fn solve_checked(
 ) {
     let g = Displacement::new(target, &arm.tool);
     let mut emit = |raw: Raw| {
-        let exact = raw.exact || reaches(arm, &raw.q, target);
+        let exact = raw.exact || (raw.miss <= unreachable_miss && reaches(arm, &raw.q, target));
         push(IkSolution {
             q: raw.q,
             branch: raw.branch,

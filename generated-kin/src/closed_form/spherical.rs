@@ -108,6 +108,8 @@ struct Arm3 {
     q: [f64; 3],
     /// `(sin, cos)` of each of `q`.
     sc: [(f64, f64); 3],
+    /// `Raw::miss`.
+    miss: f64,
     shoulder: Sign,
     elbow: Sign,
     exact: bool,
@@ -168,6 +170,8 @@ pub(super) struct Free {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Prepared {
     x: Vec3,
+    /// `Raw::miss` of every branch.
+    miss: f64,
     x_parts: Sp2Point,
     elbows: Solutions<Turn, 2>,
     q3s: [f64; 2],
@@ -194,6 +198,11 @@ pub(super) fn prepare(
     let v0 = |sc3| sub(&add(&parts.axes[2].rotate(sc3, &parts.centre3), &p[2]), s);
     Prepared {
         x,
+        miss: if elbows.is_exact() {
+            0.0
+        } else {
+            parts.elbow.miss(distance)
+        },
         // SP2's first point is the same for both elbow roots (and every free value).
         x_parts: parts.shoulder.first_with_norm(&x, distance),
         elbows,
@@ -343,6 +352,7 @@ pub(super) fn branch_lanes(
                     branch,
                     exact: elbows.is_exact() && out.exact[l],
                     singular,
+                    miss: prepared.miss,
                 },
             );
         }
@@ -415,6 +425,7 @@ fn intersecting(
                 *slot = Some(Arm3 {
                     q: [q1, q2, q3],
                     sc: [sc(q1), sc(q2), sc3],
+                    miss: prepared.miss,
                     shoulder: Sign::Plus,
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
@@ -438,6 +449,7 @@ fn intersecting(
                 *slot = Some(Arm3 {
                     q: [-a1, a2, q3],
                     sc: [neg(sc1), sc2, sc3],
+                    miss: prepared.miss,
                     shoulder: Sign::of_index(i12),
                     elbow: Sign::of_index(i3),
                     exact: elbows.is_exact() && pairs.is_exact(),
@@ -493,7 +505,8 @@ fn parallel(
         let (q1, sc_t1) = (-t1.angle(), t1.sin_cos());
         let y = add(&parts.axes[0].rotate(sc_t1, &c1), &p[0]);
         let y2 = sub(&y, &p[1]);
-        let elbows = parts.elbow.solve(norm(&y2), EXACT_TOLERANCE);
+        let distance = norm(&y2);
+        let elbows = parts.elbow.solve(distance, EXACT_TOLERANCE);
         let mut singular = singular1;
         if double_root(elbows.len(), elbows.is_exact(), elbows.is_degenerate()) {
             singular.double_root = singular.double_root.with(2);
@@ -513,6 +526,11 @@ fn parallel(
                 *slot = Some(Arm3 {
                     q: [q1, t2.angle(), e3.angle()],
                     sc: [neg(sc_t1), t2.sin_cos(), sc3],
+                    miss: if elbows.is_exact() {
+                        0.0
+                    } else {
+                        parts.elbow.miss(distance)
+                    },
                     shoulder: Sign::of_index(i1),
                     elbow: Sign::of_index(i3),
                     exact: shoulders.is_exact() && elbows.is_exact() && q2.is_exact(),
@@ -587,6 +605,7 @@ fn wrist(
             },
             exact,
             singular,
+            miss: a.miss,
         });
     };
     if pairs.is_degenerate() {

@@ -14,6 +14,10 @@ pub(super) struct Raw {
     pub branch: Branch,
     pub exact: bool,
     pub singular: Singularity,
+    /// A lower bound (metres) of how far the branch's wrist point (the spherical wrist's centre,
+    /// the meeting point of axes 5, 6) misses the target's, whatever the solution: the elbow's
+    /// SP3 residual; 0 where none is known.
+    pub miss: f64,
 }
 
 /// The displacement `G = T_target T_0^{-1}` that the joints' motions make: `E_1 ... E_6 = G`.

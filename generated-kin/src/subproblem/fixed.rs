@@ -185,6 +185,13 @@ impl FixedSp3 {
         }
     }
 
+    /// How far `d` is outside the distances the circle reaches, `[d_min, d_max]` (0 inside):
+    /// a lower bound of the distance residual of every angle.
+    #[inline(always)]
+    pub(crate) fn miss(&self, d: f64) -> f64 {
+        (self.d_min - d).max(d - self.d_max).max(0.0)
+    }
+
     /// [`sp3_turns`]`(k, p1, p2, d, tol)`.
     #[inline(always)]
     pub(crate) fn solve(&self, d: f64, tol: f64) -> Solutions<Turn, 2> {

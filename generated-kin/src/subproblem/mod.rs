@@ -88,6 +88,7 @@ pub use vector::{Vec3, rotate, wrap_angle};
 pub(crate) use fixed::{FixedFirst, FixedSp2, FixedSp3, FixedSp4, FixedSp4Point, Sp2Point};
 pub(crate) use sp1::sp1_turn;
 pub(crate) use turn::Turn;
+pub(crate) use vector::sqrt_const;
 
 /// Two roots of SP3 or SP4 whose half-distance has a sine below this are one double root. Near a
 /// double root a root's rounding error is about `eps / sin` of that half-distance, so above
