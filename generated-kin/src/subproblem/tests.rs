@@ -179,3 +179,34 @@ fn sqrt_const_is_the_correctly_rounded_square_root() {
         check(rng.uniform(0.0, 3.0));
     }
 }
+
+/// The one-turn shortcut of `wrap_angle` is the general form's value, bit for bit.
+#[test]
+fn wrap_angle_one_turn_is_the_general_form() {
+    use core::f64::consts::TAU;
+    let general = |t: f64| {
+        let mut r = t - TAU * (t / TAU).round();
+        if r <= -PI {
+            r += TAU;
+        } else if r > PI {
+            r -= TAU;
+        }
+        r
+    };
+    let mut rng = crate::rng::XorShift::new(0x7a);
+    let edges = [PI, -PI, TAU, -TAU, 1.5 * PI, -1.5 * PI];
+    for i in 0..1_000_000 {
+        let t = match i % 4 {
+            0 => rng.uniform(-TAU, TAU),
+            1 => {
+                let e = edges[i % edges.len()];
+                f64::from_bits((e.to_bits() as i64 + (i as i64 % 7) - 3) as u64)
+            }
+            _ => rng.uniform(-3.0 * TAU, 3.0 * TAU),
+        };
+        if (-PI..=PI).contains(&t) && t != -PI {
+            continue;
+        }
+        assert_eq!(wrap_angle(t).to_bits(), general(t).to_bits(), "{t:e}");
+    }
+}

@@ -166,10 +166,25 @@ pub fn rotate(k: &Vec3, t: f64, p: &Vec3) -> Vec3 {
 }
 
 /// `t` wrapped into `(-pi, pi]`; a non-finite `t` is returned as it is.
+#[inline]
 pub fn wrap_angle(t: f64) -> f64 {
     if (-PI..=PI).contains(&t) && t != -PI {
         return t;
     }
+    // One turn off (the plans' sums and differences of angles): `t -+ 2 pi` is exact there
+    // (Sterbenz), and what the general form below gives, `round(t / 2 pi)` being `+-1`.
+    if t > PI && t <= TAU {
+        return t - TAU;
+    }
+    if (-TAU..=-PI).contains(&t) {
+        return t + TAU;
+    }
+    wrap_turns(t)
+}
+
+/// [`wrap_angle`] past one turn.
+#[cold]
+fn wrap_turns(t: f64) -> f64 {
     if !t.is_finite() {
         return t;
     }
