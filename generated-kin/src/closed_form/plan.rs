@@ -3,12 +3,16 @@
 
 use super::arm::{ArmDataError, PoeArm, joint_motion};
 use super::class::{Class, ClassError, Geometry, PlanShape};
-use super::linalg::{add, mul, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose};
+use super::linalg::{
+    Axis, add, cross, dot, mul, mul_t_vec, mul_vec, rotation_defect, scale, sub, transpose,
+};
+#[cfg(feature = "std")]
+use super::solution::Branch;
 use super::solution::{ALL_BRANCHES, IkSolution, IkSolutions, Singularity, angle_in_limits};
 use super::target::{Displacement, Raw};
 use super::{parallel, spherical};
 use crate::pose::Pose;
-use crate::subproblem::Vec3;
+use crate::subproblem::{Vec3, sqrt_const};
 
 /// How far a target's rotation may be from orthonormal (the largest entry of
 /// `|R R^T - I|`, and `|det R - 1|`); it is used as given, not projected.
@@ -110,11 +114,55 @@ pub struct Plan<const N: usize> {
     free_motion: Option<(Vec3, Vec3, usize)>,
     /// Whether the shape fits `N` (a 6R without a free joint, a 7R with one).
     fits: bool,
+    /// A 7R plan whose free joint's motion fixes the meeting point of axes 1, 2 and comes
+    /// between joints 2 and 3 of the 6R (the JACO2's and the iiwa14's joint 3): its 6R is solved
+    /// unmoved, the free joint's rotation applied where it acts (`spherical::Free`), and the
+    /// steps before it once per target ([`PreparedTarget`]).
+    unmoved_free: bool,
+    /// A branch whose `Raw::miss` exceeds this cannot reach the target within
+    /// [`REACH_TOLERANCE`] (its wrist point is then at least that far off, and a pose within
+    /// `e` m and `e` rad puts it within `e (1 + L)`, `L` the lever from the wrist point to the
+    /// tool; twice that, for rounding): its exactness is not checked by the forward kinematics.
+    unreachable_miss: f64,
 }
+
+/// How far (metres) the meeting point of axes 1 and 2 may be from a free joint's axis for the
+/// plan to solve its 6R unmoved (`Plan::unmoved_free`): rounding, not a tolerance of the class
+/// (the unmoved solution is off by that distance).
+const UNMOVED_FREE_TOLERANCE: f64 = 1e-12;
 
 /// The free values at which [`Plan::new`] checks a 7R arm's class (it must hold for every
 /// value; these are generic ones).
 const CHECK_VALUES: [f64; 3] = [0.0, 1.137, -2.291];
+
+/// Axis entries this close to zero are rounding of an exact zero (a table's `cos(pi/2)` is
+/// `6.1e-17`), and [`Plan::new`] takes them as zero: an axis then along a coordinate direction
+/// is that direction exactly, as the compiler's exact geometry gives it, and rotations about it
+/// take four products (`linalg::Axis`). The arm moves by at most this much.
+const AXIS_ROUNDING: f64 = 1e-15;
+
+/// `h` (unit) with its entries within [`AXIS_ROUNDING`] of zero set to zero, made unit again
+/// when any was.
+fn snapped(h: &Vec3) -> Vec3 {
+    let small = |x: f64| x.abs() <= AXIS_ROUNDING;
+    if !h.iter().any(|&x| small(x) && x != 0.0) {
+        return *h;
+    }
+    let kept = h.map(|x| if small(x) { 0.0 } else { x });
+    let n = crate::math::sqrt(dot(&kept, &kept));
+    kept.map(|x| x / n)
+}
+
+/// `(sin, cos)` of four values of a plan's free joint, by the SIMD kernel of `crate::trig`
+/// (within an ulp of libm): one value at a time and four together are the same, so that
+/// Algorithm 1's samples (four at once, `PreparedTarget::solve_branch_at`) are those of one
+/// solve each, at a fraction of four libm calls.
+#[inline(always)]
+fn free_sin_cos(values: [f64; 4]) -> [(f64, f64); 4] {
+    let (s, c) = crate::trig::sin_cos_f64x4(wide::f64x4::from(values));
+    let (s, c) = (s.to_array(), c.to_array());
+    core::array::from_fn(|i| (s[i], c[i]))
+}
 
 fn check_target(target: &Pose<f64>) -> Result<(), SolveError> {
     if !target.to_row_major().iter().all(|x| x.is_finite()) {
@@ -156,7 +204,10 @@ impl<const N: usize> Plan<N> {
     /// [`GEOMETRY_TOLERANCE`](super::GEOMETRY_TOLERANCE) and that none of its subproblems is
     /// degenerate for every pose (a 7R arm at a few values of its free joint).
     pub fn new(arm: PoeArm<N>, shape: PlanShape) -> Result<Plan<N>, ClassError> {
-        let arm = arm.checked().map_err(ClassError::Arm)?;
+        let mut arm = arm.checked().map_err(ClassError::Arm)?;
+        for h in &mut arm.axes {
+            *h = snapped(h);
+        }
         let plan = Plan::exact(arm, shape);
         let values: &[Option<f64>] = match shape.free_joint {
             None => &[None],
@@ -217,14 +268,35 @@ impl<const N: usize> Plan<N> {
             }),
             _ => None,
         };
+        let geometry = Geometry::of(&solved, shape.class);
+        let unmoved_free = match (geometry, free_motion) {
+            (
+                Geometry::SphericalWrist {
+                    position, shoulder, ..
+                },
+                Some((axis, point, 2)),
+            ) if !shape.reversed && matches!(position, super::Position::TwoIntersecting) => {
+                let off = cross(&sub(&shoulder, &point), &axis);
+                dot(&off, &off) <= UNMOVED_FREE_TOLERANCE * UNMOVED_FREE_TOLERANCE
+            }
+            _ => false,
+        };
+        let wrist_point = match &geometry {
+            Geometry::SphericalWrist { centre, .. } => *centre,
+            Geometry::ThreeParallel { wrist, .. } => *wrist,
+        };
+        let lever = sub(&wrist_point, &solved.tool.translation);
+        let unreachable_miss = 2.0 * REACH_TOLERANCE * (1.0 + sqrt_const(dot(&lever, &lever)));
         Plan {
             arm,
             shape,
             map,
             solved,
-            geometry: Geometry::of(&solved, shape.class),
+            geometry,
             free_motion,
             fits,
+            unmoved_free,
+            unreachable_miss,
         }
     }
 
@@ -292,18 +364,58 @@ impl<const N: usize> Plan<N> {
     /// only the branches whose bit (`1 << Branch::index`: bit 2 elbow, bit 1 shoulder, bit 0
     /// wrist, `1` for `Minus`) is set in `mask`. A branch left out is stopped as soon as the
     /// root that excludes it is known (the shoulder and elbow roots before the wrist), and
-    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order:
-    /// Algorithm 1 (`ik::AnalyticIk::search`) calls it per sample, for the one branch it
-    /// follows, with the target it validated once. Errors: the free value's, as
-    /// [`Plan::solve`].
+    /// the branches kept are computed exactly as by [`Plan::solve`], in the same order.
+    /// Errors: the free value's, as [`Plan::solve`].
     pub(crate) fn solve_branches(
         &self,
         target: &Pose<f64>,
         free: Option<f64>,
         seed: Option<&[f64; N]>,
         mask: u8,
-        mut push: impl FnMut(IkSolution<N>),
+        push: impl FnMut(IkSolution<N>),
     ) -> Result<(), SolveError> {
+        self.prepare(target).solve_branches(free, seed, mask, push)
+    }
+
+    /// `target` (checked, as for [`Plan::solve_branches`]) prepared for solving at many free
+    /// values: Algorithm 1 (`ik::AnalyticIk::search`) prepares it once a search.
+    pub(crate) fn prepare(&self, target: &Pose<f64>) -> PreparedTarget<'_, N> {
+        let unmoved = match &self.geometry {
+            Geometry::SphericalWrist {
+                position,
+                centre,
+                shoulder,
+                across6,
+                parts,
+            } if self.unmoved_free => {
+                let g = Displacement::new(target, &self.solved.tool);
+                let points = spherical::Points {
+                    position: *position,
+                    centre: *centre,
+                    shoulder: *shoulder,
+                    across6: *across6,
+                };
+                Some((spherical::prepare(&self.solved, &points, parts, &g), parts))
+            }
+            _ => None,
+        };
+        PreparedTarget {
+            plan: self,
+            target: if self.shape.reversed {
+                inverse(target)
+            } else {
+                *target
+            },
+            unmoved,
+        }
+    }
+
+    /// The free joint's value mapped into its limits (`None` for a 6R plan), or why not.
+    fn fixed_value(
+        &self,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+    ) -> Result<Option<f64>, SolveError> {
         let fixed = match (self.shape.free_joint, free) {
             (None, None) => None,
             (Some(joint), Some(value)) => Some(
@@ -323,14 +435,157 @@ impl<const N: usize> Plan<N> {
                 value: free.unwrap_or(f64::NAN),
             });
         }
-        // Built in place (no copy of the solved 6R per solve: Algorithm 1 solves per sample).
-        let moved;
-        let (six, geometry) = match (self.free_motion, fixed) {
+        Ok(fixed)
+    }
+
+    /// A 6R solution of the plan in the arm's numbering, the free joint at `fixed`.
+    #[inline(always)]
+    fn renumbered(&self, s: IkSolution<6>, fixed: Option<f64>) -> IkSolution<N> {
+        let mut q = [fixed.unwrap_or(0.0); N];
+        for (k, &j) in self.map.iter().enumerate() {
+            q[j] = s.q[k];
+        }
+        IkSolution {
+            q,
+            branch: s.branch,
+            exact: s.exact,
+            singular: Singularity {
+                coupled: s.singular.coupled.renumber(&self.map),
+                double_root: s.singular.double_root.renumber(&self.map),
+            },
+        }
+    }
+}
+
+/// A checked target of a plan, prepared for solving at many free values
+/// ([`Plan::prepare`]): for a plan whose 6R is solved unmoved (`Plan::unmoved_free`), the
+/// steps before the free joint's rotation are done.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PreparedTarget<'a, const N: usize> {
+    plan: &'a Plan<N>,
+    /// The target (inverted for a reversed plan).
+    target: Pose<f64>,
+    unmoved: Option<(spherical::Prepared, &'a spherical::Parts)>,
+}
+
+impl<'a, const N: usize> PreparedTarget<'a, N> {
+    /// [`PreparedTarget::solve_branches`] of the one branch `branch` at each of the first
+    /// `count` free values of `values`: `out[i]` gets the solution that call would push for
+    /// `values[i]`, or `None`. Where the plan's 6R is solved unmoved (`Plan::unmoved_free`)
+    /// the values are solved together, one a lane (`spherical::branch_lanes`); else, and for a
+    /// value outside the lanes' common case, one at a time. Errors: a value's, as
+    /// [`PreparedTarget::solve_branches`].
+    #[cfg(feature = "std")]
+    pub(crate) fn solve_branch_at(
+        &self,
+        values: &[f64; 4],
+        count: usize,
+        seed: Option<&[f64; N]>,
+        branch: Branch,
+        out: &mut [Option<IkSolution<N>>; 4],
+    ) -> Result<(), SolveError> {
+        let plan = self.plan;
+        let mask = 1u8 << branch.index();
+        let count = count.min(4);
+        *out = [None; 4];
+        let mut one_at_a_time = [true; 4];
+        if let (Some((prepared, parts)), Some((axis, _, _))) = (&self.unmoved, plan.free_motion) {
+            let mut fixed = [0.0; 4];
+            for i in 0..count {
+                fixed[i] = plan.fixed_value(Some(values[i]), seed)?.unwrap_or(0.0);
+            }
+            // Unused lanes repeat the first value.
+            for i in count..4 {
+                fixed[i] = fixed[0];
+            }
+            let seed6 = seed.map(|s| plan.map.map(|j| s[j]));
+            let target = &self.target;
+            one_at_a_time = spherical::branch_lanes(
+                &plan.solved,
+                parts,
+                prepared,
+                Axis::new(&axis),
+                &free_sin_cos(fixed),
+                count,
+                branch,
+                seed6.as_ref(),
+                |i, raw| {
+                    let s = plan.renumbered(
+                        IkSolution {
+                            q: raw.q,
+                            branch: raw.branch,
+                            exact: raw.exact,
+                            singular: raw.singular,
+                        },
+                        Some(fixed[i]),
+                    );
+                    // The 7R's own product of exponentials (the 6R is unmoved).
+                    let exact = s.exact
+                        || (raw.miss <= plan.unreachable_miss && reaches(&plan.arm, &s.q, target));
+                    out[i] = Some(IkSolution { exact, ..s });
+                },
+            );
+        }
+        for i in (0..count).filter(|&i| one_at_a_time[i]) {
+            self.solve_branches(Some(values[i]), seed, mask, |s| out[i] = Some(s))?;
+        }
+        Ok(())
+    }
+
+    /// [`Plan::solve_branches`] of the prepared target.
+    pub(crate) fn solve_branches(
+        &self,
+        free: Option<f64>,
+        seed: Option<&[f64; N]>,
+        mask: u8,
+        mut push: impl FnMut(IkSolution<N>),
+    ) -> Result<(), SolveError> {
+        let plan = self.plan;
+        let fixed = plan.fixed_value(free, seed)?;
+        let seed6 = seed.map(|s| plan.map.map(|j| s[j]));
+        if let (Some((prepared, parts)), Some(value), Some((axis, _, _))) =
+            (&self.unmoved, fixed, plan.free_motion)
+        {
+            let free = spherical::Free {
+                axis: Axis::new(&axis),
+                sc: free_sin_cos([value; 4])[0],
+            };
+            let target = &self.target;
+            let mut emit = |raw: Raw| {
+                let miss = raw.miss;
+                let s = plan.renumbered(
+                    IkSolution {
+                        q: raw.q,
+                        branch: raw.branch,
+                        exact: raw.exact,
+                        singular: raw.singular,
+                    },
+                    fixed,
+                );
+                // The 7R's own product of exponentials (the 6R is unmoved).
+                let exact =
+                    s.exact || (miss <= plan.unreachable_miss && reaches(&plan.arm, &s.q, target));
+                push(IkSolution { exact, ..s });
+            };
+            spherical::solve_prepared(
+                &plan.solved,
+                parts,
+                prepared,
+                Some(free),
+                seed6.as_ref(),
+                mask,
+                &mut emit,
+            );
+            return Ok(());
+        }
+        // Built in place (no copy of the solved 6R or its geometry per solve).
+        let (moved, moved_geometry);
+        let (six, geometry) = match (plan.free_motion, fixed) {
             (Some((axis, point, split)), Some(value)) => {
                 // The free joint's motion E(value) carries joints split.. and the tool
                 // (`PoeArm::six`, and for a reversed plan its mirror image).
                 let (r, t) = joint_motion(&axis, &point, value);
-                let solved = &self.solved;
+                let solved = &plan.solved;
                 moved = PoeArm {
                     axes: core::array::from_fn(|k| {
                         if k >= split {
@@ -352,38 +607,24 @@ impl<const N: usize> Plan<N> {
                     },
                     limits: solved.limits,
                 };
-                let geometry = self
-                    .geometry
-                    .moved(split, &r, &t)
-                    .unwrap_or_else(|| Geometry::of(&moved, self.shape.class));
-                (&moved, geometry)
+                moved_geometry = plan.geometry.moved(split, &r, &t, &moved);
+                (&moved, &moved_geometry)
             }
-            _ => (&self.solved, self.geometry),
+            _ => (&plan.solved, &plan.geometry),
         };
-        let inverted;
-        let target = if self.shape.reversed {
-            inverted = inverse(target);
-            &inverted
-        } else {
-            target
-        };
-        let seed6 = seed.map(|s| self.map.map(|j| s[j]));
         // Each branch straight into the arm's numbering (no intermediate set of the six).
-        solve_checked(six, &geometry, target, seed6.as_ref(), mask, |s| {
-            let mut q = [fixed.unwrap_or(0.0); N];
-            for (k, &j) in self.map.iter().enumerate() {
-                q[j] = s.q[k];
-            }
-            push(IkSolution {
-                q,
-                branch: s.branch,
-                exact: s.exact,
-                singular: Singularity {
-                    coupled: s.singular.coupled.renumber(&self.map),
-                    double_root: s.singular.double_root.renumber(&self.map),
-                },
-            });
-        });
+        let miss = plan.unreachable_miss;
+        solve_checked(
+            six,
+            geometry,
+            miss,
+            &self.target,
+            seed6.as_ref(),
+            mask,
+            |s| {
+                push(plan.renumbered(s, fixed));
+            },
+        );
         Ok(())
     }
 }
@@ -391,7 +632,7 @@ impl<const N: usize> Plan<N> {
 /// Whether the 6R at `q` puts the tool within [`REACH_TOLERANCE`] of `target`: the position's
 /// distance, and the angle of `R_target^T R` (its sine from the skew part, the cosine's sign
 /// from the trace, so a half-turn is not mistaken for none).
-fn reaches(arm: &PoeArm<6>, q: &[f64; 6], target: &Pose<f64>) -> bool {
+fn reaches<const M: usize>(arm: &PoeArm<M>, q: &[f64; M], target: &Pose<f64>) -> bool {
     let pose = arm.fk(q);
     let d = sub(&pose.translation, &target.translation);
     let e = super::linalg::t_mul(&target.rotation, &pose.rotation);
@@ -403,12 +644,14 @@ fn reaches(arm: &PoeArm<6>, q: &[f64; 6], target: &Pose<f64>) -> bool {
         && trace > 1.0
 }
 
-/// The solutions of a checked target, each given to `push`: the class's solver, then each
-/// branch's joints into the limits (branches without a representative dropped).
+/// The solutions of a checked target, each given to `push`: the class's solver (which maps
+/// each joint into its limits, dropping the branches without a representative), then the
+/// exactness of the branches it flags inexact by the arm's product of exponentials.
 #[inline(always)]
 fn solve_checked(
     arm: &PoeArm<6>,
     geometry: &Geometry,
+    unreachable_miss: f64,
     target: &Pose<f64>,
     seed: Option<&[f64; 6]>,
     mask: u8,
@@ -416,35 +659,30 @@ fn solve_checked(
 ) {
     let g = Displacement::new(target, &arm.tool);
     let mut emit = |raw: Raw| {
-        let mut q = [0.0; 6];
-        for (j, slot) in q.iter_mut().enumerate() {
-            match angle_in_limits(raw.q[j], arm.limits[j], seed.map(|s| s[j])) {
-                Some(v) => *slot = v,
-                None => return,
-            }
-        }
-        let exact = raw.exact || reaches(arm, &q, target);
+        let exact = raw.exact || (raw.miss <= unreachable_miss && reaches(arm, &raw.q, target));
         push(IkSolution {
-            q,
+            q: raw.q,
             branch: raw.branch,
             exact,
             singular: raw.singular,
         });
     };
-    match *geometry {
+    match geometry {
         Geometry::SphericalWrist {
             position,
             centre,
             shoulder,
             across6,
+            parts,
         } => spherical::solve(
             arm,
             &spherical::Points {
-                position,
-                centre,
-                shoulder,
-                across6,
+                position: *position,
+                centre: *centre,
+                shoulder: *shoulder,
+                across6: *across6,
             },
+            parts,
             &g,
             seed,
             mask,
@@ -455,14 +693,16 @@ fn solve_checked(
             sign3,
             sign4,
             across,
+            parts,
         } => parallel::solve(
             arm,
             &parallel::Points {
-                wrist,
-                sign3,
-                sign4,
-                across,
+                wrist: *wrist,
+                sign3: *sign3,
+                sign4: *sign4,
+                across: *across,
             },
+            parts,
             &g,
             seed,
             mask,
@@ -522,6 +762,84 @@ mod tests {
             }
         }
         assert!(compared > 0);
+    }
+
+    /// One branch at four free values together (`solve_branch_at`, in lanes where the 6R is
+    /// solved unmoved) gives bit for bit what each value alone gives, on reachable, singular
+    /// and unreachable poses, with and without a seed, for every branch.
+    fn branch_at_equals_one_at_a_time(
+        plan: &Plan<7>,
+        fk: impl Fn(&[f64; 7]) -> Pose<f64>,
+        rng: &mut XorShift,
+    ) {
+        let free = plan.free_joint().unwrap_or(0);
+        let mut found = 0;
+        for trial in 0..300 {
+            let mut q: [f64; 7] = rng.uniform_array(-3.0, 3.0);
+            if trial % 5 == 1 {
+                q[trial % 7] = 0.0;
+            }
+            // The free values within the limits (+-170 deg for the iiwa14's joint 3).
+            q[free] = rng.uniform(-2.4, 2.0);
+            let mut target = fk(&q);
+            if trial % 7 == 3 {
+                target.translation = target.translation.map(|x| 3.0 * x);
+            }
+            let seed: [f64; 7] = core::array::from_fn(|i| q[i] + rng.uniform(-0.1, 0.1));
+            let prepared = plan.prepare(&target);
+            let values: [f64; 4] = core::array::from_fn(|i| q[free] + 0.3 * i as f64 - 0.4);
+            for seed in [None, Some(&seed)] {
+                for branch in Branch::ALL {
+                    for count in [1, 3, 4] {
+                        let mut together = [None; 4];
+                        prepared
+                            .solve_branch_at(&values, count, seed, branch, &mut together)
+                            .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                        for (i, got) in together.iter().enumerate() {
+                            let mut alone = None;
+                            if i < count {
+                                prepared
+                                    .solve_branches(
+                                        Some(values[i]),
+                                        seed,
+                                        1 << branch.index(),
+                                        |s| {
+                                            alone = Some(s);
+                                        },
+                                    )
+                                    .unwrap_or_else(|e| panic!("trial {trial}: {e}"));
+                            }
+                            assert_eq!(*got, alone, "trial {trial}, {branch}, lane {i}");
+                            found += usize::from(alone.is_some());
+                        }
+                    }
+                }
+            }
+        }
+        assert!(found > 1000, "{found}");
+    }
+
+    #[test]
+    fn branches_at_four_values_are_each_value_alone() {
+        let mut rng = XorShift::new(0x1a7e);
+        branch_at_equals_one_at_a_time(&Jaco2::IK_PLAN, |q| Jaco2.fk(q), &mut rng);
+        branch_at_equals_one_at_a_time(&Iiwa14::IK_PLAN, |q| Iiwa14.fk(q), &mut rng);
+        let Ok(table) = Plan::from_table(&Jaco2::TABLE, Jaco2::IK_PLAN.shape()) else {
+            panic!("the JACO2 has its plan");
+        };
+        branch_at_equals_one_at_a_time(&table, |q| Jaco2.fk(q), &mut rng);
+        // The Panda's plan is reversed: one value at a time.
+        branch_at_equals_one_at_a_time(&Panda::IK_PLAN, |q| Panda.fk(q), &mut rng);
+    }
+
+    /// A table's axes, `cos(pi/2)` and all, come out exact (as the compiler's), so that the
+    /// interpreted plan's rotations take the coordinate-axis path.
+    #[test]
+    fn table_axes_are_snapped_to_the_exact_ones() {
+        let Ok(table) = Plan::from_table(&Jaco2::TABLE, Jaco2::IK_PLAN.shape()) else {
+            panic!("the JACO2 has its plan");
+        };
+        assert_eq!(table.arm().axes, Jaco2::IK_PLAN.arm().axes);
     }
 
     #[test]

@@ -142,3 +142,71 @@ fn wrap_angle_range() {
     assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-15);
     assert!(wrap_angle(1e300).abs() <= PI);
 }
+
+#[test]
+fn sqrt_const_is_the_correctly_rounded_square_root() {
+    use super::vector::sqrt_const;
+    let mut rng = crate::rng::XorShift::new(0x5c7);
+    let check = |x: f64| {
+        let (a, b) = (sqrt_const(x), x.sqrt());
+        assert!(
+            a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            "{x:e}: {a:e} {b:e}"
+        );
+    };
+    for x in [
+        0.0,
+        -0.0,
+        1.0,
+        2.0,
+        4.0,
+        0.5,
+        f64::MIN_POSITIVE,
+        5e-324,
+        f64::MAX,
+        f64::INFINITY,
+        -1.0,
+        f64::NAN,
+    ] {
+        check(x);
+    }
+    for _ in 0..2_000_000 {
+        // Random bit patterns (every exponent, subnormals included) and values near squares.
+        let bits = (rng.uniform(0.0, 1.0) * 9.2e18) as u64;
+        check(f64::from_bits(bits & !(1u64 << 63)));
+        let r = rng.uniform(0.0, 4.0);
+        check(r * r);
+        check(rng.uniform(0.0, 3.0));
+    }
+}
+
+/// The one-turn shortcut of `wrap_angle` is the general form's value, bit for bit.
+#[test]
+fn wrap_angle_one_turn_is_the_general_form() {
+    use core::f64::consts::TAU;
+    let general = |t: f64| {
+        let mut r = t - TAU * (t / TAU).round();
+        if r <= -PI {
+            r += TAU;
+        } else if r > PI {
+            r -= TAU;
+        }
+        r
+    };
+    let mut rng = crate::rng::XorShift::new(0x7a);
+    let edges = [PI, -PI, TAU, -TAU, 1.5 * PI, -1.5 * PI];
+    for i in 0..1_000_000 {
+        let t = match i % 4 {
+            0 => rng.uniform(-TAU, TAU),
+            1 => {
+                let e = edges[i % edges.len()];
+                f64::from_bits((e.to_bits() as i64 + (i as i64 % 7) - 3) as u64)
+            }
+            _ => rng.uniform(-3.0 * TAU, 3.0 * TAU),
+        };
+        if (-PI..=PI).contains(&t) && t != -PI {
+            continue;
+        }
+        assert_eq!(wrap_angle(t).to_bits(), general(t).to_bits(), "{t:e}");
+    }
+}
