@@ -40,7 +40,7 @@ pub trait Scalar:
 }
 
 macro_rules! impl_float {
-    ($t:ty, $batch:path, $sin_cos:path, $sqrt:path) => {
+    ($t:ty, $batch:path, $sin_cos:path, $sqrt:path, $fma:path) => {
         impl Scalar for $t {
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -59,11 +59,12 @@ macro_rules! impl_float {
                 $sqrt(self)
             }
             // Fused only where the target has the instruction: elsewhere `mul_add` is a slow
-            // libm call, and the unfused form is what the emitted code means.
-            #[cfg(all(target_feature = "fma", feature = "std"))]
+            // libm call, and the unfused form is what the emitted code means. (With `std`, or
+            // on x86-64 without it: `math::fma`.)
+            #[cfg(all(target_feature = "fma", any(feature = "std", target_arch = "x86_64")))]
             #[inline(always)]
             fn mul_add(self, a: Self, b: Self) -> Self {
-                <$t>::mul_add(self, a, b)
+                $fma(self, a, b)
             }
         }
     };
@@ -73,11 +74,13 @@ impl_float!(
     f64,
     crate::trig::sin_cos_array,
     crate::math::sin_cos,
-    crate::math::sqrt
+    crate::math::sqrt,
+    crate::math::fma
 );
 impl_float!(
     f32,
     crate::trig::sin_cos_array_f32,
     crate::math::sin_cos_f32,
-    crate::math::sqrt_f32
+    crate::math::sqrt_f32,
+    crate::math::fma_f32
 );

@@ -1,37 +1,28 @@
-//! A symbolic coordinate frame walked along the chain.
+//! A coordinate frame walked along the chain, in either form of [`Algebra`].
 
+use super::algebra::Algebra;
 use crate::joints::Axis;
-use crate::sym::{ExprId, Graph};
 
-/// The current frame: its rotation (row-major, columns are the frame's axes in world
-/// coordinates) and the translation increments recorded so far.
+/// The current frame: its axes (the columns of its rotation, in world coordinates) and the
+/// translation increments recorded so far.
 #[derive(Debug, Clone)]
-pub(super) struct Frame {
-    r: [[ExprId; 3]; 3],
-    increments: Vec<[ExprId; 3]>,
+pub(super) struct Frame<V> {
+    cols: [V; 3],
+    increments: Vec<V>,
 }
 
-impl Frame {
-    /// A frame with a constant rotation and no increments.
-    pub(super) fn constant(g: &mut Graph, r: [[f64; 3]; 3]) -> Frame {
+impl<V: Copy> Frame<V> {
+    /// A frame with a constant rotation (row-major) and no increments.
+    pub(super) fn constant<A: Algebra<V = V>>(a: &mut A, r: [[f64; 3]; 3]) -> Frame<V> {
         Frame {
-            r: r.map(|row| row.map(|v| g.constant(v))),
+            cols: [0, 1, 2].map(|c| a.vector([r[0][c], r[1][c], r[2][c]])),
             increments: Vec::new(),
         }
     }
 
-    pub(super) fn rotation(&self) -> [[ExprId; 3]; 3] {
-        self.r
-    }
-
-    fn col(&self, c: usize) -> [ExprId; 3] {
-        [self.r[0][c], self.r[1][c], self.r[2][c]]
-    }
-
-    fn set_col(&mut self, c: usize, v: [ExprId; 3]) {
-        for (row, x) in self.r.iter_mut().zip(v) {
-            row[c] = x;
-        }
+    /// The axes `x, y, z`.
+    pub(super) fn columns(&self) -> [V; 3] {
+        self.cols
     }
 
     /// The number of increments recorded: a mark for [`Frame::suffix_sums`].
@@ -39,81 +30,47 @@ impl Frame {
         self.increments.len()
     }
 
-    /// Rotates columns `a` and `b` in their plane: `a' = c a + s b`, `b' = c b - s a`.
-    fn rotate_pair(&mut self, g: &mut Graph, a: usize, b: usize, s: ExprId, c: ExprId) {
-        let (ca, cb) = (self.col(a), self.col(b));
-        let mut na = [ca[0]; 3];
-        let mut nb = [cb[0]; 3];
-        for k in 0..3 {
-            let x = g.mul(c, ca[k]);
-            let y = g.mul(s, cb[k]);
-            na[k] = g.add(x, y);
-            let x = g.mul(c, cb[k]);
-            let y = g.mul(s, ca[k]);
-            nb[k] = g.sub(x, y);
-        }
-        self.set_col(a, na);
-        self.set_col(b, nb);
-    }
-
-    /// `R <- R Rz(angle)`, given the angle's sine and cosine.
-    pub(super) fn rot_z(&mut self, g: &mut Graph, s: ExprId, c: ExprId) {
-        self.rotate_pair(g, 0, 1, s, c);
-    }
-
-    /// `R <- R Rx(angle)`.
-    pub(super) fn rot_x(&mut self, g: &mut Graph, s: ExprId, c: ExprId) {
-        self.rotate_pair(g, 1, 2, s, c);
-    }
-
-    /// `R <- R Ry(angle)`.
-    pub(super) fn rot_y(&mut self, g: &mut Graph, s: ExprId, c: ExprId) {
-        self.rotate_pair(g, 2, 0, s, c);
+    /// Rotates axes `i` and `j` in their plane: `i' = c i + s j`, `j' = c j - s i`.
+    fn rotate_pair<A: Algebra<V = V>>(&mut self, a: &mut A, i: usize, j: usize, s: A::S, c: A::S) {
+        (self.cols[i], self.cols[j]) = a.rotate(s, c, self.cols[i], self.cols[j]);
     }
 
     /// The frame's `axis`.
-    pub(super) fn axis(&self, axis: Axis) -> [ExprId; 3] {
-        self.col(axis.index())
+    pub(super) fn axis(&self, axis: Axis) -> V {
+        self.cols[axis.index()]
     }
 
-    /// `R <- R R_axis(angle)`.
-    pub(super) fn rot(&mut self, g: &mut Graph, axis: Axis, s: ExprId, c: ExprId) {
+    /// `R <- R R_axis(angle)`, given the angle's sine and cosine.
+    pub(super) fn rot<A: Algebra<V = V>>(&mut self, a: &mut A, axis: Axis, s: A::S, c: A::S) {
         match axis {
-            Axis::X => self.rot_x(g, s, c),
-            Axis::Y => self.rot_y(g, s, c),
-            Axis::Z => self.rot_z(g, s, c),
+            Axis::X => self.rotate_pair(a, 1, 2, s, c),
+            Axis::Y => self.rotate_pair(a, 2, 0, s, c),
+            Axis::Z => self.rotate_pair(a, 0, 1, s, c),
         }
     }
 
     /// Moves the origin by `d` along the current `axis`.
-    pub(super) fn shift(&mut self, g: &mut Graph, axis: Axis, d: ExprId) {
-        let zero = g.constant(0.0);
-        let mut t = [zero; 3];
-        t[axis.index()] = d;
-        self.translate(g, t);
+    pub(super) fn shift<A: Algebra<V = V>>(&mut self, a: &mut A, axis: Axis, d: A::S) {
+        let inc = a.scale(d, self.cols[axis.index()]);
+        if !a.is_zero(inc) {
+            self.increments.push(inc);
+        }
     }
 
     /// Moves the origin by `t` in the current frame's coordinates.
-    pub(super) fn translate(&mut self, g: &mut Graph, t: [ExprId; 3]) {
-        let rows = self.r;
-        let inc = rows.map(|row| g.dot(&row, &t));
-        if inc.iter().any(|&x| !g.is_const(x, 0.0)) {
+    pub(super) fn translate<A: Algebra<V = V>>(&mut self, a: &mut A, t: [A::S; 3]) {
+        let inc = a.combine(t, self.cols);
+        if !a.is_zero(inc) {
             self.increments.push(inc);
         }
     }
 
     /// `S[k] = increments[k] + ... + increments[last]` for every mark `k`, and `S[len] = 0`:
-    /// the vector from the origin at mark `k` to the final origin.
-    pub(super) fn suffix_sums(&self, g: &mut Graph) -> Vec<[ExprId; 3]> {
-        let zero = g.constant(0.0);
-        let mut sums = vec![[zero; 3]; self.increments.len() + 1];
+    /// the vector from the origin at mark `k` to the final origin, summed from the tool back.
+    pub(super) fn suffix_sums<A: Algebra<V = V>>(&self, a: &mut A) -> Vec<V> {
+        let mut sums = vec![a.vector([0.0; 3]); self.increments.len() + 1];
         for k in (0..self.increments.len()).rev() {
-            let (inc, next) = (self.increments[k], sums[k + 1]);
-            sums[k] = [
-                g.add(inc[0], next[0]),
-                g.add(inc[1], next[1]),
-                g.add(inc[2], next[2]),
-            ];
+            sums[k] = a.vadd(self.increments[k], sums[k + 1]);
         }
         sums
     }

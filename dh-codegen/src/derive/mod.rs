@@ -10,6 +10,7 @@
 //! of an offset along the joint's own axis (which the cross product would cancel) is left out
 //! by taking `o_i` after the row's `Tz(d_i)`.
 
+mod algebra;
 mod frame;
 pub mod predicates;
 pub mod singular;
@@ -17,6 +18,7 @@ pub mod singular;
 use crate::joints::{Axis, JointChain, Op, OpKind};
 use crate::model::{DhTable, JointKind, Value};
 use crate::sym::{ExprId, Graph};
+pub(crate) use algebra::Algebra;
 use frame::Frame;
 
 /// The joint axis and the Jacobian column of one joint.
@@ -81,62 +83,16 @@ pub fn derive(table: &DhTable) -> Derived {
 /// Derives the forward kinematics and the Jacobian of a joint chain.
 pub fn derive_chain(chain: &JointChain) -> Derived {
     let mut g = Graph::new();
-    let (base_r, base_p) = chain.base.matrix();
-    let mut frame = Frame::constant(&mut g, base_r);
-    let origin = base_p.map(|v| g.constant(v));
-    let dof = chain.dof();
-    let mut marks = Vec::with_capacity(dof);
-    let mut zs = Vec::with_capacity(dof);
-    let mut joint_terms = Vec::with_capacity(dof);
-    // The axis of the last joint while only shifts along it followed its motion: the point
-    // the lever starts from moves with them (the component along the axis, which the cross
-    // product cancels, is then left out).
-    let mut along: Option<Axis> = None;
-
-    for (i, joint) in chain.joints.iter().enumerate() {
-        for op in &joint.fixed {
-            apply(&mut g, &mut frame, op, &mut along, &mut marks);
-        }
-        let q = g.input(i as u32);
-        let axis = frame.axis(joint.axis);
-        zs.push(if joint.reversed {
-            axis.map(|x| g.neg(x))
-        } else {
-            axis
-        });
-        let term = match joint.kind {
-            JointKind::Revolute => {
-                let (s, c) = variable_sin_cos(&mut g, q, joint.reversed, joint.offset);
-                frame.rot(&mut g, joint.axis, s, c);
-                JointTerm::Angle(s, c)
-            }
-            JointKind::Prismatic => {
-                let off = g.constant(joint.offset.value);
-                let d = if joint.reversed {
-                    g.sub(off, q)
-                } else {
-                    g.add(q, off)
-                };
-                frame.shift(&mut g, joint.axis, d);
-                JointTerm::Length(d)
-            }
-        };
-        joint_terms.push(term);
-        marks.push(frame.increments());
-        along = Some(joint.axis);
-    }
-    for op in &chain.tool {
-        apply(&mut g, &mut frame, op, &mut along, &mut marks);
-    }
-
-    let suffix = frame.suffix_sums(&mut g);
-    let translation = add3(&mut g, origin, suffix[0]);
+    let w = walk(&mut g, chain);
+    let translation = add3(&mut g, w.origin, w.suffix[0]);
     let zero = g.constant(0.0);
+    let dof = chain.dof();
     let mut jacobian = Vec::with_capacity(dof);
     let mut axes = Vec::with_capacity(dof);
+    let mut joint_terms = Vec::with_capacity(dof);
     for (i, joint) in chain.joints.iter().enumerate() {
-        let z = zs[i];
-        let lever = suffix[marks[i]];
+        let z = w.axes[i];
+        let lever = w.suffix[w.marks[i]];
         let col = match joint.kind {
             JointKind::Revolute => {
                 let v = cross(&mut g, z, lever);
@@ -146,9 +102,14 @@ pub fn derive_chain(chain: &JointChain) -> Derived {
         };
         jacobian.push(col);
         axes.push(JointAxis { z, lever });
+        joint_terms.push(match w.terms[i] {
+            Term::Angle(s, c) => JointTerm::Angle(s, c),
+            Term::Length(d) => JointTerm::Length(d),
+        });
     }
+    let [x, y, z] = w.tool;
     Derived {
-        rotation: frame.rotation(),
+        rotation: [0, 1, 2].map(|r| [x[r], y[r], z[r]]),
         translation,
         jacobian,
         axes,
@@ -158,21 +119,109 @@ pub fn derive_chain(chain: &JointChain) -> Derived {
     }
 }
 
+/// What walking a chain gives, in either form.
+pub(crate) struct Walk<A: Algebra> {
+    /// The tool frame's axes `x, y, z` in world coordinates.
+    pub tool: [A::V; 3],
+    /// The base frame's origin.
+    pub origin: A::V,
+    /// The suffix sums of the translation increments (`Frame::suffix_sums`): `suffix[0]` is
+    /// the tool point relative to `origin`.
+    pub suffix: Vec<A::V>,
+    /// Per joint, its axis (the direction `q` turns or slides positively).
+    pub axes: Vec<A::V>,
+    /// Per joint, where its lever starts: `suffix[marks[i]]` is `p_tool - o_i`.
+    pub marks: Vec<usize>,
+    /// Per joint, how its variable enters.
+    pub terms: Vec<Term<A::S>>,
+}
+
+/// How a joint variable enters the walk (the form-generic [`JointTerm`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Term<S> {
+    /// `(sin theta_i, cos theta_i)`.
+    Angle(S, S),
+    /// `d_i`.
+    Length(S),
+}
+
+/// Walks `chain` base to tool, applying each constant motion and joint motion to a frame.
+pub(crate) fn walk<A: Algebra>(a: &mut A, chain: &JointChain) -> Walk<A> {
+    let (base_r, base_p) = chain.base.matrix();
+    let mut frame = Frame::constant(a, base_r);
+    let origin = a.vector(base_p);
+    let dof = chain.dof();
+    let mut marks = Vec::with_capacity(dof);
+    let mut axes = Vec::with_capacity(dof);
+    let mut terms = Vec::with_capacity(dof);
+    // The axis of the last joint while only shifts along it followed its motion: the point
+    // the lever starts from moves with them (the component along the axis, which the cross
+    // product cancels, is then left out).
+    let mut along: Option<Axis> = None;
+
+    for (i, joint) in chain.joints.iter().enumerate() {
+        for op in &joint.fixed {
+            apply(a, &mut frame, op, &mut along, &mut marks);
+        }
+        let axis = frame.axis(joint.axis);
+        axes.push(if joint.reversed { a.vneg(axis) } else { axis });
+        let term = match joint.kind {
+            JointKind::Revolute => {
+                let (s, c) = variable_sin_cos(a, i, joint.reversed, joint.offset);
+                frame.rot(a, joint.axis, s, c);
+                Term::Angle(s, c)
+            }
+            JointKind::Prismatic => {
+                let q = a.input(i);
+                let off = a.scalar(joint.offset.value);
+                let d = if joint.reversed {
+                    a.sub(off, q)
+                } else {
+                    a.add(q, off)
+                };
+                frame.shift(a, joint.axis, d);
+                Term::Length(d)
+            }
+        };
+        terms.push(term);
+        marks.push(frame.increments());
+        along = Some(joint.axis);
+    }
+    for op in &chain.tool {
+        apply(a, &mut frame, op, &mut along, &mut marks);
+    }
+    Walk {
+        tool: frame.columns(),
+        origin,
+        suffix: frame.suffix_sums(a),
+        axes,
+        marks,
+        terms,
+    }
+}
+
 /// Applies one constant motion; a shift along the last joint's axis right after its motion
 /// moves that joint's lever mark along.
-fn apply(g: &mut Graph, frame: &mut Frame, op: &Op, along: &mut Option<Axis>, marks: &mut [usize]) {
+fn apply<A: Algebra>(
+    a: &mut A,
+    frame: &mut Frame<A::V>,
+    op: &Op,
+    along: &mut Option<Axis>,
+    marks: &mut [usize],
+) {
     match op.kind {
         OpKind::Rot(axis, v) => {
-            let (s, c) = const_sin_cos(g, v);
-            frame.rot(g, axis, s, c);
+            let (s, c) = v.sin_cos();
+            let (s, c) = (a.scalar(s), a.scalar(c));
+            frame.rot(a, axis, s, c);
         }
         OpKind::Shift(axis, v) => {
-            let d = g.constant(v.value);
-            frame.shift(g, axis, d);
+            let d = a.scalar(v.value);
+            frame.shift(a, axis, d);
         }
         OpKind::Trans(t) => {
-            let t = t.map(|v| g.constant(v.value));
-            frame.translate(g, t);
+            let t = t.map(|v| a.scalar(v.value));
+            frame.translate(a, t);
         }
     }
     match (op.kind, *along, marks.last_mut()) {
@@ -186,34 +235,25 @@ fn apply(g: &mut Graph, frame: &mut Frame, op: &Op, along: &mut Option<Axis>, ma
 /// `(sin, cos)` of `±q + offset`. An offset of `k * pi/2` permutes and negates `sin q` and
 /// `cos q` exactly instead of adding a constant before the trigonometry; `-q` negates the
 /// sine.
-fn variable_sin_cos(g: &mut Graph, q: ExprId, reversed: bool, offset: Value) -> (ExprId, ExprId) {
+fn variable_sin_cos<A: Algebra>(
+    a: &mut A,
+    joint: usize,
+    reversed: bool,
+    offset: Value,
+) -> (A::S, A::S) {
     match offset.quarter_turns() {
         Some(k) => {
-            let (s, c) = (g.sin(q), g.cos(q));
-            let s = if reversed { g.neg(s) } else { s };
+            let (s, c) = a.sin_cos(joint, None);
+            let s = if reversed { a.neg(s) } else { s };
             match k.rem_euclid(4) {
                 0 => (s, c),
-                1 => (c, g.neg(s)),
-                2 => (g.neg(s), g.neg(c)),
-                _ => (g.neg(c), s),
+                1 => (c, a.neg(s)),
+                2 => (a.neg(s), a.neg(c)),
+                _ => (a.neg(c), s),
             }
         }
-        None => {
-            let off = g.constant(offset.value);
-            let th = if reversed {
-                g.sub(off, q)
-            } else {
-                g.add(q, off)
-            };
-            (g.sin(th), g.cos(th))
-        }
+        None => a.sin_cos(joint, Some((reversed, offset.value))),
     }
-}
-
-/// Exact `(sin, cos)` of a table constant.
-fn const_sin_cos(g: &mut Graph, v: Value) -> (ExprId, ExprId) {
-    let (s, c) = v.sin_cos();
-    (g.constant(s), g.constant(c))
 }
 
 fn add3(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
