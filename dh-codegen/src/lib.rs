@@ -50,6 +50,7 @@ pub mod derive;
 pub mod emit;
 pub mod geometry;
 pub mod joints;
+pub mod lanes;
 pub mod lower;
 pub mod model;
 pub mod parse;

@@ -6,6 +6,8 @@ use quote::quote;
 
 use crate::derive::singular::{self, Analysis};
 use crate::derive::{derive, predicates};
+use crate::joints::JointChain;
+use crate::lanes::ArmLanes;
 use crate::lower::{ArmCounts, ArmPrograms};
 use crate::model::DhTable;
 use crate::{emit, parse};
@@ -20,6 +22,8 @@ pub struct Compiled {
     pub analysis: Option<Analysis>,
     /// The lowered `fk`, `jacobian`, `fk_jacobian` and `singularity`.
     pub programs: ArmPrograms,
+    /// The lane form of `fk`, `jacobian` and `fk_jacobian` (the `f64` code of AVX2 targets).
+    pub lanes: ArmLanes,
 }
 
 /// Derives, analyses and lowers `table`. Total: every validated table compiles.
@@ -32,6 +36,7 @@ pub fn compile(table: &DhTable) -> Compiled {
         table: table.clone(),
         analysis,
         programs,
+        lanes: ArmLanes::new(&JointChain::from_dh(table)),
     }
 }
 
@@ -48,6 +53,7 @@ impl Compiled {
         emit::arm_items(
             &self.table,
             &self.programs,
+            &self.lanes,
             self.analysis.as_ref(),
             &structure,
         )

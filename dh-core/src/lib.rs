@@ -4,7 +4,7 @@
 //! [`JointKind`]s and counts the operations of what it emits ([`OpCounts`]); `generated-kin`
 //! (the runtime) re-exports all three, so generated code and its users see one type each.
 //! [`ik`] names the shape of a closed-form IK plan, which the compiler detects and the runtime
-//! solves.
+//! solves; [`lanes`] how the lane form of the emitted code groups joints into registers.
 //!
 //! ```
 //! use dh_core::{Convention, JointKind, OpCounts};
@@ -19,6 +19,7 @@
 #![no_std]
 
 pub mod ik;
+pub mod lanes;
 pub mod rng;
 
 /// Which D-H convention a table is written in. A table always says; nothing is guessed.

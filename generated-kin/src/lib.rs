@@ -32,6 +32,13 @@ mod atan2;
 pub mod closed_form;
 pub mod dual;
 pub mod kinematics;
+// The registers the lane form of the emitted `f64` code computes in (AVX2 and FMA targets).
+#[cfg(all(
+    target_arch = "x86_64",
+    target_feature = "avx2",
+    target_feature = "fma"
+))]
+pub mod lanes;
 mod math;
 pub mod ops;
 pub mod pose;

@@ -3,19 +3,23 @@
 
 mod expr;
 mod ik;
+mod lanes;
 
 use crate::derive::singular::Analysis;
 use crate::geometry::Structure;
+use crate::lanes::ArmLanes;
 use crate::lower::{ArmPrograms, OpCounts};
 use crate::model::{Convention, DhTable, JointKind, Transform};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 /// The items `arm!` generates for `table`: the arm type, its inherent functions and
-/// constants, and its `Kinematics` implementation.
+/// constants, and its `Kinematics` implementation (whose `f64` functions run the lane form,
+/// `lanes`, where the target has AVX2 and FMA).
 pub fn arm_items(
     table: &DhTable,
     programs: &ArmPrograms,
+    lanes: &ArmLanes,
     analysis: Option<&Analysis>,
     structure: &Structure,
 ) -> TokenStream {
@@ -32,6 +36,7 @@ pub fn arm_items(
         let (p, j) = (pose(p), jacobian(j, n));
         quote! { (#p, #j) }
     });
+    let (f64_fk, f64_jac, f64_both) = lane_bodies(&name, lanes, n);
     let (nf, nm) = (programs.factor_count, programs.minor_count);
     let sing_body = expr::body(&programs.singularity, |outs| {
         let (f, rest) = outs.split_at(nf);
@@ -172,21 +177,38 @@ pub fn arm_items(
             }
             #[inline]
             fn fk(&self, q: &[::core::primitive::f64; #n_lit]) -> ::generated_kin::Pose<::core::primitive::f64> {
-                #name::fk(q)
+                #f64_fk
             }
             #[inline]
             fn jacobian(&self, q: &[::core::primitive::f64; #n_lit]) -> ::generated_kin::Jacobian<::core::primitive::f64, #n_lit> {
-                #name::jacobian(q)
+                #f64_jac
             }
             #[inline]
             fn fk_jacobian(
                 &self,
                 q: &[::core::primitive::f64; #n_lit],
             ) -> (::generated_kin::Pose<::core::primitive::f64>, ::generated_kin::Jacobian<::core::primitive::f64, #n_lit>) {
-                #name::fk_jacobian(q)
+                #f64_both
             }
         }
     }
+}
+
+/// The bodies of the `f64` `fk`, `jacobian` and `fk_jacobian` of `Kinematics`: the lane form
+/// where the target has it, else the scalar form's generic entry points.
+fn lane_bodies(name: &Ident, l: &ArmLanes, n: usize) -> (TokenStream, TokenStream, TokenStream) {
+    let fk = lanes::body(&l.fk, lanes::pose);
+    let jac = lanes::body(&l.jacobian, |outs| lanes::jacobian(outs, n));
+    let both = lanes::body(&l.fk_jacobian, |outs| {
+        let (p, j) = outs.split_at(4);
+        let (p, j) = (lanes::pose(p), lanes::jacobian(j, n));
+        quote! { (#p, #j) }
+    });
+    (
+        lanes::dispatch(fk, quote! { #name::fk(q) }),
+        lanes::dispatch(jac, quote! { #name::jacobian(q) }),
+        lanes::dispatch(both, quote! { #name::fk_jacobian(q) }),
+    )
 }
 
 /// The factors and minors of `singularity`, readable, for its doc comment.
