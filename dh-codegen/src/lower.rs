@@ -3,7 +3,11 @@
 //! A node gets its own `let` when it is used more than once (common-subexpression
 //! elimination: hash-consing made every repeated subexpression one node), or when it is a
 //! sine or cosine (emitted as one `sin_cos` pair per angle). Every other node is inlined into
-//! its single user, so the program reads like hand-written arithmetic.
+//! its single user, so the program reads like hand-written arithmetic; a product that only
+//! sums use is inlined into each of them, where it fuses into a multiply-add.
+//!
+//! The counts are of the operations emitted: a shared value once, a product fused into
+//! several sums once for each.
 //!
 //! [`ArmPrograms::new`] lowers the four functions of one arm (`fk`, `jacobian`, `fk_jacobian`,
 //! `singularity`) from one derivation; [`lower`] schedules any set of outputs of a graph.
@@ -174,21 +178,17 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
             continue;
         }
         match *node {
-            Node::Add(..) | Node::Sub(..) => counts.add += 1,
-            Node::Mul(..) => counts.mul += 1,
-            Node::Div(..) => counts.div += 1,
-            Node::Neg(_) => counts.neg += 1,
-            Node::Sqrt(_) => counts.sqrt += 1,
             Node::Sin(a) => angles.entry(a).or_default().0 = Some(ExprId(i as u32)),
             Node::Cos(a) => angles.entry(a).or_default().1 = Some(ExprId(i as u32)),
-            Node::Const(_) | Node::Input(_) => {}
+            _ => {}
         }
     }
     counts.sin_cos = angles.len() as u32;
 
-    let shared: Vec<bool> = (0..n).map(|i| live[i] && uses[i] >= 2).collect();
+    let shared = shared_nodes(g, &live, &uses);
     let mut lowering = Lowering {
         g,
+        uses: uses.clone(),
         shared,
         var_of: vec![None; n],
         names: Vec::new(),
@@ -244,7 +244,7 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
                 });
             }
             Node::Const(_) | Node::Input(_) => {}
-            _ if uses[i] >= 2 => {
+            _ if lowering.shared[i] => {
                 let expr = lowering.inline(ExprId(i as u32));
                 temps += 1;
                 let var = lowering.define(ExprId(i as u32), format!("t{temps}"));
@@ -254,13 +254,56 @@ pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
         }
     }
     let outputs: Vec<Expr> = outputs.iter().map(|&o| lowering.expr(o)).collect();
-    counts.fma = lowering.stmts.iter().map(Stmt::fma_count).sum::<u32>()
-        + outputs.iter().map(Expr::fma_count).sum::<u32>();
+    for stmt in &lowering.stmts {
+        match stmt {
+            Stmt::Let { expr, .. } => expr.count(&mut counts),
+            Stmt::SinCos { args, .. } => args.iter().for_each(|a| a.count(&mut counts)),
+        }
+    }
+    outputs.iter().for_each(|e| e.count(&mut counts));
     Program {
         names: lowering.names,
         stmts: lowering.stmts,
         outputs,
         counts,
+    }
+}
+
+/// Which live nodes get a temporary: those used twice or more, except products whose every
+/// use is a sum that fuses it (each sum then computes the product inside its own fused
+/// multiply-add: as many instructions as one product and a plain add per sum, and shorter
+/// dependency chains).
+fn shared_nodes(g: &Graph, live: &[bool], uses: &[u32]) -> Vec<bool> {
+    let n = g.len();
+    let mut fusing = vec![0u32; n];
+    for (i, node) in g.nodes().iter().enumerate() {
+        if live[i] {
+            if let Some(m) = fused_operand(g, *node, uses) {
+                fusing[m.index()] += 1;
+            }
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let fused_everywhere = matches!(g.nodes()[i], Node::Mul(..)) && fusing[i] == uses[i];
+            live[i] && uses[i] >= 2 && !fused_everywhere
+        })
+        .collect()
+}
+
+/// The operand a sum fuses into a multiply-add: a product, the more used of two (a product
+/// used once costs a multiply either way; one used by several sums is spared a temporary only
+/// if every one of them fuses it).
+pub(crate) fn fused_operand(g: &Graph, node: Node, uses: &[u32]) -> Option<ExprId> {
+    let mul = |v: ExprId| matches!(g.node(v), Node::Mul(..));
+    match node {
+        Node::Add(x, y) | Node::Sub(x, y) => match (mul(x), mul(y)) {
+            (true, true) if uses[y.index()] > uses[x.index()] => Some(y),
+            (true, _) => Some(x),
+            (false, true) => Some(y),
+            _ => None,
+        },
+        _ => None,
     }
 }
 
@@ -282,6 +325,8 @@ fn angle_suffix(g: &Graph, a: ExprId) -> Option<String> {
 
 struct Lowering<'g> {
     g: &'g Graph,
+    /// How many users each node has.
+    uses: Vec<u32>,
     /// Nodes that get a temporary (used twice or more); known before statements are built.
     shared: Vec<bool>,
     var_of: Vec<Option<usize>>,
@@ -298,6 +343,22 @@ impl Lowering<'_> {
                 Some((p, q))
             }
             _ => None,
+        }
+    }
+
+    /// Which of a sum's operands `x`, `y` fuses (at most one, the other `None`), with its
+    /// factors: [`fused_operand`]'s choice when that product is inlined, else the other one
+    /// if it is an inlined product.
+    fn fusion(&self, x: ExprId, y: ExprId) -> (Option<(ExprId, ExprId)>, Option<(ExprId, ExprId)>) {
+        let (mx, my) = (self.inlined_mul(x), self.inlined_mul(y));
+        let prefer_y = match (self.g.node(x), self.g.node(y)) {
+            (Node::Mul(..), Node::Mul(..)) => self.uses[y.index()] > self.uses[x.index()],
+            _ => false,
+        };
+        match (mx, my) {
+            (Some(_), Some(p)) if prefer_y => (None, Some(p)),
+            (Some(p), _) => (Some(p), None),
+            (None, p) => (None, p),
         }
     }
 
@@ -323,12 +384,12 @@ impl Lowering<'_> {
             Node::Const(bits) => Expr::Operand(Operand::Const(f64::from_bits(bits))),
             Node::Input(i) => Expr::Operand(Operand::Input(i)),
             Node::Neg(x) => Expr::Neg(b(x)),
-            Node::Add(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+            Node::Add(x, y) => match self.fusion(x, y) {
                 (Some((p, q)), _) => Expr::MulAdd(b(p), b(q), b(y)),
                 (None, Some((p, q))) => Expr::MulAdd(b(p), b(q), b(x)),
                 _ => Expr::Bin(BinOp::Add, b(x), b(y)),
             },
-            Node::Sub(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+            Node::Sub(x, y) => match self.fusion(x, y) {
                 // x*y - c = mul_add(x, y, -c); c - x*y = mul_add(-x, y, c). The negations
                 // are free: FMA instructions come in all four sign variants.
                 (Some((p, q)), _) => Expr::MulAdd(b(p), b(q), Box::new(Expr::Neg(b(y)))),
@@ -355,13 +416,40 @@ impl Expr {
             Expr::MulAdd(a, b, c) => 1 + a.fma_count() + b.fma_count() + c.fma_count(),
         }
     }
-}
 
-impl Stmt {
-    fn fma_count(&self) -> u32 {
+    /// Adds the operations the expression performs to `counts` (a `mul_add` is an add, a
+    /// multiply and one `fma`; the negations of its factor or addend are part of it).
+    fn count(&self, counts: &mut OpCounts) {
         match self {
-            Stmt::Let { expr, .. } => expr.fma_count(),
-            Stmt::SinCos { args, .. } => args.iter().map(Expr::fma_count).sum(),
+            Expr::Operand(_) => {}
+            Expr::Neg(x) => {
+                counts.neg += 1;
+                x.count(counts);
+            }
+            Expr::Sqrt(x) => {
+                counts.sqrt += 1;
+                x.count(counts);
+            }
+            Expr::Bin(op, x, y) => {
+                match op {
+                    BinOp::Add | BinOp::Sub => counts.add += 1,
+                    BinOp::Mul => counts.mul += 1,
+                    BinOp::Div => counts.div += 1,
+                }
+                x.count(counts);
+                y.count(counts);
+            }
+            Expr::MulAdd(a, b, c) => {
+                counts.add += 1;
+                counts.mul += 1;
+                counts.fma += 1;
+                for e in [a, b, c] {
+                    match &**e {
+                        Expr::Neg(x) => x.count(counts),
+                        e => e.count(counts),
+                    }
+                }
+            }
         }
     }
 }

@@ -172,10 +172,26 @@ pub fn load_group<const N: usize, const G: usize>(q: &[f64; N]) -> F64x4 {
     }
 }
 
-/// `(sin, cos)` of every lane of every register: [`crate::trig::sin_cos_f64x4_array`], the
-/// kernel the scalar form's `sin_cos_array` runs lane by lane, so the results are the same bits.
+/// `(sin, cos)` of every lane of every register: [`crate::trig`]'s kernel, which the scalar
+/// form's `sin_cos_array` runs too, lane by lane the same operations, so the results are the
+/// same bits. With AVX-512, two registers (the groups of a 5- to 8-joint arm) go through one
+/// 8-lane pass: half the instructions of two 4-lane ones, where the 4-lane kernels would queue
+/// behind each other for the same units.
 #[inline(always)]
 pub fn sin_cos<const G: usize>(x: [F64x4; G]) -> ([F64x4; G], [F64x4; G]) {
+    #[cfg(target_feature = "avx512f")]
+    if let [a, b] = x.as_slice() {
+        use safe_arch::{cast_m256d_to_m512d, cast_m512d_to_m256d, extract_m256d_from_m512d};
+        use safe_arch::{insert_m256d_to_m512d, m512d};
+        let both = insert_m256d_to_m512d::<1>(cast_m256d_to_m512d(a.0), b.0);
+        let (s, c) = crate::trig::sin_cos_f64x8(wide::f64x8::from(both.0));
+        let halves = |v: wide::f64x8| {
+            let v = m512d(v.into());
+            let (low, high) = (cast_m512d_to_m256d(v), extract_m256d_from_m512d::<1>(v));
+            core::array::from_fn(|k| F64x4(if k == 0 { low } else { high }))
+        };
+        return (halves(s), halves(c));
+    }
     let (s, c) = crate::trig::sin_cos_f64x4_array(x.map(|v| wide::f64x4::from(v.0.0)));
     let back = |v: wide::f64x4| F64x4(m256d(v.into()));
     (s.map(back), c.map(back))

@@ -78,6 +78,13 @@ macro_rules! suite {
                 }
 
                 #[test]
+                fn lane_and_scalar_forms_agree(q in s::configurations(&$arm::TABLE)) {
+                    if !skipped("lane_and_scalar_forms_agree") {
+                        s::lane_and_scalar_forms_agree(&$arm, &q)?;
+                    }
+                }
+
+                #[test]
                 fn jacobian_equals_central_differences(q in s::configurations(&$arm::TABLE)) {
                     if !skipped("jacobian_equals_central_differences") {
                         s::jacobian_equals_central_differences::<$arm, N>(&q)?;

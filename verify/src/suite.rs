@@ -24,8 +24,9 @@ use crate::numeric::{central_jacobian, orthonormality_error};
 use crate::strategies::{any_config, config_in_limits};
 
 /// Every property of the suite, by the name of its test.
-pub const PROPERTIES: [&str; 10] = [
+pub const PROPERTIES: [&str; 11] = [
     "fk_and_jacobian_equal_the_generic_chain",
+    "lane_and_scalar_forms_agree",
     "jacobian_equals_central_differences",
     "jacobian_equals_dual_numbers",
     "fk_jacobian_equals_fk_and_jacobian",
@@ -89,6 +90,39 @@ pub fn fk_and_jacobian_equal_the_generic_chain<A: GeneratedArm<N>, const N: usiz
     require(err < 1e-12, name, q, || {
         format!("jacobian differs by {err:e}")
     })
+}
+
+/// The `f64` functions of [`Kinematics`] (the lane form, where the build targets AVX2 and FMA)
+/// equal the generic entry points in `f64` (the scalar form) to 1e-15: `fk`, `jacobian` and
+/// `fk_jacobian`. (In a build without AVX2 both are the scalar form, and equal.)
+pub fn lane_and_scalar_forms_agree<A: GeneratedArm<N>, const N: usize>(
+    arm: &A,
+    q: &[f64; N],
+) -> Result<(), TestCaseError> {
+    let name = "lane_and_scalar_forms_agree";
+    let (pose, jac) = (A::fk_in(q).to_row_major(), A::jacobian_in(q));
+    let (both_pose, both_jac) = arm.fk_jacobian(q);
+    let errors = [
+        ("fk", max_abs_diff(&arm.fk(q).to_row_major(), &pose)),
+        (
+            "jacobian",
+            max_abs_diff(arm.jacobian(q).iter().flatten(), jac.iter().flatten()),
+        ),
+        (
+            "fk_jacobian's pose",
+            max_abs_diff(&both_pose.to_row_major(), &pose),
+        ),
+        (
+            "fk_jacobian's jacobian",
+            max_abs_diff(both_jac.iter().flatten(), jac.iter().flatten()),
+        ),
+    ];
+    for (what, err) in errors {
+        require(err <= 1e-15, name, q, || {
+            format!("{what} differs by {err:e}")
+        })?;
+    }
+    Ok(())
 }
 
 /// The Jacobian equals central differences of `fk` (step 1e-6) to 1e-6.

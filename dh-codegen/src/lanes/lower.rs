@@ -132,16 +132,11 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
             continue;
         }
         match *node {
-            LaneNode::Add(..) | LaneNode::Sub(..) => counts.add += 1,
-            LaneNode::Mul(..) => counts.mul += 1,
-            LaneNode::Neg(_) => counts.neg += 1,
-            LaneNode::Lane(..) | LaneNode::Blend(..) => counts.shuffle += 1,
-            LaneNode::Splat(_) => counts.load += 1,
             LaneNode::Sin(k) | LaneNode::Cos(k) => groups[k as usize] = true,
             LaneNode::Row(r, v) => {
                 transposes.entry(v).or_default()[r as usize] = Some(LaneId(i as u32));
             }
-            LaneNode::Const(_) => {}
+            _ => {}
         }
     }
     for rows in transposes.values() {
@@ -154,7 +149,7 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
 
     let mut l = Lowering {
         g,
-        shared: (0..n).map(|i| live[i] && uses[i] >= 2).collect(),
+        shared: shared_nodes(g, &live, &uses),
         var_of: vec![None; n],
         names: Vec::new(),
         stmts: Vec::new(),
@@ -172,8 +167,6 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
             args.push(angle_register(g, k));
         }
         counts.sin_cos = live_groups.len() as u32;
-        counts.load += live_groups.len() as u32;
-        counts.fma += args.iter().map(LaneExpr::fma_count).sum::<u32>();
         l.stmts.push(LaneStmt::SinCos { sin, cos, args });
     }
     let mut temps = 0usize;
@@ -195,7 +188,7 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
                 l.stmts.push(LaneStmt::Transpose { rows, inputs });
             }
             LaneNode::Const(_) | LaneNode::Sin(_) | LaneNode::Cos(_) => {}
-            _ if uses[i] >= 2 => {
+            _ if l.shared[i] => {
                 let expr = l.inline(id);
                 let name = match *node {
                     LaneNode::Lane(x, lane) => match g.node(x) {
@@ -219,8 +212,14 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
         }
     }
     let outputs: Vec<LaneExpr> = outputs.iter().map(|&o| l.expr(o)).collect();
-    counts.fma += l.stmts.iter().map(LaneStmt::fma_count).sum::<u32>()
-        + outputs.iter().map(LaneExpr::fma_count).sum::<u32>();
+    for stmt in &l.stmts {
+        match stmt {
+            LaneStmt::Let { expr, .. } => expr.count(&mut counts),
+            LaneStmt::SinCos { args, .. } => args.iter().for_each(|a| a.count(&mut counts)),
+            LaneStmt::Transpose { inputs, .. } => inputs.iter().for_each(|a| a.count(&mut counts)),
+        }
+    }
+    outputs.iter().for_each(|e| e.count(&mut counts));
     LaneProgram {
         dof: g.dof(),
         angles: (0..group_count(g.dof()))
@@ -231,6 +230,27 @@ pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
         outputs,
         counts,
     }
+}
+
+/// Which live nodes get a temporary: those used twice or more, except products that only
+/// fusing sums use (as in the scalar [`crate::lower`]).
+fn shared_nodes(g: &LaneGraph, live: &[bool], uses: &[u32]) -> Vec<bool> {
+    let n = g.nodes().len();
+    let is_mul = |id: LaneId| matches!(g.node(id), LaneNode::Mul(..));
+    let mut fusing = vec![0u32; n];
+    for (i, node) in g.nodes().iter().enumerate() {
+        if let (true, LaneNode::Add(x, y) | LaneNode::Sub(x, y)) = (live[i], *node) {
+            if let Some(m) = [x, y].into_iter().find(|&v| is_mul(v)) {
+                fusing[m.index()] += 1;
+            }
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let fused_everywhere = is_mul(LaneId(i as u32)) && fusing[i] == uses[i];
+            live[i] && uses[i] >= 2 && !fused_everywhere
+        })
+        .collect()
 }
 
 /// The joint in lane `lane` of group `group`.
@@ -327,24 +347,44 @@ impl Lowering<'_> {
 }
 
 impl LaneExpr {
-    /// How many fused multiply-adds the expression holds.
-    pub fn fma_count(&self) -> u32 {
+    /// Adds the operations the expression performs to `counts` (a fused multiply-add is an
+    /// add, a multiply and one `fma`; the negations of its factor or addend are part of it).
+    fn count(&self, counts: &mut LaneCounts) {
         match self {
-            LaneExpr::Var(_) | LaneExpr::Const(_) | LaneExpr::Load(_) | LaneExpr::Splat(_) => 0,
-            LaneExpr::Lane(x, _) | LaneExpr::Neg(x) => x.fma_count(),
-            LaneExpr::Bin(_, x, y) | LaneExpr::Blend(_, x, y) => x.fma_count() + y.fma_count(),
-            LaneExpr::MulAdd(a, b, c) => 1 + a.fma_count() + b.fma_count() + c.fma_count(),
-        }
-    }
-}
-
-impl LaneStmt {
-    fn fma_count(&self) -> u32 {
-        match self {
-            LaneStmt::Let { expr, .. } => expr.fma_count(),
-            LaneStmt::Transpose { inputs, .. } => inputs.iter().map(LaneExpr::fma_count).sum(),
-            // Counted with the angle registers in `lower`.
-            LaneStmt::SinCos { .. } => 0,
+            LaneExpr::Var(_) | LaneExpr::Const(_) => {}
+            LaneExpr::Load(_) | LaneExpr::Splat(_) => counts.load += 1,
+            LaneExpr::Lane(x, _) => {
+                counts.shuffle += 1;
+                x.count(counts);
+            }
+            LaneExpr::Neg(x) => {
+                counts.neg += 1;
+                x.count(counts);
+            }
+            LaneExpr::Bin(op, x, y) => {
+                match op {
+                    BinOp::Mul => counts.mul += 1,
+                    _ => counts.add += 1,
+                }
+                x.count(counts);
+                y.count(counts);
+            }
+            LaneExpr::Blend(_, x, y) => {
+                counts.shuffle += 1;
+                x.count(counts);
+                y.count(counts);
+            }
+            LaneExpr::MulAdd(a, b, c) => {
+                counts.add += 1;
+                counts.mul += 1;
+                counts.fma += 1;
+                for e in [a, b, c] {
+                    match &**e {
+                        LaneExpr::Neg(x) => x.count(counts),
+                        e => e.count(counts),
+                    }
+                }
+            }
         }
     }
 }
