@@ -152,8 +152,14 @@ impl ArmPrograms {
     }
 }
 
-/// Schedules the part of `g` that `outputs` need.
+/// Schedules the part of `g` that `outputs` need (each difference in one orientation only:
+/// [`Graph::one_sign_per_difference`]).
 pub fn lower(g: &Graph, outputs: &[ExprId]) -> Program {
+    let (canonical, outputs) = g.one_sign_per_difference(outputs);
+    schedule(&canonical, &outputs)
+}
+
+fn schedule(g: &Graph, outputs: &[ExprId]) -> Program {
     let n = g.len();
     // Reachability and use counts, walking parents before children (reverse index order).
     let mut live = vec![false; n];
@@ -383,7 +389,7 @@ impl Lowering<'_> {
         match self.g.node(id) {
             Node::Const(bits) => Expr::Operand(Operand::Const(f64::from_bits(bits))),
             Node::Input(i) => Expr::Operand(Operand::Input(i)),
-            Node::Neg(x) => Expr::Neg(b(x)),
+            Node::Neg(x) => negated(self.expr(x)),
             Node::Add(x, y) => match self.fusion(x, y) {
                 (Some((p, q)), _) => Expr::MulAdd(b(p), b(q), b(y)),
                 (None, Some((p, q))) => Expr::MulAdd(b(p), b(q), b(x)),
@@ -403,6 +409,20 @@ impl Lowering<'_> {
             // pair, which `lower` never produces. Read it as the angle's temporary anyway.
             Node::Sin(x) | Node::Cos(x) => self.expr(x),
         }
+    }
+}
+
+/// `-e`, absorbed into a multiply-add (`-(a b + c) = (-a) b + (-c)`, one instruction in any
+/// of its sign variants) or a negation, where `e` is one.
+fn negated(e: Expr) -> Expr {
+    let flip = |x: Box<Expr>| match *x {
+        Expr::Neg(y) => y,
+        y => Box::new(Expr::Neg(Box::new(y))),
+    };
+    match e {
+        Expr::Neg(x) => *x,
+        Expr::MulAdd(a, b, c) => Expr::MulAdd(flip(a), b, flip(c)),
+        e => Expr::Neg(Box::new(e)),
     }
 }
 

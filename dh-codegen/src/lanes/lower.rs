@@ -326,7 +326,7 @@ impl Lowering<'_> {
             LaneNode::Const(bits) => LaneExpr::Const(bits.map(f64::from_bits)),
             LaneNode::Splat(j) => LaneExpr::Splat(j as usize),
             LaneNode::Lane(x, l) => LaneExpr::Lane(b(x), l),
-            LaneNode::Neg(x) => LaneExpr::Neg(b(x)),
+            LaneNode::Neg(x) => negated(self.expr(x)),
             LaneNode::Add(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
                 (Some((p, q)), _) => LaneExpr::MulAdd(b(p), b(q), b(y)),
                 (None, Some((p, q))) => LaneExpr::MulAdd(b(p), b(q), b(x)),
@@ -343,6 +343,20 @@ impl Lowering<'_> {
             // unscheduled one would be a bug of `lower`, read as zero rather than panicked on.
             LaneNode::Sin(_) | LaneNode::Cos(_) | LaneNode::Row(..) => LaneExpr::Const([0.0; 4]),
         }
+    }
+}
+
+/// `-e`, absorbed into a fused multiply-add (`-(a b + c) = (-a) b + (-c)`, one instruction in
+/// any of its sign variants) or a negation, where `e` is one.
+fn negated(e: LaneExpr) -> LaneExpr {
+    let flip = |x: Box<LaneExpr>| match *x {
+        LaneExpr::Neg(y) => y,
+        y => Box::new(LaneExpr::Neg(Box::new(y))),
+    };
+    match e {
+        LaneExpr::Neg(x) => *x,
+        LaneExpr::MulAdd(a, b, c) => LaneExpr::MulAdd(flip(a), b, flip(c)),
+        e => LaneExpr::Neg(Box::new(e)),
     }
 }
 

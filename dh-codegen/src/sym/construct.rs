@@ -23,8 +23,9 @@ impl Graph {
                 self.constant(v)
             }
             Node::Neg(y) => y,
-            // -(a - b) = b - a: same cost, one node fewer.
-            Node::Sub(a, b) => self.sub(b, a),
+            // -(a - b) = b - a: same cost, one node fewer (unless both orientations are
+            // kept apart, for `one_sign_per_difference`).
+            Node::Sub(a, b) if !self.keep_differences => self.sub(b, a),
             _ => self.intern(Node::Neg(x)),
         }
     }

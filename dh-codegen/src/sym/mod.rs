@@ -75,6 +75,9 @@ impl Node {
 pub struct Graph {
     nodes: Vec<Node>,
     memo: HashMap<Node, ExprId>,
+    /// `-(a - b)` stays a negation of the difference instead of becoming `b - a` (for
+    /// [`Graph::one_sign_per_difference`]).
+    keep_differences: bool,
 }
 
 impl Graph {
@@ -111,6 +114,59 @@ impl Graph {
     /// Whether the graph holds no nodes.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
+    }
+
+    /// The part of the graph `outputs` need, rebuilt so that no difference is there in both
+    /// orientations: where `a - b` and `b - a` are both used, the later one becomes `-(a - b)`,
+    /// which its users absorb (a sum subtracts instead of adding, a product moves the sign out)
+    /// and the operands of the difference are used once fewer (so a product there can fuse).
+    /// Returns the new graph and the outputs' ids in it; the values are the same bits.
+    pub fn one_sign_per_difference(&self, outputs: &[ExprId]) -> (Graph, Vec<ExprId>) {
+        let n = self.len();
+        let mut live = vec![false; n];
+        for &o in outputs {
+            live[o.index()] = true;
+        }
+        for i in (0..n).rev() {
+            if live[i] {
+                for c in self.nodes[i].operands() {
+                    live[c.index()] = true;
+                }
+            }
+        }
+        let mut out = Graph {
+            keep_differences: true,
+            ..Graph::default()
+        };
+        let mut map: Vec<ExprId> = Vec::with_capacity(n);
+        for (i, &node) in self.nodes.iter().enumerate() {
+            let m = |x: ExprId| map[x.index()];
+            let new = if !live[i] {
+                // Unused; any id keeps `map` indexed by old ids.
+                ExprId(0)
+            } else {
+                match node {
+                    Node::Const(bits) => out.constant(f64::from_bits(bits)),
+                    Node::Input(k) => out.input(k),
+                    Node::Neg(x) => out.neg(m(x)),
+                    Node::Add(x, y) => out.add(m(x), m(y)),
+                    Node::Sub(x, y) => match self.memo.get(&Node::Sub(y, x)) {
+                        Some(&mirror) if live[mirror.index()] && mirror.index() < i => {
+                            out.neg(m(mirror))
+                        }
+                        _ => out.sub(m(x), m(y)),
+                    },
+                    Node::Mul(x, y) => out.mul(m(x), m(y)),
+                    Node::Div(x, y) => out.div(m(x), m(y)),
+                    Node::Sin(x) => out.sin(m(x)),
+                    Node::Cos(x) => out.cos(m(x)),
+                    Node::Sqrt(x) => out.sqrt(m(x)),
+                }
+            };
+            map.push(new);
+        }
+        let outputs = outputs.iter().map(|o| map[o.index()]).collect();
+        (out, outputs)
     }
 
     /// Inserts `node` unless an equal node exists (hash-consing), returning its id.
