@@ -412,8 +412,9 @@ impl Lowering<'_> {
     }
 }
 
-/// `-e`, absorbed into a multiply-add (`-(a b + c) = (-a) b + (-c)`, one instruction in any
-/// of its sign variants) or a negation, where `e` is one.
+/// `-e`, absorbed where it costs nothing: into a multiply-add (`-(a b + c) = (-a) b + (-c)`,
+/// one instruction in any of its sign variants), a negation, or a constant factor of a
+/// product.
 fn negated(e: Expr) -> Expr {
     let flip = |x: Box<Expr>| match *x {
         Expr::Neg(y) => y,
@@ -422,6 +423,19 @@ fn negated(e: Expr) -> Expr {
     match e {
         Expr::Neg(x) => *x,
         Expr::MulAdd(a, b, c) => Expr::MulAdd(flip(a), b, flip(c)),
+        Expr::Bin(BinOp::Mul, a, b) => match (*a, *b) {
+            (Expr::Operand(Operand::Const(c)), b) => Expr::Bin(
+                BinOp::Mul,
+                Box::new(Expr::Operand(Operand::Const(-c))),
+                Box::new(b),
+            ),
+            (a, Expr::Operand(Operand::Const(c))) => Expr::Bin(
+                BinOp::Mul,
+                Box::new(a),
+                Box::new(Expr::Operand(Operand::Const(-c))),
+            ),
+            (a, b) => Expr::Neg(Box::new(Expr::Bin(BinOp::Mul, Box::new(a), Box::new(b)))),
+        },
         e => Expr::Neg(Box::new(e)),
     }
 }

@@ -1,28 +1,80 @@
-//! A coordinate frame walked along the chain, in either form of [`Algebra`].
+//! A coordinate frame walked along the chain, in either form of [`Algebra`], with its history:
+//! every orientation it took, the turn between each and the next, and where each translation
+//! increment lay (what the scalar form's Jacobian identities, `derive::identity`, look up).
 
 use super::algebra::Algebra;
 use crate::joints::Axis;
 
-/// The current frame: its axes (the columns of its rotation, in world coordinates) and the
-/// translation increments recorded so far.
-#[derive(Debug, Clone)]
-pub(super) struct Frame<V> {
-    cols: [V; 3],
-    increments: Vec<V>,
+/// One turn of the frame: its axes `i` and `j` rotated in their plane by the angle of
+/// `(s, c)` (`i' = c i + s j`, `j' = c j - s i`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Turn<S> {
+    /// The first axis of the pair.
+    pub i: usize,
+    /// The second.
+    pub j: usize,
+    /// The sine.
+    pub s: S,
+    /// The cosine.
+    pub c: S,
 }
 
-impl<V: Copy> Frame<V> {
+/// A translation increment as the walk made it: `t[0] x + t[1] y + t[2] z` of orientation
+/// `state`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Increment<S, V> {
+    /// The increment, world coordinates.
+    pub vector: V,
+    /// The orientation it was made in (an index into [`Frame::states`]).
+    pub state: usize,
+    /// Its coordinates in that orientation.
+    pub t: [S; 3],
+}
+
+/// The current frame: its axes (the columns of its rotation, in world coordinates), the
+/// orientations it went through and the translation increments recorded so far.
+#[derive(Debug, Clone)]
+pub(super) struct Frame<S, V> {
+    /// The axes of every orientation so far, the current one last.
+    states: Vec<[V; 3]>,
+    /// `turns[k]` turns orientation `k` into `k + 1`.
+    turns: Vec<Turn<S>>,
+    increments: Vec<Increment<S, V>>,
+}
+
+impl<S: Copy, V: Copy> Frame<S, V> {
     /// A frame with a constant rotation (row-major) and no increments.
-    pub(super) fn constant<A: Algebra<V = V>>(a: &mut A, r: [[f64; 3]; 3]) -> Frame<V> {
+    pub(super) fn constant<A: Algebra<S = S, V = V>>(a: &mut A, r: [[f64; 3]; 3]) -> Self {
         Frame {
-            cols: [0, 1, 2].map(|c| a.vector([r[0][c], r[1][c], r[2][c]])),
+            states: vec![[0, 1, 2].map(|c| a.vector([r[0][c], r[1][c], r[2][c]]))],
+            turns: Vec::new(),
             increments: Vec::new(),
         }
     }
 
-    /// The axes `x, y, z`.
+    /// The current axes `x, y, z`.
     pub(super) fn columns(&self) -> [V; 3] {
-        self.cols
+        self.states[self.states.len() - 1]
+    }
+
+    /// The index of the current orientation.
+    pub(super) fn state(&self) -> usize {
+        self.states.len() - 1
+    }
+
+    /// Every orientation so far.
+    pub(super) fn states(&self) -> &[[V; 3]] {
+        &self.states
+    }
+
+    /// The turns between them.
+    pub(super) fn turns(&self) -> &[Turn<S>] {
+        &self.turns
+    }
+
+    /// The increments so far.
+    pub(super) fn increment_list(&self) -> &[Increment<S, V>] {
+        &self.increments
     }
 
     /// The number of increments recorded: a mark for [`Frame::suffix_sums`].
@@ -30,47 +82,52 @@ impl<V: Copy> Frame<V> {
         self.increments.len()
     }
 
-    /// Rotates axes `i` and `j` in their plane: `i' = c i + s j`, `j' = c j - s i`.
-    fn rotate_pair<A: Algebra<V = V>>(&mut self, a: &mut A, i: usize, j: usize, s: A::S, c: A::S) {
-        (self.cols[i], self.cols[j]) = a.rotate(s, c, self.cols[i], self.cols[j]);
-    }
-
     /// The frame's `axis`.
     pub(super) fn axis(&self, axis: Axis) -> V {
-        self.cols[axis.index()]
+        self.columns()[axis.index()]
     }
 
     /// `R <- R R_axis(angle)`, given the angle's sine and cosine.
-    pub(super) fn rot<A: Algebra<V = V>>(&mut self, a: &mut A, axis: Axis, s: A::S, c: A::S) {
-        match axis {
-            Axis::X => self.rotate_pair(a, 1, 2, s, c),
-            Axis::Y => self.rotate_pair(a, 2, 0, s, c),
-            Axis::Z => self.rotate_pair(a, 0, 1, s, c),
-        }
+    pub(super) fn rot<A: Algebra<S = S, V = V>>(&mut self, a: &mut A, axis: Axis, s: S, c: S) {
+        let (i, j) = match axis {
+            Axis::X => (1, 2),
+            Axis::Y => (2, 0),
+            Axis::Z => (0, 1),
+        };
+        let mut cols = self.columns();
+        (cols[i], cols[j]) = a.rotate(s, c, cols[i], cols[j]);
+        self.states.push(cols);
+        self.turns.push(Turn { i, j, s, c });
     }
 
     /// Moves the origin by `d` along the current `axis`.
-    pub(super) fn shift<A: Algebra<V = V>>(&mut self, a: &mut A, axis: Axis, d: A::S) {
-        let inc = a.scale(d, self.cols[axis.index()]);
-        if !a.is_zero(inc) {
-            self.increments.push(inc);
-        }
+    pub(super) fn shift<A: Algebra<S = S, V = V>>(&mut self, a: &mut A, axis: Axis, d: S) {
+        let inc = a.scale(d, self.columns()[axis.index()]);
+        let zero = a.scalar(0.0);
+        let mut t = [zero; 3];
+        t[axis.index()] = d;
+        self.record(a, inc, t);
     }
 
     /// Moves the origin by `t` in the current frame's coordinates.
-    pub(super) fn translate<A: Algebra<V = V>>(&mut self, a: &mut A, t: [A::S; 3]) {
-        let inc = a.combine(t, self.cols);
-        if !a.is_zero(inc) {
-            self.increments.push(inc);
+    pub(super) fn translate<A: Algebra<S = S, V = V>>(&mut self, a: &mut A, t: [S; 3]) {
+        let inc = a.combine(t, self.columns());
+        self.record(a, inc, t);
+    }
+
+    fn record<A: Algebra<S = S, V = V>>(&mut self, a: &A, vector: V, t: [S; 3]) {
+        if !a.is_zero(vector) {
+            let state = self.state();
+            self.increments.push(Increment { vector, state, t });
         }
     }
 
     /// `S[k] = increments[k] + ... + increments[last]` for every mark `k`, and `S[len] = 0`:
     /// the vector from the origin at mark `k` to the final origin, summed from the tool back.
-    pub(super) fn suffix_sums<A: Algebra<V = V>>(&self, a: &mut A) -> Vec<V> {
+    pub(super) fn suffix_sums<A: Algebra<S = S, V = V>>(&self, a: &mut A) -> Vec<V> {
         let mut sums = vec![a.vector([0.0; 3]); self.increments.len() + 1];
         for k in (0..self.increments.len()).rev() {
-            sums[k] = a.vadd(self.increments[k], sums[k + 1]);
+            sums[k] = a.vadd(self.increments[k].vector, sums[k + 1]);
         }
         sums
     }

@@ -12,6 +12,7 @@
 
 mod algebra;
 mod frame;
+mod identity;
 pub mod predicates;
 pub mod singular;
 
@@ -20,6 +21,7 @@ use crate::model::{DhTable, JointKind, Value};
 use crate::sym::{ExprId, Graph};
 pub(crate) use algebra::Algebra;
 use frame::Frame;
+pub(crate) use frame::{Increment, Turn};
 
 /// The joint axis and the Jacobian column of one joint.
 #[derive(Debug, Clone, Copy)]
@@ -95,7 +97,8 @@ pub fn derive_chain(chain: &JointChain) -> Derived {
         let lever = w.suffix[w.marks[i]];
         let col = match joint.kind {
             JointKind::Revolute => {
-                let v = cross(&mut g, z, lever);
+                let v = identity::cross(&mut g, &w, i, joint.axis, joint.reversed)
+                    .unwrap_or_else(|| cross(&mut g, z, lever));
                 [v[0], v[1], v[2], z[0], z[1], z[2]]
             }
             JointKind::Prismatic => [z[0], z[1], z[2], zero, zero, zero],
@@ -134,6 +137,14 @@ pub(crate) struct Walk<A: Algebra> {
     pub marks: Vec<usize>,
     /// Per joint, how its variable enters.
     pub terms: Vec<Term<A::S>>,
+    /// Per joint, the orientation (an index into `states`) its axis was taken from.
+    pub axis_states: Vec<usize>,
+    /// Every orientation the frame took, base to tool.
+    pub states: Vec<[A::V; 3]>,
+    /// `turns[k]` turns `states[k]` into `states[k + 1]`.
+    pub turns: Vec<Turn<A::S>>,
+    /// The translation increments, where they lay (`suffix` sums them).
+    pub increments: Vec<Increment<A::S, A::V>>,
 }
 
 /// How a joint variable enters the walk (the form-generic [`JointTerm`]).
@@ -154,6 +165,7 @@ pub(crate) fn walk<A: Algebra>(a: &mut A, chain: &JointChain) -> Walk<A> {
     let mut marks = Vec::with_capacity(dof);
     let mut axes = Vec::with_capacity(dof);
     let mut terms = Vec::with_capacity(dof);
+    let mut axis_states = Vec::with_capacity(dof);
     // The axis of the last joint while only shifts along it followed its motion: the point
     // the lever starts from moves with them (the component along the axis, which the cross
     // product cancels, is then left out).
@@ -165,6 +177,7 @@ pub(crate) fn walk<A: Algebra>(a: &mut A, chain: &JointChain) -> Walk<A> {
         }
         let axis = frame.axis(joint.axis);
         axes.push(if joint.reversed { a.vneg(axis) } else { axis });
+        axis_states.push(frame.state());
         let term = match joint.kind {
             JointKind::Revolute => {
                 let (s, c) = variable_sin_cos(a, i, joint.reversed, joint.offset);
@@ -197,6 +210,10 @@ pub(crate) fn walk<A: Algebra>(a: &mut A, chain: &JointChain) -> Walk<A> {
         axes,
         marks,
         terms,
+        axis_states,
+        states: frame.states().to_vec(),
+        turns: frame.turns().to_vec(),
+        increments: frame.increment_list().to_vec(),
     }
 }
 
@@ -204,7 +221,7 @@ pub(crate) fn walk<A: Algebra>(a: &mut A, chain: &JointChain) -> Walk<A> {
 /// moves that joint's lever mark along.
 fn apply<A: Algebra>(
     a: &mut A,
-    frame: &mut Frame<A::V>,
+    frame: &mut Frame<A::S, A::V>,
     op: &Op,
     along: &mut Option<Axis>,
     marks: &mut [usize],
@@ -260,6 +277,7 @@ fn add3(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
     [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
 }
 
+/// `a x b`, component by component.
 fn cross(g: &mut Graph, a: [ExprId; 3], b: [ExprId; 3]) -> [ExprId; 3] {
     let mut component = |i: usize, j: usize| {
         let p = g.mul(a[i], b[j]);

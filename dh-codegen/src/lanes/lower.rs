@@ -346,8 +346,8 @@ impl Lowering<'_> {
     }
 }
 
-/// `-e`, absorbed into a fused multiply-add (`-(a b + c) = (-a) b + (-c)`, one instruction in
-/// any of its sign variants) or a negation, where `e` is one.
+/// `-e`, absorbed where it costs nothing: into a fused multiply-add (`-(a b + c) = (-a) b +
+/// (-c)`, one instruction in any of its sign variants), a negation, or a constant factor.
 fn negated(e: LaneExpr) -> LaneExpr {
     let flip = |x: Box<LaneExpr>| match *x {
         LaneExpr::Neg(y) => y,
@@ -356,6 +356,23 @@ fn negated(e: LaneExpr) -> LaneExpr {
     match e {
         LaneExpr::Neg(x) => *x,
         LaneExpr::MulAdd(a, b, c) => LaneExpr::MulAdd(flip(a), b, flip(c)),
+        LaneExpr::Bin(BinOp::Mul, a, b) => match (*a, *b) {
+            (LaneExpr::Const(c), b) => LaneExpr::Bin(
+                BinOp::Mul,
+                Box::new(LaneExpr::Const(c.map(|v| -v))),
+                Box::new(b),
+            ),
+            (a, LaneExpr::Const(c)) => LaneExpr::Bin(
+                BinOp::Mul,
+                Box::new(a),
+                Box::new(LaneExpr::Const(c.map(|v| -v))),
+            ),
+            (a, b) => LaneExpr::Neg(Box::new(LaneExpr::Bin(
+                BinOp::Mul,
+                Box::new(a),
+                Box::new(b),
+            ))),
+        },
         e => LaneExpr::Neg(Box::new(e)),
     }
 }
