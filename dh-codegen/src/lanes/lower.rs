@@ -79,6 +79,9 @@ pub struct LaneCounts {
     pub load: u32,
     /// Registers through the sin/cos kernel.
     pub sin_cos: u32,
+    /// Registers written to the result: the pose's three rows (after its transpose, counted
+    /// in `shuffle`), the Jacobian's six rows of every group.
+    pub stores: u32,
 }
 
 impl LaneCounts {
@@ -105,8 +108,14 @@ pub struct LaneProgram {
     pub counts: LaneCounts,
 }
 
-/// Schedules the part of `g` that `outputs` need.
+/// Schedules the part of `g` that `outputs` need (each difference in one orientation only:
+/// [`LaneGraph::one_sign_per_difference`]).
 pub fn lower(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
+    let (canonical, outputs) = g.one_sign_per_difference(outputs);
+    schedule(&canonical, &outputs)
+}
+
+fn schedule(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
     let n = g.nodes().len();
     let mut live = vec![false; n];
     let mut uses = vec![0u32; n];

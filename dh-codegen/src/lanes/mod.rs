@@ -110,6 +110,8 @@ pub struct LaneGraph {
     dof: usize,
     /// Per group, what each lane's angle is.
     angles: Vec<[LaneAngle; WIDTH]>,
+    /// `-(a - b)` stays a negation (for [`LaneGraph::one_sign_per_difference`]).
+    keep_differences: bool,
 }
 
 impl LaneGraph {
@@ -214,7 +216,7 @@ impl LaneGraph {
                 self.constant(v)
             }
             LaneNode::Neg(y) => y,
-            LaneNode::Sub(a, b) => self.sub(b, a),
+            LaneNode::Sub(a, b) if !self.keep_differences => self.sub(b, a),
             _ => self.intern(LaneNode::Neg(x)),
         }
     }
@@ -348,6 +350,57 @@ impl LaneGraph {
             }
             None => self.intern(LaneNode::Blend(mask, x, y)),
         }
+    }
+
+    /// The part of the graph `outputs` need, each difference in one orientation only (as
+    /// [`Graph::one_sign_per_difference`](crate::sym::Graph::one_sign_per_difference)).
+    pub fn one_sign_per_difference(&self, outputs: &[LaneId]) -> (LaneGraph, Vec<LaneId>) {
+        let n = self.nodes.len();
+        let mut live = vec![false; n];
+        for &o in outputs {
+            live[o.index()] = true;
+        }
+        for i in (0..n).rev() {
+            if live[i] {
+                for c in self.nodes[i].operands() {
+                    live[c.index()] = true;
+                }
+            }
+        }
+        let mut out = LaneGraph {
+            dof: self.dof,
+            angles: self.angles.clone(),
+            keep_differences: true,
+            ..LaneGraph::default()
+        };
+        let mut map: Vec<LaneId> = Vec::with_capacity(n);
+        for (i, &node) in self.nodes.iter().enumerate() {
+            let m = |x: LaneId| map[x.index()];
+            let new = if !live[i] {
+                LaneId(0)
+            } else {
+                match node {
+                    LaneNode::Const(bits) => out.constant(bits.map(f64::from_bits)),
+                    LaneNode::Splat(j) => out.splat(j as usize),
+                    LaneNode::Sin(_) | LaneNode::Cos(_) => out.intern(node),
+                    LaneNode::Lane(x, l) => out.lane(m(x), l as usize),
+                    LaneNode::Neg(x) => out.neg(m(x)),
+                    LaneNode::Add(x, y) => out.add(m(x), m(y)),
+                    LaneNode::Sub(x, y) => match self.memo.get(&LaneNode::Sub(y, x)) {
+                        Some(&mirror) if live[mirror.index()] && mirror.index() < i => {
+                            out.neg(m(mirror))
+                        }
+                        _ => out.sub(m(x), m(y)),
+                    },
+                    LaneNode::Mul(x, y) => out.mul(m(x), m(y)),
+                    LaneNode::Row(r, v) => out.row(r as usize, v.map(m)),
+                    LaneNode::Blend(mask, x, y) => out.blend(mask, m(x), m(y)),
+                }
+            };
+            map.push(new);
+        }
+        let outputs = outputs.iter().map(|o| map[o.index()]).collect();
+        (out, outputs)
     }
 
     /// The group and lane that hold joint `joint`'s angle: the first group it is in.
@@ -508,10 +561,27 @@ impl ArmLanes {
         let d = derive(chain);
         let (fk, jac) = (d.fk_outputs(), d.jacobian_outputs());
         let both: Vec<LaneId> = fk.iter().chain(&jac).copied().collect();
-        ArmLanes {
+        let mut lanes = ArmLanes {
             fk: lower(&d.graph, &fk),
             jacobian: lower(&d.graph, &jac),
             fk_jacobian: lower(&d.graph, &both),
+        };
+        // The output stage (`generated_kin::lanes::{pose, jacobian}`): the pose's transpose
+        // and three rows, one register a row and group of the Jacobian.
+        let rows = 6 * group_count(chain.dof()) as u32;
+        for (p, pose, jacobian) in [
+            (&mut lanes.fk, true, false),
+            (&mut lanes.jacobian, false, true),
+            (&mut lanes.fk_jacobian, true, true),
+        ] {
+            if pose {
+                p.counts.shuffle += 7;
+                p.counts.stores += 3;
+            }
+            if jacobian {
+                p.counts.stores += rows;
+            }
         }
+        lanes
     }
 }

@@ -1,10 +1,12 @@
 //! `dhkin emit`: the Rust that `arm!` generates for a table, pretty-printed, with a header of
-//! operation counts (or only the counts).
+//! operation counts of both forms it emits (or only the counts): the scalar form, generic over
+//! the number type, and the lane form of the `f64` functions for AVX2 and FMA targets.
 
 use std::io::Write;
 
 use clap::Args;
 
+use dh_codegen::lanes::{ArmLanes, LaneCounts};
 use dh_codegen::{ArmCounts, DhTable, OpCounts};
 
 use crate::error::Error;
@@ -24,7 +26,9 @@ pub struct EmitArgs {
 pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
     let (origin, table) = args.arm.table()?;
     let compiled = dh_codegen::compile(&table);
-    let counts = counts_table(&table, &compiled.counts());
+    let mut counts = counts_table(&table, &compiled.counts());
+    counts.push('\n');
+    counts.push_str(&lane_counts_table(&compiled.lanes));
     if args.counts {
         return out.write_all(counts.as_bytes()).map_err(Error::stdout);
     }
@@ -47,7 +51,7 @@ pub fn run(args: &EmitArgs, out: &mut impl Write) -> Result<(), Error> {
 /// The operation counts of the three functions, as a small table.
 fn counts_table(table: &DhTable, counts: &ArmCounts) -> String {
     let mut s = format!(
-        "{} ({} joints, {} D-H): operation counts, each distinct operation once;\n`fma`: multiply-adds emitted as one `mul_add`, `fused`: instructions where the target has FMA\n",
+        "{} ({} joints, {} D-H): operation counts of the scalar form, each emitted operation once;\n`fma`: multiply-adds emitted as one `mul_add`, `fused`: instructions where the target has FMA\n",
         table.name,
         table.dof(),
         table.convention.name()
@@ -73,6 +77,46 @@ fn counts_table(table: &DhTable, counts: &ArmCounts) -> String {
             c.fused(),
             c.sin_cos,
             c.sqrt
+        ));
+    }
+    s
+}
+
+/// The lane form's register operations, as a second table.
+fn lane_counts_table(lanes: &ArmLanes) -> String {
+    let mut s = String::from(
+        "lane form (the f64 functions where the target has AVX2 and FMA): register operations;\n`instructions`: arithmetic with each fused multiply-add one, `shuffles`: lane broadcasts,\nblends and transposes, `stores`: registers written to the result\n",
+    );
+    s.push_str(&format!(
+        "{:<12}{:>6}{:>6}{:>6}{:>6}{:>14}{:>10}{:>7}{:>9}{:>8}\n",
+        "function",
+        "add",
+        "mul",
+        "neg",
+        "fma",
+        "instructions",
+        "shuffles",
+        "loads",
+        "sin_cos",
+        "stores"
+    ));
+    let rows: [(&str, &LaneCounts); 3] = [
+        ("fk", &lanes.fk.counts),
+        ("jacobian", &lanes.jacobian.counts),
+        ("fk_jacobian", &lanes.fk_jacobian.counts),
+    ];
+    for (name, c) in rows {
+        s.push_str(&format!(
+            "{name:<12}{:>6}{:>6}{:>6}{:>6}{:>14}{:>10}{:>7}{:>9}{:>8}\n",
+            c.add,
+            c.mul,
+            c.neg,
+            c.fma,
+            c.arithmetic(),
+            c.shuffle,
+            c.load,
+            c.sin_cos,
+            c.stores
         ));
     }
     s

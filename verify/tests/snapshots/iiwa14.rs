@@ -9,9 +9,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 37 | 71 | 1 | 0 | 7 |
-| `jacobian` | 41 | 81 | 7 | 0 | 6 |
-| `fk_jacobian` | 51 | 99 | 8 | 0 | 7 |
+| `fk` | 35 | 71 | 0 | 0 | 7 |
+| `jacobian` | 35 | 82 | 6 | 0 | 6 |
+| `fk_jacobian` | 42 | 94 | 6 | 0 | 7 |
 */
 ///
 /// Closed-form IK: [`Self::ik`], every branch at a given value of joint 3 (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1).
@@ -130,33 +130,33 @@ impl Iiwa14 {
     };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 37,
+        add: 35,
         mul: 71,
         div: 0,
-        neg: 1,
+        neg: 0,
         sin_cos: 7,
         sqrt: 0,
-        fma: 32,
+        fma: 34,
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 41,
-        mul: 81,
+        add: 35,
+        mul: 82,
         div: 0,
-        neg: 7,
+        neg: 6,
         sin_cos: 6,
         sqrt: 0,
         fma: 35,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 51,
-        mul: 99,
+        add: 42,
+        mul: 94,
         div: 0,
-        neg: 8,
+        neg: 6,
         sin_cos: 7,
         sqrt: 0,
-        fma: 44,
+        fma: 41,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
@@ -462,43 +462,39 @@ impl Iiwa14 {
         let t9 = s2 * c3;
         let t10 = s2 * s3;
         let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t12 = t2 * c4;
-        let t13 = t5 * s4;
-        let t14 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t15 = t4 * c4;
-        let t16 = t7 * s4;
-        let t17 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
-        let t18 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
-        let t19 = t13 - t12;
-        let t20 = t16 - t15;
-        let t21 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
-        let t22 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(t14, c5, t8 * s5);
-        let t24 = ::generated_kin::Scalar::mul_add(t8, c5, -(t14 * s5));
-        let t25 = ::generated_kin::Scalar::mul_add(t17, c5, t10 * s5);
-        let t26 = ::generated_kin::Scalar::mul_add(t10, c5, -(t17 * s5));
-        let t27 = ::generated_kin::Scalar::mul_add(t21, c6, t19 * s6);
-        let t28 = ::generated_kin::Scalar::mul_add(t23, c6, t20 * s6);
-        let t29 = ::generated_kin::Scalar::mul_add(t25, c6, -(t18 * s6));
-        let t30 = ::generated_kin::Scalar::mul_add(t18, c6, t25 * s6);
-        let t31 = ::generated_kin::Scalar::mul_add(t21, s6, -(t19 * c6));
-        let t32 = ::generated_kin::Scalar::mul_add(t23, s6, -(t20 * c6));
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t8, c5, -(t13 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t10, c5, -(t15 * s5));
+        let t23 = ::generated_kin::Scalar::mul_add(t17, c6, -(t12 * s6));
+        let t24 = ::generated_kin::Scalar::mul_add(t19, c6, -(t14 * s6));
+        let t25 = ::generated_kin::Scalar::mul_add(t21, c6, -(t16 * s6));
+        let t26 = ::generated_kin::Scalar::mul_add(t16, c6, t21 * s6);
+        let t27 = ::generated_kin::Scalar::mul_add(t12, c6, t17 * s6);
+        let t28 = ::generated_kin::Scalar::mul_add(t14, c6, t19 * s6);
         ::generated_kin::Pose {
             rotation: [
                 [
-                    ::generated_kin::Scalar::mul_add(t27, c7, -(t22 * s7)),
-                    -::generated_kin::Scalar::mul_add(t22, c7, t27 * s7),
-                    t31,
+                    ::generated_kin::Scalar::mul_add(t23, c7, -(t18 * s7)),
+                    ::generated_kin::Scalar::mul_add(-t18, c7, -(t23 * s7)),
+                    t27,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t28, c7, t24 * s7),
-                    ::generated_kin::Scalar::mul_add(t24, c7, -(t28 * s7)),
-                    t32,
+                    ::generated_kin::Scalar::mul_add(t24, c7, t20 * s7),
+                    ::generated_kin::Scalar::mul_add(t20, c7, -(t24 * s7)),
+                    t28,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t29, c7, t26 * s7),
-                    ::generated_kin::Scalar::mul_add(t26, c7, -(t29 * s7)),
-                    t30,
+                    ::generated_kin::Scalar::mul_add(t25, c7, t22 * s7),
+                    ::generated_kin::Scalar::mul_add(t22, c7, -(t25 * s7)),
+                    t26,
                 ],
             ],
             translation: [
@@ -506,18 +502,18 @@ impl Iiwa14 {
                     t2,
                     T::from_f64(0.42),
                     ::generated_kin::Scalar::mul_add(
-                        t12 - t13,
+                        t12,
                         T::from_f64(0.4),
-                        t31 * T::from_f64(0.126),
+                        t27 * T::from_f64(0.126),
                     ),
                 ),
                 ::generated_kin::Scalar::mul_add(
                     t4,
                     T::from_f64(0.42),
                     ::generated_kin::Scalar::mul_add(
-                        t15 - t16,
+                        t14,
                         T::from_f64(0.4),
-                        t32 * T::from_f64(0.126),
+                        t28 * T::from_f64(0.126),
                     ),
                 ),
                 T::from_f64(0.36)
@@ -525,9 +521,9 @@ impl Iiwa14 {
                         c2,
                         T::from_f64(0.42),
                         ::generated_kin::Scalar::mul_add(
-                            t18,
+                            t16,
                             T::from_f64(0.4),
-                            t30 * T::from_f64(0.126),
+                            t26 * T::from_f64(0.126),
                         ),
                     ),
             ],
@@ -554,80 +550,77 @@ impl Iiwa14 {
         let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(s1 * s3));
         let t6 = ::generated_kin::Scalar::mul_add(s1, c3, t1 * s3);
         let t7 = ::generated_kin::Scalar::mul_add(t3, c3, c1 * s3);
-        let t8 = c1 * c3;
-        let t9 = t3 * s3;
-        let t10 = t8 - t9;
-        let t11 = s2 * c3;
-        let t12 = s2 * s3;
-        let t13 = t9 - t8;
-        let t14 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t15 = t2 * c4;
-        let t16 = t5 * s4;
-        let t17 = t15 - t16;
-        let t18 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t19 = t4 * c4;
-        let t20 = t7 * s4;
-        let t21 = t19 - t20;
-        let t22 = ::generated_kin::Scalar::mul_add(c2, s4, -(t11 * c4));
-        let t23 = ::generated_kin::Scalar::mul_add(c2, c4, t11 * s4);
-        let t24 = ::generated_kin::Scalar::mul_add(t6, c5, t14 * s5);
-        let t25 = ::generated_kin::Scalar::mul_add(t10, c5, -(t18 * s5));
-        let t26 = ::generated_kin::Scalar::mul_add(t12, c5, -(t22 * s5));
+        let t8 = ::generated_kin::Scalar::mul_add(c1, c3, -(t3 * s3));
+        let t9 = s2 * c3;
+        let t10 = s2 * s3;
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t8, c5, -(t13 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t10, c5, -(t15 * s5));
+        let t23 = ::generated_kin::Scalar::mul_add(t16, c6, t21 * s6);
+        let t24 = ::generated_kin::Scalar::mul_add(t12, c6, t17 * s6);
+        let t25 = ::generated_kin::Scalar::mul_add(t14, c6, t19 * s6);
+        let t26 = ::generated_kin::Scalar::mul_add(
+            t12,
+            T::from_f64(0.4),
+            t24 * T::from_f64(0.126),
+        );
         let t27 = ::generated_kin::Scalar::mul_add(
-            t23,
-            c6,
-            ::generated_kin::Scalar::mul_add(t22, c5, t12 * s5) * s6,
+            t14,
+            T::from_f64(0.4),
+            t25 * T::from_f64(0.126),
         );
         let t28 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t14, c5, -(t6 * s5)),
-            s6,
-            -((t16 - t15) * c6),
+            t16,
+            T::from_f64(0.4),
+            t23 * T::from_f64(0.126),
         );
-        let t29 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t18, c5, t10 * s5),
-            s6,
-            -((t20 - t19) * c6),
-        );
-        let t30 = t28 * T::from_f64(0.126);
-        let t31 = t29 * T::from_f64(0.126);
-        let t32 = t27 * T::from_f64(0.126);
-        let t33 = ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.4), t30);
-        let t34 = ::generated_kin::Scalar::mul_add(t21, T::from_f64(0.4), t31);
-        let t35 = ::generated_kin::Scalar::mul_add(t23, T::from_f64(0.4), t32);
-        let t36 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.42), t33);
-        let t37 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.42), t34);
-        let t38 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.42), t35);
+        let t29 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.42), t26);
+        let t30 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.42), t27);
+        let t31 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.42), t28);
+        let t32 = s6 * T::from_f64(0.126);
         [
             [
-                -t37,
-                c1 * t38,
-                ::generated_kin::Scalar::mul_add(t4, t35, -(c2 * t34)),
-                ::generated_kin::Scalar::mul_add(t13, t35, t12 * t34),
-                ::generated_kin::Scalar::mul_add(t21, t32, -(t23 * t31)),
-                ::generated_kin::Scalar::mul_add(t25, t32, -(t26 * t31)),
+                -t30,
+                c1 * t31,
+                ::generated_kin::Scalar::mul_add(t4, t28, -(c2 * t27)),
+                ::generated_kin::Scalar::mul_add(t10, t27, -(t8 * t28)),
+                -(t18 * t32),
+                ::generated_kin::Scalar::mul_add(t17, c6, -(t12 * s6))
+                    * T::from_f64(0.126),
                 T::from_f64(0.0),
             ],
             [
-                t36,
-                s1 * t38,
-                ::generated_kin::Scalar::mul_add(c2, t33, -(t2 * t35)),
-                -::generated_kin::Scalar::mul_add(t12, t33, t6 * t35),
-                ::generated_kin::Scalar::mul_add(t23, t30, -(t17 * t32)),
-                ::generated_kin::Scalar::mul_add(t26, t30, t24 * t32),
+                t29,
+                s1 * t31,
+                ::generated_kin::Scalar::mul_add(c2, t26, -(t2 * t28)),
+                ::generated_kin::Scalar::mul_add(-t10, t26, -(t6 * t28)),
+                t20 * t32,
+                ::generated_kin::Scalar::mul_add(t19, c6, -(t14 * s6))
+                    * T::from_f64(0.126),
                 T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                -::generated_kin::Scalar::mul_add(s1, t37, c1 * t36),
-                ::generated_kin::Scalar::mul_add(t2, t34, -(t4 * t33)),
-                ::generated_kin::Scalar::mul_add(t6, t34, -(t13 * t33)),
-                ::generated_kin::Scalar::mul_add(t17, t31, -(t21 * t30)),
-                -::generated_kin::Scalar::mul_add(t24, t31, t25 * t30),
+                ::generated_kin::Scalar::mul_add(-s1, t30, -(c1 * t29)),
+                ::generated_kin::Scalar::mul_add(t2, t27, -(t4 * t26)),
+                ::generated_kin::Scalar::mul_add(t6, t27, t8 * t26),
+                t22 * t32,
+                ::generated_kin::Scalar::mul_add(t21, c6, -(t16 * s6))
+                    * T::from_f64(0.126),
                 T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), -s1, t2, t6, t17, -t24, t28],
-            [T::from_f64(0.0), c1, t4, t13, t21, t25, t29],
-            [T::from_f64(1.0), T::from_f64(0.0), c2, -t12, t23, t26, t27],
+            [T::from_f64(0.0), -s1, t2, t6, t12, -t18, t24],
+            [T::from_f64(0.0), c1, t4, -t8, t14, t20, t25],
+            [T::from_f64(1.0), T::from_f64(0.0), c2, -t10, t16, t22, t23],
         ]
     }
     /// [`Self::fk`] and [`Self::jacobian`] at once, computing shared terms once.
@@ -651,97 +644,98 @@ impl Iiwa14 {
         let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(s1 * s3));
         let t6 = ::generated_kin::Scalar::mul_add(s1, c3, t1 * s3);
         let t7 = ::generated_kin::Scalar::mul_add(t3, c3, c1 * s3);
-        let t8 = c1 * c3;
-        let t9 = t3 * s3;
-        let t10 = t8 - t9;
-        let t11 = s2 * c3;
-        let t12 = s2 * s3;
-        let t13 = t9 - t8;
-        let t14 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t15 = t2 * c4;
-        let t16 = t5 * s4;
-        let t17 = t15 - t16;
-        let t18 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t19 = t4 * c4;
-        let t20 = t7 * s4;
-        let t21 = t19 - t20;
-        let t22 = ::generated_kin::Scalar::mul_add(c2, s4, -(t11 * c4));
-        let t23 = ::generated_kin::Scalar::mul_add(c2, c4, t11 * s4);
-        let t24 = t16 - t15;
-        let t25 = t20 - t19;
-        let t26 = ::generated_kin::Scalar::mul_add(t14, c5, -(t6 * s5));
-        let t27 = ::generated_kin::Scalar::mul_add(t6, c5, t14 * s5);
-        let t28 = ::generated_kin::Scalar::mul_add(t18, c5, t10 * s5);
-        let t29 = ::generated_kin::Scalar::mul_add(t10, c5, -(t18 * s5));
-        let t30 = ::generated_kin::Scalar::mul_add(t22, c5, t12 * s5);
-        let t31 = ::generated_kin::Scalar::mul_add(t12, c5, -(t22 * s5));
-        let t32 = ::generated_kin::Scalar::mul_add(t26, c6, t24 * s6);
-        let t33 = ::generated_kin::Scalar::mul_add(t28, c6, t25 * s6);
-        let t34 = ::generated_kin::Scalar::mul_add(t30, c6, -(t23 * s6));
-        let t35 = ::generated_kin::Scalar::mul_add(t23, c6, t30 * s6);
-        let t36 = ::generated_kin::Scalar::mul_add(t26, s6, -(t24 * c6));
-        let t37 = ::generated_kin::Scalar::mul_add(t28, s6, -(t25 * c6));
-        let t38 = t36 * T::from_f64(0.126);
-        let t39 = t37 * T::from_f64(0.126);
-        let t40 = t35 * T::from_f64(0.126);
-        let t41 = ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.4), t38);
-        let t42 = ::generated_kin::Scalar::mul_add(t21, T::from_f64(0.4), t39);
-        let t43 = ::generated_kin::Scalar::mul_add(t23, T::from_f64(0.4), t40);
-        let t44 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.42), t41);
-        let t45 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.42), t42);
-        let t46 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.42), t43);
+        let t8 = ::generated_kin::Scalar::mul_add(c1, c3, -(t3 * s3));
+        let t9 = s2 * c3;
+        let t10 = s2 * s3;
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t8, c5, -(t13 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t10, c5, -(t15 * s5));
+        let t23 = ::generated_kin::Scalar::mul_add(t17, c6, -(t12 * s6));
+        let t24 = ::generated_kin::Scalar::mul_add(t19, c6, -(t14 * s6));
+        let t25 = ::generated_kin::Scalar::mul_add(t21, c6, -(t16 * s6));
+        let t26 = ::generated_kin::Scalar::mul_add(t16, c6, t21 * s6);
+        let t27 = ::generated_kin::Scalar::mul_add(t12, c6, t17 * s6);
+        let t28 = ::generated_kin::Scalar::mul_add(t14, c6, t19 * s6);
+        let t29 = ::generated_kin::Scalar::mul_add(
+            t12,
+            T::from_f64(0.4),
+            t27 * T::from_f64(0.126),
+        );
+        let t30 = ::generated_kin::Scalar::mul_add(
+            t14,
+            T::from_f64(0.4),
+            t28 * T::from_f64(0.126),
+        );
+        let t31 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.4),
+            t26 * T::from_f64(0.126),
+        );
+        let t32 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.42), t29);
+        let t33 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.42), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.42), t31);
+        let t35 = s6 * T::from_f64(0.126);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t32, c7, -(t27 * s7)),
-                        -::generated_kin::Scalar::mul_add(t27, c7, t32 * s7),
-                        t36,
+                        ::generated_kin::Scalar::mul_add(t23, c7, -(t18 * s7)),
+                        ::generated_kin::Scalar::mul_add(-t18, c7, -(t23 * s7)),
+                        t27,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t33, c7, t29 * s7),
-                        ::generated_kin::Scalar::mul_add(t29, c7, -(t33 * s7)),
-                        t37,
+                        ::generated_kin::Scalar::mul_add(t24, c7, t20 * s7),
+                        ::generated_kin::Scalar::mul_add(t20, c7, -(t24 * s7)),
+                        t28,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t34, c7, t31 * s7),
-                        ::generated_kin::Scalar::mul_add(t31, c7, -(t34 * s7)),
-                        t35,
+                        ::generated_kin::Scalar::mul_add(t25, c7, t22 * s7),
+                        ::generated_kin::Scalar::mul_add(t22, c7, -(t25 * s7)),
+                        t26,
                     ],
                 ],
-                translation: [t44, t45, T::from_f64(0.36) + t46],
+                translation: [t32, t33, T::from_f64(0.36) + t34],
             },
             [
                 [
-                    -t45,
-                    c1 * t46,
-                    ::generated_kin::Scalar::mul_add(t4, t43, -(c2 * t42)),
-                    ::generated_kin::Scalar::mul_add(t13, t43, t12 * t42),
-                    ::generated_kin::Scalar::mul_add(t21, t40, -(t23 * t39)),
-                    ::generated_kin::Scalar::mul_add(t29, t40, -(t31 * t39)),
+                    -t33,
+                    c1 * t34,
+                    ::generated_kin::Scalar::mul_add(t4, t31, -(c2 * t30)),
+                    ::generated_kin::Scalar::mul_add(t10, t30, -(t8 * t31)),
+                    -(t18 * t35),
+                    t23 * T::from_f64(0.126),
                     T::from_f64(0.0),
                 ],
                 [
-                    t44,
-                    s1 * t46,
-                    ::generated_kin::Scalar::mul_add(c2, t41, -(t2 * t43)),
-                    -::generated_kin::Scalar::mul_add(t12, t41, t6 * t43),
-                    ::generated_kin::Scalar::mul_add(t23, t38, -(t17 * t40)),
-                    ::generated_kin::Scalar::mul_add(t31, t38, t27 * t40),
+                    t32,
+                    s1 * t34,
+                    ::generated_kin::Scalar::mul_add(c2, t29, -(t2 * t31)),
+                    ::generated_kin::Scalar::mul_add(-t10, t29, -(t6 * t31)),
+                    t20 * t35,
+                    t24 * T::from_f64(0.126),
                     T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    -::generated_kin::Scalar::mul_add(s1, t45, c1 * t44),
-                    ::generated_kin::Scalar::mul_add(t2, t42, -(t4 * t41)),
-                    ::generated_kin::Scalar::mul_add(t6, t42, -(t13 * t41)),
-                    ::generated_kin::Scalar::mul_add(t17, t39, -(t21 * t38)),
-                    -::generated_kin::Scalar::mul_add(t27, t39, t29 * t38),
+                    ::generated_kin::Scalar::mul_add(-s1, t33, -(c1 * t32)),
+                    ::generated_kin::Scalar::mul_add(t2, t30, -(t4 * t29)),
+                    ::generated_kin::Scalar::mul_add(t6, t30, t8 * t29),
+                    t22 * t35,
+                    t25 * T::from_f64(0.126),
                     T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), -s1, t2, t6, t17, -t27, t36],
-                [T::from_f64(0.0), c1, t4, t13, t21, t29, t37],
-                [T::from_f64(1.0), T::from_f64(0.0), c2, -t12, t23, t31, t35],
+                [T::from_f64(0.0), -s1, t2, t6, t12, -t18, t27],
+                [T::from_f64(0.0), c1, t4, -t8, t14, t20, t28],
+                [T::from_f64(1.0), T::from_f64(0.0), c2, -t10, t16, t22, t26],
             ],
         )
     }
@@ -800,14 +794,196 @@ impl ::generated_kin::Kinematics<7> for Iiwa14 {
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        Iiwa14::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t6 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t6, c5, t7 * s5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_sub(t9, c6, t8 * s6);
+            let t12 = ::generated_kin::lanes::mul_add(t8, c6, t9 * s6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_add(t11, c7, t10 * s7),
+                ::generated_kin::lanes::mul_sub(t10, c7, t11 * s7),
+                t12,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.36, 0.0)
+                    + ::generated_kin::lanes::mul_add(
+                        t4,
+                        ::generated_kin::lanes::F64x4::splat(0.42),
+                        ::generated_kin::lanes::mul_add(
+                            t8,
+                            ::generated_kin::lanes::F64x4::splat(0.4),
+                            t12 * ::generated_kin::lanes::F64x4::splat(0.126),
+                        ),
+                    ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Iiwa14::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 7> {
-        Iiwa14::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let t7 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t9 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t10 = ::generated_kin::lanes::mul_sub(t6, c5, t8 * s5);
+            let t11 = ::generated_kin::lanes::mul_add(
+                t9,
+                ::generated_kin::lanes::lane::<2>(cv1),
+                ::generated_kin::lanes::mul_add(t8, c5, t6 * s5)
+                    * ::generated_kin::lanes::lane::<2>(sv1),
+            );
+            let t12 = t11 * ::generated_kin::lanes::F64x4::splat(0.126);
+            let t13 = ::generated_kin::lanes::mul_add(
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.4),
+                t12,
+            );
+            let t14 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.42),
+                t13,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t4,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t14, t14, t13, t13);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t7, t9, t10, t11);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t13,
+                t12,
+                t12,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            ::generated_kin::lanes::jacobian::<
+                7,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Iiwa14::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -817,6 +993,121 @@ impl ::generated_kin::Kinematics<7> for Iiwa14 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 7>,
     ) {
-        Iiwa14::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let t7 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t9 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t10 = ::generated_kin::lanes::mul_add(t8, c5, t6 * s5);
+            let t11 = ::generated_kin::lanes::mul_sub(t6, c5, t8 * s5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t12 = ::generated_kin::lanes::mul_sub(t10, c6, t9 * s6);
+            let t13 = ::generated_kin::lanes::mul_add(t9, c6, t10 * s6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t14 = t13 * ::generated_kin::lanes::F64x4::splat(0.126);
+            let t15 = ::generated_kin::lanes::mul_add(
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.4),
+                t14,
+            );
+            let t16 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.42),
+                t15,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t4,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t16, t16, t15, t15);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t7, t9, t11, t13);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t15,
+                t14,
+                t14,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_add(t12, c7, t11 * s7),
+                    ::generated_kin::lanes::mul_sub(t11, c7, t12 * s7),
+                    t13,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.36, 0.0) + t16,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    7,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Iiwa14::fk_jacobian(q);
+        out
     }
 }

@@ -9,9 +9,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 40 | 74 | 4 | 0 | 7 |
-| `jacobian` | 42 | 84 | 10 | 0 | 6 |
-| `fk_jacobian` | 54 | 102 | 13 | 0 | 7 |
+| `fk` | 38 | 74 | 1 | 0 | 7 |
+| `jacobian` | 38 | 85 | 12 | 0 | 6 |
+| `fk_jacobian` | 45 | 97 | 15 | 0 | 7 |
 */
 ///
 /// Closed-form IK: [`Self::ik`], every branch at a given value of joint 3 (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1).
@@ -118,33 +118,33 @@ impl Jaco2 {
     };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 40,
+        add: 38,
         mul: 74,
         div: 0,
-        neg: 4,
+        neg: 1,
         sin_cos: 7,
         sqrt: 0,
-        fma: 35,
+        fma: 37,
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 42,
-        mul: 84,
+        add: 38,
+        mul: 85,
         div: 0,
-        neg: 10,
+        neg: 12,
         sin_cos: 6,
         sqrt: 0,
-        fma: 40,
+        fma: 38,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 54,
-        mul: 102,
+        add: 45,
+        mul: 97,
         div: 0,
-        neg: 13,
+        neg: 15,
         sin_cos: 7,
         sqrt: 0,
-        fma: 47,
+        fma: 44,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
@@ -481,29 +481,27 @@ impl Jaco2 {
         let t21 = ::generated_kin::Scalar::mul_add(t9, c5, t13 * s5);
         let t22 = ::generated_kin::Scalar::mul_add(t12, s5, -(t7 * c5));
         let t23 = ::generated_kin::Scalar::mul_add(t17, c6, t15 * s6);
-        let t24 = t15 * c6;
-        let t25 = t17 * s6;
-        let t26 = ::generated_kin::Scalar::mul_add(t19, c6, t16 * s6);
-        let t27 = t16 * c6;
-        let t28 = t19 * s6;
-        let t29 = ::generated_kin::Scalar::mul_add(t20, c6, -(t14 * s6));
-        let t30 = ::generated_kin::Scalar::mul_add(t14, c6, t20 * s6);
+        let t24 = ::generated_kin::Scalar::mul_add(t15, c6, -(t17 * s6));
+        let t25 = ::generated_kin::Scalar::mul_add(t19, c6, t16 * s6);
+        let t26 = ::generated_kin::Scalar::mul_add(t16, c6, -(t19 * s6));
+        let t27 = ::generated_kin::Scalar::mul_add(t20, c6, -(t14 * s6));
+        let t28 = ::generated_kin::Scalar::mul_add(t14, c6, t20 * s6);
         ::generated_kin::Pose {
             rotation: [
                 [
                     ::generated_kin::Scalar::mul_add(t18, c7, t23 * s7),
                     ::generated_kin::Scalar::mul_add(t18, s7, -(t23 * c7)),
-                    t24 - t25,
+                    t24,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t26, s7, -(t22 * c7)),
-                    -::generated_kin::Scalar::mul_add(t26, c7, t22 * s7),
-                    t27 - t28,
+                    ::generated_kin::Scalar::mul_add(t25, s7, -(t22 * c7)),
+                    ::generated_kin::Scalar::mul_add(-t25, c7, -(t22 * s7)),
+                    t26,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t29, s7, -(t21 * c7)),
-                    -::generated_kin::Scalar::mul_add(t29, c7, t21 * s7),
-                    -t30,
+                    ::generated_kin::Scalar::mul_add(t27, s7, -(t21 * c7)),
+                    ::generated_kin::Scalar::mul_add(-t27, c7, -(t21 * s7)),
+                    -t28,
                 ],
             ],
             translation: [
@@ -516,20 +514,20 @@ impl Jaco2 {
                         ::generated_kin::Scalar::mul_add(
                             t15,
                             T::from_f64(0.3111),
-                            (t25 - t24) * T::from_f64(0.2638),
+                            -(t24 * T::from_f64(0.2638)),
                         ),
                     ),
                 ),
-                -::generated_kin::Scalar::mul_add(
-                    t4,
+                ::generated_kin::Scalar::mul_add(
+                    -t4,
                     T::from_f64(0.41),
-                    ::generated_kin::Scalar::mul_add(
+                    -::generated_kin::Scalar::mul_add(
                         t7,
                         T::from_f64(0.0098),
                         ::generated_kin::Scalar::mul_add(
                             t16,
                             T::from_f64(0.3111),
-                            (t28 - t27) * T::from_f64(0.2638),
+                            -(t26 * T::from_f64(0.2638)),
                         ),
                     ),
                 ),
@@ -543,7 +541,7 @@ impl Jaco2 {
                             ::generated_kin::Scalar::mul_add(
                                 t14,
                                 T::from_f64(0.3111),
-                                -(t30 * T::from_f64(0.2638)),
+                                -(t28 * T::from_f64(0.2638)),
                             ),
                         ),
                     ),
@@ -573,74 +571,78 @@ impl Jaco2 {
         let t7 = ::generated_kin::Scalar::mul_add(c1, c3, t3 * s3);
         let t8 = s2 * c3;
         let t9 = s2 * s3;
-        let t10 = t2 * T::from_f64(0.41);
-        let t11 = ::generated_kin::Scalar::mul_add(s1, c3, -(t1 * s3));
-        let t12 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t13 = ::generated_kin::Scalar::mul_add(t6, c4, t4 * s4);
-        let t14 = ::generated_kin::Scalar::mul_add(c2, s4, -(t8 * c4));
-        let t15 = ::generated_kin::Scalar::mul_add(c2, c4, t8 * s4);
-        let t16 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
-        let t17 = ::generated_kin::Scalar::mul_add(t6, s4, -(t4 * c4));
-        let t18 = ::generated_kin::Scalar::mul_add(t11, c5, t12 * s5);
-        let t19 = ::generated_kin::Scalar::mul_add(t9, c5, t14 * s5);
-        let t20 = ::generated_kin::Scalar::mul_add(t13, s5, -(t7 * c5));
-        let t21 = ::generated_kin::Scalar::mul_add(
+        let t10 = ::generated_kin::Scalar::mul_add(s1, c3, -(t1 * s3));
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t6, c4, t4 * s4);
+        let t13 = ::generated_kin::Scalar::mul_add(c2, s4, -(t8 * c4));
+        let t14 = ::generated_kin::Scalar::mul_add(c2, c4, t8 * s4);
+        let t15 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t16 = ::generated_kin::Scalar::mul_add(t6, s4, -(t4 * c4));
+        let t17 = ::generated_kin::Scalar::mul_add(t10, s5, -(t11 * c5));
+        let t18 = ::generated_kin::Scalar::mul_add(t10, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t12, c5, t7 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t7, c5, -(t12 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t13, c5, -(t9 * s5));
+        let t22 = ::generated_kin::Scalar::mul_add(t9, c5, t13 * s5);
+        let t23 = ::generated_kin::Scalar::mul_add(t14, c6, t21 * s6);
+        let t24 = ::generated_kin::Scalar::mul_add(t17, s6, -(t15 * c6));
+        let t25 = ::generated_kin::Scalar::mul_add(t19, s6, -(t16 * c6));
+        let t26 = ::generated_kin::Scalar::mul_add(
             t15,
-            c6,
-            ::generated_kin::Scalar::mul_add(t14, c5, -(t9 * s5)) * s6,
+            T::from_f64(0.3111),
+            t24 * T::from_f64(0.2638),
         );
-        let t22 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t11, s5, -(t12 * c5)),
-            s6,
-            -(t16 * c6),
+        let t27 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.3111),
+            t25 * T::from_f64(0.2638),
         );
-        let t23 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t13, c5, t7 * s5),
-            s6,
-            -(t17 * c6),
+        let t28 = ::generated_kin::Scalar::mul_add(
+            t14,
+            T::from_f64(0.3111),
+            -(t23 * T::from_f64(0.2638)),
         );
-        let t24 = t22 * T::from_f64(0.2638);
-        let t25 = t23 * T::from_f64(0.2638);
-        let t26 = t21 * T::from_f64(0.2638);
-        let t27 = ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.3111), t24);
-        let t28 = ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.3111), t25);
-        let t29 = ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.3111), -t26);
-        let t30 = ::generated_kin::Scalar::mul_add(t11, T::from_f64(0.0098), t27);
-        let t31 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0098), t28);
-        let t32 = ::generated_kin::Scalar::mul_add(t9, T::from_f64(0.0098), t29);
-        let t33 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.41), t31);
-        let t34 = ::generated_kin::Scalar::mul_add(-c2, T::from_f64(0.41), t32);
+        let t29 = ::generated_kin::Scalar::mul_add(t10, T::from_f64(0.0098), t26);
+        let t30 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0098), t27);
+        let t31 = ::generated_kin::Scalar::mul_add(t9, T::from_f64(0.0098), t28);
+        let t32 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.41), -t29);
+        let t33 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.41), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(-c2, T::from_f64(0.41), t31);
+        let t35 = s6 * T::from_f64(0.2638);
         [
             [
                 -t33,
                 -(c1 * t34),
-                ::generated_kin::Scalar::mul_add(t4, t32, c2 * t31),
-                ::generated_kin::Scalar::mul_add(t7, t29, -(t9 * t28)),
-                -::generated_kin::Scalar::mul_add(t17, t26, t15 * t25),
-                ::generated_kin::Scalar::mul_add(t19, t25, -(t20 * t26)),
+                ::generated_kin::Scalar::mul_add(t4, t31, c2 * t30),
+                ::generated_kin::Scalar::mul_add(t7, t28, -(t9 * t27)),
+                -(t18 * t35),
+                ::generated_kin::Scalar::mul_add(t17, c6, t15 * s6)
+                    * T::from_f64(-0.2638),
                 T::from_f64(0.0),
             ],
             [
-                t30 - t10,
+                -t32,
                 s1 * t34,
-                ::generated_kin::Scalar::mul_add(t2, t32, -(c2 * t30)),
-                ::generated_kin::Scalar::mul_add(t9, t27, -(t11 * t29)),
-                ::generated_kin::Scalar::mul_add(t15, t24, t16 * t26),
-                -::generated_kin::Scalar::mul_add(t19, t24, t18 * t26),
+                ::generated_kin::Scalar::mul_add(t2, t31, -(c2 * t29)),
+                ::generated_kin::Scalar::mul_add(t9, t26, -(t10 * t28)),
+                -(t20 * t35),
+                ::generated_kin::Scalar::mul_add(t19, c6, t16 * s6)
+                    * T::from_f64(-0.2638),
                 T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                ::generated_kin::Scalar::mul_add(s1, t33, c1 * (t10 - t30)),
-                ::generated_kin::Scalar::mul_add(t2, t31, t4 * t30),
-                ::generated_kin::Scalar::mul_add(t7, t27, -(t11 * t28)),
-                ::generated_kin::Scalar::mul_add(t17, t24, -(t16 * t25)),
-                ::generated_kin::Scalar::mul_add(t18, t25, t20 * t24),
+                ::generated_kin::Scalar::mul_add(s1, t33, c1 * t32),
+                ::generated_kin::Scalar::mul_add(t2, t30, t4 * t29),
+                ::generated_kin::Scalar::mul_add(t7, t26, -(t10 * t27)),
+                t22 * t35,
+                ::generated_kin::Scalar::mul_add(t21, c6, -(t14 * s6))
+                    * T::from_f64(-0.2638),
                 T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), -s1, -t2, t11, t16, -t18, t22],
-            [T::from_f64(0.0), -c1, t4, t7, t17, t20, t23],
-            [T::from_f64(-1.0), T::from_f64(0.0), c2, -t9, -t15, t19, t21],
+            [T::from_f64(0.0), -s1, -t2, t10, t15, -t18, t24],
+            [T::from_f64(0.0), -c1, t4, t7, t16, -t20, t25],
+            [T::from_f64(-1.0), T::from_f64(0.0), c2, -t9, -t14, t22, t23],
         ]
     }
     /// [`Self::fk`] and [`Self::jacobian`] at once, computing shared terms once.
@@ -666,95 +668,100 @@ impl Jaco2 {
         let t7 = ::generated_kin::Scalar::mul_add(c1, c3, t3 * s3);
         let t8 = s2 * c3;
         let t9 = s2 * s3;
-        let t10 = t2 * T::from_f64(0.41);
-        let t11 = ::generated_kin::Scalar::mul_add(s1, c3, -(t1 * s3));
-        let t12 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t13 = ::generated_kin::Scalar::mul_add(t6, c4, t4 * s4);
-        let t14 = ::generated_kin::Scalar::mul_add(c2, s4, -(t8 * c4));
-        let t15 = ::generated_kin::Scalar::mul_add(c2, c4, t8 * s4);
-        let t16 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
-        let t17 = ::generated_kin::Scalar::mul_add(t6, s4, -(t4 * c4));
-        let t18 = ::generated_kin::Scalar::mul_add(t11, s5, -(t12 * c5));
-        let t19 = ::generated_kin::Scalar::mul_add(t11, c5, t12 * s5);
-        let t20 = ::generated_kin::Scalar::mul_add(t13, c5, t7 * s5);
-        let t21 = ::generated_kin::Scalar::mul_add(t14, c5, -(t9 * s5));
-        let t22 = ::generated_kin::Scalar::mul_add(t9, c5, t14 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(t13, s5, -(t7 * c5));
-        let t24 = ::generated_kin::Scalar::mul_add(t18, c6, t16 * s6);
-        let t25 = t16 * c6;
-        let t26 = t18 * s6;
-        let t27 = ::generated_kin::Scalar::mul_add(t20, c6, t17 * s6);
-        let t28 = t17 * c6;
-        let t29 = t20 * s6;
-        let t30 = ::generated_kin::Scalar::mul_add(t21, c6, -(t15 * s6));
-        let t31 = ::generated_kin::Scalar::mul_add(t15, c6, t21 * s6);
-        let t32 = t26 - t25;
-        let t33 = t29 - t28;
-        let t34 = t32 * T::from_f64(0.2638);
-        let t35 = t33 * T::from_f64(0.2638);
-        let t36 = t31 * T::from_f64(0.2638);
-        let t37 = ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.3111), t34);
-        let t38 = ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.3111), t35);
-        let t39 = ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.3111), -t36);
-        let t40 = ::generated_kin::Scalar::mul_add(t11, T::from_f64(0.0098), t37);
-        let t41 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0098), t38);
-        let t42 = ::generated_kin::Scalar::mul_add(t9, T::from_f64(0.0098), t39);
-        let t43 = t10 - t40;
-        let t44 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.41), t41);
-        let t45 = -t44;
-        let t46 = ::generated_kin::Scalar::mul_add(-c2, T::from_f64(0.41), t42);
+        let t10 = ::generated_kin::Scalar::mul_add(s1, c3, -(t1 * s3));
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t6, c4, t4 * s4);
+        let t13 = ::generated_kin::Scalar::mul_add(c2, s4, -(t8 * c4));
+        let t14 = ::generated_kin::Scalar::mul_add(c2, c4, t8 * s4);
+        let t15 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t16 = ::generated_kin::Scalar::mul_add(t6, s4, -(t4 * c4));
+        let t17 = ::generated_kin::Scalar::mul_add(t10, s5, -(t11 * c5));
+        let t18 = ::generated_kin::Scalar::mul_add(t10, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t12, c5, t7 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t7, c5, -(t12 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t13, c5, -(t9 * s5));
+        let t22 = ::generated_kin::Scalar::mul_add(t9, c5, t13 * s5);
+        let t23 = ::generated_kin::Scalar::mul_add(t17, c6, t15 * s6);
+        let t24 = ::generated_kin::Scalar::mul_add(t15, c6, -(t17 * s6));
+        let t25 = ::generated_kin::Scalar::mul_add(t19, c6, t16 * s6);
+        let t26 = ::generated_kin::Scalar::mul_add(t16, c6, -(t19 * s6));
+        let t27 = ::generated_kin::Scalar::mul_add(t21, c6, -(t14 * s6));
+        let t28 = ::generated_kin::Scalar::mul_add(t14, c6, t21 * s6);
+        let t29 = ::generated_kin::Scalar::mul_add(
+            t15,
+            T::from_f64(0.3111),
+            -(t24 * T::from_f64(0.2638)),
+        );
+        let t30 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.3111),
+            -(t26 * T::from_f64(0.2638)),
+        );
+        let t31 = ::generated_kin::Scalar::mul_add(
+            t14,
+            T::from_f64(0.3111),
+            -(t28 * T::from_f64(0.2638)),
+        );
+        let t32 = ::generated_kin::Scalar::mul_add(t10, T::from_f64(0.0098), t29);
+        let t33 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0098), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(t9, T::from_f64(0.0098), t31);
+        let t35 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.41), -t32);
+        let t36 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.41), t33);
+        let t37 = -t36;
+        let t38 = ::generated_kin::Scalar::mul_add(-c2, T::from_f64(0.41), t34);
+        let t39 = s6 * T::from_f64(0.2638);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t19, c7, t24 * s7),
-                        ::generated_kin::Scalar::mul_add(t19, s7, -(t24 * c7)),
-                        t25 - t26,
+                        ::generated_kin::Scalar::mul_add(t18, c7, t23 * s7),
+                        ::generated_kin::Scalar::mul_add(t18, s7, -(t23 * c7)),
+                        t24,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t27, s7, -(t23 * c7)),
-                        -::generated_kin::Scalar::mul_add(t27, c7, t23 * s7),
-                        t28 - t29,
+                        ::generated_kin::Scalar::mul_add(t20, c7, t25 * s7),
+                        ::generated_kin::Scalar::mul_add(-t25, c7, t20 * s7),
+                        t26,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t30, s7, -(t22 * c7)),
-                        -::generated_kin::Scalar::mul_add(t30, c7, t22 * s7),
-                        -t31,
+                        ::generated_kin::Scalar::mul_add(t27, s7, -(t22 * c7)),
+                        ::generated_kin::Scalar::mul_add(-t27, c7, -(t22 * s7)),
+                        -t28,
                     ],
                 ],
-                translation: [t43, t45, T::from_f64(0.2755) + t46],
+                translation: [t35, t37, T::from_f64(0.2755) + t38],
             },
             [
                 [
-                    t45,
-                    -(c1 * t46),
-                    ::generated_kin::Scalar::mul_add(t4, t42, c2 * t41),
-                    ::generated_kin::Scalar::mul_add(t7, t39, -(t9 * t38)),
-                    -::generated_kin::Scalar::mul_add(t17, t36, t15 * t35),
-                    ::generated_kin::Scalar::mul_add(t22, t35, -(t23 * t36)),
+                    t37,
+                    -(c1 * t38),
+                    ::generated_kin::Scalar::mul_add(t4, t34, c2 * t33),
+                    ::generated_kin::Scalar::mul_add(t7, t31, -(t9 * t30)),
+                    -(t18 * t39),
+                    t23 * T::from_f64(-0.2638),
                     T::from_f64(0.0),
                 ],
                 [
-                    t40 - t10,
-                    s1 * t46,
-                    ::generated_kin::Scalar::mul_add(t2, t42, -(c2 * t40)),
-                    ::generated_kin::Scalar::mul_add(t9, t37, -(t11 * t39)),
-                    ::generated_kin::Scalar::mul_add(t15, t34, t16 * t36),
-                    -::generated_kin::Scalar::mul_add(t22, t34, t19 * t36),
+                    -t35,
+                    s1 * t38,
+                    ::generated_kin::Scalar::mul_add(t2, t34, -(c2 * t32)),
+                    ::generated_kin::Scalar::mul_add(t9, t29, -(t10 * t31)),
+                    -(t20 * t39),
+                    t25 * T::from_f64(-0.2638),
                     T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    ::generated_kin::Scalar::mul_add(s1, t44, c1 * t43),
-                    ::generated_kin::Scalar::mul_add(t2, t41, t4 * t40),
-                    ::generated_kin::Scalar::mul_add(t7, t37, -(t11 * t38)),
-                    ::generated_kin::Scalar::mul_add(t17, t34, -(t16 * t35)),
-                    ::generated_kin::Scalar::mul_add(t19, t35, t23 * t34),
+                    ::generated_kin::Scalar::mul_add(s1, t36, c1 * t35),
+                    ::generated_kin::Scalar::mul_add(t2, t33, t4 * t32),
+                    ::generated_kin::Scalar::mul_add(t7, t29, -(t10 * t30)),
+                    t22 * t39,
+                    t27 * T::from_f64(-0.2638),
                     T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), -s1, -t2, t11, t16, -t19, t32],
-                [T::from_f64(0.0), -c1, t4, t7, t17, t23, t33],
-                [T::from_f64(-1.0), T::from_f64(0.0), c2, -t9, -t15, t22, t31],
+                [T::from_f64(0.0), -s1, -t2, t10, t15, -t18, -t24],
+                [T::from_f64(0.0), -c1, t4, t7, t16, -t20, -t26],
+                [T::from_f64(-1.0), T::from_f64(0.0), c2, -t9, -t14, t22, t28],
             ],
         )
     }
@@ -813,14 +820,203 @@ impl ::generated_kin::Kinematics<7> for Jaco2 {
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        Jaco2::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t3, s3, t2 * c3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t5, s4, t4 * c4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t6 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t7, s5, t6 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_add(t9, c6, t8 * s6);
+            let t12 = ::generated_kin::lanes::mul_sub(t8, c6, t9 * s6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_sub(t11, s7, t10 * c7),
+                ::generated_kin::lanes::neg_mul_sub(t11, c7, t10 * s7),
+                t12,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.2755, 0.0)
+                    - ::generated_kin::lanes::mul_add(
+                        t4,
+                        ::generated_kin::lanes::F64x4::splat(0.41),
+                        ::generated_kin::lanes::mul_add(
+                            t6,
+                            ::generated_kin::lanes::F64x4::splat(0.0098),
+                            ::generated_kin::lanes::mul_sub(
+                                t8,
+                                ::generated_kin::lanes::F64x4::splat(0.3111),
+                                t12 * ::generated_kin::lanes::F64x4::splat(0.2638),
+                            ),
+                        ),
+                    ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Jaco2::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 7> {
-        Jaco2::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t3, s3, t2 * c3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t5, s4, t4 * c4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_sub(t7, s5, t6 * c5);
+            let t10 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::mul_add(t7, c5, t6 * s5),
+                ::generated_kin::lanes::lane::<2>(sv1),
+                t8 * ::generated_kin::lanes::lane::<2>(cv1),
+            );
+            let t11 = t10 * ::generated_kin::lanes::F64x4::splat(0.2638);
+            let t12 = ::generated_kin::lanes::mul_add(
+                t8,
+                ::generated_kin::lanes::F64x4::splat(0.3111),
+                t11,
+            );
+            let t13 = ::generated_kin::lanes::mul_add(
+                t6,
+                ::generated_kin::lanes::F64x4::splat(0.0098),
+                t12,
+            );
+            let t14 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.41),
+                t13,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0),
+                t2,
+                t4,
+                t6,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t14, t14, t13, t12);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t6, t8, t9, t10);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t12,
+                t11,
+                t11,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            ::generated_kin::lanes::jacobian::<
+                7,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1y, a0y * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3y, a2y * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1z, a0z * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3z, a2z * a3x),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1x, a0x * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3x, a2x * a3y),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Jaco2::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -830,6 +1026,127 @@ impl ::generated_kin::Kinematics<7> for Jaco2 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 7>,
     ) {
-        Jaco2::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(-1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t3, s3, t2 * c3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t5, s4, t4 * c4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t6 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t7, s5, t6 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_add(t9, c6, t8 * s6);
+            let t12 = ::generated_kin::lanes::mul_sub(t8, c6, t9 * s6);
+            let t13 = -t12;
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t14 = t12 * ::generated_kin::lanes::F64x4::splat(0.2638);
+            let t15 = -t14;
+            let t16 = ::generated_kin::lanes::mul_sub(
+                t8,
+                ::generated_kin::lanes::F64x4::splat(0.3111),
+                t14,
+            );
+            let t17 = ::generated_kin::lanes::mul_add(
+                t6,
+                ::generated_kin::lanes::F64x4::splat(0.0098),
+                t16,
+            );
+            let t18 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.41),
+                t17,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0),
+                t2,
+                t4,
+                t6,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t18, t18, t17, t16);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t6, t8, t10, t13);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t16,
+                t15,
+                t15,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_sub(t11, s7, t10 * c7),
+                    ::generated_kin::lanes::neg_mul_sub(t11, c7, t10 * s7),
+                    t12,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.2755, 0.0) - t18,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    7,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1y, a0y * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3y, a2y * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1z, a0z * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3z, a2z * a3x),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1x, a0x * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3x, a2x * a3y),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Jaco2::fk_jacobian(q);
+        out
     }
 }

@@ -10,8 +10,8 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
 | `fk` | 44 | 80 | 0 | 0 | 7 |
-| `jacobian` | 54 | 102 | 5 | 0 | 6 |
-| `fk_jacobian` | 61 | 114 | 5 | 0 | 7 |
+| `jacobian` | 50 | 96 | 4 | 0 | 6 |
+| `fk_jacobian` | 57 | 108 | 4 | 0 | 7 |
 */
 ///
 /// Closed-form IK: [`Self::ik`], every branch at a given value of joint 7 (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1, of the chain reversed (from the tool)).
@@ -140,33 +140,33 @@ impl Panda {
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 54,
-        mul: 102,
+        add: 50,
+        mul: 96,
         div: 0,
-        neg: 5,
+        neg: 4,
         sin_cos: 6,
         sqrt: 0,
-        fma: 52,
+        fma: 50,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 61,
-        mul: 114,
+        add: 57,
+        mul: 108,
         div: 0,
-        neg: 5,
+        neg: 4,
         sin_cos: 7,
         sqrt: 0,
-        fma: 58,
+        fma: 56,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 332,
-        mul: 490,
+        add: 284,
+        mul: 443,
         div: 0,
         neg: 0,
         sin_cos: 6,
         sqrt: 0,
-        fma: 324,
+        fma: 284,
     };
     /// The derived singularity analysis: factors, minors, conditions and classes.
     pub const SINGULARITY: ::generated_kin::SingularityInfo = ::generated_kin::SingularityInfo {
@@ -265,846 +265,663 @@ impl Panda {
         let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(s1 * s3));
         let t6 = ::generated_kin::Scalar::mul_add(s1, c3, t1 * s3);
         let t7 = ::generated_kin::Scalar::mul_add(t3, c3, c1 * s3);
-        let t8 = c1 * c3;
-        let t9 = t3 * s3;
-        let t10 = t8 - t9;
-        let t11 = s2 * c3;
-        let t12 = s2 * s3;
-        let t13 = t9 - t8;
-        let t14 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t15 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
-        let t16 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t17 = t4 * c4;
-        let t18 = t7 * s4;
-        let t19 = t17 - t18;
-        let t20 = ::generated_kin::Scalar::mul_add(c2, s4, -(t11 * c4));
-        let t21 = ::generated_kin::Scalar::mul_add(c2, c4, t11 * s4);
-        let t22 = t18 - t17;
-        let t23 = ::generated_kin::Scalar::mul_add(t14, c5, -(t6 * s5));
-        let t24 = ::generated_kin::Scalar::mul_add(t6, c5, t14 * s5);
-        let t25 = ::generated_kin::Scalar::mul_add(t16, c5, t10 * s5);
-        let t26 = t10 * c5;
-        let t27 = t16 * s5;
-        let t28 = t26 - t27;
-        let t29 = ::generated_kin::Scalar::mul_add(t20, c5, t12 * s5);
-        let t30 = t27 - t26;
-        let t31 = ::generated_kin::Scalar::mul_add(t20, s5, -(t12 * c5));
-        let t32 = t19 * c6;
-        let t33 = t25 * s6;
-        let t34 = t32 - t33;
-        let t35 = ::generated_kin::Scalar::mul_add(t23, s6, -(t15 * c6));
-        let t36 = t33 - t32;
-        let t37 = ::generated_kin::Scalar::mul_add(t29, s6, -(t21 * c6));
-        let t38 = t35 * T::from_f64(0.107);
-        let t39 = t36 * T::from_f64(0.107);
-        let t40 = t37 * T::from_f64(0.107);
-        let t41 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t23, c6, t15 * s6),
+        let t8 = ::generated_kin::Scalar::mul_add(c1, c3, -(t3 * s3));
+        let t9 = s2 * c3;
+        let t10 = s2 * s3;
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t8, c5, -(t13 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t15, s5, -(t10 * c5));
+        let t23 = ::generated_kin::Scalar::mul_add(t14, c6, -(t19 * s6));
+        let t24 = ::generated_kin::Scalar::mul_add(t17, s6, -(t12 * c6));
+        let t25 = ::generated_kin::Scalar::mul_add(t21, s6, -(t16 * c6));
+        let t26 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t17, c6, t12 * s6),
             T::from_f64(0.088),
-            t38,
+            t24 * T::from_f64(0.107),
         );
-        let t42 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t25, c6, t19 * s6),
+        let t27 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t19, c6, t14 * s6),
             T::from_f64(0.088),
-            t39,
+            -(t23 * T::from_f64(0.107)),
         );
-        let t43 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t29, c6, t21 * s6),
+        let t28 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t21, c6, t16 * s6),
             T::from_f64(0.088),
-            t40,
+            t25 * T::from_f64(0.107),
         );
-        let t44 = ::generated_kin::Scalar::mul_add(
+        let t29 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t14,
-            ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.384), t41),
+            t11,
+            ::generated_kin::Scalar::mul_add(t12, T::from_f64(0.384), t26),
         );
-        let t45 = ::generated_kin::Scalar::mul_add(
+        let t30 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t16,
-            ::generated_kin::Scalar::mul_add(t19, T::from_f64(0.384), t42),
+            t13,
+            ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.384), t27),
         );
-        let t46 = ::generated_kin::Scalar::mul_add(
+        let t31 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t20,
-            ::generated_kin::Scalar::mul_add(t21, T::from_f64(0.384), t43),
+            t15,
+            ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.384), t28),
         );
-        let t47 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t44);
-        let t48 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t45);
-        let t49 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.0825), t46);
-        let t50 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t47);
-        let t51 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t48);
-        let t52 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t49);
-        let t53 = c1 * t52;
-        let t54 = s1 * t52;
-        let t55 = ::generated_kin::Scalar::mul_add(s1, t51, c1 * t50);
-        let t56 = ::generated_kin::Scalar::mul_add(t4, t49, -(c2 * t48));
-        let t57 = ::generated_kin::Scalar::mul_add(c2, t47, -(t2 * t49));
-        let t58 = ::generated_kin::Scalar::mul_add(t2, t48, -(t4 * t47));
-        let t59 = ::generated_kin::Scalar::mul_add(t13, t46, t12 * t45);
-        let t60 = ::generated_kin::Scalar::mul_add(t12, t44, t6 * t46);
-        let t61 = ::generated_kin::Scalar::mul_add(t6, t45, -(t13 * t44));
-        let t62 = ::generated_kin::Scalar::mul_add(t19, t43, -(t21 * t42));
-        let t63 = ::generated_kin::Scalar::mul_add(t21, t41, -(t15 * t43));
-        let t64 = ::generated_kin::Scalar::mul_add(t15, t42, -(t19 * t41));
-        let t65 = ::generated_kin::Scalar::mul_add(t30, t43, -(t31 * t42));
-        let t66 = ::generated_kin::Scalar::mul_add(t31, t41, -(t24 * t43));
-        let t67 = ::generated_kin::Scalar::mul_add(t24, t42, -(t30 * t41));
-        let t68 = ::generated_kin::Scalar::mul_add(t36, t40, -(t37 * t39));
-        let t69 = ::generated_kin::Scalar::mul_add(t37, t38, -(t35 * t40));
-        let t70 = ::generated_kin::Scalar::mul_add(t35, t39, -(t36 * t38));
-        let t71 = ::generated_kin::Scalar::mul_add(t19, t31, -(t21 * t30));
-        let t72 = ::generated_kin::Scalar::mul_add(t13, t31, t12 * t30);
-        let t73 = ::generated_kin::Scalar::mul_add(t13, t21, t12 * t19);
-        let t74 = ::generated_kin::Scalar::mul_add(
-            t24,
-            t73,
-            ::generated_kin::Scalar::mul_add(t6, t71, -(t15 * t72)),
+        let t32 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t29);
+        let t33 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(-t9, T::from_f64(0.0825), t31);
+        let t35 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t32);
+        let t36 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t33);
+        let t37 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t34);
+        let t38 = c1 * t37;
+        let t39 = s1 * t37;
+        let t40 = ::generated_kin::Scalar::mul_add(s1, t36, c1 * t35);
+        let t41 = ::generated_kin::Scalar::mul_add(t4, t34, -(c2 * t33));
+        let t42 = ::generated_kin::Scalar::mul_add(c2, t32, -(t2 * t34));
+        let t43 = ::generated_kin::Scalar::mul_add(t2, t33, -(t4 * t32));
+        let t44 = ::generated_kin::Scalar::mul_add(t10, t30, -(t8 * t31));
+        let t45 = ::generated_kin::Scalar::mul_add(t10, t29, t6 * t31);
+        let t46 = ::generated_kin::Scalar::mul_add(t6, t30, t8 * t29);
+        let t47 = ::generated_kin::Scalar::mul_add(t14, t28, -(t16 * t27));
+        let t48 = ::generated_kin::Scalar::mul_add(t16, t26, -(t12 * t28));
+        let t49 = ::generated_kin::Scalar::mul_add(t12, t27, -(t14 * t26));
+        let t50 = ::generated_kin::Scalar::mul_add(t20, t28, t22 * t27);
+        let t51 = ::generated_kin::Scalar::mul_add(t22, t26, -(t18 * t28));
+        let t52 = ::generated_kin::Scalar::mul_add(t18, t27, t20 * t26);
+        let t53 = ::generated_kin::Scalar::mul_add(t14, t22, t16 * t20);
+        let t54 = ::generated_kin::Scalar::mul_add(t8, t22, t10 * t20);
+        let t55 = ::generated_kin::Scalar::mul_add(t10, t14, -(t8 * t16));
+        let t56 = ::generated_kin::Scalar::mul_add(
+            t18,
+            t55,
+            ::generated_kin::Scalar::mul_add(t6, t53, t12 * t54),
         );
-        let t75 = ::generated_kin::Scalar::mul_add(t4, t31, -(c2 * t30));
-        let t76 = ::generated_kin::Scalar::mul_add(t4, t21, -(c2 * t19));
-        let t77 = ::generated_kin::Scalar::mul_add(
-            t24,
-            t76,
-            ::generated_kin::Scalar::mul_add(t2, t71, -(t15 * t75)),
+        let t57 = ::generated_kin::Scalar::mul_add(t4, t22, c2 * t20);
+        let t58 = ::generated_kin::Scalar::mul_add(t4, t16, -(c2 * t14));
+        let t59 = ::generated_kin::Scalar::mul_add(
+            t18,
+            t58,
+            ::generated_kin::Scalar::mul_add(t2, t53, -(t12 * t57)),
         );
-        let t78 = ::generated_kin::Scalar::mul_add(t4, t12, c2 * t13);
-        let t79 = ::generated_kin::Scalar::mul_add(
-            -t24,
-            t78,
-            ::generated_kin::Scalar::mul_add(t2, t72, -(t6 * t75)),
+        let t60 = ::generated_kin::Scalar::mul_add(t4, t10, -(c2 * t8));
+        let t61 = ::generated_kin::Scalar::mul_add(
+            t18,
+            t60,
+            ::generated_kin::Scalar::mul_add(t2, t54, t6 * t57),
         );
-        let t80 = ::generated_kin::Scalar::mul_add(
-            -t15,
-            t78,
-            ::generated_kin::Scalar::mul_add(t2, t73, -(t6 * t76)),
+        let t62 = ::generated_kin::Scalar::mul_add(
+            -t12,
+            t60,
+            ::generated_kin::Scalar::mul_add(t2, t55, -(t6 * t58)),
         );
-        let t81 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t80,
+        let t63 = ::generated_kin::Scalar::mul_add(
+            -t52,
+            t62,
             ::generated_kin::Scalar::mul_add(
-                t64,
-                t79,
-                ::generated_kin::Scalar::mul_add(t58, t74, -(t61 * t77)),
+                -t49,
+                t61,
+                ::generated_kin::Scalar::mul_add(t43, t56, -(t46 * t59)),
             ),
         );
-        let t82 = c1 * t31;
-        let t83 = c1 * t21;
-        let t84 = ::generated_kin::Scalar::mul_add(
-            t24,
-            t83,
-            -::generated_kin::Scalar::mul_add(s1, t71, t15 * t82),
+        let t64 = c1 * t22;
+        let t65 = c1 * t16;
+        let t66 = ::generated_kin::Scalar::mul_add(
+            t18,
+            t65,
+            -::generated_kin::Scalar::mul_add(s1, t53, t12 * t64),
         );
-        let t85 = c1 * t12;
-        let t86 = ::generated_kin::Scalar::mul_add(
-            t24,
-            t85,
-            ::generated_kin::Scalar::mul_add(s1, t72, t6 * t82),
-        );
-        let t87 = ::generated_kin::Scalar::mul_add(
-            t15,
-            t85,
-            ::generated_kin::Scalar::mul_add(s1, t73, t6 * t83),
-        );
-        let t88 = ::generated_kin::Scalar::mul_add(
+        let t67 = c1 * t10;
+        let t68 = ::generated_kin::Scalar::mul_add(
+            t18,
             t67,
-            t87,
+            ::generated_kin::Scalar::mul_add(t6, t64, -(s1 * t54)),
+        );
+        let t69 = ::generated_kin::Scalar::mul_add(
+            t12,
+            t67,
+            ::generated_kin::Scalar::mul_add(s1, t55, t6 * t65),
+        );
+        let t70 = ::generated_kin::Scalar::mul_add(
+            t52,
+            t69,
             -::generated_kin::Scalar::mul_add(
-                t64,
-                t86,
-                ::generated_kin::Scalar::mul_add(t55, t74, t61 * t84),
+                t49,
+                t68,
+                ::generated_kin::Scalar::mul_add(t40, t56, t46 * t66),
             ),
         );
-        let t89 = ::generated_kin::Scalar::mul_add(
+        let t71 = ::generated_kin::Scalar::mul_add(
             t1,
-            t24,
-            -::generated_kin::Scalar::mul_add(s1, t75, t2 * t82),
+            t18,
+            -::generated_kin::Scalar::mul_add(s1, t57, t2 * t64),
         );
-        let t90 = ::generated_kin::Scalar::mul_add(
+        let t72 = ::generated_kin::Scalar::mul_add(
             t1,
-            t15,
-            -::generated_kin::Scalar::mul_add(s1, t76, t2 * t83),
+            t12,
+            -::generated_kin::Scalar::mul_add(s1, t58, t2 * t65),
         );
-        let t91 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t90,
+        let t73 = ::generated_kin::Scalar::mul_add(
+            -t52,
+            t72,
             ::generated_kin::Scalar::mul_add(
-                t64,
-                t89,
-                -::generated_kin::Scalar::mul_add(t55, t77, t58 * t84),
+                t49,
+                t71,
+                -::generated_kin::Scalar::mul_add(t40, t59, t43 * t66),
             ),
         );
-        let t92 = ::generated_kin::Scalar::mul_add(
+        let t74 = ::generated_kin::Scalar::mul_add(
             t1,
             t6,
-            ::generated_kin::Scalar::mul_add(s1, t78, t2 * t85),
+            ::generated_kin::Scalar::mul_add(s1, t60, t2 * t67),
         );
-        let t93 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t92,
+        let t75 = ::generated_kin::Scalar::mul_add(
+            -t52,
+            t74,
             ::generated_kin::Scalar::mul_add(
-                t61,
-                t89,
-                ::generated_kin::Scalar::mul_add(t58, t86, -(t55 * t79)),
+                t46,
+                t71,
+                ::generated_kin::Scalar::mul_add(t40, t61, t43 * t68),
             ),
         );
+        let t76 = ::generated_kin::Scalar::mul_add(
+            -t49,
+            t74,
+            ::generated_kin::Scalar::mul_add(
+                t46,
+                t72,
+                ::generated_kin::Scalar::mul_add(t43, t69, -(t40 * t62)),
+            ),
+        );
+        let t77 = ::generated_kin::Scalar::mul_add(t12, t20, t14 * t18);
+        let t78 = ::generated_kin::Scalar::mul_add(t8, t18, -(t6 * t20));
+        let t79 = ::generated_kin::Scalar::mul_add(t6, t14, t8 * t12);
+        let t80 = ::generated_kin::Scalar::mul_add(
+            -t52,
+            t79,
+            ::generated_kin::Scalar::mul_add(t46, t77, t49 * t78),
+        );
+        let t81 = ::generated_kin::Scalar::mul_add(t2, t20, t4 * t18);
+        let t82 = ::generated_kin::Scalar::mul_add(t4, t12, -(t2 * t14));
+        let t83 = ::generated_kin::Scalar::mul_add(
+            t52,
+            t82,
+            -::generated_kin::Scalar::mul_add(t49, t81, -(t43 * t77)),
+        );
+        let t84 = ::generated_kin::Scalar::mul_add(t2, t8, t4 * t6);
+        let t85 = ::generated_kin::Scalar::mul_add(
+            t52,
+            t84,
+            -::generated_kin::Scalar::mul_add(t43, t78, t46 * t81),
+        );
+        let t86 = ::generated_kin::Scalar::mul_add(
+            t49,
+            t84,
+            -::generated_kin::Scalar::mul_add(t43, t79, t46 * t82),
+        );
+        let t87 = ::generated_kin::Scalar::mul_add(s1, t20, -(c1 * t18));
+        let t88 = ::generated_kin::Scalar::mul_add(s1, t14, c1 * t12);
+        let t89 = ::generated_kin::Scalar::mul_add(
+            t52,
+            t88,
+            ::generated_kin::Scalar::mul_add(t49, t87, -(t40 * t77)),
+        );
+        let t90 = ::generated_kin::Scalar::mul_add(s1, t8, -(c1 * t6));
+        let t91 = ::generated_kin::Scalar::mul_add(
+            -t52,
+            t90,
+            ::generated_kin::Scalar::mul_add(t40, t78, t46 * t87),
+        );
+        let t92 = ::generated_kin::Scalar::mul_add(
+            -t49,
+            t90,
+            ::generated_kin::Scalar::mul_add(t40, t79, -(t46 * t88)),
+        );
+        let t93 = ::generated_kin::Scalar::mul_add(s1, t4, c1 * t2);
         let t94 = ::generated_kin::Scalar::mul_add(
-            -t64,
-            t92,
-            ::generated_kin::Scalar::mul_add(
-                t61,
-                t90,
-                ::generated_kin::Scalar::mul_add(t58, t87, -(t55 * t80)),
-            ),
+            t52,
+            t93,
+            ::generated_kin::Scalar::mul_add(t43, t87, -(t40 * t81)),
         );
         let t95 = ::generated_kin::Scalar::mul_add(
-            t66,
-            t94,
+            t49,
+            t93,
+            -::generated_kin::Scalar::mul_add(t40, t82, t43 * t88),
+        );
+        let t96 = ::generated_kin::Scalar::mul_add(
+            t46,
+            t93,
+            ::generated_kin::Scalar::mul_add(t43, t90, -(t40 * t84)),
+        );
+        let t97 = ::generated_kin::Scalar::mul_add(
+            t50,
             ::generated_kin::Scalar::mul_add(
-                -t63,
-                t93,
+                t48,
+                t96,
                 ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t91,
-                    ::generated_kin::Scalar::mul_add(t54, t81, -(t57 * t88)),
-                ),
-            ),
-        );
-        let t96 = ::generated_kin::Scalar::mul_add(t22, t24, -(t15 * t28));
-        let t97 = ::generated_kin::Scalar::mul_add(t10, t24, -(t6 * t28));
-        let t98 = ::generated_kin::Scalar::mul_add(t10, t15, -(t6 * t22));
-        let t99 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t98,
-            ::generated_kin::Scalar::mul_add(t64, t97, -(t61 * t96)),
-        );
-        let t100 = ::generated_kin::Scalar::mul_add(t2, t28, t4 * t24);
-        let t101 = ::generated_kin::Scalar::mul_add(t2, t22, t4 * t15);
-        let t102 = ::generated_kin::Scalar::mul_add(
-            t67,
-            t101,
-            -::generated_kin::Scalar::mul_add(t58, t96, t64 * t100),
-        );
-        let t103 = ::generated_kin::Scalar::mul_add(t2, t10, t4 * t6);
-        let t104 = ::generated_kin::Scalar::mul_add(
-            t67,
-            t103,
-            -::generated_kin::Scalar::mul_add(t58, t97, t61 * t100),
-        );
-        let t105 = ::generated_kin::Scalar::mul_add(
-            t64,
-            t103,
-            -::generated_kin::Scalar::mul_add(t58, t98, t61 * t101),
-        );
-        let t106 = ::generated_kin::Scalar::mul_add(
-            t66,
-            t105,
-            ::generated_kin::Scalar::mul_add(
-                -t63,
-                t104,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t102,
-                    ::generated_kin::Scalar::mul_add(t50, t81, -(t57 * t99)),
-                ),
-            ),
-        );
-        let t107 = ::generated_kin::Scalar::mul_add(s1, t28, -(c1 * t24));
-        let t108 = ::generated_kin::Scalar::mul_add(s1, t22, -(c1 * t15));
-        let t109 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t108,
-            ::generated_kin::Scalar::mul_add(t55, t96, t64 * t107),
-        );
-        let t110 = ::generated_kin::Scalar::mul_add(s1, t10, -(c1 * t6));
-        let t111 = ::generated_kin::Scalar::mul_add(
-            -t67,
-            t110,
-            ::generated_kin::Scalar::mul_add(t55, t97, t61 * t107),
-        );
-        let t112 = ::generated_kin::Scalar::mul_add(
-            -t64,
-            t110,
-            ::generated_kin::Scalar::mul_add(t55, t98, t61 * t108),
-        );
-        let t113 = ::generated_kin::Scalar::mul_add(
-            t66,
-            t112,
-            ::generated_kin::Scalar::mul_add(
-                -t63,
-                t111,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t109,
-                    ::generated_kin::Scalar::mul_add(t50, t88, -(t54 * t99)),
-                ),
-            ),
-        );
-        let t114 = ::generated_kin::Scalar::mul_add(s1, t4, c1 * t2);
-        let t115 = ::generated_kin::Scalar::mul_add(
-            t67,
-            t114,
-            ::generated_kin::Scalar::mul_add(t58, t107, -(t55 * t100)),
-        );
-        let t116 = ::generated_kin::Scalar::mul_add(
-            t64,
-            t114,
-            ::generated_kin::Scalar::mul_add(t58, t108, -(t55 * t101)),
-        );
-        let t117 = ::generated_kin::Scalar::mul_add(
-            t66,
-            t116,
-            ::generated_kin::Scalar::mul_add(
-                -t63,
-                t115,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t109,
-                    ::generated_kin::Scalar::mul_add(t50, t91, -(t54 * t102)),
-                ),
-            ),
-        );
-        let t118 = ::generated_kin::Scalar::mul_add(
-            t61,
-            t114,
-            ::generated_kin::Scalar::mul_add(t58, t110, -(t55 * t103)),
-        );
-        let t119 = ::generated_kin::Scalar::mul_add(
-            t66,
-            t118,
-            ::generated_kin::Scalar::mul_add(
-                t60,
-                t115,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t111,
-                    ::generated_kin::Scalar::mul_add(t50, t93, -(t54 * t104)),
-                ),
-            ),
-        );
-        let t120 = ::generated_kin::Scalar::mul_add(
-            t63,
-            t118,
-            ::generated_kin::Scalar::mul_add(
-                t60,
-                t116,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t112,
-                    ::generated_kin::Scalar::mul_add(t50, t94, -(t54 * t105)),
-                ),
-            ),
-        );
-        let t121 = ::generated_kin::Scalar::mul_add(
-            -t65,
-            t120,
-            ::generated_kin::Scalar::mul_add(
-                t62,
-                t119,
-                ::generated_kin::Scalar::mul_add(
-                    -t59,
-                    t117,
+                    t45,
+                    t95,
                     ::generated_kin::Scalar::mul_add(
-                        t56,
-                        t113,
-                        -::generated_kin::Scalar::mul_add(t51, t95, t53 * t106),
+                        t42,
+                        t92,
+                        ::generated_kin::Scalar::mul_add(t35, t76, -(t39 * t86)),
+                    ),
+                ),
+            ),
+            ::generated_kin::Scalar::mul_add(
+                t47,
+                ::generated_kin::Scalar::mul_add(
+                    t51,
+                    t96,
+                    ::generated_kin::Scalar::mul_add(
+                        t45,
+                        t94,
+                        ::generated_kin::Scalar::mul_add(
+                            t42,
+                            t91,
+                            ::generated_kin::Scalar::mul_add(t35, t75, -(t39 * t85)),
+                        ),
+                    ),
+                ),
+                ::generated_kin::Scalar::mul_add(
+                    -t44,
+                    ::generated_kin::Scalar::mul_add(
+                        t51,
+                        t95,
+                        ::generated_kin::Scalar::mul_add(
+                            -t48,
+                            t94,
+                            ::generated_kin::Scalar::mul_add(
+                                t42,
+                                t89,
+                                ::generated_kin::Scalar::mul_add(t35, t73, -(t39 * t83)),
+                            ),
+                        ),
+                    ),
+                    ::generated_kin::Scalar::mul_add(
+                        t41,
+                        ::generated_kin::Scalar::mul_add(
+                            t51,
+                            t92,
+                            ::generated_kin::Scalar::mul_add(
+                                -t48,
+                                t91,
+                                ::generated_kin::Scalar::mul_add(
+                                    -t45,
+                                    t89,
+                                    ::generated_kin::Scalar::mul_add(t35, t70, -(t39 * t80)),
+                                ),
+                            ),
+                        ),
+                        -::generated_kin::Scalar::mul_add(
+                            t36,
+                            ::generated_kin::Scalar::mul_add(
+                                t51,
+                                t76,
+                                ::generated_kin::Scalar::mul_add(
+                                    -t48,
+                                    t75,
+                                    ::generated_kin::Scalar::mul_add(
+                                        -t45,
+                                        t73,
+                                        ::generated_kin::Scalar::mul_add(t39, t63, -(t42 * t70)),
+                                    ),
+                                ),
+                            ),
+                            t38
+                                * ::generated_kin::Scalar::mul_add(
+                                    t51,
+                                    t86,
+                                    ::generated_kin::Scalar::mul_add(
+                                        -t48,
+                                        t85,
+                                        ::generated_kin::Scalar::mul_add(
+                                            -t45,
+                                            t83,
+                                            ::generated_kin::Scalar::mul_add(t35, t63, -(t42 * t80)),
+                                        ),
+                                    ),
+                                ),
+                        ),
                     ),
                 ),
             ),
         );
-        let t122 = ::generated_kin::Scalar::mul_add(t19, t37, -(t21 * t36));
-        let t123 = ::generated_kin::Scalar::mul_add(t13, t37, t12 * t36);
-        let t124 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t73,
-            ::generated_kin::Scalar::mul_add(t6, t122, -(t15 * t123)),
+        let t98 = ::generated_kin::Scalar::mul_add(t14, t25, t16 * t23);
+        let t99 = ::generated_kin::Scalar::mul_add(t8, t25, t10 * t23);
+        let t100 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t55,
+            ::generated_kin::Scalar::mul_add(t6, t98, t12 * t99),
         );
-        let t125 = ::generated_kin::Scalar::mul_add(t4, t37, -(c2 * t36));
+        let t101 = ::generated_kin::Scalar::mul_add(t4, t25, c2 * t23);
+        let t102 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t58,
+            ::generated_kin::Scalar::mul_add(t2, t98, -(t12 * t101)),
+        );
+        let t103 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t60,
+            ::generated_kin::Scalar::mul_add(t2, t99, t6 * t101),
+        );
+        let t104 = ::generated_kin::Scalar::mul_add(
+            -t49,
+            t103,
+            ::generated_kin::Scalar::mul_add(t43, t100, -(t46 * t102)),
+        );
+        let t105 = c1 * t25;
+        let t106 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t65,
+            -::generated_kin::Scalar::mul_add(s1, t98, t12 * t105),
+        );
+        let t107 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t67,
+            ::generated_kin::Scalar::mul_add(t6, t105, -(s1 * t99)),
+        );
+        let t108 = ::generated_kin::Scalar::mul_add(
+            t49,
+            t107,
+            ::generated_kin::Scalar::mul_add(t40, t100, t46 * t106),
+        );
+        let t109 = ::generated_kin::Scalar::mul_add(
+            t1,
+            t24,
+            -::generated_kin::Scalar::mul_add(s1, t101, t2 * t105),
+        );
+        let t110 = ::generated_kin::Scalar::mul_add(
+            t49,
+            t109,
+            -::generated_kin::Scalar::mul_add(t40, t102, t43 * t106),
+        );
+        let t111 = ::generated_kin::Scalar::mul_add(
+            t46,
+            t109,
+            ::generated_kin::Scalar::mul_add(t40, t103, t43 * t107),
+        );
+        let t112 = ::generated_kin::Scalar::mul_add(
+            -t48,
+            t111,
+            ::generated_kin::Scalar::mul_add(
+                -t45,
+                t110,
+                ::generated_kin::Scalar::mul_add(t39, t104, t42 * t108),
+            ),
+        );
+        let t113 = ::generated_kin::Scalar::mul_add(t12, t23, t14 * t24);
+        let t114 = ::generated_kin::Scalar::mul_add(t8, t24, -(t6 * t23));
+        let t115 = ::generated_kin::Scalar::mul_add(t46, t113, t49 * t114);
+        let t116 = ::generated_kin::Scalar::mul_add(t2, t23, t4 * t24);
+        let t117 = ::generated_kin::Scalar::mul_add(t49, t116, -(t43 * t113));
+        let t118 = ::generated_kin::Scalar::mul_add(t43, t114, t46 * t116);
+        let t119 = ::generated_kin::Scalar::mul_add(
+            t48,
+            t118,
+            ::generated_kin::Scalar::mul_add(
+                t45,
+                t117,
+                ::generated_kin::Scalar::mul_add(t35, t104, -(t42 * t115)),
+            ),
+        );
+        let t120 = ::generated_kin::Scalar::mul_add(s1, t23, -(c1 * t24));
+        let t121 = ::generated_kin::Scalar::mul_add(t49, t120, -(t40 * t113));
+        let t122 = ::generated_kin::Scalar::mul_add(t40, t114, t46 * t120);
+        let t123 = ::generated_kin::Scalar::mul_add(
+            t48,
+            t122,
+            ::generated_kin::Scalar::mul_add(
+                t45,
+                t121,
+                ::generated_kin::Scalar::mul_add(t35, t108, t39 * t115),
+            ),
+        );
+        let t124 = ::generated_kin::Scalar::mul_add(t43, t120, -(t40 * t116));
+        let t125 = ::generated_kin::Scalar::mul_add(
+            -t48,
+            t124,
+            ::generated_kin::Scalar::mul_add(
+                t42,
+                t121,
+                ::generated_kin::Scalar::mul_add(t35, t110, t39 * t117),
+            ),
+        );
         let t126 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t76,
-            ::generated_kin::Scalar::mul_add(t2, t122, -(t15 * t125)),
+            t45,
+            t124,
+            ::generated_kin::Scalar::mul_add(
+                t42,
+                t122,
+                ::generated_kin::Scalar::mul_add(t35, t111, t39 * t118),
+            ),
         );
         let t127 = ::generated_kin::Scalar::mul_add(
-            -t35,
-            t78,
-            ::generated_kin::Scalar::mul_add(t2, t123, -(t6 * t125)),
-        );
-        let t128 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t80,
-            ::generated_kin::Scalar::mul_add(
-                t64,
-                t127,
-                ::generated_kin::Scalar::mul_add(t58, t124, -(t61 * t126)),
+            t47,
+            t126,
+            -::generated_kin::Scalar::mul_add(
+                t44,
+                t125,
+                ::generated_kin::Scalar::mul_add(
+                    t41,
+                    t123,
+                    ::generated_kin::Scalar::mul_add(t36, t112, t38 * t119),
+                ),
             ),
         );
-        let t129 = c1 * t37;
+        let t128 = ::generated_kin::Scalar::mul_add(t22, t23, -(t20 * t25));
+        let t129 = ::generated_kin::Scalar::mul_add(
+            -t24,
+            t54,
+            ::generated_kin::Scalar::mul_add(t6, t128, t18 * t99),
+        );
         let t130 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t83,
-            -::generated_kin::Scalar::mul_add(s1, t122, t15 * t129),
+            t24,
+            t57,
+            ::generated_kin::Scalar::mul_add(t2, t128, -(t18 * t101)),
         );
         let t131 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t85,
-            ::generated_kin::Scalar::mul_add(s1, t123, t6 * t129),
+            -t52,
+            t103,
+            ::generated_kin::Scalar::mul_add(t43, t129, -(t46 * t130)),
         );
         let t132 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t87,
-            -::generated_kin::Scalar::mul_add(
-                t64,
-                t131,
-                ::generated_kin::Scalar::mul_add(t55, t124, t61 * t130),
-            ),
+            t24,
+            t64,
+            -::generated_kin::Scalar::mul_add(s1, t128, t18 * t105),
         );
         let t133 = ::generated_kin::Scalar::mul_add(
-            t1,
-            t35,
-            -::generated_kin::Scalar::mul_add(s1, t125, t2 * t129),
+            t52,
+            t107,
+            ::generated_kin::Scalar::mul_add(t40, t129, t46 * t132),
         );
         let t134 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t90,
-            ::generated_kin::Scalar::mul_add(
-                t64,
-                t133,
-                -::generated_kin::Scalar::mul_add(t55, t126, t58 * t130),
-            ),
+            t52,
+            t109,
+            -::generated_kin::Scalar::mul_add(t40, t130, t43 * t132),
         );
         let t135 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t92,
+            -t51,
+            t111,
             ::generated_kin::Scalar::mul_add(
-                t61,
-                t133,
-                ::generated_kin::Scalar::mul_add(t58, t131, -(t55 * t127)),
+                -t45,
+                t134,
+                ::generated_kin::Scalar::mul_add(t39, t131, t42 * t133),
             ),
         );
-        let t136 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t94,
-            ::generated_kin::Scalar::mul_add(
-                -t63,
-                t135,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t134,
-                    ::generated_kin::Scalar::mul_add(t54, t128, -(t57 * t132)),
-                ),
-            ),
-        );
-        let t137 = ::generated_kin::Scalar::mul_add(t22, t35, -(t15 * t34));
-        let t138 = ::generated_kin::Scalar::mul_add(t10, t35, -(t6 * t34));
+        let t136 = ::generated_kin::Scalar::mul_add(t20, t24, -(t18 * t23));
+        let t137 = ::generated_kin::Scalar::mul_add(t52, t114, -(t46 * t136));
+        let t138 = ::generated_kin::Scalar::mul_add(t43, t136, t52 * t116);
         let t139 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t98,
-            ::generated_kin::Scalar::mul_add(t64, t138, -(t61 * t137)),
+            t51,
+            t118,
+            ::generated_kin::Scalar::mul_add(
+                t45,
+                t138,
+                ::generated_kin::Scalar::mul_add(t35, t131, -(t42 * t137)),
+            ),
         );
-        let t140 = ::generated_kin::Scalar::mul_add(t2, t34, t4 * t35);
+        let t140 = ::generated_kin::Scalar::mul_add(t40, t136, t52 * t120);
         let t141 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t101,
-            -::generated_kin::Scalar::mul_add(t58, t137, t64 * t140),
+            t51,
+            t122,
+            ::generated_kin::Scalar::mul_add(
+                t45,
+                t140,
+                ::generated_kin::Scalar::mul_add(t35, t133, t39 * t137),
+            ),
         );
         let t142 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t103,
-            -::generated_kin::Scalar::mul_add(t58, t138, t61 * t140),
+            -t51,
+            t124,
+            ::generated_kin::Scalar::mul_add(
+                t42,
+                t140,
+                ::generated_kin::Scalar::mul_add(t35, t134, t39 * t138),
+            ),
         );
         let t143 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t105,
+            t50,
+            t126,
             ::generated_kin::Scalar::mul_add(
-                -t63,
+                t44,
                 t142,
                 ::generated_kin::Scalar::mul_add(
-                    -t60,
+                    t41,
                     t141,
-                    ::generated_kin::Scalar::mul_add(t50, t128, -(t57 * t139)),
+                    ::generated_kin::Scalar::mul_add(t36, t135, t38 * t139),
                 ),
             ),
         );
-        let t144 = ::generated_kin::Scalar::mul_add(s1, t34, -(c1 * t35));
+        let t144 = ::generated_kin::Scalar::mul_add(
+            t24,
+            t53,
+            ::generated_kin::Scalar::mul_add(t12, t128, -(t18 * t98)),
+        );
         let t145 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t108,
-            ::generated_kin::Scalar::mul_add(t55, t137, t64 * t144),
+            t52,
+            t102,
+            ::generated_kin::Scalar::mul_add(t43, t144, -(t49 * t130)),
         );
         let t146 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t110,
-            ::generated_kin::Scalar::mul_add(t55, t138, t61 * t144),
+            t52,
+            t106,
+            -::generated_kin::Scalar::mul_add(t40, t144, t49 * t132),
         );
         let t147 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t112,
+            -t51,
+            t110,
             ::generated_kin::Scalar::mul_add(
-                -t63,
-                t146,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t145,
-                    ::generated_kin::Scalar::mul_add(t50, t132, -(t54 * t139)),
-                ),
+                t48,
+                t134,
+                ::generated_kin::Scalar::mul_add(t39, t145, -(t42 * t146)),
             ),
         );
-        let t148 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t114,
-            ::generated_kin::Scalar::mul_add(t58, t144, -(t55 * t140)),
-        );
+        let t148 = ::generated_kin::Scalar::mul_add(t49, t136, t52 * t113);
         let t149 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t116,
+            t51,
+            t117,
             ::generated_kin::Scalar::mul_add(
-                -t63,
-                t148,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t145,
-                    ::generated_kin::Scalar::mul_add(t50, t134, -(t54 * t141)),
-                ),
+                -t48,
+                t138,
+                ::generated_kin::Scalar::mul_add(t35, t145, t42 * t148),
             ),
         );
         let t150 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t118,
+            -t51,
+            t121,
             ::generated_kin::Scalar::mul_add(
-                t60,
-                t148,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t146,
-                    ::generated_kin::Scalar::mul_add(t50, t135, -(t54 * t142)),
-                ),
+                t48,
+                t140,
+                ::generated_kin::Scalar::mul_add(t35, t146, t39 * t148),
             ),
         );
         let t151 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t120,
+            -t50,
+            t125,
             ::generated_kin::Scalar::mul_add(
-                t62,
-                t150,
+                -t47,
+                t142,
                 ::generated_kin::Scalar::mul_add(
-                    -t59,
-                    t149,
-                    ::generated_kin::Scalar::mul_add(
-                        t56,
-                        t147,
-                        -::generated_kin::Scalar::mul_add(t51, t136, t53 * t143),
-                    ),
+                    t41,
+                    t150,
+                    -::generated_kin::Scalar::mul_add(t36, t147, t38 * t149),
                 ),
             ),
         );
-        let t152 = ::generated_kin::Scalar::mul_add(t30, t37, -(t31 * t36));
+        let t152 = ::generated_kin::Scalar::mul_add(
+            t52,
+            t100,
+            ::generated_kin::Scalar::mul_add(t46, t144, -(t49 * t129)),
+        );
         let t153 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t72,
-            ::generated_kin::Scalar::mul_add(t6, t152, -(t24 * t123)),
+            t51,
+            t108,
+            ::generated_kin::Scalar::mul_add(
+                -t48,
+                t133,
+                ::generated_kin::Scalar::mul_add(t39, t152, t45 * t146),
+            ),
         );
         let t154 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t75,
-            ::generated_kin::Scalar::mul_add(t2, t152, -(t24 * t125)),
+            -t51,
+            t115,
+            ::generated_kin::Scalar::mul_add(
+                t48,
+                t137,
+                ::generated_kin::Scalar::mul_add(t35, t152, -(t45 * t148)),
+            ),
         );
         let t155 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t79,
+            t50,
+            t123,
             ::generated_kin::Scalar::mul_add(
-                t67,
-                t127,
-                ::generated_kin::Scalar::mul_add(t58, t153, -(t61 * t154)),
+                t47,
+                t141,
+                ::generated_kin::Scalar::mul_add(
+                    t44,
+                    t150,
+                    -::generated_kin::Scalar::mul_add(t36, t153, t38 * t154),
+                ),
             ),
         );
         let t156 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t82,
-            -::generated_kin::Scalar::mul_add(s1, t152, t24 * t129),
+            -t51,
+            t104,
+            ::generated_kin::Scalar::mul_add(
+                t48,
+                t131,
+                ::generated_kin::Scalar::mul_add(t42, t152, t45 * t145),
+            ),
         );
         let t157 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t86,
-            -::generated_kin::Scalar::mul_add(
-                t67,
-                t131,
-                ::generated_kin::Scalar::mul_add(t55, t153, t61 * t156),
+            -t50,
+            t119,
+            ::generated_kin::Scalar::mul_add(
+                -t47,
+                t139,
+                ::generated_kin::Scalar::mul_add(
+                    t44,
+                    t149,
+                    -::generated_kin::Scalar::mul_add(t36, t156, t41 * t154),
+                ),
             ),
         );
         let t158 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t89,
+            -t50,
+            t112,
             ::generated_kin::Scalar::mul_add(
-                t67,
-                t133,
-                -::generated_kin::Scalar::mul_add(t55, t154, t58 * t156),
-            ),
-        );
-        let t159 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t93,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
+                -t47,
                 t135,
                 ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t158,
-                    ::generated_kin::Scalar::mul_add(t54, t155, -(t57 * t157)),
-                ),
-            ),
-        );
-        let t160 = ::generated_kin::Scalar::mul_add(t28, t35, -(t24 * t34));
-        let t161 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t97,
-            ::generated_kin::Scalar::mul_add(t67, t138, -(t61 * t160)),
-        );
-        let t162 = ::generated_kin::Scalar::mul_add(
-            t70,
-            t100,
-            -::generated_kin::Scalar::mul_add(t58, t160, t67 * t140),
-        );
-        let t163 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t104,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t142,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t162,
-                    ::generated_kin::Scalar::mul_add(t50, t155, -(t57 * t161)),
-                ),
-            ),
-        );
-        let t164 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t107,
-            ::generated_kin::Scalar::mul_add(t55, t160, t67 * t144),
-        );
-        let t165 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t111,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t146,
-                ::generated_kin::Scalar::mul_add(
-                    -t60,
-                    t164,
-                    ::generated_kin::Scalar::mul_add(t50, t157, -(t54 * t161)),
-                ),
-            ),
-        );
-        let t166 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t115,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t148,
-                ::generated_kin::Scalar::mul_add(
-                    t57,
-                    t164,
-                    ::generated_kin::Scalar::mul_add(t50, t158, -(t54 * t162)),
-                ),
-            ),
-        );
-        let t167 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t119,
-            ::generated_kin::Scalar::mul_add(
-                t65,
-                t150,
-                ::generated_kin::Scalar::mul_add(
-                    -t59,
-                    t166,
-                    ::generated_kin::Scalar::mul_add(
-                        t56,
-                        t165,
-                        -::generated_kin::Scalar::mul_add(t51, t159, t53 * t163),
-                    ),
-                ),
-            ),
-        );
-        let t168 = ::generated_kin::Scalar::mul_add(
-            t35,
-            t71,
-            ::generated_kin::Scalar::mul_add(t15, t152, -(t24 * t122)),
-        );
-        let t169 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t77,
-            ::generated_kin::Scalar::mul_add(
-                t67,
-                t126,
-                ::generated_kin::Scalar::mul_add(t58, t168, -(t64 * t154)),
-            ),
-        );
-        let t170 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t84,
-            ::generated_kin::Scalar::mul_add(
-                t67,
-                t130,
-                -::generated_kin::Scalar::mul_add(t55, t168, t64 * t156),
-            ),
-        );
-        let t171 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t91,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t134,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t158,
-                    ::generated_kin::Scalar::mul_add(t54, t169, -(t57 * t170)),
-                ),
-            ),
-        );
-        let t172 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t96,
-            ::generated_kin::Scalar::mul_add(t67, t137, -(t64 * t160)),
-        );
-        let t173 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t102,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t141,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t162,
-                    ::generated_kin::Scalar::mul_add(t50, t169, -(t57 * t172)),
-                ),
-            ),
-        );
-        let t174 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t109,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t145,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t164,
-                    ::generated_kin::Scalar::mul_add(t50, t170, -(t54 * t172)),
-                ),
-            ),
-        );
-        let t175 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t117,
-            ::generated_kin::Scalar::mul_add(
-                t65,
-                t149,
-                ::generated_kin::Scalar::mul_add(
-                    -t62,
-                    t166,
-                    ::generated_kin::Scalar::mul_add(
-                        t56,
-                        t174,
-                        -::generated_kin::Scalar::mul_add(t51, t171, t53 * t173),
-                    ),
-                ),
-            ),
-        );
-        let t176 = ::generated_kin::Scalar::mul_add(
-            -t70,
-            t74,
-            ::generated_kin::Scalar::mul_add(
-                t67,
-                t124,
-                ::generated_kin::Scalar::mul_add(t61, t168, -(t64 * t153)),
-            ),
-        );
-        let t177 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t88,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t132,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t157,
-                    ::generated_kin::Scalar::mul_add(t54, t176, t60 * t170),
-                ),
-            ),
-        );
-        let t178 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t99,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t139,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t161,
-                    ::generated_kin::Scalar::mul_add(t50, t176, t60 * t172),
-                ),
-            ),
-        );
-        let t179 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t113,
-            ::generated_kin::Scalar::mul_add(
-                t65,
-                t147,
-                ::generated_kin::Scalar::mul_add(
-                    -t62,
-                    t165,
-                    ::generated_kin::Scalar::mul_add(
-                        t59,
-                        t174,
-                        -::generated_kin::Scalar::mul_add(t51, t177, t53 * t178),
-                    ),
-                ),
-            ),
-        );
-        let t180 = ::generated_kin::Scalar::mul_add(
-            t69,
-            t81,
-            ::generated_kin::Scalar::mul_add(
-                -t66,
-                t128,
-                ::generated_kin::Scalar::mul_add(
-                    t63,
-                    t155,
-                    ::generated_kin::Scalar::mul_add(t57, t176, t60 * t169),
-                ),
-            ),
-        );
-        let t181 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t106,
-            ::generated_kin::Scalar::mul_add(
-                t65,
-                t143,
-                ::generated_kin::Scalar::mul_add(
-                    -t62,
-                    t163,
-                    ::generated_kin::Scalar::mul_add(
-                        t59,
-                        t173,
-                        -::generated_kin::Scalar::mul_add(t51, t180, t56 * t178),
-                    ),
-                ),
-            ),
-        );
-        let t182 = ::generated_kin::Scalar::mul_add(
-            -t68,
-            t95,
-            ::generated_kin::Scalar::mul_add(
-                t65,
-                t136,
-                ::generated_kin::Scalar::mul_add(
-                    -t62,
-                    t159,
-                    ::generated_kin::Scalar::mul_add(
-                        t59,
-                        t171,
-                        ::generated_kin::Scalar::mul_add(t53, t180, -(t56 * t177)),
-                    ),
+                    t44,
+                    t147,
+                    ::generated_kin::Scalar::mul_add(t38, t156, -(t41 * t153)),
                 ),
             ),
         );
@@ -1113,21 +930,21 @@ impl Panda {
             minors: [],
             det_j22: T::from_f64(1.0),
             det_jjt: ::generated_kin::Scalar::mul_add(
-                t182,
-                t182,
+                t158,
+                t158,
                 ::generated_kin::Scalar::mul_add(
-                    t181,
-                    t181,
+                    t157,
+                    t157,
                     ::generated_kin::Scalar::mul_add(
-                        t179,
-                        t179,
+                        t155,
+                        t155,
                         ::generated_kin::Scalar::mul_add(
-                            t175,
-                            t175,
+                            t151,
+                            t151,
                             ::generated_kin::Scalar::mul_add(
-                                t167,
-                                t167,
-                                ::generated_kin::Scalar::mul_add(t121, t121, t151 * t151),
+                                t143,
+                                t143,
+                                ::generated_kin::Scalar::mul_add(t97, t97, t127 * t127),
                             ),
                         ),
                     ),
@@ -1289,97 +1106,91 @@ impl Panda {
         let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(s1 * s3));
         let t6 = ::generated_kin::Scalar::mul_add(s1, c3, t1 * s3);
         let t7 = ::generated_kin::Scalar::mul_add(t3, c3, c1 * s3);
-        let t8 = c1 * c3;
-        let t9 = t3 * s3;
-        let t10 = t8 - t9;
-        let t11 = s2 * c3;
-        let t12 = s2 * s3;
-        let t13 = t9 - t8;
-        let t14 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t15 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
-        let t16 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t17 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
-        let t18 = ::generated_kin::Scalar::mul_add(c2, s4, -(t11 * c4));
-        let t19 = ::generated_kin::Scalar::mul_add(c2, c4, t11 * s4);
-        let t20 = ::generated_kin::Scalar::mul_add(t14, c5, -(t6 * s5));
-        let t21 = ::generated_kin::Scalar::mul_add(t6, c5, t14 * s5);
-        let t22 = ::generated_kin::Scalar::mul_add(t16, c5, t10 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(t18, c5, t12 * s5);
-        let t24 = ::generated_kin::Scalar::mul_add(t16, s5, -(t10 * c5));
-        let t25 = ::generated_kin::Scalar::mul_add(t18, s5, -(t12 * c5));
-        let t26 = ::generated_kin::Scalar::mul_add(t20, s6, -(t15 * c6));
-        let t27 = ::generated_kin::Scalar::mul_add(t22, s6, -(t17 * c6));
-        let t28 = ::generated_kin::Scalar::mul_add(t23, s6, -(t19 * c6));
-        let t29 = t26 * T::from_f64(0.107);
-        let t30 = t27 * T::from_f64(0.107);
-        let t31 = t28 * T::from_f64(0.107);
-        let t32 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t20, c6, t15 * s6),
+        let t8 = ::generated_kin::Scalar::mul_add(c1, c3, -(t3 * s3));
+        let t9 = s2 * c3;
+        let t10 = s2 * s3;
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t21 = ::generated_kin::Scalar::mul_add(t13, s5, -(t8 * c5));
+        let t22 = ::generated_kin::Scalar::mul_add(t15, s5, -(t10 * c5));
+        let t23 = ::generated_kin::Scalar::mul_add(t17, s6, -(t12 * c6));
+        let t24 = ::generated_kin::Scalar::mul_add(t19, s6, -(t14 * c6));
+        let t25 = ::generated_kin::Scalar::mul_add(t20, s6, -(t16 * c6));
+        let t26 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t17, c6, t12 * s6),
             T::from_f64(0.088),
-            t29,
+            t23 * T::from_f64(0.107),
         );
-        let t33 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t22, c6, t17 * s6),
+        let t27 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t19, c6, t14 * s6),
             T::from_f64(0.088),
-            t30,
+            t24 * T::from_f64(0.107),
         );
-        let t34 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t23, c6, t19 * s6),
+        let t28 = ::generated_kin::Scalar::mul_add(
+            ::generated_kin::Scalar::mul_add(t20, c6, t16 * s6),
             T::from_f64(0.088),
-            t31,
+            t25 * T::from_f64(0.107),
         );
-        let t35 = ::generated_kin::Scalar::mul_add(
+        let t29 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t14,
-            ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.384), t32),
+            t11,
+            ::generated_kin::Scalar::mul_add(t12, T::from_f64(0.384), t26),
         );
-        let t36 = ::generated_kin::Scalar::mul_add(
+        let t30 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t16,
-            ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.384), t33),
+            t13,
+            ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.384), t27),
         );
-        let t37 = ::generated_kin::Scalar::mul_add(
+        let t31 = ::generated_kin::Scalar::mul_add(
             -T::from_f64(0.0825),
-            t18,
-            ::generated_kin::Scalar::mul_add(t19, T::from_f64(0.384), t34),
+            t15,
+            ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.384), t28),
         );
-        let t38 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t35);
-        let t39 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t36);
-        let t40 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.0825), t37);
-        let t41 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t38);
-        let t42 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t39);
-        let t43 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t40);
+        let t32 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t29);
+        let t33 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(-t9, T::from_f64(0.0825), t31);
+        let t35 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t32);
+        let t36 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t33);
+        let t37 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t34);
         [
             [
-                -t42,
-                c1 * t43,
-                ::generated_kin::Scalar::mul_add(t4, t40, -(c2 * t39)),
-                ::generated_kin::Scalar::mul_add(t13, t37, t12 * t36),
-                ::generated_kin::Scalar::mul_add(t17, t34, -(t19 * t33)),
-                ::generated_kin::Scalar::mul_add(t24, t34, -(t25 * t33)),
-                ::generated_kin::Scalar::mul_add(t27, t31, -(t28 * t30)),
+                -t36,
+                c1 * t37,
+                ::generated_kin::Scalar::mul_add(t4, t34, -(c2 * t33)),
+                ::generated_kin::Scalar::mul_add(t10, t30, -(t8 * t31)),
+                ::generated_kin::Scalar::mul_add(t14, t28, -(t16 * t27)),
+                ::generated_kin::Scalar::mul_add(t21, t28, -(t22 * t27)),
+                T::from_f64(0.0),
             ],
             [
-                t41,
-                s1 * t43,
-                ::generated_kin::Scalar::mul_add(c2, t38, -(t2 * t40)),
-                -::generated_kin::Scalar::mul_add(t12, t35, t6 * t37),
-                ::generated_kin::Scalar::mul_add(t19, t32, -(t15 * t34)),
-                ::generated_kin::Scalar::mul_add(t25, t32, -(t21 * t34)),
-                ::generated_kin::Scalar::mul_add(t28, t29, -(t26 * t31)),
+                t35,
+                s1 * t37,
+                ::generated_kin::Scalar::mul_add(c2, t32, -(t2 * t34)),
+                ::generated_kin::Scalar::mul_add(-t10, t29, -(t6 * t31)),
+                ::generated_kin::Scalar::mul_add(t16, t26, -(t12 * t28)),
+                ::generated_kin::Scalar::mul_add(t22, t26, -(t18 * t28)),
+                T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                -::generated_kin::Scalar::mul_add(s1, t42, c1 * t41),
-                ::generated_kin::Scalar::mul_add(t2, t39, -(t4 * t38)),
-                ::generated_kin::Scalar::mul_add(t6, t36, -(t13 * t35)),
-                ::generated_kin::Scalar::mul_add(t15, t33, -(t17 * t32)),
-                ::generated_kin::Scalar::mul_add(t21, t33, -(t24 * t32)),
-                ::generated_kin::Scalar::mul_add(t26, t30, -(t27 * t29)),
+                ::generated_kin::Scalar::mul_add(-s1, t36, -(c1 * t35)),
+                ::generated_kin::Scalar::mul_add(t2, t33, -(t4 * t32)),
+                ::generated_kin::Scalar::mul_add(t6, t30, t8 * t29),
+                ::generated_kin::Scalar::mul_add(t12, t27, -(t14 * t26)),
+                ::generated_kin::Scalar::mul_add(t18, t27, -(t21 * t26)),
+                T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), -s1, t2, t6, t15, t21, t26],
-            [T::from_f64(0.0), c1, t4, t13, t17, t24, t27],
-            [T::from_f64(1.0), T::from_f64(0.0), c2, -t12, t19, t25, t28],
+            [T::from_f64(0.0), -s1, t2, t6, t12, t18, t23],
+            [T::from_f64(0.0), c1, t4, -t8, t14, t21, t24],
+            [T::from_f64(1.0), T::from_f64(0.0), c2, -t10, t16, t22, t25],
         ]
     }
     /// [`Self::fk`] and [`Self::jacobian`] at once, computing shared terms once.
@@ -1403,109 +1214,115 @@ impl Panda {
         let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(s1 * s3));
         let t6 = ::generated_kin::Scalar::mul_add(s1, c3, t1 * s3);
         let t7 = ::generated_kin::Scalar::mul_add(t3, c3, c1 * s3);
-        let t8 = c1 * c3;
-        let t9 = t3 * s3;
-        let t10 = t8 - t9;
-        let t11 = s2 * c3;
-        let t12 = s2 * s3;
-        let t13 = t9 - t8;
-        let t14 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
-        let t15 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
-        let t16 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
-        let t17 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
-        let t18 = ::generated_kin::Scalar::mul_add(c2, s4, -(t11 * c4));
-        let t19 = ::generated_kin::Scalar::mul_add(c2, c4, t11 * s4);
-        let t20 = ::generated_kin::Scalar::mul_add(t14, c5, -(t6 * s5));
-        let t21 = ::generated_kin::Scalar::mul_add(t6, c5, t14 * s5);
-        let t22 = ::generated_kin::Scalar::mul_add(t16, c5, t10 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(t18, c5, t12 * s5);
-        let t24 = ::generated_kin::Scalar::mul_add(t16, s5, -(t10 * c5));
-        let t25 = ::generated_kin::Scalar::mul_add(t18, s5, -(t12 * c5));
-        let t26 = ::generated_kin::Scalar::mul_add(t20, c6, t15 * s6);
-        let t27 = ::generated_kin::Scalar::mul_add(t22, c6, t17 * s6);
-        let t28 = ::generated_kin::Scalar::mul_add(t23, c6, t19 * s6);
-        let t29 = ::generated_kin::Scalar::mul_add(t20, s6, -(t15 * c6));
-        let t30 = ::generated_kin::Scalar::mul_add(t22, s6, -(t17 * c6));
-        let t31 = ::generated_kin::Scalar::mul_add(t23, s6, -(t19 * c6));
-        let t32 = t29 * T::from_f64(0.107);
-        let t33 = t30 * T::from_f64(0.107);
-        let t34 = t31 * T::from_f64(0.107);
-        let t35 = ::generated_kin::Scalar::mul_add(t26, T::from_f64(0.088), t32);
-        let t36 = ::generated_kin::Scalar::mul_add(t27, T::from_f64(0.088), t33);
-        let t37 = ::generated_kin::Scalar::mul_add(t28, T::from_f64(0.088), t34);
-        let t38 = ::generated_kin::Scalar::mul_add(
-            -T::from_f64(0.0825),
-            t14,
-            ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.384), t35),
+        let t8 = ::generated_kin::Scalar::mul_add(c1, c3, -(t3 * s3));
+        let t9 = s2 * c3;
+        let t10 = s2 * s3;
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, t2 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t2, c4, -(t5 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t4 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t4, c4, -(t7 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(c2, s4, -(t9 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(c2, c4, t9 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, -(t6 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(t6, c5, t11 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, t8 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(t15, c5, t10 * s5);
+        let t21 = ::generated_kin::Scalar::mul_add(t13, s5, -(t8 * c5));
+        let t22 = ::generated_kin::Scalar::mul_add(t15, s5, -(t10 * c5));
+        let t23 = ::generated_kin::Scalar::mul_add(t17, c6, t12 * s6);
+        let t24 = ::generated_kin::Scalar::mul_add(t19, c6, t14 * s6);
+        let t25 = ::generated_kin::Scalar::mul_add(t20, c6, t16 * s6);
+        let t26 = ::generated_kin::Scalar::mul_add(t17, s6, -(t12 * c6));
+        let t27 = ::generated_kin::Scalar::mul_add(t19, s6, -(t14 * c6));
+        let t28 = ::generated_kin::Scalar::mul_add(t20, s6, -(t16 * c6));
+        let t29 = ::generated_kin::Scalar::mul_add(
+            t23,
+            T::from_f64(0.088),
+            t26 * T::from_f64(0.107),
         );
-        let t39 = ::generated_kin::Scalar::mul_add(
-            -T::from_f64(0.0825),
-            t16,
-            ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.384), t36),
+        let t30 = ::generated_kin::Scalar::mul_add(
+            t24,
+            T::from_f64(0.088),
+            t27 * T::from_f64(0.107),
         );
-        let t40 = ::generated_kin::Scalar::mul_add(
-            -T::from_f64(0.0825),
-            t18,
-            ::generated_kin::Scalar::mul_add(t19, T::from_f64(0.384), t37),
+        let t31 = ::generated_kin::Scalar::mul_add(
+            t25,
+            T::from_f64(0.088),
+            t28 * T::from_f64(0.107),
         );
-        let t41 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t38);
-        let t42 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t39);
-        let t43 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.0825), t40);
-        let t44 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t41);
-        let t45 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t42);
-        let t46 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t43);
+        let t32 = ::generated_kin::Scalar::mul_add(
+            -T::from_f64(0.0825),
+            t11,
+            ::generated_kin::Scalar::mul_add(t12, T::from_f64(0.384), t29),
+        );
+        let t33 = ::generated_kin::Scalar::mul_add(
+            -T::from_f64(0.0825),
+            t13,
+            ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.384), t30),
+        );
+        let t34 = ::generated_kin::Scalar::mul_add(
+            -T::from_f64(0.0825),
+            t15,
+            ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.384), t31),
+        );
+        let t35 = ::generated_kin::Scalar::mul_add(t5, T::from_f64(0.0825), t32);
+        let t36 = ::generated_kin::Scalar::mul_add(t7, T::from_f64(0.0825), t33);
+        let t37 = ::generated_kin::Scalar::mul_add(-t9, T::from_f64(0.0825), t34);
+        let t38 = ::generated_kin::Scalar::mul_add(t2, T::from_f64(0.316), t35);
+        let t39 = ::generated_kin::Scalar::mul_add(t4, T::from_f64(0.316), t36);
+        let t40 = ::generated_kin::Scalar::mul_add(c2, T::from_f64(0.316), t37);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t26, c7, t21 * s7),
-                        ::generated_kin::Scalar::mul_add(t21, c7, -(t26 * s7)),
-                        t29,
+                        ::generated_kin::Scalar::mul_add(t23, c7, t18 * s7),
+                        ::generated_kin::Scalar::mul_add(t18, c7, -(t23 * s7)),
+                        t26,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t27, c7, t24 * s7),
-                        ::generated_kin::Scalar::mul_add(t24, c7, -(t27 * s7)),
-                        t30,
+                        ::generated_kin::Scalar::mul_add(t24, c7, t21 * s7),
+                        ::generated_kin::Scalar::mul_add(t21, c7, -(t24 * s7)),
+                        t27,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t28, c7, t25 * s7),
-                        ::generated_kin::Scalar::mul_add(t25, c7, -(t28 * s7)),
-                        t31,
+                        ::generated_kin::Scalar::mul_add(t25, c7, t22 * s7),
+                        ::generated_kin::Scalar::mul_add(t22, c7, -(t25 * s7)),
+                        t28,
                     ],
                 ],
-                translation: [t44, t45, T::from_f64(0.333) + t46],
+                translation: [t38, t39, T::from_f64(0.333) + t40],
             },
             [
                 [
-                    -t45,
-                    c1 * t46,
-                    ::generated_kin::Scalar::mul_add(t4, t43, -(c2 * t42)),
-                    ::generated_kin::Scalar::mul_add(t13, t40, t12 * t39),
-                    ::generated_kin::Scalar::mul_add(t17, t37, -(t19 * t36)),
-                    ::generated_kin::Scalar::mul_add(t24, t37, -(t25 * t36)),
-                    ::generated_kin::Scalar::mul_add(t30, t34, -(t31 * t33)),
+                    -t39,
+                    c1 * t40,
+                    ::generated_kin::Scalar::mul_add(t4, t37, -(c2 * t36)),
+                    ::generated_kin::Scalar::mul_add(t10, t33, -(t8 * t34)),
+                    ::generated_kin::Scalar::mul_add(t14, t31, -(t16 * t30)),
+                    ::generated_kin::Scalar::mul_add(t21, t31, -(t22 * t30)),
+                    T::from_f64(0.0),
                 ],
                 [
-                    t44,
-                    s1 * t46,
-                    ::generated_kin::Scalar::mul_add(c2, t41, -(t2 * t43)),
-                    -::generated_kin::Scalar::mul_add(t12, t38, t6 * t40),
-                    ::generated_kin::Scalar::mul_add(t19, t35, -(t15 * t37)),
-                    ::generated_kin::Scalar::mul_add(t25, t35, -(t21 * t37)),
-                    ::generated_kin::Scalar::mul_add(t31, t32, -(t29 * t34)),
+                    t38,
+                    s1 * t40,
+                    ::generated_kin::Scalar::mul_add(c2, t35, -(t2 * t37)),
+                    ::generated_kin::Scalar::mul_add(-t10, t32, -(t6 * t34)),
+                    ::generated_kin::Scalar::mul_add(t16, t29, -(t12 * t31)),
+                    ::generated_kin::Scalar::mul_add(t22, t29, -(t18 * t31)),
+                    T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    -::generated_kin::Scalar::mul_add(s1, t45, c1 * t44),
-                    ::generated_kin::Scalar::mul_add(t2, t42, -(t4 * t41)),
-                    ::generated_kin::Scalar::mul_add(t6, t39, -(t13 * t38)),
-                    ::generated_kin::Scalar::mul_add(t15, t36, -(t17 * t35)),
-                    ::generated_kin::Scalar::mul_add(t21, t36, -(t24 * t35)),
-                    ::generated_kin::Scalar::mul_add(t29, t33, -(t30 * t32)),
+                    ::generated_kin::Scalar::mul_add(-s1, t39, -(c1 * t38)),
+                    ::generated_kin::Scalar::mul_add(t2, t36, -(t4 * t35)),
+                    ::generated_kin::Scalar::mul_add(t6, t33, t8 * t32),
+                    ::generated_kin::Scalar::mul_add(t12, t30, -(t14 * t29)),
+                    ::generated_kin::Scalar::mul_add(t18, t30, -(t21 * t29)),
+                    T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), -s1, t2, t6, t15, t21, t29],
-                [T::from_f64(0.0), c1, t4, t13, t17, t24, t30],
-                [T::from_f64(1.0), T::from_f64(0.0), c2, -t12, t19, t25, t31],
+                [T::from_f64(0.0), -s1, t2, t6, t12, t18, t26],
+                [T::from_f64(0.0), c1, t4, -t8, t14, t21, t27],
+                [T::from_f64(1.0), T::from_f64(0.0), c2, -t10, t16, t22, t28],
             ],
         )
     }
@@ -1564,14 +1381,215 @@ impl ::generated_kin::Kinematics<7> for Panda {
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        Panda::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t6 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t7, s5, t6 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_add(t9, c6, t8 * s6);
+            let t12 = ::generated_kin::lanes::mul_sub(t9, s6, t8 * c6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_add(t11, c7, t10 * s7),
+                ::generated_kin::lanes::mul_sub(t10, c7, t11 * s7),
+                t12,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.333, 0.0)
+                    + ::generated_kin::lanes::mul_add(
+                        t4,
+                        ::generated_kin::lanes::F64x4::splat(0.316),
+                        ::generated_kin::lanes::mul_add(
+                            t5,
+                            ::generated_kin::lanes::F64x4::splat(0.0825),
+                            ::generated_kin::lanes::neg_mul_add(
+                                ::generated_kin::lanes::F64x4::splat(0.0825),
+                                t7,
+                                ::generated_kin::lanes::mul_add(
+                                    t8,
+                                    ::generated_kin::lanes::F64x4::splat(0.384),
+                                    ::generated_kin::lanes::mul_add(
+                                        t11,
+                                        ::generated_kin::lanes::F64x4::splat(0.088),
+                                        t12 * ::generated_kin::lanes::F64x4::splat(0.107),
+                                    ),
+                                ),
+                            ),
+                        ),
+                    ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Panda::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 7> {
-        Panda::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let t7 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t9 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t10 = ::generated_kin::lanes::mul_add(t8, c5, t6 * s5);
+            let t11 = ::generated_kin::lanes::mul_sub(t8, s5, t6 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t12 = ::generated_kin::lanes::mul_sub(t10, s6, t9 * c6);
+            let t13 = t12 * ::generated_kin::lanes::F64x4::splat(0.107);
+            let t14 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::mul_add(t10, c6, t9 * s6),
+                ::generated_kin::lanes::F64x4::splat(0.088),
+                t13,
+            );
+            let t15 = ::generated_kin::lanes::neg_mul_add(
+                ::generated_kin::lanes::F64x4::splat(0.0825),
+                t8,
+                ::generated_kin::lanes::mul_add(
+                    t9,
+                    ::generated_kin::lanes::F64x4::splat(0.384),
+                    t14,
+                ),
+            );
+            let t16 = ::generated_kin::lanes::mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.0825),
+                t15,
+            );
+            let t17 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.316),
+                t16,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t4,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t17, t17, t16, t15);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t7, t9, t11, t12);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(t15, t14, t14, t13);
+            ::generated_kin::lanes::jacobian::<
+                7,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Panda::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -1581,6 +1599,130 @@ impl ::generated_kin::Kinematics<7> for Panda {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 7>,
     ) {
-        Panda::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<7, 0>(q),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                t1,
+                s2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * c2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t2 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t2, c3, t3 * s3);
+            let t7 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t4 * s4);
+            let t9 = ::generated_kin::lanes::mul_sub(t4, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t10 = ::generated_kin::lanes::mul_add(t8, c5, t6 * s5);
+            let t11 = ::generated_kin::lanes::mul_sub(t8, s5, t6 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t12 = ::generated_kin::lanes::mul_add(t10, c6, t9 * s6);
+            let t13 = ::generated_kin::lanes::mul_sub(t10, s6, t9 * c6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t14 = t13 * ::generated_kin::lanes::F64x4::splat(0.107);
+            let t15 = ::generated_kin::lanes::mul_add(
+                t12,
+                ::generated_kin::lanes::F64x4::splat(0.088),
+                t14,
+            );
+            let t16 = ::generated_kin::lanes::neg_mul_add(
+                ::generated_kin::lanes::F64x4::splat(0.0825),
+                t8,
+                ::generated_kin::lanes::mul_add(
+                    t9,
+                    ::generated_kin::lanes::F64x4::splat(0.384),
+                    t15,
+                ),
+            );
+            let t17 = ::generated_kin::lanes::mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.0825),
+                t16,
+            );
+            let t18 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.316),
+                t17,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t4,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t18, t18, t17, t16);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t7, t9, t11, t13);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(t16, t15, t15, t14);
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_add(t12, c7, t11 * s7),
+                    ::generated_kin::lanes::mul_sub(t11, c7, t12 * s7),
+                    t13,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.333, 0.0) + t18,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    7,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Panda::fk_jacobian(q);
+        out
     }
 }

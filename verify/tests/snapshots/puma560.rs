@@ -9,9 +9,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 30 | 61 | 4 | 0 | 6 |
-| `jacobian` | 23 | 51 | 10 | 0 | 5 |
-| `fk_jacobian` | 33 | 69 | 12 | 0 | 6 |
+| `fk` | 30 | 61 | 0 | 0 | 6 |
+| `jacobian` | 23 | 51 | 8 | 0 | 5 |
+| `fk_jacobian` | 32 | 69 | 9 | 0 | 6 |
 */
 ///
 /// Closed-form IK: [`Self::ik`], every branch (spherical wrist, axes 1 and 2 meeting: SP3, SP2; SP2, SP1).
@@ -121,7 +121,7 @@ impl Puma560 {
         add: 30,
         mul: 61,
         div: 0,
-        neg: 4,
+        neg: 0,
         sin_cos: 6,
         sqrt: 0,
         fma: 30,
@@ -131,20 +131,20 @@ impl Puma560 {
         add: 23,
         mul: 51,
         div: 0,
-        neg: 10,
+        neg: 8,
         sin_cos: 5,
         sqrt: 0,
         fma: 23,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 33,
+        add: 32,
         mul: 69,
         div: 0,
-        neg: 12,
+        neg: 9,
         sin_cos: 6,
         sqrt: 0,
-        fma: 31,
+        fma: 32,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
@@ -360,17 +360,17 @@ impl Puma560 {
             rotation: [
                 [
                     ::generated_kin::Scalar::mul_add(t17, c6, -(t12 * s6)),
-                    -::generated_kin::Scalar::mul_add(t12, c6, t17 * s6),
-                    -::generated_kin::Scalar::mul_add(t6, c5, t11 * s5),
+                    ::generated_kin::Scalar::mul_add(-t12, c6, -(t17 * s6)),
+                    ::generated_kin::Scalar::mul_add(-t6, c5, -(t11 * s5)),
                 ],
                 [
                     ::generated_kin::Scalar::mul_add(t18, c6, t14 * s6),
                     ::generated_kin::Scalar::mul_add(t14, c6, -(t18 * s6)),
-                    -::generated_kin::Scalar::mul_add(t8, c5, t13 * s5),
+                    ::generated_kin::Scalar::mul_add(-t8, c5, -(t13 * s5)),
                 ],
                 [
                     ::generated_kin::Scalar::mul_add(t19, c6, -(t16 * s6)),
-                    -::generated_kin::Scalar::mul_add(t16, c6, t19 * s6),
+                    ::generated_kin::Scalar::mul_add(-t16, c6, -(t19 * s6)),
                     ::generated_kin::Scalar::mul_add(t10, c5, -(t15 * s5)),
                 ],
             ],
@@ -494,10 +494,10 @@ impl Puma560 {
                 s1,
                 -t7,
                 ::generated_kin::Scalar::mul_add(s1, c4, t6 * s4),
-                -::generated_kin::Scalar::mul_add(
-                    t7,
+                ::generated_kin::Scalar::mul_add(
+                    -t7,
                     c5,
-                    ::generated_kin::Scalar::mul_add(t6, c4, -(s1 * s4)) * s5,
+                    -(::generated_kin::Scalar::mul_add(t6, c4, -(s1 * s4)) * s5),
                 ),
             ],
             [
@@ -506,10 +506,10 @@ impl Puma560 {
                 t1,
                 -t9,
                 ::generated_kin::Scalar::mul_add(t8, s4, -(c1 * c4)),
-                -::generated_kin::Scalar::mul_add(
-                    t9,
+                ::generated_kin::Scalar::mul_add(
+                    -t9,
                     c5,
-                    ::generated_kin::Scalar::mul_add(t8, c4, c1 * s4) * s5,
+                    -(::generated_kin::Scalar::mul_add(t8, c4, c1 * s4) * s5),
                 ),
             ],
             [
@@ -549,92 +549,90 @@ impl Puma560 {
         let t12 = ::generated_kin::Scalar::mul_add(t6, c4, -(s1 * s4));
         let t13 = ::generated_kin::Scalar::mul_add(s1, c4, t6 * s4);
         let t14 = ::generated_kin::Scalar::mul_add(t8, c4, c1 * s4);
-        let t15 = c1 * c4;
-        let t16 = t8 * s4;
-        let t17 = t15 - t16;
-        let t18 = t10 * c4;
-        let t19 = t10 * s4;
-        let t20 = ::generated_kin::Scalar::mul_add(t12, c5, -(t7 * s5));
-        let t21 = -::generated_kin::Scalar::mul_add(t7, c5, t12 * s5);
-        let t22 = ::generated_kin::Scalar::mul_add(t14, c5, -(t9 * s5));
-        let t23 = -::generated_kin::Scalar::mul_add(t9, c5, t14 * s5);
-        let t24 = ::generated_kin::Scalar::mul_add(t18, c5, t11 * s5);
-        let t25 = ::generated_kin::Scalar::mul_add(t11, c5, -(t18 * s5));
-        let t26 = ::generated_kin::Scalar::mul_add(
+        let t15 = ::generated_kin::Scalar::mul_add(c1, c4, -(t8 * s4));
+        let t16 = t10 * c4;
+        let t17 = t10 * s4;
+        let t18 = ::generated_kin::Scalar::mul_add(t12, c5, -(t7 * s5));
+        let t19 = ::generated_kin::Scalar::mul_add(-t7, c5, -(t12 * s5));
+        let t20 = ::generated_kin::Scalar::mul_add(t14, c5, -(t9 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(-t9, c5, -(t14 * s5));
+        let t22 = ::generated_kin::Scalar::mul_add(t16, c5, t11 * s5);
+        let t23 = ::generated_kin::Scalar::mul_add(t11, c5, -(t16 * s5));
+        let t24 = ::generated_kin::Scalar::mul_add(
             t6,
             T::from_f64(0.0203),
             -(T::from_f64(0.4318) * t7),
         );
-        let t27 = ::generated_kin::Scalar::mul_add(
+        let t25 = ::generated_kin::Scalar::mul_add(
             t8,
             T::from_f64(0.0203),
             -(T::from_f64(0.4318) * t9),
         );
-        let t28 = ::generated_kin::Scalar::mul_add(
+        let t26 = ::generated_kin::Scalar::mul_add(
             t10,
             T::from_f64(0.0203),
             T::from_f64(0.4318) * t11,
         );
-        let t29 = ::generated_kin::Scalar::mul_add(
+        let t27 = ::generated_kin::Scalar::mul_add(
             t2,
             T::from_f64(0.4318),
-            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.15005), t26),
+            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.15005), t24),
         );
-        let t30 = ::generated_kin::Scalar::mul_add(
+        let t28 = ::generated_kin::Scalar::mul_add(
             t4,
             T::from_f64(0.4318),
-            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.15005), t27),
+            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.15005), t25),
         );
-        let t31 = ::generated_kin::Scalar::mul_add(s2, T::from_f64(0.4318), t28);
+        let t29 = ::generated_kin::Scalar::mul_add(s2, T::from_f64(0.4318), t26);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t20, c6, -(t13 * s6)),
-                        -::generated_kin::Scalar::mul_add(t13, c6, t20 * s6),
+                        ::generated_kin::Scalar::mul_add(t18, c6, -(t13 * s6)),
+                        ::generated_kin::Scalar::mul_add(-t13, c6, -(t18 * s6)),
+                        t19,
+                    ],
+                    [
+                        ::generated_kin::Scalar::mul_add(t20, c6, t15 * s6),
+                        ::generated_kin::Scalar::mul_add(t15, c6, -(t20 * s6)),
                         t21,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t22, c6, t17 * s6),
-                        ::generated_kin::Scalar::mul_add(t17, c6, -(t22 * s6)),
+                        ::generated_kin::Scalar::mul_add(t22, c6, -(t17 * s6)),
+                        ::generated_kin::Scalar::mul_add(-t17, c6, -(t22 * s6)),
                         t23,
                     ],
-                    [
-                        ::generated_kin::Scalar::mul_add(t24, c6, -(t19 * s6)),
-                        -::generated_kin::Scalar::mul_add(t19, c6, t24 * s6),
-                        t25,
-                    ],
                 ],
-                translation: [t29, t30, t31],
+                translation: [t27, t28, t29],
             },
             [
                 [
-                    -t30,
-                    -(c1 * t31),
-                    -(c1 * t28),
+                    -t28,
+                    -(c1 * t29),
+                    -(c1 * t26),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                 ],
                 [
-                    t29,
-                    -(s1 * t31),
-                    -(s1 * t28),
+                    t27,
+                    -(s1 * t29),
+                    -(s1 * t26),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    ::generated_kin::Scalar::mul_add(s1, t30, c1 * t29),
-                    ::generated_kin::Scalar::mul_add(s1, t27, c1 * t26),
+                    ::generated_kin::Scalar::mul_add(s1, t28, c1 * t27),
+                    ::generated_kin::Scalar::mul_add(s1, t25, c1 * t24),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), s1, s1, -t7, t13, t21],
-                [T::from_f64(0.0), t1, t1, -t9, t16 - t15, t23],
-                [T::from_f64(1.0), T::from_f64(0.0), T::from_f64(0.0), t11, t19, t25],
+                [T::from_f64(0.0), s1, s1, -t7, t13, t19],
+                [T::from_f64(0.0), t1, t1, -t9, -t15, t21],
+                [T::from_f64(1.0), T::from_f64(0.0), T::from_f64(0.0), t11, t17, t23],
             ],
         )
     }
@@ -693,14 +691,198 @@ impl ::generated_kin::Kinematics<6> for Puma560 {
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        Puma560::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t2 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t2, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t6 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_add(t9, c6, t8 * s6),
+                ::generated_kin::lanes::mul_sub(t8, c6, t9 * s6),
+                ::generated_kin::lanes::mul_sub(t6, c5, t7 * s5),
+                ::generated_kin::lanes::mul_add(
+                    t3,
+                    ::generated_kin::lanes::F64x4::splat(0.4318),
+                    ::generated_kin::lanes::neg_mul_add(
+                        t2,
+                        ::generated_kin::lanes::F64x4::splat(0.15005),
+                        ::generated_kin::lanes::mul_add(
+                            t5,
+                            ::generated_kin::lanes::F64x4::splat(0.0203),
+                            ::generated_kin::lanes::F64x4::splat(0.4318) * t6,
+                        ),
+                    ),
+                ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Puma560::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 6> {
-        Puma560::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let t3 = -t2;
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t4 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t5 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t6 = ::generated_kin::lanes::mul_add(t4, c3, t5 * s3);
+            let t7 = ::generated_kin::lanes::mul_sub(t5, c3, t4 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_sub(t6, s4, t2 * c4);
+            let t9 = ::generated_kin::lanes::mul_sub(
+                t7,
+                ::generated_kin::lanes::lane::<2>(cv1),
+                ::generated_kin::lanes::mul_add(t6, c4, t2 * s4)
+                    * ::generated_kin::lanes::lane::<2>(sv1),
+            );
+            let t10 = ::generated_kin::lanes::mul_add(
+                t6,
+                ::generated_kin::lanes::F64x4::splat(0.0203),
+                ::generated_kin::lanes::F64x4::splat(0.4318) * t7,
+            );
+            let t11 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.4318),
+                ::generated_kin::lanes::neg_mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.15005),
+                    t10,
+                ),
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t3,
+                t3,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(
+                t11,
+                t11,
+                t10,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t3, t7, t8, t9);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t10,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            ::generated_kin::lanes::jacobian::<
+                6,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Puma560::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -710,6 +892,126 @@ impl ::generated_kin::Kinematics<6> for Puma560 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 6>,
     ) {
-        Puma560::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let t3 = -t2;
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t4 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t5 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t6 = ::generated_kin::lanes::mul_add(t4, c3, t5 * s3);
+            let t7 = ::generated_kin::lanes::mul_sub(t5, c3, t4 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t8 = ::generated_kin::lanes::mul_add(t6, c4, t2 * s4);
+            let t9 = ::generated_kin::lanes::mul_sub(t2, c4, t6 * s4);
+            let t10 = -t9;
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_add(t8, c5, t7 * s5);
+            let t12 = ::generated_kin::lanes::mul_sub(t7, c5, t8 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t13 = ::generated_kin::lanes::mul_add(
+                t6,
+                ::generated_kin::lanes::F64x4::splat(0.0203),
+                ::generated_kin::lanes::F64x4::splat(0.4318) * t7,
+            );
+            let t14 = ::generated_kin::lanes::mul_add(
+                t4,
+                ::generated_kin::lanes::F64x4::splat(0.4318),
+                ::generated_kin::lanes::neg_mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.15005),
+                    t13,
+                ),
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t3,
+                t3,
+                t7,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(
+                t14,
+                t14,
+                t13,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t3, t7, t10, t12);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t13,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_add(t11, c6, t9 * s6),
+                    ::generated_kin::lanes::mul_sub(t9, c6, t11 * s6),
+                    t12,
+                    t14,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    6,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Puma560::fk_jacobian(q);
+        out
     }
 }

@@ -9,9 +9,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 35 | 64 | 4 | 0 | 6 |
-| `jacobian` | 32 | 65 | 10 | 0 | 5 |
-| `fk_jacobian` | 42 | 82 | 12 | 0 | 6 |
+| `fk` | 34 | 64 | 2 | 0 | 6 |
+| `jacobian` | 30 | 67 | 10 | 0 | 5 |
+| `fk_jacobian` | 37 | 79 | 5 | 0 | 6 |
 */
 ///
 /// Closed-form IK: [`Self::ik`], every branch (three parallel axes: SP4, SP4, SP1, SP1, SP3, SP1).
@@ -118,18 +118,18 @@ impl Ur5 {
     };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 35,
+        add: 34,
         mul: 64,
         div: 0,
-        neg: 4,
+        neg: 2,
         sin_cos: 6,
         sqrt: 0,
-        fma: 32,
+        fma: 33,
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 32,
-        mul: 65,
+        add: 30,
+        mul: 67,
         div: 0,
         neg: 10,
         sin_cos: 5,
@@ -138,23 +138,23 @@ impl Ur5 {
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 42,
-        mul: 82,
+        add: 37,
+        mul: 79,
         div: 0,
-        neg: 12,
+        neg: 5,
         sin_cos: 6,
         sqrt: 0,
-        fma: 37,
+        fma: 36,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 63,
-        mul: 110,
+        add: 61,
+        mul: 120,
         div: 0,
         neg: 0,
         sin_cos: 5,
         sqrt: 0,
-        fma: 55,
+        fma: 59,
     };
     /// The derived singularity analysis: factors, minors, conditions and classes.
     pub const SINGULARITY: ::generated_kin::SingularityInfo = ::generated_kin::SingularityInfo {
@@ -240,126 +240,140 @@ impl Ur5 {
         let t2 = c1 * s2;
         let t3 = s1 * c2;
         let t4 = s1 * s2;
-        let t5 = t3 * T::from_f64(0.425);
-        let t6 = ::generated_kin::Scalar::mul_add(t1, c3, -(t2 * s3));
-        let t7 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
-        let t8 = ::generated_kin::Scalar::mul_add(t3, c3, -(t4 * s3));
-        let t9 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
-        let t10 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t11 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
-        let t12 = ::generated_kin::Scalar::mul_add(t7, c4, t6 * s4);
-        let t13 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
-        let t14 = ::generated_kin::Scalar::mul_add(t10, s4, -(t11 * c4));
-        let t15 = ::generated_kin::Scalar::mul_add(
-            s1,
-            c5,
-            -(::generated_kin::Scalar::mul_add(t6, c4, -(t7 * s4)) * s5),
+        let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(t2 * s3));
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, -(t4 * s3));
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
+        let t9 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
+        let t11 = ::generated_kin::Scalar::mul_add(t5, c4, -(t6 * s4));
+        let t12 = ::generated_kin::Scalar::mul_add(t6, c4, t5 * s4);
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, -(t8 * s4));
+        let t14 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
+        let t15 = ::generated_kin::Scalar::mul_add(t9, c4, t10 * s4);
+        let t16 = ::generated_kin::Scalar::mul_add(t9, s4, -(t10 * c4));
+        let t17 = ::generated_kin::Scalar::mul_add(s1, c5, -(t11 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(c1, c5, t13 * s5);
+        let t19 = t15 * s5;
+        let t20 = ::generated_kin::Scalar::mul_add(
+            t12,
+            T::from_f64(0.09465),
+            t17 * T::from_f64(0.0823),
         );
-        let t16 = ::generated_kin::Scalar::mul_add(
-            c1,
-            c5,
-            ::generated_kin::Scalar::mul_add(t8, c4, -(t9 * s4)) * s5,
+        let t21 = ::generated_kin::Scalar::mul_add(
+            t14,
+            T::from_f64(0.09465),
+            -(t18 * T::from_f64(0.0823)),
         );
-        let t17 = ::generated_kin::Scalar::mul_add(t10, c4, t11 * s4) * s5;
-        let t18 = t15 * T::from_f64(0.0823);
-        let t19 = t16 * T::from_f64(0.0823);
-        let t20 = t17 * T::from_f64(0.0823);
-        let t21 = ::generated_kin::Scalar::mul_add(t12, T::from_f64(0.09465), t18);
-        let t22 = ::generated_kin::Scalar::mul_add(t13, T::from_f64(0.09465), -t19);
-        let t23 = ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.09465), -t20);
+        let t22 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.09465),
+            -(t19 * T::from_f64(0.0823)),
+        );
+        let t23 = ::generated_kin::Scalar::mul_add(
+            -t5,
+            T::from_f64(0.39225),
+            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t20),
+        );
         let t24 = ::generated_kin::Scalar::mul_add(
-            -t6,
+            -t7,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t21),
+            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t21),
         );
-        let t25 = ::generated_kin::Scalar::mul_add(
-            -t8,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t22),
-        );
-        let t26 = ::generated_kin::Scalar::mul_add(-t10, T::from_f64(0.39225), t23);
-        let t27 = ::generated_kin::Scalar::mul_add(-t1, T::from_f64(0.425), t24);
-        let t28 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t26);
+        let t25 = ::generated_kin::Scalar::mul_add(-t9, T::from_f64(0.39225), t22);
+        let t26 = ::generated_kin::Scalar::mul_add(-t1, T::from_f64(0.425), t23);
+        let t27 = ::generated_kin::Scalar::mul_add(-t3, T::from_f64(0.425), t24);
+        let t28 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t25);
         let t29 = s1 * t28;
-        let t30 = ::generated_kin::Scalar::mul_add(s1, t25 - t5, c1 * t27);
-        let t31 = s1 * t26;
-        let t32 = ::generated_kin::Scalar::mul_add(s1, t25, c1 * t24);
-        let t33 = s1 * t23;
-        let t34 = ::generated_kin::Scalar::mul_add(s1, t22, c1 * t21);
-        let t35 = ::generated_kin::Scalar::mul_add(t14, t18, t12 * t20);
+        let t30 = ::generated_kin::Scalar::mul_add(s1, t27, c1 * t26);
+        let t31 = s1 * t25;
+        let t32 = ::generated_kin::Scalar::mul_add(s1, t24, c1 * t23);
+        let t33 = s1 * t22;
+        let t34 = ::generated_kin::Scalar::mul_add(s1, t21, c1 * t20);
+        let t35 = ::generated_kin::Scalar::mul_add(t13, c5, -(c1 * s5))
+            * T::from_f64(0.0823);
         let t36 = ::generated_kin::Scalar::mul_add(
-            -t15,
-            c1 * t14,
+            -t17,
+            c1 * t16,
             ::generated_kin::Scalar::mul_add(
                 s1,
-                ::generated_kin::Scalar::mul_add(t14, t16, -(t13 * t17)),
-                -(t12 * (c1 * t17)),
+                ::generated_kin::Scalar::mul_add(t16, t18, -(t14 * t19)),
+                -(t12 * (c1 * t19)),
             ),
         );
         let t37 = t32 * t36;
         let t38 = t34 * t36;
         let t39 = t37 - t38;
-        let t40 = t30 * t36;
-        let t41 = t40 - t38;
-        let t42 = t40 - t37;
-        let t43 = ::generated_kin::Scalar::mul_add(t12, t16, t13 * t15);
-        let t44 = ::generated_kin::Scalar::mul_add(c1, t15, -(s1 * t16));
-        let t45 = ::generated_kin::Scalar::mul_add(t12, t19, t13 * t18) * t44;
-        let t46 = ::generated_kin::Scalar::mul_add(t34, t43, -t45);
-        let t47 = ::generated_kin::Scalar::mul_add(t32, t43, -t45);
-        let t48 = t32 * t44;
-        let t49 = t34 * t44;
-        let t50 = t49 - t48;
-        let t51 = ::generated_kin::Scalar::mul_add(t30, t43, -t45);
-        let t52 = t30 * t44;
-        let t53 = t49 - t52;
-        let t54 = t48 - t52;
-        let t55 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t14, t19, -(t13 * t20)),
+        let t40 = ::generated_kin::Scalar::mul_add(t30, t36, -t38);
+        let t41 = ::generated_kin::Scalar::mul_add(t30, t36, -t37);
+        let t42 = ::generated_kin::Scalar::mul_add(t12, t18, t14 * t17);
+        let t43 = ::generated_kin::Scalar::mul_add(c1, t17, -(s1 * t18));
+        let t44 = ::generated_kin::Scalar::mul_add(
+            -(t15 * c5 * T::from_f64(0.0823)),
+            t43,
+            t34 * t42,
+        );
+        let t45 = ::generated_kin::Scalar::mul_add(
+            -(t15 * c5 * T::from_f64(0.0823)),
+            t43,
+            t32 * t42,
+        );
+        let t46 = t32 * t43;
+        let t47 = ::generated_kin::Scalar::mul_add(t34, t43, -t46);
+        let t48 = ::generated_kin::Scalar::mul_add(
+            -(t15 * c5 * T::from_f64(0.0823)),
+            t43,
+            t30 * t42,
+        );
+        let t49 = t30 * t43;
+        let t50 = ::generated_kin::Scalar::mul_add(t34, t43, -t49);
+        let t51 = t46 - t49;
+        let t52 = ::generated_kin::Scalar::mul_add(
+            -(::generated_kin::Scalar::mul_add(t11, c5, s1 * s5) * T::from_f64(0.0823)),
             ::generated_kin::Scalar::mul_add(
                 t33,
-                t54,
-                ::generated_kin::Scalar::mul_add(t29, t50, -(t31 * t53)),
+                t51,
+                ::generated_kin::Scalar::mul_add(t29, t47, -(t31 * t50)),
             ),
             ::generated_kin::Scalar::mul_add(
-                c1 * t23,
+                c1 * t22,
                 ::generated_kin::Scalar::mul_add(
-                    -t35,
-                    t54,
+                    t35,
+                    t51,
                     ::generated_kin::Scalar::mul_add(
                         -t31,
-                        t51,
-                        ::generated_kin::Scalar::mul_add(t27, t42, t29 * t47),
+                        t48,
+                        ::generated_kin::Scalar::mul_add(t26, t41, t29 * t45),
                     ),
                 ),
                 ::generated_kin::Scalar::mul_add(
-                    -(c1 * t26),
+                    -(c1 * t25),
                     ::generated_kin::Scalar::mul_add(
-                        -t35,
-                        t53,
+                        t35,
+                        t50,
                         ::generated_kin::Scalar::mul_add(
                             -t33,
-                            t51,
-                            ::generated_kin::Scalar::mul_add(t27, t41, t29 * t46),
+                            t48,
+                            ::generated_kin::Scalar::mul_add(t26, t40, t29 * t44),
                         ),
                     ),
                     ::generated_kin::Scalar::mul_add(
-                        t5 - t25,
+                        c1 * t28,
                         ::generated_kin::Scalar::mul_add(
-                            -t33,
-                            t42,
-                            ::generated_kin::Scalar::mul_add(t31, t41, -(t29 * t39)),
-                        ),
-                        c1 * t28
-                            * ::generated_kin::Scalar::mul_add(
-                                -t35,
-                                t50,
-                                ::generated_kin::Scalar::mul_add(
-                                    -t33,
-                                    t47,
-                                    ::generated_kin::Scalar::mul_add(t27, t39, t31 * t46),
-                                ),
+                            t35,
+                            t47,
+                            ::generated_kin::Scalar::mul_add(
+                                -t33,
+                                t45,
+                                ::generated_kin::Scalar::mul_add(t26, t39, t31 * t44),
                             ),
+                        ),
+                        -(t27
+                            * ::generated_kin::Scalar::mul_add(
+                                -t33,
+                                t41,
+                                ::generated_kin::Scalar::mul_add(t31, t40, -(t29 * t39)),
+                            )),
                     ),
                 ),
             ),
@@ -368,7 +382,7 @@ impl Ur5 {
             factors: [],
             minors: [],
             det_j22: T::from_f64(1.0),
-            det_jjt: t55 * t55,
+            det_jjt: t52 * t52,
         }
     }
     /// `det(J J^T)` at `q` (`det(J^T J)` for fewer than six joints): the manipulability
@@ -404,31 +418,29 @@ impl Ur5 {
         let t13 = ::generated_kin::Scalar::mul_add(t7, c4, -(t8 * s4));
         let t14 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
         let t15 = ::generated_kin::Scalar::mul_add(t9, c4, t10 * s4);
-        let t16 = t10 * c4;
-        let t17 = t9 * s4;
-        let t18 = t16 - t17;
-        let t19 = ::generated_kin::Scalar::mul_add(t11, c5, s1 * s5);
-        let t20 = ::generated_kin::Scalar::mul_add(s1, c5, -(t11 * s5));
-        let t21 = ::generated_kin::Scalar::mul_add(t13, c5, -(c1 * s5));
-        let t22 = ::generated_kin::Scalar::mul_add(c1, c5, t13 * s5);
-        let t23 = t15 * c5;
-        let t24 = t15 * s5;
+        let t16 = ::generated_kin::Scalar::mul_add(t10, c4, -(t9 * s4));
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c5, s1 * s5);
+        let t18 = ::generated_kin::Scalar::mul_add(s1, c5, -(t11 * s5));
+        let t19 = ::generated_kin::Scalar::mul_add(t13, c5, -(c1 * s5));
+        let t20 = ::generated_kin::Scalar::mul_add(c1, c5, t13 * s5);
+        let t21 = t15 * c5;
+        let t22 = t15 * s5;
         ::generated_kin::Pose {
             rotation: [
                 [
-                    ::generated_kin::Scalar::mul_add(t19, c6, -(t12 * s6)),
-                    -::generated_kin::Scalar::mul_add(t12, c6, t19 * s6),
-                    t20,
+                    ::generated_kin::Scalar::mul_add(t17, c6, -(t12 * s6)),
+                    ::generated_kin::Scalar::mul_add(-t12, c6, -(t17 * s6)),
+                    t18,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t21, c6, -(t14 * s6)),
-                    -::generated_kin::Scalar::mul_add(t14, c6, t21 * s6),
+                    ::generated_kin::Scalar::mul_add(t19, c6, -(t14 * s6)),
+                    ::generated_kin::Scalar::mul_add(-t14, c6, -(t19 * s6)),
+                    -t20,
+                ],
+                [
+                    ::generated_kin::Scalar::mul_add(t21, c6, t16 * s6),
+                    ::generated_kin::Scalar::mul_add(t16, c6, -(t21 * s6)),
                     -t22,
-                ],
-                [
-                    ::generated_kin::Scalar::mul_add(t23, c6, t18 * s6),
-                    ::generated_kin::Scalar::mul_add(t18, c6, -(t23 * s6)),
-                    -t24,
                 ],
             ],
             translation: [
@@ -444,7 +456,7 @@ impl Ur5 {
                             ::generated_kin::Scalar::mul_add(
                                 t12,
                                 T::from_f64(0.09465),
-                                t20 * T::from_f64(0.0823),
+                                t18 * T::from_f64(0.0823),
                             ),
                         ),
                     ),
@@ -461,22 +473,22 @@ impl Ur5 {
                             ::generated_kin::Scalar::mul_add(
                                 t14,
                                 T::from_f64(0.09465),
-                                -(t22 * T::from_f64(0.0823)),
+                                -(t20 * T::from_f64(0.0823)),
                             ),
                         ),
                     ),
                 ),
                 T::from_f64(0.089159)
-                    + ::generated_kin::Scalar::mul_add(
-                        -s2,
+                    - ::generated_kin::Scalar::mul_add(
+                        s2,
                         T::from_f64(0.425),
                         ::generated_kin::Scalar::mul_add(
-                            -t9,
+                            t9,
                             T::from_f64(0.39225),
                             ::generated_kin::Scalar::mul_add(
-                                t17 - t16,
+                                t16,
                                 T::from_f64(0.09465),
-                                -(t24 * T::from_f64(0.0823)),
+                                t22 * T::from_f64(0.0823),
                             ),
                         ),
                     ),
@@ -501,80 +513,86 @@ impl Ur5 {
         let t3 = c1 * s2;
         let t4 = s1 * c2;
         let t5 = s1 * s2;
-        let t6 = t4 * T::from_f64(0.425);
-        let t7 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
-        let t8 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
-        let t9 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
-        let t10 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
-        let t11 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
-        let t13 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
-        let t14 = ::generated_kin::Scalar::mul_add(t10, c4, t9 * s4);
-        let t15 = ::generated_kin::Scalar::mul_add(t11, s4, -(t12 * c4));
-        let t16 = ::generated_kin::Scalar::mul_add(
-            s1,
-            c5,
-            -(::generated_kin::Scalar::mul_add(t7, c4, -(t8 * s4)) * s5),
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
+        let t9 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t11 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
+        let t12 = ::generated_kin::Scalar::mul_add(t6, c4, -(t7 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t6 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t8, c4, -(t9 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
+        let t16 = ::generated_kin::Scalar::mul_add(t10, c4, t11 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t10, s4, -(t11 * c4));
+        let t18 = ::generated_kin::Scalar::mul_add(s1, c5, -(t12 * s5));
+        let t19 = ::generated_kin::Scalar::mul_add(c1, c5, t14 * s5);
+        let t20 = t16 * s5;
+        let t21 = ::generated_kin::Scalar::mul_add(
+            t13,
+            T::from_f64(0.09465),
+            t18 * T::from_f64(0.0823),
         );
-        let t17 = ::generated_kin::Scalar::mul_add(
-            c1,
-            c5,
-            ::generated_kin::Scalar::mul_add(t9, c4, -(t10 * s4)) * s5,
+        let t22 = ::generated_kin::Scalar::mul_add(
+            t15,
+            T::from_f64(0.09465),
+            -(t19 * T::from_f64(0.0823)),
         );
-        let t18 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4) * s5;
-        let t19 = t16 * T::from_f64(0.0823);
-        let t20 = t17 * T::from_f64(0.0823);
-        let t21 = t18 * T::from_f64(0.0823);
-        let t22 = ::generated_kin::Scalar::mul_add(t13, T::from_f64(0.09465), t19);
-        let t23 = ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.09465), -t20);
-        let t24 = ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.09465), -t21);
+        let t23 = ::generated_kin::Scalar::mul_add(
+            t17,
+            T::from_f64(0.09465),
+            -(t20 * T::from_f64(0.0823)),
+        );
+        let t24 = ::generated_kin::Scalar::mul_add(
+            -t6,
+            T::from_f64(0.39225),
+            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t21),
+        );
         let t25 = ::generated_kin::Scalar::mul_add(
-            -t7,
+            -t8,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t22),
+            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t22),
         );
-        let t26 = ::generated_kin::Scalar::mul_add(
-            -t9,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t23),
-        );
-        let t27 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.39225), t24);
-        let t28 = ::generated_kin::Scalar::mul_add(-t2, T::from_f64(0.425), t25);
-        let t29 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t27);
+        let t26 = ::generated_kin::Scalar::mul_add(-t10, T::from_f64(0.39225), t23);
+        let t27 = ::generated_kin::Scalar::mul_add(-t2, T::from_f64(0.425), t24);
+        let t28 = ::generated_kin::Scalar::mul_add(-t4, T::from_f64(0.425), t25);
+        let t29 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t26);
         [
             [
-                t6 - t26,
+                -t28,
                 -(c1 * t29),
-                -(c1 * t27),
-                -(c1 * t24),
-                ::generated_kin::Scalar::mul_add(t15, t20, -(t14 * t21)),
+                -(c1 * t26),
+                -(c1 * t23),
+                ::generated_kin::Scalar::mul_add(t12, c5, s1 * s5)
+                    * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
             [
-                t28,
+                t27,
                 -(s1 * t29),
-                -(s1 * t27),
-                -(s1 * t24),
-                ::generated_kin::Scalar::mul_add(t15, t19, t13 * t21),
+                -(s1 * t26),
+                -(s1 * t23),
+                ::generated_kin::Scalar::mul_add(t14, c5, -(c1 * s5))
+                    * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                ::generated_kin::Scalar::mul_add(s1, t26 - t6, c1 * t28),
-                ::generated_kin::Scalar::mul_add(s1, t26, c1 * t25),
-                ::generated_kin::Scalar::mul_add(s1, t23, c1 * t22),
-                -::generated_kin::Scalar::mul_add(t13, t20, t14 * t19),
+                ::generated_kin::Scalar::mul_add(s1, t28, c1 * t27),
+                ::generated_kin::Scalar::mul_add(s1, t25, c1 * t24),
+                ::generated_kin::Scalar::mul_add(s1, t22, c1 * t21),
+                t16 * c5 * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), s1, s1, s1, t13, t16],
-            [T::from_f64(0.0), t1, t1, t1, t14, -t17],
+            [T::from_f64(0.0), s1, s1, s1, t13, t18],
+            [T::from_f64(0.0), t1, t1, t1, t15, -t19],
             [
                 T::from_f64(1.0),
                 T::from_f64(0.0),
                 T::from_f64(0.0),
                 T::from_f64(0.0),
-                t15,
-                -t18,
+                t17,
+                -t20,
             ],
         ]
     }
@@ -596,105 +614,110 @@ impl Ur5 {
         let t3 = c1 * s2;
         let t4 = s1 * c2;
         let t5 = s1 * s2;
-        let t6 = t4 * T::from_f64(0.425);
-        let t7 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
-        let t8 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
-        let t9 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
-        let t10 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
-        let t11 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
-        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, -(t8 * s4));
-        let t14 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
-        let t15 = ::generated_kin::Scalar::mul_add(t9, c4, -(t10 * s4));
-        let t16 = ::generated_kin::Scalar::mul_add(t10, c4, t9 * s4);
-        let t17 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4);
-        let t18 = t12 * c4;
-        let t19 = t11 * s4;
-        let t20 = t18 - t19;
-        let t21 = t19 - t18;
-        let t22 = ::generated_kin::Scalar::mul_add(t13, c5, s1 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(s1, c5, -(t13 * s5));
-        let t24 = ::generated_kin::Scalar::mul_add(t15, c5, -(c1 * s5));
-        let t25 = ::generated_kin::Scalar::mul_add(c1, c5, t15 * s5);
-        let t26 = -t25;
-        let t27 = t17 * c5;
-        let t28 = t17 * s5;
-        let t29 = -t28;
-        let t30 = t23 * T::from_f64(0.0823);
-        let t31 = t25 * T::from_f64(0.0823);
-        let t32 = t28 * T::from_f64(0.0823);
-        let t33 = ::generated_kin::Scalar::mul_add(t14, T::from_f64(0.09465), t30);
-        let t34 = ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.09465), -t31);
-        let t35 = ::generated_kin::Scalar::mul_add(t21, T::from_f64(0.09465), -t32);
-        let t36 = ::generated_kin::Scalar::mul_add(
-            -t7,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t33),
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
+        let t9 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t11 = ::generated_kin::Scalar::mul_add(c2, c3, -(s2 * s3));
+        let t12 = ::generated_kin::Scalar::mul_add(t6, c4, -(t7 * s4));
+        let t13 = ::generated_kin::Scalar::mul_add(t7, c4, t6 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t8, c4, -(t9 * s4));
+        let t15 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
+        let t16 = ::generated_kin::Scalar::mul_add(t10, c4, t11 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t11, c4, -(t10 * s4));
+        let t18 = ::generated_kin::Scalar::mul_add(t12, c5, s1 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(s1, c5, -(t12 * s5));
+        let t20 = ::generated_kin::Scalar::mul_add(t14, c5, -(c1 * s5));
+        let t21 = ::generated_kin::Scalar::mul_add(c1, c5, t14 * s5);
+        let t22 = -t21;
+        let t23 = t16 * c5;
+        let t24 = t16 * s5;
+        let t25 = -t24;
+        let t26 = ::generated_kin::Scalar::mul_add(
+            t13,
+            T::from_f64(0.09465),
+            t19 * T::from_f64(0.0823),
         );
-        let t37 = ::generated_kin::Scalar::mul_add(
-            -t9,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t34),
+        let t27 = ::generated_kin::Scalar::mul_add(
+            t15,
+            T::from_f64(0.09465),
+            -(t21 * T::from_f64(0.0823)),
         );
-        let t38 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.39225), t35);
-        let t39 = ::generated_kin::Scalar::mul_add(-t2, T::from_f64(0.425), t36);
-        let t40 = t37 - t6;
-        let t41 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t38);
+        let t28 = ::generated_kin::Scalar::mul_add(
+            t17,
+            T::from_f64(0.09465),
+            t24 * T::from_f64(0.0823),
+        );
+        let t29 = ::generated_kin::Scalar::mul_add(
+            -t6,
+            T::from_f64(0.39225),
+            ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.10915), t26),
+        );
+        let t30 = ::generated_kin::Scalar::mul_add(
+            -t8,
+            T::from_f64(0.39225),
+            ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.10915), t27),
+        );
+        let t31 = ::generated_kin::Scalar::mul_add(t10, T::from_f64(0.39225), t28);
+        let t32 = ::generated_kin::Scalar::mul_add(-t2, T::from_f64(0.425), t29);
+        let t33 = ::generated_kin::Scalar::mul_add(-t4, T::from_f64(0.425), t30);
+        let t34 = ::generated_kin::Scalar::mul_add(s2, T::from_f64(0.425), t31);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t22, c6, -(t14 * s6)),
-                        -::generated_kin::Scalar::mul_add(t14, c6, t22 * s6),
-                        t23,
+                        ::generated_kin::Scalar::mul_add(t18, c6, -(t13 * s6)),
+                        ::generated_kin::Scalar::mul_add(-t13, c6, -(t18 * s6)),
+                        t19,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t24, c6, -(t16 * s6)),
-                        -::generated_kin::Scalar::mul_add(t16, c6, t24 * s6),
-                        t26,
+                        ::generated_kin::Scalar::mul_add(t20, c6, -(t15 * s6)),
+                        ::generated_kin::Scalar::mul_add(-t15, c6, -(t20 * s6)),
+                        t22,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t27, c6, t20 * s6),
-                        ::generated_kin::Scalar::mul_add(t20, c6, -(t27 * s6)),
-                        t29,
+                        ::generated_kin::Scalar::mul_add(t23, c6, t17 * s6),
+                        ::generated_kin::Scalar::mul_add(t17, c6, -(t23 * s6)),
+                        t25,
                     ],
                 ],
-                translation: [t39, t40, T::from_f64(0.089159) + t41],
+                translation: [t32, t33, T::from_f64(0.089159) - t34],
             },
             [
                 [
-                    t6 - t37,
-                    -(c1 * t41),
-                    -(c1 * t38),
-                    -(c1 * t35),
-                    ::generated_kin::Scalar::mul_add(t21, t31, -(t16 * t32)),
+                    -t33,
+                    c1 * t34,
+                    c1 * t31,
+                    c1 * t28,
+                    t18 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
                 [
-                    t39,
-                    -(s1 * t41),
-                    -(s1 * t38),
-                    -(s1 * t35),
-                    ::generated_kin::Scalar::mul_add(t21, t30, t14 * t32),
+                    t32,
+                    s1 * t34,
+                    s1 * t31,
+                    s1 * t28,
+                    t20 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    ::generated_kin::Scalar::mul_add(s1, t40, c1 * t39),
-                    ::generated_kin::Scalar::mul_add(s1, t37, c1 * t36),
-                    ::generated_kin::Scalar::mul_add(s1, t34, c1 * t33),
-                    -::generated_kin::Scalar::mul_add(t14, t31, t16 * t30),
+                    ::generated_kin::Scalar::mul_add(s1, t33, c1 * t32),
+                    ::generated_kin::Scalar::mul_add(s1, t30, c1 * t29),
+                    ::generated_kin::Scalar::mul_add(s1, t27, c1 * t26),
+                    t23 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), s1, s1, s1, t14, t23],
-                [T::from_f64(0.0), t1, t1, t1, t16, t26],
+                [T::from_f64(0.0), s1, s1, s1, t13, t19],
+                [T::from_f64(0.0), t1, t1, t1, t15, t22],
                 [
                     T::from_f64(1.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
-                    t21,
-                    t29,
+                    -t17,
+                    t25,
                 ],
             ],
         )
@@ -754,14 +777,204 @@ impl ::generated_kin::Kinematics<6> for Ur5 {
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        Ur5::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t6 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t6, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t7, c5, t2 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t2, c5, t7 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_add(t9, c6, t8 * s6),
+                ::generated_kin::lanes::mul_sub(t8, c6, t9 * s6),
+                t10,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.089159, 0.0)
+                    + ::generated_kin::lanes::neg_mul_add(
+                        t3,
+                        ::generated_kin::lanes::F64x4::splat(0.425),
+                        ::generated_kin::lanes::neg_mul_add(
+                            t5,
+                            ::generated_kin::lanes::F64x4::splat(0.39225),
+                            ::generated_kin::lanes::mul_add(
+                                t2,
+                                ::generated_kin::lanes::F64x4::splat(0.10915),
+                                ::generated_kin::lanes::mul_sub(
+                                    t10,
+                                    ::generated_kin::lanes::F64x4::splat(0.0823),
+                                    t8 * ::generated_kin::lanes::F64x4::splat(0.09465),
+                                ),
+                            ),
+                        ),
+                    ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Ur5::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 6> {
-        Ur5::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_sub(t5, s4, t6 * c4);
+            let t8 = ::generated_kin::lanes::mul_sub(
+                t2,
+                ::generated_kin::lanes::lane::<2>(cv1),
+                ::generated_kin::lanes::mul_add(t5, c4, t6 * s4)
+                    * ::generated_kin::lanes::lane::<2>(sv1),
+            );
+            let t9 = t8 * ::generated_kin::lanes::F64x4::splat(0.0823);
+            let t10 = ::generated_kin::lanes::mul_add(
+                t7,
+                ::generated_kin::lanes::F64x4::splat(0.09465),
+                t9,
+            );
+            let t11 = ::generated_kin::lanes::neg_mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.39225),
+                ::generated_kin::lanes::mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.10915),
+                    t10,
+                ),
+            );
+            let t12 = ::generated_kin::lanes::neg_mul_add(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.425),
+                t11,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t2,
+                t2,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t12, t12, t11, t10);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t2, t2, t7, t8);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t11,
+                t10,
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            ::generated_kin::lanes::jacobian::<
+                6,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Ur5::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -771,6 +984,126 @@ impl ::generated_kin::Kinematics<6> for Ur5 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 6>,
     ) {
-        Ur5::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                s1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * c1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_add(t5, c4, t6 * s4);
+            let t8 = ::generated_kin::lanes::mul_sub(t6, c4, t5 * s4);
+            let t9 = -t8;
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t10 = ::generated_kin::lanes::mul_add(t7, c5, t2 * s5);
+            let t11 = ::generated_kin::lanes::mul_sub(t2, c5, t7 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t12 = t11 * ::generated_kin::lanes::F64x4::splat(0.0823);
+            let t13 = ::generated_kin::lanes::neg_mul_add(
+                t8,
+                ::generated_kin::lanes::F64x4::splat(0.09465),
+                t12,
+            );
+            let t14 = ::generated_kin::lanes::neg_mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.39225),
+                ::generated_kin::lanes::mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.10915),
+                    t13,
+                ),
+            );
+            let t15 = ::generated_kin::lanes::neg_mul_add(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.425),
+                t14,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t2,
+                t2,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t15, t15, t14, t13);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t2, t2, t9, t11);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t14,
+                t13,
+                t12,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_add(t10, c6, t8 * s6),
+                    ::generated_kin::lanes::mul_sub(t8, c6, t10 * s6),
+                    t11,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.089159, 0.0) + t15,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    6,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = Ur5::fk_jacobian(q);
+        out
     }
 }
