@@ -12,7 +12,8 @@
 //! let mut poses = vec![Pose::identity(); qs.len()];
 //! let mut jacobians: Vec<Jacobian<f64, 7>> = vec![[[0.0; 7]; 6]; qs.len()];
 //! batch::fk_jacobian_batch::<Jaco2, 7>(&qs, &mut poses, &mut jacobians)?;
-//! assert_eq!(poses[99], Jaco2::fk(&qs[99]));
+//! // The same bits as the single call of the same function.
+//! assert_eq!(poses[99], Jaco2::fk_jacobian(&qs[99]).0);
 //! # Ok::<(), generated_kin::BatchError>(())
 //! ```
 //!
