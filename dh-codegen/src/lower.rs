@@ -283,10 +283,8 @@ fn shared_nodes(g: &Graph, live: &[bool], uses: &[u32]) -> Vec<bool> {
     let n = g.len();
     let mut fusing = vec![0u32; n];
     for (i, node) in g.nodes().iter().enumerate() {
-        if live[i] {
-            if let Some(m) = fused_operand(g, *node, uses) {
-                fusing[m.index()] += 1;
-            }
+        if let (true, Some(m)) = (live[i], fused_operand(g, *node, uses)) {
+            fusing[m.index()] += 1;
         }
     }
     (0..n)
@@ -329,6 +327,9 @@ fn angle_suffix(g: &Graph, a: ExprId) -> Option<String> {
     }
 }
 
+/// The two factors of a product.
+type Factors = (ExprId, ExprId);
+
 struct Lowering<'g> {
     g: &'g Graph,
     /// How many users each node has.
@@ -355,7 +356,7 @@ impl Lowering<'_> {
     /// Which of a sum's operands `x`, `y` fuses (at most one, the other `None`), with its
     /// factors: [`fused_operand`]'s choice when that product is inlined, else the other one
     /// if it is an inlined product.
-    fn fusion(&self, x: ExprId, y: ExprId) -> (Option<(ExprId, ExprId)>, Option<(ExprId, ExprId)>) {
+    fn fusion(&self, x: ExprId, y: ExprId) -> (Option<Factors>, Option<Factors>) {
         let (mx, my) = (self.inlined_mul(x), self.inlined_mul(y));
         let prefer_y = match (self.g.node(x), self.g.node(y)) {
             (Node::Mul(..), Node::Mul(..)) => self.uses[y.index()] > self.uses[x.index()],

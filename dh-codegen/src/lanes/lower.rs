@@ -158,6 +158,7 @@ fn schedule(g: &LaneGraph, outputs: &[LaneId]) -> LaneProgram {
 
     let mut l = Lowering {
         g,
+        uses: uses.clone(),
         shared: shared_nodes(g, &live, &uses),
         var_of: vec![None; n],
         names: Vec::new(),
@@ -248,10 +249,8 @@ fn shared_nodes(g: &LaneGraph, live: &[bool], uses: &[u32]) -> Vec<bool> {
     let is_mul = |id: LaneId| matches!(g.node(id), LaneNode::Mul(..));
     let mut fusing = vec![0u32; n];
     for (i, node) in g.nodes().iter().enumerate() {
-        if let (true, LaneNode::Add(x, y) | LaneNode::Sub(x, y)) = (live[i], *node) {
-            if let Some(m) = [x, y].into_iter().find(|&v| is_mul(v)) {
-                fusing[m.index()] += 1;
-            }
+        if let (true, Some(m)) = (live[i], fused_operand(g, *node, uses)) {
+            fusing[m.index()] += 1;
         }
     }
     (0..n)
@@ -260,6 +259,21 @@ fn shared_nodes(g: &LaneGraph, live: &[bool], uses: &[u32]) -> Vec<bool> {
             live[i] && uses[i] >= 2 && !fused_everywhere
         })
         .collect()
+}
+
+/// The operand a sum fuses into a fused multiply-add: a product, the more used of two (as
+/// [`crate::lower`] chooses).
+fn fused_operand(g: &LaneGraph, node: LaneNode, uses: &[u32]) -> Option<LaneId> {
+    let mul = |v: LaneId| matches!(g.node(v), LaneNode::Mul(..));
+    match node {
+        LaneNode::Add(x, y) | LaneNode::Sub(x, y) => match (mul(x), mul(y)) {
+            (true, true) if uses[y.index()] > uses[x.index()] => Some(y),
+            (true, _) => Some(x),
+            (false, true) => Some(y),
+            _ => None,
+        },
+        _ => None,
+    }
 }
 
 /// The joint in lane `lane` of group `group`.
@@ -292,8 +306,13 @@ fn angle_register(g: &LaneGraph, k: usize) -> LaneExpr {
     }
 }
 
+/// The two factors of a product.
+type Factors = (LaneId, LaneId);
+
 struct Lowering<'g> {
     g: &'g LaneGraph,
+    /// How many users each node has.
+    uses: Vec<u32>,
     shared: Vec<bool>,
     var_of: Vec<Option<usize>>,
     names: Vec<String>,
@@ -321,6 +340,21 @@ impl Lowering<'_> {
         }
     }
 
+    /// Which of a sum's operands fuses (at most one), with its factors: [`fused_operand`]'s
+    /// choice where that product is inlined, else the other one if it is.
+    fn fusion(&self, x: LaneId, y: LaneId) -> (Option<Factors>, Option<Factors>) {
+        let (mx, my) = (self.inlined_mul(x), self.inlined_mul(y));
+        let prefer_y = match (self.g.node(x), self.g.node(y)) {
+            (LaneNode::Mul(..), LaneNode::Mul(..)) => self.uses[y.index()] > self.uses[x.index()],
+            _ => false,
+        };
+        match (mx, my) {
+            (Some(_), Some(p)) if prefer_y => (None, Some(p)),
+            (Some(p), _) => (Some(p), None),
+            (None, p) => (None, p),
+        }
+    }
+
     fn expr(&self, id: LaneId) -> LaneExpr {
         match self.var_of[id.index()] {
             Some(v) => LaneExpr::Var(v),
@@ -336,12 +370,12 @@ impl Lowering<'_> {
             LaneNode::Splat(j) => LaneExpr::Splat(j as usize),
             LaneNode::Lane(x, l) => LaneExpr::Lane(b(x), l),
             LaneNode::Neg(x) => negated(self.expr(x)),
-            LaneNode::Add(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+            LaneNode::Add(x, y) => match self.fusion(x, y) {
                 (Some((p, q)), _) => LaneExpr::MulAdd(b(p), b(q), b(y)),
                 (None, Some((p, q))) => LaneExpr::MulAdd(b(p), b(q), b(x)),
                 _ => LaneExpr::Bin(BinOp::Add, b(x), b(y)),
             },
-            LaneNode::Sub(x, y) => match (self.inlined_mul(x), self.inlined_mul(y)) {
+            LaneNode::Sub(x, y) => match self.fusion(x, y) {
                 (Some((p, q)), _) => LaneExpr::MulAdd(b(p), b(q), neg(b(y))),
                 (None, Some((p, q))) => LaneExpr::MulAdd(neg(b(p)), b(q), b(x)),
                 _ => LaneExpr::Bin(BinOp::Sub, b(x), b(y)),

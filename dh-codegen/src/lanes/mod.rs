@@ -6,7 +6,7 @@
 //! is one register `(x, y, z, 0)` and a scalar (a joint's sine, a length) is broadcast to every
 //! lane, so the same rotation is 4 register operations (`c u + s v`, `c v - s u`, each a multiply
 //! and a fused multiply-add). The chain is walked by the same code as the scalar form
-//! ([`crate::derive::walk`]), only in this [`LaneGraph`] instead of the scalar graph.
+//! (`derive::walk`), only in this [`LaneGraph`] instead of the scalar graph.
 //!
 //! The Jacobian is not computed column by column. The joints are taken 4 at a time
 //! ([`dh_core::lanes::group_start`]); the 4 axes and the 4 levers of a group are transposed, so
