@@ -8,6 +8,7 @@ use quote::quote;
 use crate::derive::singular::{self, Analysis};
 use crate::derive::{derive_chain, predicates};
 use crate::joints::JointChain;
+use crate::lanes::ArmLanes;
 use crate::lower::{ArmCounts, ArmPrograms};
 use crate::model::DhTable;
 use crate::urdf::{Snapped, UrdfChain};
@@ -31,6 +32,8 @@ pub struct Compiled {
     pub snapped: Vec<Snapped>,
     /// Where a URDF arm came from (named in its generated docs); `None` for any other source.
     pub urdf: Option<UrdfSource>,
+    /// The lane form of `fk`, `jacobian` and `fk_jacobian` (the `f64` code of AVX2 targets).
+    pub lanes: ArmLanes,
 }
 
 /// The file and links a URDF arm was taken from.
@@ -77,6 +80,7 @@ fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>)
     let mut derived = derive_chain(&chain);
     let predicates = predicates::build(&mut derived, analysis.as_ref());
     let programs = ArmPrograms::new(&derived, &predicates);
+    let lanes = ArmLanes::new(&chain);
     Compiled {
         chain,
         table,
@@ -84,6 +88,7 @@ fn finish(chain: JointChain, table: Option<DhTable>, analysis: Option<Analysis>)
         programs,
         snapped: Vec::new(),
         urdf: None,
+        lanes,
     }
 }
 
@@ -101,6 +106,7 @@ impl Compiled {
             &self.chain,
             self.table.as_ref(),
             &self.programs,
+            &self.lanes,
             self.analysis.as_ref(),
             &structure,
             self.urdf

@@ -88,6 +88,13 @@ macro_rules! suite {
                 }
 
                 #[test]
+                fn lane_and_scalar_forms_agree(q in s::configurations($arm::CHAIN.limits())) {
+                    if !skipped("lane_and_scalar_forms_agree") {
+                        s::lane_and_scalar_forms_agree(&$arm, &q)?;
+                    }
+                }
+
+                #[test]
                 fn jacobian_equals_central_differences(q in s::configurations($arm::CHAIN.limits())) {
                     if !skipped("jacobian_equals_central_differences") {
                         s::jacobian_equals_central_differences::<$arm, N>(&q)?;

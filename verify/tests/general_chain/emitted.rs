@@ -10,9 +10,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 57 | 86 | 2 | 0 | 6 |
-| `jacobian` | 61 | 98 | 10 | 0 | 5 |
-| `fk_jacobian` | 72 | 116 | 12 | 0 | 6 |
+| `fk` | 55 | 86 | 0 | 0 | 6 |
+| `jacobian` | 53 | 93 | 9 | 0 | 5 |
+| `fk_jacobian` | 61 | 105 | 10 | 0 | 6 |
 */
 ///
 /// Closed-form IK: none (no `ik`; the numeric IK serves it). Looked for a 6R with a spherical wrist or three parallel axes (7R: with one joint fixed), directly or reversed: no exact model, so no structure can be decided: offset of lift = 0.3 rad is not an exact multiple of pi/12 (exact angles are written with pi, e.g. `pi/2`)
@@ -133,33 +133,33 @@ impl General7 {
     };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 57,
+        add: 55,
         mul: 86,
         div: 0,
-        neg: 2,
+        neg: 0,
         sin_cos: 6,
         sqrt: 0,
-        fma: 43,
+        fma: 45,
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 61,
-        mul: 98,
+        add: 53,
+        mul: 93,
         div: 0,
-        neg: 10,
+        neg: 9,
         sin_cos: 5,
         sqrt: 0,
-        fma: 46,
+        fma: 45,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 72,
-        mul: 116,
+        add: 61,
+        mul: 105,
         div: 0,
-        neg: 12,
+        neg: 10,
         sin_cos: 6,
         sqrt: 0,
-        fma: 55,
+        fma: 51,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
@@ -436,49 +436,45 @@ impl General7 {
         let t14 = ::generated_kin::Scalar::mul_add(t8, s4, -(t7 * c4));
         let t15 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
         let t16 = ::generated_kin::Scalar::mul_add(t12, c4, t9 * s4);
-        let t17 = t9 * c4;
-        let t18 = t12 * s4;
-        let t19 = ::generated_kin::Scalar::mul_add(t10, c4, t11 * s4);
-        let t20 = t11 * c4;
-        let t21 = t10 * s4;
-        let t22 = t18 - t17;
-        let t23 = t20 - t21;
-        let t24 = ::generated_kin::Scalar::mul_add(t14, c5, t1 * s5);
-        let t25 = ::generated_kin::Scalar::mul_add(t1, c5, -(t14 * s5));
-        let t26 = ::generated_kin::Scalar::mul_add(t3, c5, t16 * s5);
-        let t27 = ::generated_kin::Scalar::mul_add(
-            t19,
+        let t17 = ::generated_kin::Scalar::mul_add(t9, c4, -(t12 * s4));
+        let t18 = ::generated_kin::Scalar::mul_add(t10, c4, t11 * s4);
+        let t19 = ::generated_kin::Scalar::mul_add(t10, s4, -(t11 * c4));
+        let t20 = ::generated_kin::Scalar::mul_add(t14, c5, t1 * s5);
+        let t21 = ::generated_kin::Scalar::mul_add(t1, c5, -(t14 * s5));
+        let t22 = ::generated_kin::Scalar::mul_add(t3, c5, t16 * s5);
+        let t23 = ::generated_kin::Scalar::mul_add(
+            t18,
             c5,
             T::from_f64(0.19866933079506122) * s5,
         );
-        let t28 = ::generated_kin::Scalar::mul_add(
-            t19,
+        let t24 = ::generated_kin::Scalar::mul_add(
+            t18,
             s5,
             -(T::from_f64(0.19866933079506122) * c5),
         );
-        let t29 = ::generated_kin::Scalar::mul_add(t3, s5, -(t16 * c5));
-        let t30 = ::generated_kin::Scalar::mul_add(t24, c6, t15 * s6);
-        let t31 = ::generated_kin::Scalar::mul_add(t29, c6, t22 * s6);
-        let t32 = ::generated_kin::Scalar::mul_add(t27, c6, t23 * s6);
-        let t33 = ::generated_kin::Scalar::mul_add(t15, c6, -(t24 * s6));
-        let t34 = ::generated_kin::Scalar::mul_add(t29, s6, -(t22 * c6));
-        let t35 = ::generated_kin::Scalar::mul_add(t27, s6, -(t23 * c6));
+        let t25 = ::generated_kin::Scalar::mul_add(t3, s5, -(t16 * c5));
+        let t26 = ::generated_kin::Scalar::mul_add(t20, c6, t15 * s6);
+        let t27 = ::generated_kin::Scalar::mul_add(t25, c6, -(t17 * s6));
+        let t28 = ::generated_kin::Scalar::mul_add(t23, c6, -(t19 * s6));
+        let t29 = ::generated_kin::Scalar::mul_add(t15, c6, -(t20 * s6));
+        let t30 = ::generated_kin::Scalar::mul_add(t17, c6, t25 * s6);
+        let t31 = ::generated_kin::Scalar::mul_add(t19, c6, t23 * s6);
         ::generated_kin::Pose {
             rotation: [
                 [
-                    ::generated_kin::Scalar::mul_add(t30, s7, t25 * c7),
-                    ::generated_kin::Scalar::mul_add(t30, c7, -(t25 * s7)),
-                    t33,
+                    ::generated_kin::Scalar::mul_add(t26, s7, t21 * c7),
+                    ::generated_kin::Scalar::mul_add(t26, c7, -(t21 * s7)),
+                    t29,
                 ],
                 [
-                    -::generated_kin::Scalar::mul_add(t31, s7, t26 * c7),
-                    ::generated_kin::Scalar::mul_add(t26, s7, -(t31 * c7)),
-                    t34,
+                    ::generated_kin::Scalar::mul_add(-t27, s7, -(t22 * c7)),
+                    ::generated_kin::Scalar::mul_add(t22, s7, -(t27 * c7)),
+                    t30,
                 ],
                 [
-                    ::generated_kin::Scalar::mul_add(t28, c7, -(t32 * s7)),
-                    -::generated_kin::Scalar::mul_add(t28, s7, t32 * c7),
-                    t35,
+                    ::generated_kin::Scalar::mul_add(t24, c7, -(t28 * s7)),
+                    ::generated_kin::Scalar::mul_add(-t24, s7, -(t28 * c7)),
+                    t31,
                 ],
             ],
             translation: [
@@ -499,7 +495,7 @@ impl General7 {
                                 t8 * T::from_f64(0.03),
                             )
                                 + ::generated_kin::Scalar::mul_add(
-                                    t33,
+                                    t29,
                                     T::from_f64(0.08),
                                     ::generated_kin::Scalar::mul_add(
                                         T::from_f64(0.1),
@@ -526,12 +522,12 @@ impl General7 {
                                 -(t3 * T::from_f64(0.25)),
                             )
                                 + ::generated_kin::Scalar::mul_add(
-                                    t34,
+                                    t30,
                                     T::from_f64(0.08),
                                     ::generated_kin::Scalar::mul_add(
                                         T::from_f64(0.1),
                                         t16,
-                                        T::from_f64(0.2) * (t17 - t18),
+                                        T::from_f64(0.2) * t17,
                                     ),
                                 ),
                         ),
@@ -552,12 +548,12 @@ impl General7 {
                                     T::from_f64(-0.049667332698765304),
                                 )
                                     + ::generated_kin::Scalar::mul_add(
-                                        t35,
+                                        t31,
                                         T::from_f64(0.08),
                                         ::generated_kin::Scalar::mul_add(
                                             T::from_f64(0.2),
-                                            t21 - t20,
-                                            -(T::from_f64(0.1) * t19),
+                                            t19,
+                                            -(T::from_f64(0.1) * t18),
                                         ),
                                     ),
                             ))),
@@ -593,58 +589,54 @@ impl General7 {
         let t15 = ::generated_kin::Scalar::mul_add(t9, s4, -(t8 * c4));
         let t16 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
         let t17 = ::generated_kin::Scalar::mul_add(t13, c4, t10 * s4);
-        let t18 = t10 * c4;
-        let t19 = t13 * s4;
-        let t20 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4);
-        let t21 = t12 * c4;
-        let t22 = t11 * s4;
-        let t23 = t19 - t18;
-        let t24 = t21 - t22;
-        let t25 = ::generated_kin::Scalar::mul_add(t1, c5, -(t15 * s5));
-        let t26 = ::generated_kin::Scalar::mul_add(t3, c5, t17 * s5);
-        let t27 = ::generated_kin::Scalar::mul_add(
-            t20,
+        let t18 = ::generated_kin::Scalar::mul_add(t10, c4, -(t13 * s4));
+        let t19 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4);
+        let t20 = ::generated_kin::Scalar::mul_add(t11, s4, -(t12 * c4));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t1 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t1, c5, -(t15 * s5));
+        let t23 = ::generated_kin::Scalar::mul_add(t3, c5, t17 * s5);
+        let t24 = ::generated_kin::Scalar::mul_add(
+            t19,
+            c5,
+            T::from_f64(0.19866933079506122) * s5,
+        );
+        let t25 = ::generated_kin::Scalar::mul_add(
+            t19,
             s5,
             -(T::from_f64(0.19866933079506122) * c5),
         );
-        let t28 = ::generated_kin::Scalar::mul_add(
-            t16,
-            c6,
-            -(::generated_kin::Scalar::mul_add(t15, c5, t1 * s5) * s6),
-        );
-        let t29 = ::generated_kin::Scalar::mul_add(
-            ::generated_kin::Scalar::mul_add(t3, s5, -(t17 * c5)),
-            s6,
-            -(t23 * c6),
-        );
+        let t26 = ::generated_kin::Scalar::mul_add(t3, s5, -(t17 * c5));
+        let t27 = ::generated_kin::Scalar::mul_add(t16, c6, -(t21 * s6));
+        let t28 = ::generated_kin::Scalar::mul_add(t18, c6, t26 * s6);
+        let t29 = ::generated_kin::Scalar::mul_add(t20, c6, t24 * s6);
         let t30 = ::generated_kin::Scalar::mul_add(
+            t27,
+            T::from_f64(0.08),
             ::generated_kin::Scalar::mul_add(
-                t20,
-                c5,
-                T::from_f64(0.19866933079506122) * s5,
+                T::from_f64(0.1),
+                t15,
+                T::from_f64(0.2) * t16,
             ),
-            s6,
-            -(t24 * c6),
         );
-        let t31 = t28 * T::from_f64(0.08);
-        let t32 = t29 * T::from_f64(0.08);
-        let t33 = t30 * T::from_f64(0.08);
-        let t34 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.1),
-            t15,
-            T::from_f64(0.2) * t16,
-        ) + t31;
-        let t35 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.1),
-            t17,
-            T::from_f64(0.2) * (t18 - t19),
-        ) + t32;
-        let t36 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.2),
-            t22 - t21,
-            -(T::from_f64(0.1) * t20),
-        ) + t33;
-        let t37 = ::generated_kin::Scalar::mul_add(
+        let t31 = ::generated_kin::Scalar::mul_add(
+            t28,
+            T::from_f64(0.08),
+            ::generated_kin::Scalar::mul_add(
+                T::from_f64(0.1),
+                t17,
+                T::from_f64(0.2) * t18,
+            ),
+        );
+        let t32 = ::generated_kin::Scalar::mul_add(
+            t29,
+            T::from_f64(0.08),
+            ::generated_kin::Scalar::mul_add(
+                T::from_f64(0.2),
+                t20,
+                -(T::from_f64(0.1) * t19),
+            ),
+        );
+        let t33 = ::generated_kin::Scalar::mul_add(
             T::from_f64(0.1),
             t9,
             -(t1 * T::from_f64(0.02)),
@@ -656,9 +648,9 @@ impl General7 {
                     t1,
                     T::from_f64(0.25),
                     t9 * T::from_f64(0.03),
-                ) + t34,
+                ) + t30,
             );
-        let t38 = ::generated_kin::Scalar::mul_add(
+        let t34 = ::generated_kin::Scalar::mul_add(
             t3,
             T::from_f64(0.02),
             T::from_f64(0.1) * t10,
@@ -670,9 +662,9 @@ impl General7 {
                     t10,
                     T::from_f64(0.03),
                     -(t3 * T::from_f64(0.25)),
-                ) + t35,
+                ) + t31,
             );
-        let t39 = ::generated_kin::Scalar::mul_add(
+        let t35 = ::generated_kin::Scalar::mul_add(
             -sa7,
             T::from_f64(0.09800665778412417),
             T::from_f64(0.003973386615901225),
@@ -684,62 +676,65 @@ impl General7 {
                     -sa7,
                     T::from_f64(0.029401997335237247),
                     T::from_f64(-0.049667332698765304),
-                ) + t36,
+                ) + t32,
             );
+        let t36 = s6 * T::from_f64(0.08);
         [
             [
-                -::generated_kin::Scalar::mul_add(s1, T::from_f64(0.05), t38),
+                ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.05), -t34),
                 ::generated_kin::Scalar::mul_add(
                     T::from_f64(0.19866933079506122),
-                    t38,
-                    -(t3 * t39),
+                    t34,
+                    -(t3 * t35),
                 ),
                 -t8,
                 ::generated_kin::Scalar::mul_add(
                     T::from_f64(0.19866933079506122),
-                    t35,
-                    -(t3 * t36),
+                    t31,
+                    -(t3 * t32),
                 ),
-                ::generated_kin::Scalar::mul_add(t23, t33, -(t24 * t32)),
-                -::generated_kin::Scalar::mul_add(t26, t33, t27 * t32),
-                ::generated_kin::Scalar::mul_add(t29, t33, -(t30 * t32)),
+                -(t22 * t36),
+                ::generated_kin::Scalar::mul_add(t21, c6, t16 * s6) * T::from_f64(-0.08),
+                T::from_f64(0.0),
             ],
             [
-                ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.05), t37),
-                -::generated_kin::Scalar::mul_add(
-                    T::from_f64(0.19866933079506122),
-                    t37,
-                    t1 * t39,
+                ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.05), t33),
+                ::generated_kin::Scalar::mul_add(
+                    -T::from_f64(0.19866933079506122),
+                    t33,
+                    -(t1 * t35),
                 ),
                 t13,
-                -::generated_kin::Scalar::mul_add(
-                    T::from_f64(0.19866933079506122),
-                    t34,
-                    t1 * t36,
+                ::generated_kin::Scalar::mul_add(
+                    -T::from_f64(0.19866933079506122),
+                    t30,
+                    -(t1 * t32),
                 ),
-                ::generated_kin::Scalar::mul_add(t24, t31, t16 * t33),
-                ::generated_kin::Scalar::mul_add(t27, t31, -(t25 * t33)),
-                ::generated_kin::Scalar::mul_add(t30, t31, -(t28 * t33)),
+                t23 * t36,
+                ::generated_kin::Scalar::mul_add(t26, c6, -(t18 * s6))
+                    * T::from_f64(0.08),
+                T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                ::generated_kin::Scalar::mul_add(t1, t38, t3 * t37),
+                ::generated_kin::Scalar::mul_add(t1, t34, t3 * t33),
                 -t11,
-                ::generated_kin::Scalar::mul_add(t1, t35, t3 * t34),
-                -::generated_kin::Scalar::mul_add(t16, t32, t23 * t31),
-                ::generated_kin::Scalar::mul_add(t25, t32, t26 * t31),
-                ::generated_kin::Scalar::mul_add(t28, t32, -(t29 * t31)),
+                ::generated_kin::Scalar::mul_add(t1, t31, t3 * t30),
+                -(t25 * t36),
+                ::generated_kin::Scalar::mul_add(t24, c6, -(t20 * s6))
+                    * T::from_f64(0.08),
+                T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), t1, T::from_f64(0.0), t1, -t16, t25, t28],
-            [T::from_f64(0.0), t5, T::from_f64(0.0), t5, t23, -t26, t29],
+            [T::from_f64(0.0), t1, T::from_f64(0.0), t1, -t16, t22, t27],
+            [T::from_f64(0.0), t5, T::from_f64(0.0), t5, -t18, -t23, t28],
             [
                 T::from_f64(1.0),
                 T::from_f64(-0.19866933079506122),
                 T::from_f64(0.0),
                 T::from_f64(-0.19866933079506122),
-                t24,
-                t27,
-                t30,
+                -t20,
+                t25,
+                t29,
             ],
         ]
     }
@@ -772,52 +767,57 @@ impl General7 {
         let t15 = ::generated_kin::Scalar::mul_add(t9, s4, -(t8 * c4));
         let t16 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
         let t17 = ::generated_kin::Scalar::mul_add(t13, c4, t10 * s4);
-        let t18 = t10 * c4;
-        let t19 = t13 * s4;
-        let t20 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4);
-        let t21 = t12 * c4;
-        let t22 = t11 * s4;
-        let t23 = t19 - t18;
-        let t24 = t21 - t22;
-        let t25 = ::generated_kin::Scalar::mul_add(t15, c5, t1 * s5);
-        let t26 = ::generated_kin::Scalar::mul_add(t1, c5, -(t15 * s5));
-        let t27 = ::generated_kin::Scalar::mul_add(t3, c5, t17 * s5);
-        let t28 = ::generated_kin::Scalar::mul_add(
-            t20,
+        let t18 = ::generated_kin::Scalar::mul_add(t10, c4, -(t13 * s4));
+        let t19 = ::generated_kin::Scalar::mul_add(t11, c4, t12 * s4);
+        let t20 = ::generated_kin::Scalar::mul_add(t11, s4, -(t12 * c4));
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, t1 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(t1, c5, -(t15 * s5));
+        let t23 = ::generated_kin::Scalar::mul_add(t3, c5, t17 * s5);
+        let t24 = ::generated_kin::Scalar::mul_add(
+            t19,
             c5,
             T::from_f64(0.19866933079506122) * s5,
         );
-        let t29 = ::generated_kin::Scalar::mul_add(
-            t20,
+        let t25 = ::generated_kin::Scalar::mul_add(
+            t19,
             s5,
             -(T::from_f64(0.19866933079506122) * c5),
         );
-        let t30 = ::generated_kin::Scalar::mul_add(t3, s5, -(t17 * c5));
-        let t31 = ::generated_kin::Scalar::mul_add(t25, c6, t16 * s6);
-        let t32 = ::generated_kin::Scalar::mul_add(t30, c6, t23 * s6);
-        let t33 = ::generated_kin::Scalar::mul_add(t28, c6, t24 * s6);
-        let t34 = ::generated_kin::Scalar::mul_add(t16, c6, -(t25 * s6));
-        let t35 = ::generated_kin::Scalar::mul_add(t30, s6, -(t23 * c6));
-        let t36 = ::generated_kin::Scalar::mul_add(t28, s6, -(t24 * c6));
-        let t37 = t34 * T::from_f64(0.08);
-        let t38 = t35 * T::from_f64(0.08);
-        let t39 = t36 * T::from_f64(0.08);
-        let t40 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.1),
-            t15,
-            T::from_f64(0.2) * t16,
-        ) + t37;
-        let t41 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.1),
-            t17,
-            T::from_f64(0.2) * (t18 - t19),
-        ) + t38;
-        let t42 = ::generated_kin::Scalar::mul_add(
-            T::from_f64(0.2),
-            t22 - t21,
-            -(T::from_f64(0.1) * t20),
-        ) + t39;
-        let t43 = ::generated_kin::Scalar::mul_add(
+        let t26 = ::generated_kin::Scalar::mul_add(t3, s5, -(t17 * c5));
+        let t27 = ::generated_kin::Scalar::mul_add(t21, c6, t16 * s6);
+        let t28 = ::generated_kin::Scalar::mul_add(t26, c6, -(t18 * s6));
+        let t29 = ::generated_kin::Scalar::mul_add(t24, c6, -(t20 * s6));
+        let t30 = ::generated_kin::Scalar::mul_add(t16, c6, -(t21 * s6));
+        let t31 = ::generated_kin::Scalar::mul_add(t18, c6, t26 * s6);
+        let t32 = ::generated_kin::Scalar::mul_add(t20, c6, t24 * s6);
+        let t33 = ::generated_kin::Scalar::mul_add(
+            t30,
+            T::from_f64(0.08),
+            ::generated_kin::Scalar::mul_add(
+                T::from_f64(0.1),
+                t15,
+                T::from_f64(0.2) * t16,
+            ),
+        );
+        let t34 = ::generated_kin::Scalar::mul_add(
+            t31,
+            T::from_f64(0.08),
+            ::generated_kin::Scalar::mul_add(
+                T::from_f64(0.1),
+                t17,
+                T::from_f64(0.2) * t18,
+            ),
+        );
+        let t35 = ::generated_kin::Scalar::mul_add(
+            t32,
+            T::from_f64(0.08),
+            ::generated_kin::Scalar::mul_add(
+                T::from_f64(0.2),
+                t20,
+                -(T::from_f64(0.1) * t19),
+            ),
+        );
+        let t36 = ::generated_kin::Scalar::mul_add(
             T::from_f64(0.1),
             t9,
             -(t1 * T::from_f64(0.02)),
@@ -829,9 +829,9 @@ impl General7 {
                     t1,
                     T::from_f64(0.25),
                     t9 * T::from_f64(0.03),
-                ) + t40,
+                ) + t33,
             );
-        let t44 = ::generated_kin::Scalar::mul_add(
+        let t37 = ::generated_kin::Scalar::mul_add(
             t3,
             T::from_f64(0.02),
             T::from_f64(0.1) * t10,
@@ -843,9 +843,9 @@ impl General7 {
                     t10,
                     T::from_f64(0.03),
                     -(t3 * T::from_f64(0.25)),
-                ) + t41,
+                ) + t34,
             );
-        let t45 = ::generated_kin::Scalar::mul_add(
+        let t38 = ::generated_kin::Scalar::mul_add(
             -sa7,
             T::from_f64(0.09800665778412417),
             T::from_f64(0.003973386615901225),
@@ -857,85 +857,86 @@ impl General7 {
                     -sa7,
                     T::from_f64(0.029401997335237247),
                     T::from_f64(-0.049667332698765304),
-                ) + t42,
+                ) + t35,
             );
-        let t46 = ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.05), t43);
-        let t47 = ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.05), t44);
+        let t39 = ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.05), t36);
+        let t40 = ::generated_kin::Scalar::mul_add(s1, T::from_f64(0.05), t37);
+        let t41 = s6 * T::from_f64(0.08);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t31, s7, t26 * c7),
-                        ::generated_kin::Scalar::mul_add(t31, c7, -(t26 * s7)),
-                        t34,
+                        ::generated_kin::Scalar::mul_add(t27, s7, t22 * c7),
+                        ::generated_kin::Scalar::mul_add(t27, c7, -(t22 * s7)),
+                        t30,
                     ],
                     [
-                        -::generated_kin::Scalar::mul_add(t32, s7, t27 * c7),
-                        ::generated_kin::Scalar::mul_add(t27, s7, -(t32 * c7)),
-                        t35,
+                        ::generated_kin::Scalar::mul_add(-t28, s7, -(t23 * c7)),
+                        ::generated_kin::Scalar::mul_add(t23, s7, -(t28 * c7)),
+                        t31,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t29, c7, -(t33 * s7)),
-                        -::generated_kin::Scalar::mul_add(t29, s7, t33 * c7),
-                        t36,
+                        ::generated_kin::Scalar::mul_add(t25, c7, -(t29 * s7)),
+                        ::generated_kin::Scalar::mul_add(-t25, s7, -(t29 * c7)),
+                        t32,
                     ],
                 ],
-                translation: [t46, t47, T::from_f64(0.1) + (T::from_f64(0.3) + t45)],
+                translation: [t39, t40, T::from_f64(0.1) + (T::from_f64(0.3) + t38)],
             },
             [
                 [
-                    -t47,
+                    -t40,
                     ::generated_kin::Scalar::mul_add(
                         T::from_f64(0.19866933079506122),
-                        t44,
-                        -(t3 * t45),
+                        t37,
+                        -(t3 * t38),
                     ),
                     -t8,
                     ::generated_kin::Scalar::mul_add(
                         T::from_f64(0.19866933079506122),
-                        t41,
-                        -(t3 * t42),
+                        t34,
+                        -(t3 * t35),
                     ),
-                    ::generated_kin::Scalar::mul_add(t23, t39, -(t24 * t38)),
-                    -::generated_kin::Scalar::mul_add(t27, t39, t29 * t38),
-                    ::generated_kin::Scalar::mul_add(t35, t39, -(t36 * t38)),
+                    -(t22 * t41),
+                    t27 * T::from_f64(-0.08),
+                    T::from_f64(0.0),
                 ],
                 [
-                    t46,
-                    -::generated_kin::Scalar::mul_add(
-                        T::from_f64(0.19866933079506122),
-                        t43,
-                        t1 * t45,
+                    t39,
+                    ::generated_kin::Scalar::mul_add(
+                        -T::from_f64(0.19866933079506122),
+                        t36,
+                        -(t1 * t38),
                     ),
                     t13,
-                    -::generated_kin::Scalar::mul_add(
-                        T::from_f64(0.19866933079506122),
-                        t40,
-                        t1 * t42,
+                    ::generated_kin::Scalar::mul_add(
+                        -T::from_f64(0.19866933079506122),
+                        t33,
+                        -(t1 * t35),
                     ),
-                    ::generated_kin::Scalar::mul_add(t24, t37, t16 * t39),
-                    ::generated_kin::Scalar::mul_add(t29, t37, -(t26 * t39)),
-                    ::generated_kin::Scalar::mul_add(t36, t37, -(t34 * t39)),
+                    t23 * t41,
+                    t28 * T::from_f64(0.08),
+                    T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    ::generated_kin::Scalar::mul_add(t1, t44, t3 * t43),
+                    ::generated_kin::Scalar::mul_add(t1, t37, t3 * t36),
                     -t11,
-                    ::generated_kin::Scalar::mul_add(t1, t41, t3 * t40),
-                    -::generated_kin::Scalar::mul_add(t16, t38, t23 * t37),
-                    ::generated_kin::Scalar::mul_add(t26, t38, t27 * t37),
-                    ::generated_kin::Scalar::mul_add(t34, t38, -(t35 * t37)),
+                    ::generated_kin::Scalar::mul_add(t1, t34, t3 * t33),
+                    -(t25 * t41),
+                    t29 * T::from_f64(0.08),
+                    T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), t1, T::from_f64(0.0), t1, -t16, t26, t34],
-                [T::from_f64(0.0), t5, T::from_f64(0.0), t5, t23, -t27, t35],
+                [T::from_f64(0.0), t1, T::from_f64(0.0), t1, -t16, t22, t30],
+                [T::from_f64(0.0), t5, T::from_f64(0.0), t5, -t18, -t23, t31],
                 [
                     T::from_f64(1.0),
                     T::from_f64(-0.19866933079506122),
                     T::from_f64(0.0),
                     T::from_f64(-0.19866933079506122),
-                    t24,
-                    t29,
-                    t36,
+                    -t20,
+                    t25,
+                    t32,
                 ],
             ],
         )
@@ -985,6 +986,12 @@ impl ::generated_kin::Singularities<7> for General7 {
         )
     }
 }
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    unused_variables,
+    reason = "straight-line code generated by dh-macro"
+)]
 impl ::generated_kin::Kinematics<7> for General7 {
     fn name(&self) -> &::core::primitive::str {
         Self::CHAIN.name
@@ -997,14 +1004,258 @@ impl ::generated_kin::Kinematics<7> for General7 {
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        General7::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::mul_add(
+                    ::generated_kin::lanes::F64x4::new(1.0, -1.0, 1.0, 1.0),
+                    ::generated_kin::lanes::load_group::<7, 0>(q),
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.3, 0.0, 0.0),
+                ),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let t3 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.9800665778412416),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.19866933079506122, 0.0),
+            );
+            let t4 = ::generated_kin::lanes::neg_mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.19866933079506122),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.9800665778412416, 0.0),
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t4, c2, t1 * s2);
+            let t6 = ::generated_kin::lanes::mul_sub(t1, c2, t4 * s2);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_sub(t6, s4, t5 * c4);
+            let t8 = ::generated_kin::lanes::mul_add(t6, c4, t5 * s4);
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t9 = ::generated_kin::lanes::mul_add(t3, c5, t7 * s5);
+            let t10 = ::generated_kin::lanes::mul_sub(t3, s5, t7 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t11 = ::generated_kin::lanes::mul_sub(t10, c6, t8 * s6);
+            let t12 = ::generated_kin::lanes::mul_add(t8, c6, t10 * s6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::neg_mul_sub(t11, s7, t9 * c7),
+                ::generated_kin::lanes::mul_sub(t9, s7, t11 * c7),
+                t12,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.1, 0.0)
+                    + (::generated_kin::lanes::mul_add(
+                        t1,
+                        ::generated_kin::lanes::F64x4::splat(0.05),
+                        ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.3, 0.0),
+                    )
+                        + (::generated_kin::lanes::mul_add(
+                            t3,
+                            ::generated_kin::lanes::F64x4::splat(0.02),
+                            t6 * ::generated_kin::lanes::F64x4::splat(0.1),
+                        )
+                            + ::generated_kin::lanes::neg_mul_add(
+                                t5,
+                                ::generated_kin::lanes::F64x4::splat(q[2])
+                                    + ::generated_kin::lanes::F64x4::splat(0.2),
+                                ::generated_kin::lanes::mul_sub(
+                                    t6,
+                                    ::generated_kin::lanes::F64x4::splat(0.03),
+                                    t3 * ::generated_kin::lanes::F64x4::splat(0.25),
+                                )
+                                    + ::generated_kin::lanes::mul_add(
+                                        t12,
+                                        ::generated_kin::lanes::F64x4::splat(0.08),
+                                        ::generated_kin::lanes::mul_add(
+                                            ::generated_kin::lanes::F64x4::splat(0.1),
+                                            t7,
+                                            ::generated_kin::lanes::F64x4::splat(0.2) * t8,
+                                        ),
+                                    ),
+                            ))),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = General7::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 7],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 7> {
-        General7::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::mul_add(
+                    ::generated_kin::lanes::F64x4::new(1.0, -1.0, 1.0, 1.0),
+                    ::generated_kin::lanes::load_group::<7, 0>(q),
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.3, 0.0, 0.0),
+                ),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let t3 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.9800665778412416),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.19866933079506122, 0.0),
+            );
+            let t4 = ::generated_kin::lanes::neg_mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.19866933079506122),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.9800665778412416, 0.0),
+            );
+            let t5 = -t3;
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t6 = ::generated_kin::lanes::mul_add(t4, c2, t1 * s2);
+            let t7 = ::generated_kin::lanes::mul_sub(t1, c2, t4 * s2);
+            let t8 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t9 = ::generated_kin::lanes::mul_sub(t7, s4, t6 * c4);
+            let t10 = ::generated_kin::lanes::mul_add(t7, c4, t6 * s4);
+            let t11 = -t10;
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t12 = ::generated_kin::lanes::neg_mul_sub(t3, c5, t9 * s5);
+            let t13 = ::generated_kin::lanes::mul_add(
+                t10,
+                ::generated_kin::lanes::lane::<2>(cv1),
+                ::generated_kin::lanes::mul_sub(t3, s5, t9 * c5)
+                    * ::generated_kin::lanes::lane::<2>(sv1),
+            );
+            let t14 = t13 * ::generated_kin::lanes::F64x4::splat(0.08);
+            let t15 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::splat(0.1),
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.2) * t10,
+            ) + t14;
+            let t16 = ::generated_kin::lanes::mul_add(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.02),
+                t7 * ::generated_kin::lanes::F64x4::splat(0.1),
+            )
+                + ::generated_kin::lanes::neg_mul_add(
+                    t6,
+                    ::generated_kin::lanes::F64x4::splat(q[2])
+                        + ::generated_kin::lanes::F64x4::splat(0.2),
+                    ::generated_kin::lanes::mul_sub(
+                        t7,
+                        ::generated_kin::lanes::F64x4::splat(0.03),
+                        t3 * ::generated_kin::lanes::F64x4::splat(0.25),
+                    ) + t15,
+                );
+            let t17 = ::generated_kin::lanes::mul_add(
+                t1,
+                ::generated_kin::lanes::F64x4::splat(0.05),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.3, 0.0),
+            ) + t16;
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t5,
+                t8,
+                t5,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(
+                t17,
+                t16,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                t15,
+            );
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t5, t11, t12, t13);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(t15, t14, t14, t14);
+            ::generated_kin::lanes::jacobian::<
+                7,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y), a0x),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z), a0y),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x), a0z),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(a0x, ::generated_kin::lanes::F64x4::splat(0.0)),
+                    a2x,
+                ],
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(a0y, ::generated_kin::lanes::F64x4::splat(0.0)),
+                    a2y,
+                ],
+                [
+                    ::generated_kin::lanes::blend::<
+                        4,
+                    >(a0z, ::generated_kin::lanes::F64x4::splat(0.0)),
+                    a2z,
+                ],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = General7::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -1014,6 +1265,162 @@ impl ::generated_kin::Kinematics<7> for General7 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 7>,
     ) {
-        General7::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::mul_add(
+                    ::generated_kin::lanes::F64x4::new(1.0, -1.0, 1.0, 1.0),
+                    ::generated_kin::lanes::load_group::<7, 0>(q),
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.3, 0.0, 0.0),
+                ),
+                ::generated_kin::lanes::load_group::<7, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let t3 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.9800665778412416),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.19866933079506122, 0.0),
+            );
+            let t4 = ::generated_kin::lanes::neg_mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.19866933079506122),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.9800665778412416, 0.0),
+            );
+            let t5 = -t3;
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t6 = ::generated_kin::lanes::mul_add(t4, c2, t1 * s2);
+            let t7 = ::generated_kin::lanes::mul_sub(t1, c2, t4 * s2);
+            let t8 = -t6;
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t9 = ::generated_kin::lanes::mul_sub(t7, s4, t6 * c4);
+            let t10 = ::generated_kin::lanes::mul_add(t7, c4, t6 * s4);
+            let t11 = -t10;
+            let s5 = ::generated_kin::lanes::lane::<1>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<1>(cv1);
+            let t12 = ::generated_kin::lanes::mul_add(t3, c5, t9 * s5);
+            let t13 = -t12;
+            let t14 = ::generated_kin::lanes::mul_sub(t3, s5, t9 * c5);
+            let s6 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t15 = ::generated_kin::lanes::mul_sub(t14, c6, t10 * s6);
+            let t16 = ::generated_kin::lanes::mul_add(t10, c6, t14 * s6);
+            let s7 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c7 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t17 = t16 * ::generated_kin::lanes::F64x4::splat(0.08);
+            let t18 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::splat(0.1),
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.2) * t10,
+            ) + t17;
+            let t19 = ::generated_kin::lanes::mul_add(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.02),
+                t7 * ::generated_kin::lanes::F64x4::splat(0.1),
+            )
+                + ::generated_kin::lanes::neg_mul_add(
+                    t6,
+                    ::generated_kin::lanes::F64x4::splat(q[2])
+                        + ::generated_kin::lanes::F64x4::splat(0.2),
+                    ::generated_kin::lanes::mul_sub(
+                        t7,
+                        ::generated_kin::lanes::F64x4::splat(0.03),
+                        t3 * ::generated_kin::lanes::F64x4::splat(0.25),
+                    ) + t18,
+                );
+            let t20 = ::generated_kin::lanes::mul_add(
+                t1,
+                ::generated_kin::lanes::F64x4::splat(0.05),
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.3, 0.0),
+            ) + t19;
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t5,
+                t8,
+                t5,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(
+                t20,
+                t19,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+                t18,
+            );
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t5, t11, t13, t16);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(t18, t17, t17, t17);
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::neg_mul_sub(t15, s7, t12 * c7),
+                    ::generated_kin::lanes::mul_sub(t12, s7, t15 * c7),
+                    t16,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.1, 0.0) + t20,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    7,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y), a0x),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z), a0y),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x), a0z),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(a0x, ::generated_kin::lanes::F64x4::splat(0.0)),
+                        a2x,
+                    ],
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(a0y, ::generated_kin::lanes::F64x4::splat(0.0)),
+                        a2y,
+                    ],
+                    [
+                        ::generated_kin::lanes::blend::<
+                            4,
+                        >(a0z, ::generated_kin::lanes::F64x4::splat(0.0)),
+                        a2z,
+                    ],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = General7::fk_jacobian(q);
+        out
     }
 }

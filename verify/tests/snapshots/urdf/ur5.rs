@@ -9,9 +9,9 @@ Straight-line kinematics, generic over [`Scalar`](::generated_kin::Scalar):
 
 | function | add/sub | mul | neg | div | sin_cos |
 |---|---|---|---|---|---|
-| `fk` | 40 | 68 | 5 | 0 | 6 |
-| `jacobian` | 37 | 69 | 8 | 0 | 5 |
-| `fk_jacobian` | 46 | 86 | 11 | 0 | 6 |
+| `fk` | 38 | 68 | 2 | 0 | 6 |
+| `jacobian` | 34 | 71 | 5 | 0 | 5 |
+| `fk_jacobian` | 41 | 83 | 6 | 0 | 6 |
 */
 ///
 /** From the URDF `dh-codegen/tests/urdf/ur5_robot.urdf`: the chain from link `base_link` to link `tool0`. Values snapped to the exact ones the file means (the FK moves by at most each change times its lever arm):
@@ -142,43 +142,43 @@ impl ur5 {
     };
     /// Operation counts of [`Self::fk`].
     pub const FK_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 40,
+        add: 38,
         mul: 68,
         div: 0,
-        neg: 5,
+        neg: 2,
         sin_cos: 6,
         sqrt: 0,
-        fma: 33,
+        fma: 35,
     };
     /// Operation counts of [`Self::jacobian`].
     pub const JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 37,
-        mul: 69,
+        add: 34,
+        mul: 71,
         div: 0,
-        neg: 8,
+        neg: 5,
         sin_cos: 5,
         sqrt: 0,
-        fma: 31,
+        fma: 32,
     };
     /// Operation counts of [`Self::fk_jacobian`].
     pub const FK_JACOBIAN_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 46,
-        mul: 86,
+        add: 41,
+        mul: 83,
         div: 0,
-        neg: 11,
+        neg: 6,
         sin_cos: 6,
         sqrt: 0,
-        fma: 39,
+        fma: 38,
     };
     /// Operation counts of [`Self::singularity`].
     pub const SINGULARITY_OPS: ::generated_kin::OpCounts = ::generated_kin::OpCounts {
-        add: 70,
-        mul: 114,
+        add: 65,
+        mul: 124,
         div: 0,
         neg: 0,
         sin_cos: 5,
         sqrt: 0,
-        fma: 54,
+        fma: 61,
     };
     /// The derived singularity analysis: factors, minors, conditions and classes.
     pub const SINGULARITY: ::generated_kin::SingularityInfo = ::generated_kin::SingularityInfo {
@@ -271,138 +271,148 @@ impl ur5 {
         let t2 = c1 * s2;
         let t3 = s1 * c2;
         let t4 = s1 * s2;
-        let t5 = t1 * c3;
-        let t6 = t2 * s3;
-        let t7 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
-        let t8 = t3 * c3;
-        let t9 = t4 * s3;
-        let t10 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
-        let t11 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
-        let t13 = t6 - t5;
-        let t14 = t9 - t8;
-        let t15 = ::generated_kin::Scalar::mul_add(t13, s4, -(t7 * c4));
-        let t16 = t10 * c4;
-        let t17 = t14 * s4;
-        let t18 = t17 - t16;
-        let t19 = ::generated_kin::Scalar::mul_add(t12, c4, t11 * s4);
+        let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(t2 * s3));
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, -(t4 * s3));
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
+        let t9 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
+        let t11 = ::generated_kin::Scalar::mul_add(t6, c4, t5 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t6, s4, -(t5 * c4));
+        let t13 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t8, s4, -(t7 * c4));
+        let t15 = ::generated_kin::Scalar::mul_add(t10, c4, t9 * s4);
+        let t16 = ::generated_kin::Scalar::mul_add(t9, c4, -(t10 * s4));
+        let t17 = ::generated_kin::Scalar::mul_add(s1, c5, t12 * s5);
+        let t18 = ::generated_kin::Scalar::mul_add(c1, c5, -(t14 * s5));
+        let t19 = t16 * s5;
         let t20 = ::generated_kin::Scalar::mul_add(
-            s1,
-            c5,
-            ::generated_kin::Scalar::mul_add(t13, c4, t7 * s4) * s5,
+            t11,
+            T::from_f64(0.09465),
+            t17 * T::from_f64(0.0823),
         );
-        let t21 = c1 * c5;
-        let t22 = ::generated_kin::Scalar::mul_add(t14, c4, t10 * s4) * s5;
-        let t23 = t21 - t22;
-        let t24 = ::generated_kin::Scalar::mul_add(t11, c4, -(t12 * s4)) * s5;
-        let t25 = t20 * T::from_f64(0.0823);
-        let t26 = t23 * T::from_f64(0.0823);
-        let t27 = t24 * T::from_f64(0.0823);
-        let t28 = t22 - t21;
-        let t29 = ::generated_kin::Scalar::mul_add(t15, T::from_f64(0.09465), -t25);
-        let t30 = ::generated_kin::Scalar::mul_add(t18, T::from_f64(0.09465), t26);
-        let t31 = ::generated_kin::Scalar::mul_add(t19, T::from_f64(0.09465), -t27);
-        let t32 = ::generated_kin::Scalar::mul_add(
-            t5 - t6,
+        let t21 = ::generated_kin::Scalar::mul_add(
+            t18,
+            T::from_f64(0.0823),
+            -(t13 * T::from_f64(0.09465)),
+        );
+        let t22 = ::generated_kin::Scalar::mul_add(
+            t15,
+            T::from_f64(0.09465),
+            -(t19 * T::from_f64(0.0823)),
+        );
+        let t23 = ::generated_kin::Scalar::mul_add(
+            t5,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.093), t29),
+            -::generated_kin::Scalar::mul_add(s1, T::from_f64(0.093), t20),
         );
-        let t33 = ::generated_kin::Scalar::mul_add(
-            t8 - t9,
+        let t24 = ::generated_kin::Scalar::mul_add(
+            t7,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t30),
+            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t21),
         );
-        let t34 = ::generated_kin::Scalar::mul_add(-t11, T::from_f64(0.39225), t31);
-        let t35 = ::generated_kin::Scalar::mul_add(
+        let t25 = ::generated_kin::Scalar::mul_add(-t9, T::from_f64(0.39225), t22);
+        let t26 = ::generated_kin::Scalar::mul_add(
             s1,
             T::from_f64(0.1197),
             t1 * T::from_f64(0.425),
-        ) + t32;
-        let t36 = ::generated_kin::Scalar::mul_add(
+        ) + t23;
+        let t27 = ::generated_kin::Scalar::mul_add(
             t3,
             T::from_f64(0.425),
             -(c1 * T::from_f64(0.1197)),
-        ) + t33;
-        let t37 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t34);
-        let t38 = ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t35);
-        let t39 = s1 * t37;
-        let t40 = ::generated_kin::Scalar::mul_add(s1, t36, c1 * t35);
-        let t41 = s1 * t34;
-        let t42 = ::generated_kin::Scalar::mul_add(s1, t33, c1 * t32);
-        let t43 = s1 * t31;
-        let t44 = ::generated_kin::Scalar::mul_add(s1, t30, c1 * t29);
-        let t45 = ::generated_kin::Scalar::mul_add(t15, t27, -(t19 * t25));
-        let t46 = ::generated_kin::Scalar::mul_add(
-            -t20,
-            c1 * t19,
+        ) + t24;
+        let t28 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t25);
+        let t29 = ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t26);
+        let t30 = s1 * t28;
+        let t31 = ::generated_kin::Scalar::mul_add(s1, t27, c1 * t26);
+        let t32 = s1 * t25;
+        let t33 = ::generated_kin::Scalar::mul_add(s1, t24, c1 * t23);
+        let t34 = s1 * t22;
+        let t35 = ::generated_kin::Scalar::mul_add(s1, t21, -(c1 * t20));
+        let t36 = ::generated_kin::Scalar::mul_add(t14, c5, c1 * s5)
+            * T::from_f64(0.0823);
+        let t37 = ::generated_kin::Scalar::mul_add(
+            -t17,
+            c1 * t15,
             ::generated_kin::Scalar::mul_add(
                 s1,
-                ::generated_kin::Scalar::mul_add(t18, t24, t19 * t23),
-                t15 * (c1 * t24),
+                ::generated_kin::Scalar::mul_add(t15, t18, -(t13 * t19)),
+                -(t11 * (c1 * t19)),
             ),
         );
-        let t47 = t42 * t46;
-        let t48 = t44 * t46;
-        let t49 = t48 - t47;
-        let t50 = t40 * t46;
-        let t51 = t48 - t50;
-        let t52 = t47 - t50;
-        let t53 = ::generated_kin::Scalar::mul_add(t15, t28, t20 * (t16 - t17));
-        let t54 = ::generated_kin::Scalar::mul_add(s1, t28, c1 * t20);
-        let t55 = ::generated_kin::Scalar::mul_add(t15, t26, t18 * t25) * t54;
-        let t56 = ::generated_kin::Scalar::mul_add(-t44, t53, t55);
-        let t57 = ::generated_kin::Scalar::mul_add(-t42, t53, t55);
-        let t58 = t42 * t54;
-        let t59 = t44 * t54;
-        let t60 = t58 - t59;
-        let t61 = ::generated_kin::Scalar::mul_add(-t40, t53, t55);
-        let t62 = t40 * t54;
-        let t63 = t62 - t59;
-        let t64 = t62 - t58;
-        let t65 = ::generated_kin::Scalar::mul_add(
-            -::generated_kin::Scalar::mul_add(t18, t27, t19 * t26),
+        let t38 = t33 * t37;
+        let t39 = ::generated_kin::Scalar::mul_add(t35, t37, -t38);
+        let t40 = t31 * t37;
+        let t41 = ::generated_kin::Scalar::mul_add(t35, t37, -t40);
+        let t42 = t38 - t40;
+        let t43 = ::generated_kin::Scalar::mul_add(t11, t18, t13 * t17);
+        let t44 = ::generated_kin::Scalar::mul_add(c1, t17, -(s1 * t18));
+        let t45 = ::generated_kin::Scalar::mul_add(
+            t16 * c5 * T::from_f64(0.0823),
+            t44,
+            t35 * t43,
+        );
+        let t46 = ::generated_kin::Scalar::mul_add(
+            t16 * c5 * T::from_f64(0.0823),
+            t44,
+            t33 * t43,
+        );
+        let t47 = t33 * t44;
+        let t48 = t35 * t44;
+        let t49 = t47 - t48;
+        let t50 = ::generated_kin::Scalar::mul_add(
+            t16 * c5 * T::from_f64(0.0823),
+            t44,
+            t31 * t43,
+        );
+        let t51 = ::generated_kin::Scalar::mul_add(t31, t44, -t48);
+        let t52 = ::generated_kin::Scalar::mul_add(t31, t44, -t47);
+        let t53 = ::generated_kin::Scalar::mul_add(
+            -(::generated_kin::Scalar::mul_add(t12, c5, -(s1 * s5))
+                * T::from_f64(0.0823)),
             ::generated_kin::Scalar::mul_add(
-                -t43,
-                t64,
-                ::generated_kin::Scalar::mul_add(t41, t63, -(t39 * t60)),
+                -t34,
+                t52,
+                ::generated_kin::Scalar::mul_add(t32, t51, -(t30 * t49)),
             ),
             ::generated_kin::Scalar::mul_add(
-                -(c1 * t31),
+                -(c1 * t22),
                 ::generated_kin::Scalar::mul_add(
-                    -t45,
-                    t64,
+                    t36,
+                    t52,
                     ::generated_kin::Scalar::mul_add(
-                        t41,
-                        t61,
-                        ::generated_kin::Scalar::mul_add(t38, t52, -(t39 * t57)),
+                        -t32,
+                        t50,
+                        ::generated_kin::Scalar::mul_add(t29, t42, t30 * t46),
                     ),
                 ),
                 ::generated_kin::Scalar::mul_add(
-                    c1 * t34,
+                    c1 * t25,
                     ::generated_kin::Scalar::mul_add(
-                        -t45,
-                        t63,
+                        t36,
+                        t51,
                         ::generated_kin::Scalar::mul_add(
-                            t43,
-                            t61,
-                            ::generated_kin::Scalar::mul_add(t38, t51, -(t39 * t56)),
+                            -t34,
+                            t50,
+                            ::generated_kin::Scalar::mul_add(t29, t41, t30 * t45),
                         ),
                     ),
                     -::generated_kin::Scalar::mul_add(
-                        ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.13585), t36),
+                        ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.13585), t27),
                         ::generated_kin::Scalar::mul_add(
-                            t43,
-                            t52,
-                            ::generated_kin::Scalar::mul_add(t39, t49, -(t41 * t51)),
+                            t34,
+                            t42,
+                            ::generated_kin::Scalar::mul_add(t30, t39, -(t32 * t41)),
                         ),
-                        c1 * t37
+                        c1 * t28
                             * ::generated_kin::Scalar::mul_add(
-                                -t45,
-                                t60,
+                                t36,
+                                t49,
                                 ::generated_kin::Scalar::mul_add(
-                                    t43,
-                                    t57,
-                                    ::generated_kin::Scalar::mul_add(t38, t49, -(t41 * t56)),
+                                    -t34,
+                                    t46,
+                                    ::generated_kin::Scalar::mul_add(t29, t39, t32 * t45),
                                 ),
                             ),
                     ),
@@ -413,7 +423,7 @@ impl ur5 {
             factors: [],
             minors: [],
             det_j22: T::from_f64(1.0),
-            det_jjt: t65 * t65,
+            det_jjt: t53 * t53,
         }
     }
     /// `det(J J^T)` at `q` (`det(J^T J)` for fewer than six joints): the manipulability
@@ -438,44 +448,40 @@ impl ur5 {
         let t2 = c1 * s2;
         let t3 = s1 * c2;
         let t4 = s1 * s2;
-        let t5 = t1 * c3;
-        let t6 = t2 * s3;
-        let t7 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
-        let t8 = t3 * c3;
-        let t9 = t4 * s3;
-        let t10 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
-        let t11 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
-        let t13 = t6 - t5;
-        let t14 = t9 - t8;
-        let t15 = ::generated_kin::Scalar::mul_add(t13, s4, -(t7 * c4));
-        let t16 = ::generated_kin::Scalar::mul_add(t13, c4, t7 * s4);
-        let t17 = ::generated_kin::Scalar::mul_add(t14, s4, -(t10 * c4));
-        let t18 = ::generated_kin::Scalar::mul_add(t14, c4, t10 * s4);
-        let t19 = ::generated_kin::Scalar::mul_add(t12, c4, t11 * s4);
-        let t20 = ::generated_kin::Scalar::mul_add(t11, c4, -(t12 * s4));
-        let t21 = ::generated_kin::Scalar::mul_add(t16, c5, -(s1 * s5));
-        let t22 = ::generated_kin::Scalar::mul_add(s1, c5, t16 * s5);
-        let t23 = ::generated_kin::Scalar::mul_add(t18, c5, c1 * s5);
-        let t24 = ::generated_kin::Scalar::mul_add(c1, c5, -(t18 * s5));
-        let t25 = t20 * c5;
-        let t26 = t20 * s5;
+        let t5 = ::generated_kin::Scalar::mul_add(t1, c3, -(t2 * s3));
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, t1 * s3);
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, -(t4 * s3));
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, t3 * s3);
+        let t9 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
+        let t11 = ::generated_kin::Scalar::mul_add(t6, c4, t5 * s4);
+        let t12 = ::generated_kin::Scalar::mul_add(t6, s4, -(t5 * c4));
+        let t13 = ::generated_kin::Scalar::mul_add(t8, c4, t7 * s4);
+        let t14 = ::generated_kin::Scalar::mul_add(t8, s4, -(t7 * c4));
+        let t15 = ::generated_kin::Scalar::mul_add(t10, c4, t9 * s4);
+        let t16 = ::generated_kin::Scalar::mul_add(t9, c4, -(t10 * s4));
+        let t17 = ::generated_kin::Scalar::mul_add(t12, c5, -(s1 * s5));
+        let t18 = ::generated_kin::Scalar::mul_add(s1, c5, t12 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(t14, c5, c1 * s5);
+        let t20 = ::generated_kin::Scalar::mul_add(c1, c5, -(t14 * s5));
+        let t21 = t16 * c5;
+        let t22 = t16 * s5;
         ::generated_kin::Pose {
             rotation: [
                 [
+                    ::generated_kin::Scalar::mul_add(t17, c6, t11 * s6),
+                    ::generated_kin::Scalar::mul_add(-t17, s6, t11 * c6),
+                    -t18,
+                ],
+                [
+                    ::generated_kin::Scalar::mul_add(t19, c6, t13 * s6),
+                    ::generated_kin::Scalar::mul_add(-t19, s6, t13 * c6),
+                    t20,
+                ],
+                [
                     ::generated_kin::Scalar::mul_add(t21, c6, -(t15 * s6)),
-                    -::generated_kin::Scalar::mul_add(t15, c6, t21 * s6),
+                    ::generated_kin::Scalar::mul_add(-t15, c6, -(t21 * s6)),
                     -t22,
-                ],
-                [
-                    ::generated_kin::Scalar::mul_add(t23, c6, -(t17 * s6)),
-                    -::generated_kin::Scalar::mul_add(t17, c6, t23 * s6),
-                    t24,
-                ],
-                [
-                    ::generated_kin::Scalar::mul_add(t25, c6, -(t19 * s6)),
-                    -::generated_kin::Scalar::mul_add(t19, c6, t25 * s6),
-                    -t26,
                 ],
             ],
             translation: [
@@ -488,15 +494,15 @@ impl ur5 {
                         t1 * T::from_f64(0.425),
                     )
                         + ::generated_kin::Scalar::mul_add(
-                            t5 - t6,
+                            t5,
                             T::from_f64(0.39225),
-                            ::generated_kin::Scalar::mul_add(
-                                -s1,
+                            -::generated_kin::Scalar::mul_add(
+                                s1,
                                 T::from_f64(0.093),
                                 ::generated_kin::Scalar::mul_add(
-                                    t15,
+                                    t11,
                                     T::from_f64(0.09465),
-                                    -(t22 * T::from_f64(0.0823)),
+                                    t18 * T::from_f64(0.0823),
                                 ),
                             ),
                         ),
@@ -510,15 +516,15 @@ impl ur5 {
                         -(c1 * T::from_f64(0.1197)),
                     )
                         + ::generated_kin::Scalar::mul_add(
-                            t8 - t9,
+                            t7,
                             T::from_f64(0.39225),
                             ::generated_kin::Scalar::mul_add(
                                 c1,
                                 T::from_f64(0.093),
                                 ::generated_kin::Scalar::mul_add(
-                                    t17,
-                                    T::from_f64(0.09465),
-                                    t24 * T::from_f64(0.0823),
+                                    t20,
+                                    T::from_f64(0.0823),
+                                    -(t13 * T::from_f64(0.09465)),
                                 ),
                             ),
                         ),
@@ -528,12 +534,12 @@ impl ur5 {
                         -s2,
                         T::from_f64(0.425),
                         ::generated_kin::Scalar::mul_add(
-                            -t11,
+                            -t9,
                             T::from_f64(0.39225),
                             ::generated_kin::Scalar::mul_add(
-                                t19,
+                                t15,
                                 T::from_f64(0.09465),
-                                -(t26 * T::from_f64(0.0823)),
+                                -(t22 * T::from_f64(0.0823)),
                             ),
                         ),
                     ),
@@ -558,92 +564,94 @@ impl ur5 {
         let t3 = c1 * s2;
         let t4 = s1 * c2;
         let t5 = s1 * s2;
-        let t6 = t2 * c3;
-        let t7 = t3 * s3;
-        let t8 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
-        let t9 = t4 * c3;
-        let t10 = t5 * s3;
-        let t11 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t13 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
-        let t14 = t7 - t6;
-        let t15 = t10 - t9;
-        let t16 = ::generated_kin::Scalar::mul_add(t14, s4, -(t8 * c4));
-        let t17 = ::generated_kin::Scalar::mul_add(t15, s4, -(t11 * c4));
-        let t18 = ::generated_kin::Scalar::mul_add(t13, c4, t12 * s4);
-        let t19 = ::generated_kin::Scalar::mul_add(
-            s1,
-            c5,
-            ::generated_kin::Scalar::mul_add(t14, c4, t8 * s4) * s5,
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
+        let t9 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t11 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
+        let t12 = ::generated_kin::Scalar::mul_add(t7, c4, t6 * s4);
+        let t13 = ::generated_kin::Scalar::mul_add(t7, s4, -(t6 * c4));
+        let t14 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
+        let t15 = ::generated_kin::Scalar::mul_add(t9, s4, -(t8 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(t11, c4, t10 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t10, c4, -(t11 * s4));
+        let t18 = ::generated_kin::Scalar::mul_add(s1, c5, t13 * s5);
+        let t19 = ::generated_kin::Scalar::mul_add(c1, c5, -(t15 * s5));
+        let t20 = t17 * s5;
+        let t21 = ::generated_kin::Scalar::mul_add(
+            t12,
+            T::from_f64(0.09465),
+            t18 * T::from_f64(0.0823),
         );
-        let t20 = ::generated_kin::Scalar::mul_add(
-            c1,
-            c5,
-            -(::generated_kin::Scalar::mul_add(t15, c4, t11 * s4) * s5),
+        let t22 = ::generated_kin::Scalar::mul_add(
+            t19,
+            T::from_f64(0.0823),
+            -(t14 * T::from_f64(0.09465)),
         );
-        let t21 = ::generated_kin::Scalar::mul_add(t12, c4, -(t13 * s4)) * s5;
-        let t22 = t19 * T::from_f64(0.0823);
-        let t23 = t20 * T::from_f64(0.0823);
-        let t24 = t21 * T::from_f64(0.0823);
-        let t25 = ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.09465), -t22);
-        let t26 = ::generated_kin::Scalar::mul_add(t17, T::from_f64(0.09465), t23);
-        let t27 = ::generated_kin::Scalar::mul_add(t18, T::from_f64(0.09465), -t24);
-        let t28 = ::generated_kin::Scalar::mul_add(
-            t6 - t7,
+        let t23 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.09465),
+            -(t20 * T::from_f64(0.0823)),
+        );
+        let t24 = ::generated_kin::Scalar::mul_add(
+            t6,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.093), t25),
+            -::generated_kin::Scalar::mul_add(s1, T::from_f64(0.093), t21),
         );
-        let t29 = ::generated_kin::Scalar::mul_add(
-            t9 - t10,
+        let t25 = ::generated_kin::Scalar::mul_add(
+            t8,
             T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t26),
+            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t22),
         );
-        let t30 = ::generated_kin::Scalar::mul_add(-t12, T::from_f64(0.39225), t27);
-        let t31 = ::generated_kin::Scalar::mul_add(
+        let t26 = ::generated_kin::Scalar::mul_add(-t10, T::from_f64(0.39225), t23);
+        let t27 = ::generated_kin::Scalar::mul_add(
             s1,
             T::from_f64(0.1197),
             t2 * T::from_f64(0.425),
-        ) + t28;
-        let t32 = ::generated_kin::Scalar::mul_add(
+        ) + t24;
+        let t28 = ::generated_kin::Scalar::mul_add(
             t4,
             T::from_f64(0.425),
             -(c1 * T::from_f64(0.1197)),
-        ) + t29;
-        let t33 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t30);
+        ) + t25;
+        let t29 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t26);
         [
             [
-                -::generated_kin::Scalar::mul_add(c1, T::from_f64(0.13585), t32),
-                c1 * t33,
-                c1 * t30,
-                c1 * t27,
-                -::generated_kin::Scalar::mul_add(t17, t24, t18 * t23),
+                ::generated_kin::Scalar::mul_add(-c1, T::from_f64(0.13585), -t28),
+                c1 * t29,
+                c1 * t26,
+                c1 * t23,
+                ::generated_kin::Scalar::mul_add(t13, c5, -(s1 * s5))
+                    * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
             [
-                ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t31),
-                s1 * t33,
-                s1 * t30,
-                s1 * t27,
-                ::generated_kin::Scalar::mul_add(t16, t24, -(t18 * t22)),
+                ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t27),
+                s1 * t29,
+                s1 * t26,
+                s1 * t23,
+                ::generated_kin::Scalar::mul_add(t15, c5, c1 * s5)
+                    * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
             [
                 T::from_f64(0.0),
-                -::generated_kin::Scalar::mul_add(s1, t32, c1 * t31),
-                -::generated_kin::Scalar::mul_add(s1, t29, c1 * t28),
-                -::generated_kin::Scalar::mul_add(s1, t26, c1 * t25),
-                ::generated_kin::Scalar::mul_add(t16, t23, t17 * t22),
+                ::generated_kin::Scalar::mul_add(-s1, t28, -(c1 * t27)),
+                ::generated_kin::Scalar::mul_add(-s1, t25, -(c1 * t24)),
+                ::generated_kin::Scalar::mul_add(-s1, t22, c1 * t21),
+                t17 * c5 * T::from_f64(-0.0823),
                 T::from_f64(0.0),
             ],
-            [T::from_f64(0.0), t1, t1, t1, t16, -t19],
-            [T::from_f64(0.0), c1, c1, c1, t17, t20],
+            [T::from_f64(0.0), t1, t1, t1, -t12, -t18],
+            [T::from_f64(0.0), c1, c1, c1, -t14, t19],
             [
                 T::from_f64(1.0),
                 T::from_f64(0.0),
                 T::from_f64(0.0),
                 T::from_f64(0.0),
-                t18,
-                -t21,
+                t16,
+                -t20,
             ],
         ]
     }
@@ -665,115 +673,120 @@ impl ur5 {
         let t3 = c1 * s2;
         let t4 = s1 * c2;
         let t5 = s1 * s2;
-        let t6 = t2 * c3;
-        let t7 = t3 * s3;
-        let t8 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
-        let t9 = t4 * c3;
-        let t10 = t5 * s3;
-        let t11 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
-        let t12 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
-        let t13 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
-        let t14 = t7 - t6;
-        let t15 = t10 - t9;
-        let t16 = ::generated_kin::Scalar::mul_add(t14, s4, -(t8 * c4));
-        let t17 = ::generated_kin::Scalar::mul_add(t14, c4, t8 * s4);
-        let t18 = ::generated_kin::Scalar::mul_add(t15, s4, -(t11 * c4));
-        let t19 = ::generated_kin::Scalar::mul_add(t15, c4, t11 * s4);
-        let t20 = ::generated_kin::Scalar::mul_add(t13, c4, t12 * s4);
-        let t21 = ::generated_kin::Scalar::mul_add(t12, c4, -(t13 * s4));
-        let t22 = ::generated_kin::Scalar::mul_add(t17, c5, -(s1 * s5));
-        let t23 = ::generated_kin::Scalar::mul_add(s1, c5, t17 * s5);
-        let t24 = -t23;
-        let t25 = ::generated_kin::Scalar::mul_add(t19, c5, c1 * s5);
-        let t26 = ::generated_kin::Scalar::mul_add(c1, c5, -(t19 * s5));
-        let t27 = t21 * c5;
-        let t28 = t21 * s5;
-        let t29 = -t28;
-        let t30 = t23 * T::from_f64(0.0823);
-        let t31 = t26 * T::from_f64(0.0823);
-        let t32 = t28 * T::from_f64(0.0823);
-        let t33 = ::generated_kin::Scalar::mul_add(t16, T::from_f64(0.09465), -t30);
-        let t34 = ::generated_kin::Scalar::mul_add(t18, T::from_f64(0.09465), t31);
-        let t35 = ::generated_kin::Scalar::mul_add(t20, T::from_f64(0.09465), -t32);
-        let t36 = ::generated_kin::Scalar::mul_add(
-            t6 - t7,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.093), t33),
+        let t6 = ::generated_kin::Scalar::mul_add(t2, c3, -(t3 * s3));
+        let t7 = ::generated_kin::Scalar::mul_add(t3, c3, t2 * s3);
+        let t8 = ::generated_kin::Scalar::mul_add(t4, c3, -(t5 * s3));
+        let t9 = ::generated_kin::Scalar::mul_add(t5, c3, t4 * s3);
+        let t10 = ::generated_kin::Scalar::mul_add(s2, c3, c2 * s3);
+        let t11 = ::generated_kin::Scalar::mul_add(s2, s3, -(c2 * c3));
+        let t12 = ::generated_kin::Scalar::mul_add(t7, c4, t6 * s4);
+        let t13 = ::generated_kin::Scalar::mul_add(t7, s4, -(t6 * c4));
+        let t14 = ::generated_kin::Scalar::mul_add(t9, c4, t8 * s4);
+        let t15 = ::generated_kin::Scalar::mul_add(t9, s4, -(t8 * c4));
+        let t16 = ::generated_kin::Scalar::mul_add(t11, c4, t10 * s4);
+        let t17 = ::generated_kin::Scalar::mul_add(t10, c4, -(t11 * s4));
+        let t18 = ::generated_kin::Scalar::mul_add(t13, c5, -(s1 * s5));
+        let t19 = ::generated_kin::Scalar::mul_add(s1, c5, t13 * s5);
+        let t20 = -t19;
+        let t21 = ::generated_kin::Scalar::mul_add(t15, c5, c1 * s5);
+        let t22 = ::generated_kin::Scalar::mul_add(c1, c5, -(t15 * s5));
+        let t23 = t17 * c5;
+        let t24 = t17 * s5;
+        let t25 = -t24;
+        let t26 = ::generated_kin::Scalar::mul_add(
+            t12,
+            T::from_f64(0.09465),
+            t19 * T::from_f64(0.0823),
         );
-        let t37 = ::generated_kin::Scalar::mul_add(
-            t9 - t10,
-            T::from_f64(0.39225),
-            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t34),
+        let t27 = ::generated_kin::Scalar::mul_add(
+            t22,
+            T::from_f64(0.0823),
+            -(t14 * T::from_f64(0.09465)),
         );
-        let t38 = ::generated_kin::Scalar::mul_add(-t12, T::from_f64(0.39225), t35);
-        let t39 = ::generated_kin::Scalar::mul_add(
+        let t28 = ::generated_kin::Scalar::mul_add(
+            t16,
+            T::from_f64(0.09465),
+            -(t24 * T::from_f64(0.0823)),
+        );
+        let t29 = ::generated_kin::Scalar::mul_add(
+            t6,
+            T::from_f64(0.39225),
+            -::generated_kin::Scalar::mul_add(s1, T::from_f64(0.093), t26),
+        );
+        let t30 = ::generated_kin::Scalar::mul_add(
+            t8,
+            T::from_f64(0.39225),
+            ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.093), t27),
+        );
+        let t31 = ::generated_kin::Scalar::mul_add(-t10, T::from_f64(0.39225), t28);
+        let t32 = ::generated_kin::Scalar::mul_add(
             s1,
             T::from_f64(0.1197),
             t2 * T::from_f64(0.425),
-        ) + t36;
-        let t40 = ::generated_kin::Scalar::mul_add(
+        ) + t29;
+        let t33 = ::generated_kin::Scalar::mul_add(
             t4,
             T::from_f64(0.425),
             -(c1 * T::from_f64(0.1197)),
-        ) + t37;
-        let t41 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t38);
-        let t42 = ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t39);
-        let t43 = ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.13585), t40);
+        ) + t30;
+        let t34 = ::generated_kin::Scalar::mul_add(-s2, T::from_f64(0.425), t31);
+        let t35 = ::generated_kin::Scalar::mul_add(-s1, T::from_f64(0.13585), t32);
+        let t36 = ::generated_kin::Scalar::mul_add(c1, T::from_f64(0.13585), t33);
         (
             ::generated_kin::Pose {
                 rotation: [
                     [
-                        ::generated_kin::Scalar::mul_add(t22, c6, -(t16 * s6)),
-                        -::generated_kin::Scalar::mul_add(t16, c6, t22 * s6),
-                        t24,
+                        ::generated_kin::Scalar::mul_add(t18, c6, t12 * s6),
+                        ::generated_kin::Scalar::mul_add(-t18, s6, t12 * c6),
+                        t20,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t25, c6, -(t18 * s6)),
-                        -::generated_kin::Scalar::mul_add(t18, c6, t25 * s6),
-                        t26,
+                        ::generated_kin::Scalar::mul_add(t21, c6, t14 * s6),
+                        ::generated_kin::Scalar::mul_add(-t21, s6, t14 * c6),
+                        t22,
                     ],
                     [
-                        ::generated_kin::Scalar::mul_add(t27, c6, -(t20 * s6)),
-                        -::generated_kin::Scalar::mul_add(t20, c6, t27 * s6),
-                        t29,
+                        ::generated_kin::Scalar::mul_add(t23, c6, -(t16 * s6)),
+                        ::generated_kin::Scalar::mul_add(-t16, c6, -(t23 * s6)),
+                        t25,
                     ],
                 ],
-                translation: [t42, t43, T::from_f64(0.089159) + t41],
+                translation: [t35, t36, T::from_f64(0.089159) + t34],
             },
             [
                 [
-                    -t43,
-                    c1 * t41,
-                    c1 * t38,
-                    c1 * t35,
-                    -::generated_kin::Scalar::mul_add(t18, t32, t20 * t31),
+                    -t36,
+                    c1 * t34,
+                    c1 * t31,
+                    c1 * t28,
+                    t18 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
                 [
-                    t42,
-                    s1 * t41,
-                    s1 * t38,
-                    s1 * t35,
-                    ::generated_kin::Scalar::mul_add(t16, t32, -(t20 * t30)),
+                    t35,
+                    s1 * t34,
+                    s1 * t31,
+                    s1 * t28,
+                    t21 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
                 [
                     T::from_f64(0.0),
-                    -::generated_kin::Scalar::mul_add(s1, t40, c1 * t39),
-                    -::generated_kin::Scalar::mul_add(s1, t37, c1 * t36),
-                    -::generated_kin::Scalar::mul_add(s1, t34, c1 * t33),
-                    ::generated_kin::Scalar::mul_add(t16, t31, t18 * t30),
+                    ::generated_kin::Scalar::mul_add(-s1, t33, -(c1 * t32)),
+                    ::generated_kin::Scalar::mul_add(-s1, t30, -(c1 * t29)),
+                    ::generated_kin::Scalar::mul_add(-s1, t27, c1 * t26),
+                    t23 * T::from_f64(-0.0823),
                     T::from_f64(0.0),
                 ],
-                [T::from_f64(0.0), t1, t1, t1, t16, t24],
-                [T::from_f64(0.0), c1, c1, c1, t18, t26],
+                [T::from_f64(0.0), t1, t1, t1, -t12, t20],
+                [T::from_f64(0.0), c1, c1, c1, -t14, t22],
                 [
                     T::from_f64(1.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
                     T::from_f64(0.0),
-                    t20,
-                    t29,
+                    t16,
+                    t25,
                 ],
             ],
         )
@@ -823,6 +836,12 @@ impl ::generated_kin::Singularities<6> for ur5 {
         )
     }
 }
+#[allow(
+    clippy::all,
+    clippy::pedantic,
+    unused_variables,
+    reason = "straight-line code generated by dh-macro"
+)]
 impl ::generated_kin::Kinematics<6> for ur5 {
     fn name(&self) -> &::core::primitive::str {
         Self::CHAIN.name
@@ -835,14 +854,214 @@ impl ::generated_kin::Kinematics<6> for ur5 {
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Pose<::core::primitive::f64> {
-        ur5::fk(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_sub(t6, c4, t5 * s4);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t6 * s4);
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t9 = ::generated_kin::lanes::mul_sub(t2, s5, t8 * c5);
+            let t10 = ::generated_kin::lanes::mul_add(t2, c5, t8 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            ::generated_kin::lanes::pose(
+                ::generated_kin::lanes::mul_sub(t9, c6, t7 * s6),
+                ::generated_kin::lanes::neg_mul_sub(t7, c6, t9 * s6),
+                t10,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.089159, 0.0)
+                    + ::generated_kin::lanes::mul_add(
+                        t2,
+                        ::generated_kin::lanes::F64x4::splat(0.13585),
+                        ::generated_kin::lanes::mul_sub(
+                            t3,
+                            ::generated_kin::lanes::F64x4::splat(0.425),
+                            t2 * ::generated_kin::lanes::F64x4::splat(0.1197),
+                        )
+                            + ::generated_kin::lanes::mul_add(
+                                t5,
+                                ::generated_kin::lanes::F64x4::splat(0.39225),
+                                ::generated_kin::lanes::mul_add(
+                                    t2,
+                                    ::generated_kin::lanes::F64x4::splat(0.093),
+                                    ::generated_kin::lanes::mul_add(
+                                        t7,
+                                        ::generated_kin::lanes::F64x4::splat(0.09465),
+                                        t10 * ::generated_kin::lanes::F64x4::splat(0.0823),
+                                    ),
+                                ),
+                            ),
+                    ),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = ur5::fk(q);
+        out
     }
     #[inline]
     fn jacobian(
         &self,
         q: &[::core::primitive::f64; 6],
     ) -> ::generated_kin::Jacobian<::core::primitive::f64, 6> {
-        ur5::jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_sub(t6, c4, t5 * s4);
+            let t8 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::lane::<2>(cv1),
+                ::generated_kin::lanes::mul_add(t5, c4, t6 * s4)
+                    * ::generated_kin::lanes::lane::<2>(sv1),
+            );
+            let t9 = t8 * ::generated_kin::lanes::F64x4::splat(0.0823);
+            let t10 = ::generated_kin::lanes::mul_add(
+                t7,
+                ::generated_kin::lanes::F64x4::splat(0.09465),
+                t9,
+            );
+            let t11 = ::generated_kin::lanes::mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.39225),
+                ::generated_kin::lanes::mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.093),
+                    t10,
+                ),
+            );
+            let t12 = ::generated_kin::lanes::mul_sub(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.425),
+                t2 * ::generated_kin::lanes::F64x4::splat(0.1197),
+            ) + t11;
+            let t13 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.13585),
+                t12,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t2,
+                t2,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t13, t12, t11, t10);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t2, t2, t7, t8);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t11,
+                t10,
+                t9,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            ::generated_kin::lanes::jacobian::<
+                6,
+                2,
+            >([
+                [
+                    ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                    ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                    ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                ],
+                [
+                    ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                    ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                ],
+                [a0x, a2x],
+                [a0y, a2y],
+                [a0z, a2z],
+            ])
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = ur5::jacobian(q);
+        out
     }
     #[inline]
     fn fk_jacobian(
@@ -852,6 +1071,130 @@ impl ::generated_kin::Kinematics<6> for ur5 {
         ::generated_kin::Pose<::core::primitive::f64>,
         ::generated_kin::Jacobian<::core::primitive::f64, 6>,
     ) {
-        ur5::fk_jacobian(q)
+        #[cfg(
+            all(target_arch = "x86_64", target_feature = "avx2", target_feature = "fma")
+        )]
+        let out = {
+            let ([sv0, sv1], [cv0, cv1]) = ::generated_kin::lanes::sin_cos([
+                ::generated_kin::lanes::load_group::<6, 0>(q),
+                ::generated_kin::lanes::load_group::<6, 1>(q),
+            ]);
+            let s1 = ::generated_kin::lanes::lane::<0>(sv0);
+            let c1 = ::generated_kin::lanes::lane::<0>(cv0);
+            let t1 = ::generated_kin::lanes::mul_add(
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0) * s1,
+            );
+            let t2 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 1.0, 0.0, 0.0),
+                c1,
+                ::generated_kin::lanes::F64x4::new(1.0, 0.0, 0.0, 0.0) * s1,
+            );
+            let s2 = ::generated_kin::lanes::lane::<1>(sv0);
+            let c2 = ::generated_kin::lanes::lane::<1>(cv0);
+            let t3 = ::generated_kin::lanes::mul_add(
+                t1,
+                c2,
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0) * s2,
+            );
+            let t4 = ::generated_kin::lanes::mul_sub(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, -1.0, 0.0),
+                c2,
+                t1 * s2,
+            );
+            let s3 = ::generated_kin::lanes::lane::<2>(sv0);
+            let c3 = ::generated_kin::lanes::lane::<2>(cv0);
+            let t5 = ::generated_kin::lanes::mul_add(t3, c3, t4 * s3);
+            let t6 = ::generated_kin::lanes::mul_sub(t4, c3, t3 * s3);
+            let s4 = ::generated_kin::lanes::lane::<3>(sv0);
+            let c4 = ::generated_kin::lanes::lane::<3>(cv0);
+            let t7 = ::generated_kin::lanes::mul_sub(t6, c4, t5 * s4);
+            let t8 = ::generated_kin::lanes::mul_add(t5, c4, t6 * s4);
+            let s5 = ::generated_kin::lanes::lane::<2>(sv1);
+            let c5 = ::generated_kin::lanes::lane::<2>(cv1);
+            let t9 = ::generated_kin::lanes::mul_sub(t2, s5, t8 * c5);
+            let t10 = ::generated_kin::lanes::mul_add(t2, c5, t8 * s5);
+            let s6 = ::generated_kin::lanes::lane::<3>(sv1);
+            let c6 = ::generated_kin::lanes::lane::<3>(cv1);
+            let t11 = t10 * ::generated_kin::lanes::F64x4::splat(0.0823);
+            let t12 = ::generated_kin::lanes::mul_add(
+                t7,
+                ::generated_kin::lanes::F64x4::splat(0.09465),
+                t11,
+            );
+            let t13 = ::generated_kin::lanes::mul_add(
+                t5,
+                ::generated_kin::lanes::F64x4::splat(0.39225),
+                ::generated_kin::lanes::mul_add(
+                    t2,
+                    ::generated_kin::lanes::F64x4::splat(0.093),
+                    t12,
+                ),
+            );
+            let t14 = ::generated_kin::lanes::mul_sub(
+                t3,
+                ::generated_kin::lanes::F64x4::splat(0.425),
+                t2 * ::generated_kin::lanes::F64x4::splat(0.1197),
+            ) + t13;
+            let t15 = ::generated_kin::lanes::mul_add(
+                t2,
+                ::generated_kin::lanes::F64x4::splat(0.13585),
+                t14,
+            );
+            let [a0x, a0y, a0z] = ::generated_kin::lanes::transpose3(
+                ::generated_kin::lanes::F64x4::new(0.0, 0.0, 1.0, 0.0),
+                t2,
+                t2,
+                t2,
+            );
+            let [a1x, a1y, a1z] = ::generated_kin::lanes::transpose3(t15, t14, t13, t12);
+            let [a2x, a2y, a2z] = ::generated_kin::lanes::transpose3(t2, t2, t7, t10);
+            let [a3x, a3y, a3z] = ::generated_kin::lanes::transpose3(
+                t13,
+                t12,
+                t11,
+                ::generated_kin::lanes::F64x4::splat(0.0),
+            );
+            (
+                ::generated_kin::lanes::pose(
+                    ::generated_kin::lanes::mul_sub(t9, c6, t7 * s6),
+                    ::generated_kin::lanes::neg_mul_sub(t7, c6, t9 * s6),
+                    t10,
+                    ::generated_kin::lanes::F64x4::new(0.0, 0.0, 0.089159, 0.0) + t15,
+                ),
+                ::generated_kin::lanes::jacobian::<
+                    6,
+                    2,
+                >([
+                    [
+                        ::generated_kin::lanes::mul_sub(a0y, a1z, a0z * a1y),
+                        ::generated_kin::lanes::mul_sub(a2y, a3z, a2z * a3y),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0z, a1x, a0x * a1z),
+                        ::generated_kin::lanes::mul_sub(a2z, a3x, a2x * a3z),
+                    ],
+                    [
+                        ::generated_kin::lanes::mul_sub(a0x, a1y, a0y * a1x),
+                        ::generated_kin::lanes::mul_sub(a2x, a3y, a2y * a3x),
+                    ],
+                    [a0x, a2x],
+                    [a0y, a2y],
+                    [a0z, a2z],
+                ]),
+            )
+        };
+        #[cfg(
+            not(
+                all(
+                    target_arch = "x86_64",
+                    target_feature = "avx2",
+                    target_feature = "fma"
+                )
+            )
+        )]
+        let out = ur5::fk_jacobian(q);
+        out
     }
 }
