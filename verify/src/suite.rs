@@ -98,8 +98,9 @@ pub fn fk_and_jacobian_equal_the_generic_chain<A: GeneratedArm<N>, const N: usiz
 }
 
 /// The `f64` functions of [`Kinematics`] (the lane form, where the build targets AVX2 and FMA)
-/// equal the generic entry points in `f64` (the scalar form) to 1e-15: `fk`, `jacobian` and
-/// `fk_jacobian`. (In a build without AVX2 both are the scalar form, and equal.)
+/// equal the generic entry points in `f64` (the scalar form) to 1e-15 times the largest entry
+/// (at least 1): `fk`, `jacobian` and `fk_jacobian`. (In a build without AVX2 both are the
+/// scalar form, and equal.)
 pub fn lane_and_scalar_forms_agree<A: GeneratedArm<N>, const N: usize>(
     arm: &A,
     q: &[f64; N],
@@ -122,9 +123,16 @@ pub fn lane_and_scalar_forms_agree<A: GeneratedArm<N>, const N: usize>(
             max_abs_diff(both_jac.iter().flatten(), jac.iter().flatten()),
         ),
     ];
+    // Both forms round differently (other products fused, other sums first): a few ulps of
+    // the largest entry, so the bound grows with the arm's reach past 1 m.
+    let scale = pose
+        .iter()
+        .chain(jac.iter().flatten())
+        .fold(1.0f64, |m, v| m.max(v.abs()));
+    let tolerance = 1e-15 * scale;
     for (what, err) in errors {
-        require(err <= 1e-15, name, q, || {
-            format!("{what} differs by {err:e}")
+        require(err <= tolerance, name, q, || {
+            format!("{what} differs by {err:e} (tolerance {tolerance:e})")
         })?;
     }
     Ok(())
