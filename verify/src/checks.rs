@@ -336,12 +336,14 @@ fn predicates(subject: &dyn Subject, configs: &[Vec<f64>], singular: &[Vec<f64>]
         zero.record(q, distance);
     }
     let mut full = Tally::new("full_rank_away_from_conditions", Bound::AtLeast(1e-6));
+    // The suite's premise (`suite::full_rank_away_from_conditions`): every class farther than
+    // 0.1, since several close conditions multiply their effect on sigma_min.
     for q in configs {
         let Some(r) = report(subject, info, q) else {
             full.record(q, f64::NAN);
             continue;
         };
-        if r.near(1e-3).next().is_none() {
+        if r.near(0.1).next().is_none() {
             full.record(q, singular_values(chain, q).map_or(f64::NAN, |(s, _)| s));
         }
     }

@@ -308,7 +308,7 @@ where
     })
 }
 
-/// With no derived condition within 1e-3, the Jacobian has full rank (`sigma_min > 1e-6`).
+/// With no derived condition within 0.1, the Jacobian has full rank (`sigma_min > 1e-6`).
 pub fn full_rank_away_from_conditions<A, const N: usize>(
     arm: &A,
     q: &[f64; N],
@@ -320,13 +320,16 @@ where
     if info.conditions.is_empty() {
         return Ok(());
     }
+    // sigma_min shrinks like the product of the distances when several conditions are close
+    // at once (a CI run found the PUMA at wrist 0.007, boundary 0.012, internal 0.06: sigma_min
+    // 1.2e-7), so "away" means every class farther than 0.1.
     let report = arm.singularity_report(q, &mut vec![0.0; info.factors.len()]);
-    if report.near(1e-3).next().is_some() {
+    if report.near(0.1).next().is_some() {
         return Ok(());
     }
     let (s, _) = sigma_min::<A, N>(q);
     require(s > 1e-6, "full_rank_away_from_conditions", q, || {
-        format!("no condition within 1e-3 but sigma_min {s:e}")
+        format!("no condition within 0.1 but sigma_min {s:e}")
     })
 }
 

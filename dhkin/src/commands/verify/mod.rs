@@ -42,7 +42,7 @@ Properties (worst: the largest error, unless said otherwise):
   conditions_lose_rank                 sigma_min where a condition holds       <= 1e-9
   class_distance_zero_on_conditions    the nearest class's distance there     <= 1e-9
   full_rank_away_from_conditions       worst: the smallest sigma_min with no
-                                       condition within 1e-3                   >= 1e-6
+                                       condition within 0.1                    >= 1e-6
   ik_solutions_reach_the_pose          pose error (m, rad) of every solution   <= 1e-9
   ik_recovers_the_configuration        distance of the nearest solution        <= 1e-6
                                        (both where sigma_min >= 1e-3)
